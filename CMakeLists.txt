@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.22)
+project(povscan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+option(POVSCAN_BUILD_TESTS "Build the unit tests" ON)
+option(POVSCAN_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+# Debian splits OpenCV into per-module -dev packages; only libopencv-dev (which drags in VTK and
+# Qt) ships the CMake config, so the four modules we use are imported by hand.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+add_library(povscan_opencv INTERFACE)
+target_include_directories(povscan_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+foreach(m core imgproc imgcodecs calib3d)
+  find_library(OPENCV_${m}_LIB opencv_${m} REQUIRED)
+  target_link_libraries(povscan_opencv INTERFACE ${OPENCV_${m}_LIB})
+endforeach()
+add_library(povscan::opencv ALIAS povscan_opencv)
+find_package(embree 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Where the POV-Ray templates live when running from the build tree.
+set(POVSCAN_TEMPLATE_DIR "${CMAKE_SOURCE_DIR}/povray_templates")
+
+# Modules, lowest first: a module links only to modules above it in this list.
+add_subdirectory(core)
+add_subdirectory(image_proc)
+add_subdirectory(scene_gen)
+add_subdirectory(cloud)
+add_subdirectory(robot)
+add_subdirectory(pipeline)
+add_subdirectory(apps)
+
+if(POVSCAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(POVSCAN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,197 @@
+#include "cloud/ground_truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace povscan::cloud {
+
+using Eigen::Vector3d;
+
+std::vector<double> PointErrors(const PointCloud& cloud,
+                                const Probe& probe,
+                                const std::vector<RigidTransform>& frame_poses,
+                                const RayCaster& truth) {
+  std::vector<double> errors(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const CloudPoint& q = cloud[i];
+    const CameraModel& cam = probe.cameras.at(q.camera);
+    const RigidTransform X_WC = frame_poses.at(q.frame) * cam.X_PC;
+    const Vector3d o = X_WC.translation();
+    const Vector3d d = X_WC.linear() * cam.RayCamera(q.column, q.row);
+    const auto hit = truth.Cast(o, d);
+    errors[i] = hit ? (q.p_W - o).dot(d) - hit->t : std::numeric_limits<double>::quiet_NaN();
+  }
+  return errors;
+}
+
+ErrorStats SummarizeErrors(const std::vector<double>& errors, double threshold) {
+  ErrorStats s;
+  s.outlier_threshold_mm = threshold;
+  std::vector<double> abs;
+  abs.reserve(errors.size());
+  double sum_sq = 0, sum = 0;
+  for (double e : errors) {
+    ++s.points;
+    if (std::isnan(e)) {
+      ++s.no_surface;
+      ++s.outliers;
+      continue;
+    }
+    abs.push_back(std::abs(e));
+    sum_sq += e * e;
+    sum += e;
+    if (std::abs(e) > threshold) ++s.outliers;
+  }
+  if (!abs.empty()) {
+    s.rms_mm = std::sqrt(sum_sq / abs.size());
+    s.mean_mm = sum / abs.size();
+    std::sort(abs.begin(), abs.end());
+    s.p95_mm = abs[std::min(abs.size() - 1, static_cast<size_t>(std::ceil(0.95 * abs.size())) - 1)];
+    s.max_mm = abs.back();
+  }
+  return s;
+}
+
+const char* TruthFlagName(TruthFlag f) {
+  switch (f) {
+    case TruthFlag::kValid:
+      return "valid";
+    case TruthFlag::kOutOfRange:
+      return "out_of_range";
+    case TruthFlag::kCameraOccluded:
+      return "camera_occluded";
+    case TruthFlag::kLaserShadowed:
+      return "laser_shadowed";
+    case TruthFlag::kGrazing:
+      return "grazing";
+  }
+  return "?";
+}
+
+std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
+                                                   int cam_index,
+                                                   const RigidTransform& X_WP,
+                                                   const RayCaster& truth,
+                                                   int first_row,
+                                                   int last_row,
+                                                   double grazing_deg) {
+  const CameraModel& cam = probe.cameras.at(cam_index);
+  const RigidTransform X_WC = X_WP * cam.X_PC;
+  const RigidTransform X_PW = X_WP.inverse();
+  const Vector3d C_W = X_WC.translation();
+  const Vector3d O_W = X_WP.translation();
+  const double tan_fan = std::tan(DegToRad(probe.laser.fan_half_angle_deg));
+  const double cos_grazing = std::cos(DegToRad(grazing_deg));
+  last_row = last_row < 0 ? cam.height - 1 : last_row;
+  constexpr double kEps = 1e-6;  // mm: offsets for shared-face and visibility tests
+  std::vector<std::vector<TruthCrossing>> out(cam.width);
+  for (int u = 0; u < cam.width; ++u) {
+    // L_u in the probe frame: two laser-plane points seen by column u.
+    Vector3d a_P, b_P;
+    if (!probe.PixelToLaserPlane(cam_index, u, cam.cy - 50, &a_P) ||
+        !probe.PixelToLaserPlane(cam_index, u, cam.cy + 50, &b_P))
+      continue;
+    Vector3d dir_P = (b_P - a_P).normalized();
+    if (dir_P.z() < 0) dir_P = -dir_P;
+    // Start just in front of O, run past the far range.
+    const Vector3d start_P = a_P + dir_P * ((1.0 - a_P.z()) / dir_P.z());
+    const double length = (probe.far_mm + 50 - 1.0) / dir_P.z();
+    const Vector3d o = X_WP * start_P, d = X_WP.linear() * dir_P;
+    double t = 0;
+    for (int guard = 0; guard < 64; ++guard) {
+      const auto hit = truth.Cast(o, d, t, length);
+      if (!hit) break;
+      t = hit->t + 1e-7;
+      const Vector3d& p = hit->p_W;
+      // A face shared inside the union has solid on both sides.
+      const bool boundary =
+          truth.Inside(p + kEps * 10 * hit->n_W) != truth.Inside(p - kEps * 10 * hit->n_W);
+      if (!boundary) continue;
+      const Vector3d p_C = X_WC.inverse() * p;
+      if (p_C.z() <= 0) continue;
+      const Eigen::Vector2d uv = cam.ProjectCamera(p_C);
+      if (uv.y() < first_row - 0.5 || uv.y() > last_row + 0.5) continue;
+      TruthCrossing c;
+      c.v = uv.y();
+      c.p_W = p;
+      const Vector3d p_P = X_PW * p;
+      const Vector3d to_laser = (O_W - p).normalized();
+      const double cos_inc = to_laser.dot(hit->n_W) * (hit->n_W.dot(C_W - p) > 0 ? 1 : -1);
+      c.irradiance = std::max(0.0, cos_inc) * probe.laser.reference_distance_mm / (O_W - p).norm();
+      if (p_P.z() < probe.near_mm || p_P.z() > probe.far_mm ||
+          std::abs(p_P.x()) > p_P.z() * tan_fan)
+        c.flag = TruthFlag::kOutOfRange;
+      else if (!truth.SegmentClear(C_W, p, 1e-4))
+        c.flag = TruthFlag::kCameraOccluded;
+      else if (!truth.SegmentClear(O_W, p, 1e-4) || cos_inc <= 0)
+        c.flag = TruthFlag::kLaserShadowed;
+      else if (cos_inc < cos_grazing)
+        c.flag = TruthFlag::kGrazing;
+      out[u].push_back(c);
+    }
+  }
+  return out;
+}
+
+void StripeComparison::Add(const StripeComparison& o) {
+  truth_valid += o.truth_valid;
+  truth_unmeasurable += o.truth_unmeasurable;
+  detected += o.detected;
+  matched += o.matched;
+  false_detections += o.false_detections;
+  wrong += o.wrong;
+  missed += o.missed;
+  for (int i = 0; i < 5; ++i) by_flag[i] += o.by_flag[i];
+  sum_err_px += o.sum_err_px;
+  sum_sq_err_px += o.sum_sq_err_px;
+}
+
+double StripeComparison::RmsPx() const { return matched ? std::sqrt(sum_sq_err_px / matched) : 0; }
+double StripeComparison::BiasPx() const { return matched ? sum_err_px / matched : 0; }
+
+StripeComparison CompareStripe(const image_proc::StripeProfile& profile,
+                               const std::vector<std::vector<TruthCrossing>>& truth,
+                               double match_px) {
+  StripeComparison c;
+  for (size_t u = 0; u < profile.size() && u < truth.size(); ++u) {
+    const auto& crossings = truth[u];
+    bool any_valid = false, any = !crossings.empty();
+    for (const auto& t : crossings) {
+      any_valid = any_valid || t.flag == TruthFlag::kValid;
+      ++c.by_flag[static_cast<int>(t.flag)];
+    }
+    if (any_valid)
+      ++c.truth_valid;
+    else if (any)
+      ++c.truth_unmeasurable;
+    const auto& s = profile[u];
+    if (!s.valid) {
+      if (any_valid) ++c.missed;
+      continue;
+    }
+    ++c.detected;
+    if (!any_valid) {
+      ++c.false_detections;
+      continue;
+    }
+    double best = std::numeric_limits<double>::infinity(), err = 0;
+    for (const auto& t : crossings) {
+      if (t.flag != TruthFlag::kValid) continue;
+      if (std::abs(s.v - t.v) < best) {
+        best = std::abs(s.v - t.v);
+        err = s.v - t.v;
+      }
+    }
+    if (best > match_px) {
+      ++c.wrong;
+      continue;
+    }
+    ++c.matched;
+    c.sum_err_px += err;
+    c.sum_sq_err_px += err * err;
+  }
+  return c;
+}
+
+}  // namespace povscan::cloud

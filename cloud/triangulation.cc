@@ -1,0 +1,37 @@
+#include "cloud/triangulation.h"
+
+namespace povscan::cloud {
+
+std::optional<Eigen::Vector3d> TriangulatePixel(const Probe& probe, int cam, double u, double v) {
+  Eigen::Vector3d p_P;
+  if (!probe.PixelToLaserPlane(cam, u, v, &p_P)) return std::nullopt;
+  if (p_P.z() < probe.near_mm || p_P.z() > probe.far_mm) return std::nullopt;
+  return p_P;
+}
+
+int AddProfile(const Probe& probe,
+               int cam,
+               const RigidTransform& X_WP,
+               uint32_t frame,
+               const image_proc::StripeProfile& profile,
+               PointCloud* cloud) {
+  int added = 0;
+  for (size_t u = 0; u < profile.size(); ++u) {
+    const auto& s = profile[u];
+    if (!s.valid) continue;
+    const auto p_P = TriangulatePixel(probe, cam, static_cast<double>(u), s.v);
+    if (!p_P) continue;
+    CloudPoint q;
+    q.p_W = X_WP * *p_P;
+    q.frame = frame;
+    q.camera = static_cast<uint8_t>(cam);
+    q.column = static_cast<uint16_t>(u);
+    q.row = static_cast<float>(s.v);
+    q.intensity = static_cast<float>(s.peak);
+    cloud->push_back(q);
+    ++added;
+  }
+  return added;
+}
+
+}  // namespace povscan::cloud

@@ -1,0 +1,12 @@
+# core: shared types (errors, YAML, poses, scene, probe, ground-truth ray casting).
+add_library(povscan_core
+  pose.cc
+  probe.cc
+  ray_caster.cc
+  scene.cc
+  stl_io.cc
+  yaml_reader.cc
+)
+target_include_directories(povscan_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(povscan_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE embree)
+add_library(povscan::core ALIAS povscan_core)

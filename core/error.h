@@ -1,0 +1,48 @@
+#pragma once
+// The one error type of povscan: bad input is reported by throwing povscan::Error, which carries
+// where the bad value came from (file:line, a YAML key, a command-line flag) and what was wrong.
+// Errors are caught only in main() and in tests.
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace povscan {
+
+/// An error caused by input: `source` says where (e.g. "scene.yaml:12 key scan.speed"), `what()`
+/// gives "source: message".
+class Error : public std::runtime_error {
+ public:
+  /// Builds the error from the place the offending value came from and a message naming it.
+  Error(std::string source, const std::string& message)
+      : std::runtime_error(source.empty() ? message : source + ": " + message),
+        source_(std::move(source)),
+        message_(message) {}
+
+  /// Where the offending value came from; empty when unknown.
+  const std::string& source() const { return source_; }
+  /// The message without the source prefix.
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string source_;
+  std::string message_;
+};
+
+/// Formats any streamable values into one string: Str("x = ", 3) -> "x = 3".
+template <typename... Args>
+std::string Str(const Args&... args) {
+  std::ostringstream os;
+  os.precision(10);
+  (os << ... << args);
+  return os.str();
+}
+
+}  // namespace povscan
+
+/// Throws povscan::Error(source, message) unless `condition` holds. Never compiled out.
+#define POVSCAN_THROW_UNLESS(condition, source, ...)                                 \
+  do {                                                                               \
+    if (!(condition)) throw ::povscan::Error((source), ::povscan::Str(__VA_ARGS__)); \
+  } while (0)

@@ -1,0 +1,117 @@
+#include "core/scene.h"
+
+#include "core/error.h"
+#include "core/stl_io.h"
+
+namespace povscan {
+
+Eigen::AlignedBox3d Workpiece::Bounds() const {
+  Eigen::AlignedBox3d b;
+  for (const Solid& s : parts) {
+    std::visit(
+        [&](const auto& p) {
+          using T = std::decay_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, BoxSolid>) {
+            b.extend(p.min);
+            b.extend(p.max);
+          } else if constexpr (std::is_same_v<T, SphereSolid>) {
+            b.extend(p.center - Eigen::Vector3d::Constant(p.radius));
+            b.extend(p.center + Eigen::Vector3d::Constant(p.radius));
+          } else if constexpr (std::is_same_v<T, CylinderSolid>) {
+            // Conservative: the caps' bounding spheres.
+            for (const auto& c : {p.from, p.to}) {
+              b.extend(c - Eigen::Vector3d::Constant(p.radius));
+              b.extend(c + Eigen::Vector3d::Constant(p.radius));
+            }
+          } else {
+            for (const auto& v : p.vertices) b.extend(v);
+          }
+        },
+        s);
+  }
+  return b;
+}
+
+RigidTransform ReadPose(const YamlNode& node) {
+  YamlMap m(node);
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), ypr = Eigen::Vector3d::Zero();
+  m.Get("xyz", &xyz);
+  m.Get("ypr", &ypr);
+  m.Finish();
+  return ToTransform({xyz.x(), xyz.y(), xyz.z(), ypr.x(), ypr.y(), ypr.z()});
+}
+
+namespace {
+
+Solid ReadSolid(const YamlNode& entry) {
+  POVSCAN_THROW_UNLESS(entry.IsMap() && entry.raw().size() == 1,
+                       entry.Source(),
+                       "each part is a map with one key: box, sphere, cylinder or mesh");
+  const std::string kind = entry.raw().begin()->first.as<std::string>();
+  const YamlNode body = entry.Child(kind);
+  YamlMap m(body);
+  if (kind == "box") {
+    BoxSolid b;
+    m.Require("min", &b.min);
+    m.Require("max", &b.max);
+    m.Finish();
+    POVSCAN_THROW_UNLESS((b.max.array() > b.min.array()).all(),
+                         body.Source(),
+                         "box max must exceed min on every axis; got min [",
+                         b.min.transpose(),
+                         "] max [",
+                         b.max.transpose(),
+                         "]");
+    return b;
+  }
+  if (kind == "sphere") {
+    SphereSolid s;
+    m.Require("center", &s.center);
+    m.Require("radius", &s.radius, Positive());
+    m.Finish();
+    return s;
+  }
+  if (kind == "cylinder") {
+    CylinderSolid c;
+    m.Require("from", &c.from);
+    m.Require("to", &c.to);
+    m.Require("radius", &c.radius, Positive());
+    m.Finish();
+    POVSCAN_THROW_UNLESS(
+        (c.to - c.from).norm() > 1e-9, body.Source(), "cylinder 'from' and 'to' coincide");
+    return c;
+  }
+  if (kind == "mesh") {
+    const std::filesystem::path file = m.Need("file").AsPath();
+    RigidTransform X_WM = RigidTransform::Identity();
+    if (auto pose = m.Maybe("pose")) X_WM = ReadPose(*pose);
+    double scale = 1.0;
+    m.Get("scale", &scale, Positive());
+    m.Finish();
+    MeshSolid mesh;
+    try {
+      mesh = ReadStl(file);
+    } catch (const Error& e) {
+      throw Error(body.Child("file").Source(), e.what());
+    }
+    for (auto& v : mesh.vertices) v = X_WM * (scale * v);
+    return mesh;
+  }
+  throw Error(entry.Source(),
+              Str("unknown part type '", kind, "'; expected box, sphere, cylinder or mesh"));
+}
+
+}  // namespace
+
+Workpiece LoadWorkpiece(const YamlNode& node) {
+  Workpiece w;
+  YamlMap m(node);
+  m.Get("albedo", &w.albedo, Between(0, 1));
+  const YamlNode parts = m.Need("parts");
+  for (const YamlNode& e : parts.Elements()) w.parts.push_back(ReadSolid(e));
+  POVSCAN_THROW_UNLESS(!w.parts.empty(), parts.Source(), "the workpiece needs at least one part");
+  m.Finish();
+  return w;
+}
+
+}  // namespace povscan

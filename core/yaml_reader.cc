@@ -1,0 +1,279 @@
+#include "core/yaml_reader.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace povscan {
+
+YamlNode::YamlNode(YAML::Node node, std::filesystem::path file, std::string key_path)
+    : node_(std::move(node)), file_(std::move(file)), key_path_(std::move(key_path)) {}
+
+std::string YamlNode::Where() const {
+  const YAML::Mark mark = node_.IsDefined() ? node_.Mark() : YAML::Mark::null_mark();
+  if (mark.line < 0) return file_.string();
+  return Str(file_.string(), ":", mark.line + 1);
+}
+
+std::string YamlNode::Source() const {
+  if (key_path_.empty()) return Where();
+  return Str(Where(), " key '", key_path_, "'");
+}
+
+std::vector<YamlNode> YamlNode::Elements() const {
+  POVSCAN_THROW_UNLESS(node_.IsSequence(), Source(), "expected a list");
+  std::vector<YamlNode> out;
+  for (size_t i = 0; i < node_.size(); ++i) {
+    out.emplace_back(node_[i], file_, Str(key_path_, "[", i, "]"));
+  }
+  return out;
+}
+
+YamlNode YamlNode::Child(const std::string& key) const {
+  POVSCAN_THROW_UNLESS(node_.IsMap(), Source(), "expected a map with key '", key, "'");
+  return YamlNode(node_[key], file_, key_path_.empty() ? key : key_path_ + "." + key);
+}
+
+namespace {
+std::string ScalarText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  return "nothing";
+}
+}  // namespace
+
+double YamlNode::AsDouble() const {
+  POVSCAN_THROW_UNLESS(Defined(), Source(), "missing value; expected a number");
+  POVSCAN_THROW_UNLESS(
+      node_.IsScalar(), Source(), "got ", ScalarText(node_), "; expected a number");
+  const std::string& s = node_.Scalar();
+  for (const char* special : {".nan",
+                              ".NaN",
+                              ".NAN",
+                              ".inf",
+                              ".Inf",
+                              ".INF",
+                              "-.inf",
+                              "-.Inf",
+                              "-.INF",
+                              "+.inf",
+                              "+.Inf",
+                              "+.INF"})
+    POVSCAN_THROW_UNLESS(s != special, Source(), "value '", s, "' is not finite");
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  POVSCAN_THROW_UNLESS(used == s.size() && !s.empty(), Source(), "value '", s, "' is not a number");
+  POVSCAN_THROW_UNLESS(std::isfinite(v), Source(), "value '", s, "' is not finite");
+  return v;
+}
+
+long long YamlNode::AsInt() const {
+  const double v = AsDouble();
+  POVSCAN_THROW_UNLESS(v == std::floor(v) && std::abs(v) < 9e15,
+                       Source(),
+                       "value '",
+                       node_.Scalar(),
+                       "' is not a whole number");
+  return static_cast<long long>(v);
+}
+
+bool YamlNode::AsBool() const {
+  POVSCAN_THROW_UNLESS(Defined() && node_.IsScalar(),
+                       Source(),
+                       "got ",
+                       ScalarText(node_),
+                       "; expected true or false");
+  const std::string& s = node_.Scalar();
+  if (s == "true" || s == "True" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "False" || s == "no" || s == "off") return false;
+  throw Error(Source(), Str("value '", s, "' is not a boolean; expected true or false"));
+}
+
+std::string YamlNode::AsString() const {
+  POVSCAN_THROW_UNLESS(
+      Defined() && node_.IsScalar(), Source(), "got ", ScalarText(node_), "; expected a string");
+  return node_.Scalar();
+}
+
+std::vector<double> YamlNode::AsNumbers(size_t n) const {
+  POVSCAN_THROW_UNLESS(node_.IsSequence() && node_.size() == n,
+                       Source(),
+                       "got ",
+                       node_.IsSequence() ? Str("a list of ", node_.size()) : ScalarText(node_),
+                       "; expected a list of ",
+                       n,
+                       " numbers");
+  std::vector<double> v;
+  for (const YamlNode& e : Elements()) v.push_back(e.AsDouble());
+  return v;
+}
+
+Eigen::Vector2d YamlNode::AsVector2() const {
+  const auto v = AsNumbers(2);
+  return {v[0], v[1]};
+}
+
+Eigen::Vector3d YamlNode::AsVector3() const {
+  const auto v = AsNumbers(3);
+  return {v[0], v[1], v[2]};
+}
+
+std::filesystem::path YamlNode::AsPath() const {
+  std::filesystem::path p = AsString();
+  if (p.is_relative()) p = file_.parent_path() / p;
+  return p.lexically_normal();
+}
+
+bool NumberRange::Contains(double v) const {
+  const bool lo = min_inclusive ? v >= min : v > min;
+  const bool hi = max_inclusive ? v <= max : v < max;
+  return lo && hi;
+}
+
+std::string NumberRange::Describe() const {
+  const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
+  if (has_min && has_max)
+    return Str(
+        "a number in ", min_inclusive ? "[" : "(", min, ", ", max, max_inclusive ? "]" : ")");
+  if (has_min) return Str("a number ", min_inclusive ? ">= " : "> ", min);
+  if (has_max) return Str("a number ", max_inclusive ? "<= " : "< ", max);
+  return "a number";
+}
+
+void CheckRange(const YamlNode& node, double value, const NumberRange& range) {
+  POVSCAN_THROW_UNLESS(range.Contains(value),
+                       node.Source(),
+                       "value ",
+                       value,
+                       " is out of range; expected ",
+                       range.Describe());
+}
+
+YamlMap::YamlMap(const YamlNode& node) : node_(node) {
+  POVSCAN_THROW_UNLESS(
+      node.raw().IsMap(), node.Source(), "expected a map of keys, got ", ScalarText(node.raw()));
+}
+
+bool YamlMap::Has(const std::string& key) {
+  known_.insert(key);
+  return node_.Child(key).Defined();
+}
+
+YamlNode YamlMap::Need(const std::string& key) {
+  known_.insert(key);
+  YamlNode c = node_.Child(key);
+  POVSCAN_THROW_UNLESS(c.Defined(), node_.Source(), "missing required key '", c.key_path(), "'");
+  return c;
+}
+
+std::optional<YamlNode> YamlMap::Maybe(const std::string& key) {
+  if (!Has(key)) return std::nullopt;
+  return node_.Child(key);
+}
+
+void YamlMap::Get(const std::string& key, double* out, NumberRange range) {
+  if (auto c = Maybe(key)) {
+    *out = c->AsDouble();
+    CheckRange(*c, *out, range);
+  }
+}
+
+void YamlMap::Get(const std::string& key, int* out, NumberRange range) {
+  if (auto c = Maybe(key)) {
+    const long long v = c->AsInt();
+    CheckRange(*c, static_cast<double>(v), range);
+    POVSCAN_THROW_UNLESS(
+        v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max(),
+        c->Source(),
+        "value ",
+        v,
+        " does not fit an int");
+    *out = static_cast<int>(v);
+  }
+}
+
+void YamlMap::Get(const std::string& key, bool* out) {
+  if (auto c = Maybe(key)) *out = c->AsBool();
+}
+
+void YamlMap::Get(const std::string& key, std::string* out) {
+  if (auto c = Maybe(key)) *out = c->AsString();
+}
+
+void YamlMap::GetChoice(const std::string& key,
+                        std::string* out,
+                        const std::vector<std::string>& choices) {
+  if (auto c = Maybe(key)) {
+    const std::string v = c->AsString();
+    bool ok = false;
+    std::string list;
+    for (const auto& ch : choices) {
+      ok = ok || ch == v;
+      list += (list.empty() ? "" : " | ") + ch;
+    }
+    POVSCAN_THROW_UNLESS(ok, c->Source(), "value '", v, "' is not one of: ", list);
+    *out = v;
+  }
+}
+
+void YamlMap::Get(const std::string& key, Eigen::Vector2d* out) {
+  if (auto c = Maybe(key)) *out = c->AsVector2();
+}
+
+void YamlMap::Get(const std::string& key, Eigen::Vector3d* out) {
+  if (auto c = Maybe(key)) *out = c->AsVector3();
+}
+
+void YamlMap::Require(const std::string& key, double* out, NumberRange range) {
+  const YamlNode c = Need(key);
+  *out = c.AsDouble();
+  CheckRange(c, *out, range);
+}
+
+void YamlMap::Require(const std::string& key, Eigen::Vector2d* out) {
+  *out = Need(key).AsVector2();
+}
+
+void YamlMap::Require(const std::string& key, Eigen::Vector3d* out) {
+  *out = Need(key).AsVector3();
+}
+
+void YamlMap::Finish() const {
+  for (const auto& kv : node_.raw()) {
+    const std::string key = kv.first.as<std::string>();
+    if (known_.count(key)) continue;
+    std::string list;
+    for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
+    const YamlNode bad(
+        kv.first, node_.file(), node_.key_path().empty() ? key : node_.key_path() + "." + key);
+    throw Error(bad.Source(), Str("unknown key '", key, "'; expected one of: ", list));
+  }
+}
+
+YamlNode LoadYamlFile(const std::filesystem::path& file) {
+  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file),
+                       file.string(),
+                       "no such file (or not a regular file)");
+  try {
+    return YamlNode(YAML::LoadFile(file.string()), file, "");
+  } catch (const YAML::Exception& e) {
+    throw Error(Str(file.string(), ":", e.mark.line + 1), Str("YAML syntax error: ", e.msg));
+  }
+}
+
+YamlNode LoadYamlString(const std::string& text, const std::string& name) {
+  try {
+    return YamlNode(YAML::Load(text), name, "");
+  } catch (const YAML::Exception& e) {
+    throw Error(Str(name, ":", e.mark.line + 1), Str("YAML syntax error: ", e.msg));
+  }
+}
+
+}  // namespace povscan

@@ -1,0 +1,66 @@
+#pragma once
+// Laser-stripe extraction: one subpixel stripe position per sensor column.
+// Images are single-channel float, linear irradiance, 1.0 = full scale. The stripe runs along the
+// sensor columns' direction (along the laser line); each column u is one "sensor line" across the
+// stripe and yields the row coordinate v of the stripe centre (OpenCV convention: the centre of
+// row 0 is v = 0).
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "core/yaml_reader.h"
+
+namespace povscan::image_proc {
+
+/// The stripe in one sensor column.
+struct StripeSample {
+  double v{0};        ///< Subpixel row of the stripe centre.
+  bool valid{false};  ///< False when no stripe was found in this column.
+  double peak{0};     ///< Peak intensity (full scale = 1).
+  double quality{0};  ///< 0..1: the peak intensity relative to full scale.
+};
+
+/// One StripeSample per sensor column.
+using StripeProfile = std::vector<StripeSample>;
+
+/// The extraction methods.
+enum class ExtractorMethod {
+  kCentreOfGravity,  ///< Thresholded centre of gravity in a window around the peak.
+  kGaussian3,        ///< Three-point Gaussian (log-parabola) fit at the peak.
+  kOGorman,          ///< Midpoint of the two subpixel edges (O'Gorman-style, area sampling).
+};
+
+/// Parameters shared by the extractors. Defaults suit the default probe's noise-free renders.
+struct ExtractorParams {
+  ExtractorMethod method{ExtractorMethod::kGaussian3};  ///< Which algorithm.
+  double min_peak{0.02};      ///< A column whose peak is below this (full scale 1) has no stripe.
+  double background{0.0};     ///< Dark level subtracted before fitting (full scale 1).
+  int window_px{8};           ///< Half-width, in rows, of the window around the peak.
+  double cog_threshold{0.1};  ///< Centre of gravity: fraction of the peak subtracted as threshold.
+  double edge_level{0.5};     ///< O'Gorman: edge level as a fraction of the peak (0.5 = FWHM).
+  /// A stripe cut off by an occlusion or shadow edge right next to its peak is refused: both
+  /// neighbours of the peak pixel must reach this fraction of the peak (above background).
+  double min_flank_ratio{0.05};
+};
+
+/// The method's YAML/CLI name: "cog", "gaussian" or "ogorman".
+std::string MethodName(ExtractorMethod method);
+/// Parses a method name; throws Error(source, ...) listing the valid names.
+ExtractorMethod ParseMethod(const std::string& name, const std::string& source);
+/// Loads `extractor:` parameters from YAML (unknown keys are errors).
+ExtractorParams LoadExtractorParams(const YamlNode& node);
+
+/// Finds the stripe in one line of `n` samples (stride 1) within rows [first, last].
+StripeSample ExtractLine(const float* line, int n, int first, int last, const ExtractorParams& p);
+
+/// Finds the stripe in every column of `image` (CV_32FC1) within rows [first_row, last_row].
+StripeProfile ExtractStripe(const cv::Mat& image,
+                            const ExtractorParams& params,
+                            int first_row = 0,
+                            int last_row = -1);
+
+/// Converts an 8- or 16-bit single-channel image to CV_32FC1 with 1.0 = full scale.
+cv::Mat ToFloatImage(const cv::Mat& image);
+
+}  // namespace povscan::image_proc

@@ -1,0 +1,413 @@
+#include "pipeline/scan_job.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cloud/ply_io.h"
+#include "cloud/triangulation.h"
+#include "core/error.h"
+#include "core/ray_caster.h"
+#include "pipeline/json.h"
+#include "scene_gen/pov_writer.h"
+
+namespace povscan::pipeline {
+namespace fs = std::filesystem;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr double kWindowMarginPx = 12;  // room for the stripe's flanks around the depth band
+
+std::string FrameName(int frame, int cam) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "f%06d_cam%d", frame, cam);
+  return buf;
+}
+
+/// Highest and lowest surface seen from above inside the region, by casting a grid of rays down.
+std::array<double, 2> RegionHeights(const SceneConfig& c, const RayCaster& truth) {
+  const auto bounds = c.workpiece.Bounds();
+  const Vector2d ext = c.scan.region_max - c.scan.region_min;
+  const double step = std::min(1.0, std::min(ext.x(), ext.y()) / 100);
+  double top = -1e300, low = 1e300;
+  for (double x = c.scan.region_min.x(); x <= c.scan.region_max.x() + 1e-9; x += step) {
+    for (double y = c.scan.region_min.y(); y <= c.scan.region_max.y() + 1e-9; y += step) {
+      const auto hit = truth.Cast(Vector3d(x, y, bounds.max().z() + 10), Vector3d(0, 0, -1));
+      if (!hit) continue;
+      top = std::max(top, hit->p_W.z());
+      low = std::min(low, hit->p_W.z());
+    }
+  }
+  POVSCAN_THROW_UNLESS(top > -1e300,
+                       c.file.string(),
+                       "key 'scan.region': the region [",
+                       c.scan.region_min.transpose(),
+                       "] - [",
+                       c.scan.region_max.transpose(),
+                       "] contains no part of the workpiece");
+  return {top, low};
+}
+
+double LineWidthAt(const Probe& probe, double depth) {
+  const FieldOfView f = ComputeFieldOfView(probe, 0);
+  return f.width_near_mm +
+         (f.width_far_mm - f.width_near_mm) * (depth - f.near_mm) / (f.far_mm - f.near_mm);
+}
+
+class ProgressBar {
+ public:
+  ProgressBar(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {
+    tty_ = isatty(2);
+    t0_ = std::chrono::steady_clock::now();
+  }
+  void Update(int done, int total) {
+    if (!enabled_ || total <= 0) return;
+    const int pct = 100 * done / total;
+    if (!tty_ && pct < last_pct_ + 10 && done != total) return;
+    last_pct_ = pct;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    constexpr int kWidth = 30;
+    const int filled = kWidth * done / total;
+    std::cerr << (tty_ ? "\r" : "") << label_ << " [" << std::string(filled, '#')
+              << std::string(kWidth - filled, '.') << "] " << done << "/" << total << "  "
+              << std::fixed << std::setprecision(1) << s << " s" << (tty_ ? "" : "\n");
+    if (tty_ && done == total) std::cerr << "\n";
+    std::cerr.flush();
+  }
+
+ private:
+  std::string label_;
+  bool enabled_, tty_;
+  int last_pct_{-100};
+  std::chrono::steady_clock::time_point t0_;
+};
+
+void WriteText(const fs::path& p, const std::string& text) {
+  std::ofstream out(p);
+  POVSCAN_THROW_UNLESS(out.good(), p.string(), "cannot write file");
+  out << text;
+}
+
+}  // namespace
+
+SensorWindow ComputeSensorWindow(const SceneConfig& c, double z_top, double z_low) {
+  SensorWindow w;
+  const double z_probe = z_top + c.scan.standoff_mm;
+  w.depth_near_mm = std::max(c.probe.near_mm, c.scan.standoff_mm - 1.0);
+  w.depth_far_mm = std::min(c.probe.far_mm, z_probe - z_low + 1.0);
+  if (w.depth_far_mm < w.depth_near_mm) w.depth_far_mm = w.depth_near_mm;
+  for (size_t k = 0; k < c.probe.cameras.size(); ++k) {
+    const auto rows =
+        c.probe.RowWindow(static_cast<int>(k), w.depth_near_mm, w.depth_far_mm, kWindowMarginPx);
+    w.rows.push_back(rows);
+    w.max_rows = std::max(w.max_rows, rows[1] - rows[0] + 1);
+  }
+  w.max_frame_rate_hz = c.probe.timing.MaxFrameRate(w.max_rows);
+  return w;
+}
+
+RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
+  RenderSummary out;
+  const RayCaster truth(c.workpiece);
+  const auto [z_top, z_low] = RegionHeights(c, truth);
+  out.window = ComputeSensorWindow(c, z_top, z_low);
+  POVSCAN_THROW_UNLESS(c.scan.frame_rate_hz <= out.window.max_frame_rate_hz + 1e-9,
+                       Str(c.file.string(), " key 'scan.frame_rate'"),
+                       "frame rate ",
+                       c.scan.frame_rate_hz,
+                       " Hz exceeds the sensor's ",
+                       out.window.max_frame_rate_hz,
+                       " Hz for a ",
+                       out.window.max_rows,
+                       "-row window of interest (depths ",
+                       out.window.depth_near_mm,
+                       "-",
+                       out.window.depth_far_mm,
+                       " mm)");
+  robot::ScanParams scan = c.scan;
+  if (opt.max_frames) scan.max_frames = *opt.max_frames;
+  out.plan = robot::PlanScan(scan, z_top, LineWidthAt(c.probe, c.scan.standoff_mm));
+  POVSCAN_THROW_UNLESS(!out.plan.frames.empty(), c.file.string(), "the scan has no frames");
+
+  fs::create_directories(dir / "scenes");
+  fs::create_directories(dir / "images");
+  const std::string workpiece_inc = scene_gen::WorkpieceInclude(c.workpiece);
+  const fs::path inc_path = dir / "scenes" / "workpiece.inc";
+  {
+    std::ifstream in(inc_path);
+    const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (old != workpiece_inc) WriteText(inc_path, workpiece_inc);
+  }
+  const std::string dep_key = scene_gen::HashText(workpiece_inc + scene_gen::TemplatesKey());
+
+  std::vector<scene_gen::RenderJob> jobs;
+  std::ostringstream frames_csv;
+  frames_csv << "index,time_s,pass,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n"
+             << std::setprecision(17);
+  for (const auto& f : out.plan.frames) {
+    const VPlusLocation l = ToVPlus(f.X_WP);
+    frames_csv << f.index << ',' << f.time_s << ',' << f.pass << ',' << l.x << ',' << l.y << ','
+               << l.z << ',' << l.yaw << ',' << l.pitch << ',' << l.roll << '\n';
+    for (size_t k = 0; k < c.probe.cameras.size(); ++k) {
+      const int cam = static_cast<int>(k);
+      scene_gen::RenderJob j;
+      j.scene_file = dir / "scenes" / (FrameName(f.index, cam) + ".pov");
+      j.scene_text =
+          scene_gen::FrameScene(c.probe, cam, f.X_WP, c.workpiece.albedo, "workpiece.inc");
+      j.image_file = dir / "images" / (FrameName(f.index, cam) + ".png");
+      j.width = c.probe.cameras[k].width;
+      j.height = c.probe.cameras[k].height;
+      j.first_row = out.window.rows[k][0];
+      j.last_row = out.window.rows[k][1];
+      j.dependency_key = dep_key;
+      jobs.push_back(std::move(j));
+    }
+  }
+  WriteText(dir / "frames.csv", frames_csv.str());
+
+  scene_gen::RenderParams rp = c.render;
+  if (opt.processes) rp.processes = *opt.processes;
+  ProgressBar bar("render", opt.progress);
+  out.stats = scene_gen::RenderAll(jobs, rp, [&](int d, int t) { bar.Update(d, t); });
+  out.frames = static_cast<int>(out.plan.frames.size());
+  out.images = static_cast<int>(jobs.size());
+
+  std::ostringstream manifest;
+  manifest << std::setprecision(10);
+  manifest << "# povscan scan manifest\nconfig: \"" << c.file.string() << "\"\n"
+           << "frames: " << out.frames << "\ncameras: " << c.probe.cameras.size() << "\n"
+           << "window_rows: [";
+  for (size_t k = 0; k < out.window.rows.size(); ++k)
+    manifest << (k ? ", " : "") << "[" << out.window.rows[k][0] << ", " << out.window.rows[k][1]
+             << "]";
+  manifest << "]\nwindow_depth_mm: [" << out.window.depth_near_mm << ", " << out.window.depth_far_mm
+           << "]\nmax_frame_rate_hz: " << out.window.max_frame_rate_hz
+           << "\nframe_rate_hz: " << c.scan.frame_rate_hz << "\npasses: " << out.plan.passes
+           << "\npath_length_mm: " << out.plan.path_length_mm
+           << "\nscan_time_s: " << out.plan.scan_time_s
+           << "\nline_width_mm: " << out.plan.line_width_mm
+           << "\nrender_seconds: " << out.stats.wall_s << "\nrendered: " << out.stats.rendered
+           << "\nreused: " << out.stats.reused << "\nrender_processes: "
+           << (rp.processes > 0 ? rp.processes : scene_gen::DefaultProcesses())
+           << "\npovray_cpu_utilisation: " << out.stats.Utilisation() << "\n";
+  WriteText(dir / "scan.yaml", manifest.str());
+  return out;
+}
+
+namespace {
+
+struct Manifest {
+  fs::path config;
+  std::vector<std::array<int, 2>> rows;
+  double render_seconds{0};
+  YAML::Node raw;
+};
+
+Manifest ReadManifest(const fs::path& dir) {
+  const fs::path file = dir / "scan.yaml";
+  POVSCAN_THROW_UNLESS(fs::exists(file),
+                       dir.string(),
+                       "no scan.yaml here; run 'povscan render CONFIG -o DIR' first");
+  const YamlNode root = LoadYamlFile(file);
+  Manifest m;
+  m.raw = root.raw();
+  m.config = root.Child("config").AsString();
+  for (const YamlNode& r : root.Child("window_rows").Elements()) {
+    const auto v = r.AsVector2();
+    m.rows.push_back({static_cast<int>(v.x()), static_cast<int>(v.y())});
+  }
+  m.render_seconds = root.Child("render_seconds").AsDouble();
+  return m;
+}
+
+std::vector<RigidTransform> ReadFrames(const fs::path& file) {
+  std::ifstream in(file);
+  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read frames file");
+  std::string line;
+  std::getline(in, line);
+  std::vector<RigidTransform> poses;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::istringstream ls(line);
+    std::vector<double> v;
+    for (std::string cell; std::getline(ls, cell, ',');) {
+      try {
+        v.push_back(std::stod(cell));
+      } catch (const std::exception&) {
+        throw Error(Str(file.string(), ":", line_no), Str("not a number: '", cell, "'"));
+      }
+    }
+    POVSCAN_THROW_UNLESS(
+        v.size() == 9, Str(file.string(), ":", line_no), "expected 9 columns, got ", v.size());
+    POVSCAN_THROW_UNLESS(static_cast<size_t>(v[0]) == poses.size(),
+                         Str(file.string(), ":", line_no),
+                         "frame index ",
+                         v[0],
+                         " out of order");
+    poses.push_back(ToTransform({v[3], v[4], v[5], v[6], v[7], v[8]}));
+  }
+  return poses;
+}
+
+}  // namespace
+
+ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Manifest man = ReadManifest(dir);
+  const SceneConfig c = LoadSceneConfig(man.config);
+  const std::vector<RigidTransform> poses = ReadFrames(dir / "frames.csv");
+  image_proc::ExtractorParams ep = c.extractor;
+  if (opt.extractor) ep.method = *opt.extractor;
+  const int n_cam = static_cast<int>(c.probe.cameras.size());
+  POVSCAN_THROW_UNLESS(static_cast<int>(man.rows.size()) == n_cam,
+                       (dir / "scan.yaml").string(),
+                       "window_rows lists ",
+                       man.rows.size(),
+                       " cameras; the probe has ",
+                       n_cam);
+  const RayCaster truth(c.workpiece);
+
+  ReconstructSummary s;
+  s.frames = static_cast<int>(poses.size());
+  s.images = s.frames * n_cam;
+  s.render_seconds = man.render_seconds;
+  s.extractor = image_proc::MethodName(ep.method);
+  s.points_per_camera.assign(n_cam, 0);
+
+  std::vector<cloud::PointCloud> per_image(s.images);
+  std::vector<cloud::StripeComparison> comparisons(s.images);
+  std::atomic<int> next{0}, done{0};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  ProgressBar bar("reconstruct", opt.progress);
+  auto worker = [&] {
+    try {
+      for (int i = next++; i < s.images; i = next++) {
+        const int frame = i / n_cam, cam = i % n_cam;
+        const fs::path img = dir / "images" / (FrameName(frame, cam) + ".png");
+        const cv::Mat raw = cv::imread(img.string(), cv::IMREAD_UNCHANGED);
+        POVSCAN_THROW_UNLESS(
+            !raw.empty(), img.string(), "missing or unreadable image; rerun render");
+        const cv::Mat f = image_proc::ToFloatImage(raw);
+        const auto& rows = man.rows[cam];
+        const auto profile = image_proc::ExtractStripe(f, ep, rows[0], rows[1]);
+        cloud::AddProfile(c.probe, cam, poses[frame], frame, profile, &per_image[i]);
+        if (opt.ground_truth) {
+          const auto t = cloud::TrueStripe(c.probe, cam, poses[frame], truth, rows[0], rows[1]);
+          comparisons[i] = cloud::CompareStripe(profile, t);
+        }
+        bar.Update(++done, s.images);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = s.images;
+    }
+  };
+  const int n_threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> threads;
+  for (int t = 0; t < n_threads; ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+
+  cloud::PointCloud all;
+  for (int i = 0; i < s.images; ++i) {
+    all.insert(all.end(), per_image[i].begin(), per_image[i].end());
+    s.points_per_camera[i % n_cam] += per_image[i].size();
+    s.stripe.Add(comparisons[i]);
+  }
+  s.points = all.size();
+  cloud::WritePly(all, dir / "cloud.ply");
+  if (opt.ground_truth)
+    s.errors = cloud::SummarizeErrors(cloud::PointErrors(all, c.probe, poses, truth));
+  s.reconstruct_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  Json report = Json::Object();
+  report.Set("config", c.file.string());
+  report.Set("frames", s.frames);
+  report.Set("images", s.images);
+  report.Set("points", s.points);
+  Json per_cam = Json::Array();
+  for (size_t n : s.points_per_camera) per_cam.Push(n);
+  report.Set("points_per_camera", per_cam);
+  report.Set("extractor", s.extractor);
+  report.Set("render_seconds", s.render_seconds);
+  report.Set("reconstruct_seconds", s.reconstruct_seconds);
+  report.Set("frames_per_second",
+             s.frames / std::max(1e-9, s.render_seconds + s.reconstruct_seconds));
+  Json scan = Json::Object();
+  for (const char* k : {"frame_rate_hz",
+                        "max_frame_rate_hz",
+                        "passes",
+                        "path_length_mm",
+                        "scan_time_s",
+                        "line_width_mm",
+                        "rendered",
+                        "reused",
+                        "render_processes",
+                        "povray_cpu_utilisation"})
+    if (man.raw[k]) scan.Set(k, man.raw[k].as<double>());
+  Json rows = Json::Array();
+  for (const auto& r : man.rows) rows.Push(Json::Array().Push(r[0]).Push(r[1]));
+  scan.Set("window_rows", rows);
+  report.Set("scan", scan);
+  if (opt.ground_truth) {
+    Json gt = Json::Object();
+    gt.Set("rms_mm", s.errors.rms_mm);
+    gt.Set("mean_mm", s.errors.mean_mm);
+    gt.Set("p95_mm", s.errors.p95_mm);
+    gt.Set("max_mm", s.errors.max_mm);
+    gt.Set("outliers", s.errors.outliers);
+    gt.Set("outlier_threshold_mm", s.errors.outlier_threshold_mm);
+    gt.Set("no_surface", s.errors.no_surface);
+    report.Set("ground_truth", gt);
+    Json st = Json::Object();
+    st.Set("truth_valid_columns", s.stripe.truth_valid);
+    st.Set("truth_unmeasurable_columns", s.stripe.truth_unmeasurable);
+    st.Set("detected", s.stripe.detected);
+    st.Set("matched", s.stripe.matched);
+    st.Set("false_detections", s.stripe.false_detections);
+    st.Set("wrong", s.stripe.wrong);
+    st.Set("missed", s.stripe.missed);
+    st.Set("rms_px", s.stripe.RmsPx());
+    st.Set("bias_px", s.stripe.BiasPx());
+    report.Set("stripe", st);
+  }
+  WriteText(dir / "report.json", report.Dump() + "\n");
+  return s;
+}
+
+std::string ReconstructSummary::BriefReport() const {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(4);
+  os << frames << " frames, " << images << " images, " << points << " points (" << extractor
+     << ")\n";
+  os << "render " << std::setprecision(1) << render_seconds << " s, reconstruct "
+     << reconstruct_seconds << " s\n";
+  if (errors.points) {
+    os << std::setprecision(4) << "ground truth: rms " << errors.rms_mm << " mm, p95 "
+       << errors.p95_mm << " mm, max " << errors.max_mm << " mm, " << errors.outliers
+       << " outliers > " << errors.outlier_threshold_mm << " mm\n";
+    os << "stripe: rms " << stripe.RmsPx() << " px, bias " << stripe.BiasPx() << " px, "
+       << stripe.false_detections << " false detections, " << stripe.missed << " missed of "
+       << stripe.truth_valid << " measurable columns\n";
+  }
+  return os.str();
+}
+
+}  // namespace povscan::pipeline

@@ -1,0 +1,71 @@
+#pragma once
+// The scan job: config -> poses -> POV-Ray scenes -> images (RenderScan), and images -> stripe
+// profiles -> cloud -> ground-truth report (ReconstructScan). Options in, Summary out.
+//
+// Output folder layout:
+//   DIR/scan.yaml        manifest: config path, window of interest, render figures
+//   DIR/frames.csv       one row per laser frame: time and the probe's V+ location
+//   DIR/scenes/*.pov     one scene per frame and camera, plus workpiece.inc
+//   DIR/images/*.png     16-bit linear renders (with .key cache files)
+//   DIR/cloud.ply        the cloud (ReconstructScan)
+//   DIR/report.json      figures and ground-truth errors (ReconstructScan)
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cloud/ground_truth.h"
+#include "pipeline/scene_config.h"
+
+namespace povscan::pipeline {
+
+/// Options that override the scene file or control a run.
+struct ScanOptions {
+  std::optional<image_proc::ExtractorMethod> extractor;  ///< Overrides `extractor.method`.
+  std::optional<int> processes;                          ///< Overrides `render.processes`.
+  std::optional<int> max_frames;                         ///< Overrides `scan.max_frames`.
+  bool ground_truth{true};                               ///< Compare with the true geometry.
+  bool progress{true};                                   ///< Progress bar on stderr.
+};
+
+/// The window of interest and frame-rate figures of a planned scan.
+struct SensorWindow {
+  double depth_near_mm{0}, depth_far_mm{0};  ///< Depth range the scan can meet.
+  std::vector<std::array<int, 2>> rows;      ///< Per camera: first and last row rendered.
+  int max_rows{0};                           ///< The widest window, in rows.
+  double max_frame_rate_hz{0};               ///< The sensor's rate for that window.
+};
+
+/// Computes the window of interest for a scan of `config` from the heights its region holds.
+SensorWindow ComputeSensorWindow(const SceneConfig& config, double z_top, double z_low);
+
+/// What rendering did.
+struct RenderSummary {
+  int frames{0}, images{0};
+  scene_gen::RenderStats stats;
+  SensorWindow window;
+  robot::ScanPlan plan;
+};
+
+/// Plans the scan of `config`, writes scenes and the manifest into `dir`, renders every image.
+RenderSummary RenderScan(const SceneConfig& config,
+                         const std::filesystem::path& dir,
+                         const ScanOptions& options);
+
+/// What reconstruction found.
+struct ReconstructSummary {
+  int frames{0}, images{0};
+  size_t points{0};
+  double render_seconds{0}, reconstruct_seconds{0};
+  std::string extractor;
+  cloud::ErrorStats errors;        ///< Point errors against the truth.
+  cloud::StripeComparison stripe;  ///< Stripe-level comparison against the truth.
+  std::vector<size_t> points_per_camera;
+  /// A few lines for the terminal.
+  std::string BriefReport() const;
+};
+
+/// Reconstructs the cloud from the images in `dir`, writes cloud.ply and report.json.
+ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);
+
+}  // namespace povscan::pipeline

@@ -1,0 +1,42 @@
+#include "pipeline/scene_config.h"
+
+#include "core/error.h"
+
+namespace povscan::pipeline {
+
+SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
+  SceneConfig c;
+  c.file = std::filesystem::absolute(file).lexically_normal();
+  const YamlNode root = LoadYamlFile(c.file);
+  YamlMap m(root);
+  c.workpiece = LoadWorkpiece(m.Need("workpiece"));
+  const YamlNode probe = m.Need("probe");
+  if (probe.IsScalar()) {
+    const auto path = probe.AsPath();
+    try {
+      c.probe = LoadProbe(LoadYamlFile(path));
+    } catch (const Error& e) {
+      throw Error(probe.Source(), e.what());
+    }
+  } else {
+    c.probe = LoadProbe(probe);
+  }
+  c.scan = robot::LoadScanParams(m.Need("scan"));
+  if (auto r = m.Maybe("render")) c.render = scene_gen::LoadRenderParams(*r);
+  if (auto e = m.Maybe("extractor")) c.extractor = image_proc::LoadExtractorParams(*e);
+  m.Finish();
+  const auto standoff = root.Child("scan").Child("standoff");
+  POVSCAN_THROW_UNLESS(
+      c.scan.standoff_mm >= c.probe.near_mm && c.scan.standoff_mm <= c.probe.far_mm,
+      standoff.Source(),
+      "standoff ",
+      c.scan.standoff_mm,
+      " mm is outside the probe's measuring range [",
+      c.probe.near_mm,
+      ", ",
+      c.probe.far_mm,
+      "] mm");
+  return c;
+}
+
+}  // namespace povscan::pipeline

@@ -1,0 +1,27 @@
+#pragma once
+// A whole scene file: workpiece, probe, scan, and the optional render and extractor settings.
+
+#include <filesystem>
+
+#include "core/probe.h"
+#include "core/scene.h"
+#include "image_proc/stripe_extractor.h"
+#include "robot/scan_path.h"
+#include "scene_gen/povray_runner.h"
+
+namespace povscan::pipeline {
+
+/// Everything a scene file says.
+struct SceneConfig {
+  std::filesystem::path file;             ///< The YAML file (absolute).
+  Workpiece workpiece;                    ///< `workpiece:`
+  Probe probe;                            ///< `probe:` a path or the same keys inline.
+  robot::ScanParams scan;                 ///< `scan:`
+  scene_gen::RenderParams render;         ///< `render:` (optional)
+  image_proc::ExtractorParams extractor;  ///< `extractor:` (optional)
+};
+
+/// Loads and checks a scene file. Relative paths resolve against the file's folder.
+SceneConfig LoadSceneConfig(const std::filesystem::path& file);
+
+}  // namespace povscan::pipeline

@@ -1,0 +1,32 @@
+#pragma once
+// Scene plus pose -> POV-Ray scene text. The workpiece goes into one include shared by all
+// frames; each (frame, camera) gets a small .pov that places the camera and the laser.
+
+#include <string>
+
+#include "core/probe.h"
+#include "core/scene.h"
+
+namespace povscan::scene_gen {
+
+/// The text of `workpiece.inc`: `#declare Povscan_Workpiece = union { ... }` in POV coordinates.
+/// Meshes are written as mesh2.
+std::string WorkpieceInclude(const Workpiece& workpiece);
+
+/// The POV-Ray camera vectors that reproduce an OpenCV pinhole camera at X_WC, in POV coordinates.
+struct PovCamera {
+  Eigen::Vector3d location, direction, right, up;
+};
+/// Computes them: ray(u, v) = direction + ((u + 0.5)/W - 0.5) right + (0.5 - (v + 0.5)/H) up is
+/// parallel to the OpenCV ray through pixel (u, v).
+PovCamera MakePovCamera(const CameraModel& camera, const RigidTransform& X_WC);
+
+/// The text of one frame's .pov: camera `cam` of `probe` with the probe at X_WP, including
+/// `povscan.inc` (templates) and `workpiece_include` (relative to the .pov's folder).
+std::string FrameScene(const Probe& probe,
+                       int cam,
+                       const RigidTransform& X_WP,
+                       double albedo,
+                       const std::string& workpiece_include);
+
+}  // namespace povscan::scene_gen

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(povscan_test_utilities INTERFACE)
+target_include_directories(povscan_test_utilities INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
+target_compile_definitions(povscan_test_utilities INTERFACE
+  POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# povscan_test(<module> <name> <libs...>): tests/<module>/<name>_test.cc -> one gtest binary.
+function(povscan_test module name)
+  set(target ${module}_${name}_test)
+  add_executable(${target} ${module}/${name}_test.cc)
+  target_link_libraries(${target} PRIVATE povscan_test_utilities ${ARGN})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+endfunction()
+
+povscan_test(core pose povscan::core)
+povscan_test(core pov_frame povscan::core)
+povscan_test(core yaml_reader povscan::core)
+povscan_test(core stl_io povscan::core)
+povscan_test(core ray_caster povscan::core)
+povscan_test(core probe povscan::core povscan::opencv)
+povscan_test(image_proc stripe_extractor povscan::image_proc)
+povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan::opencv)
+povscan_test(scene_gen povray_runner povscan::scene_gen povscan::opencv)
+povscan_test(cloud triangulation povscan::cloud)
+povscan_test(cloud ply_io povscan::cloud)
+povscan_test(cloud ground_truth povscan::cloud)
+povscan_test(robot scan_path povscan::robot)
+povscan_test(pipeline scene_config povscan::pipeline)
+povscan_test(pipeline scan_job povscan::pipeline povscan::opencv)

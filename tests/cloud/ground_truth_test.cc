@@ -1,0 +1,156 @@
+#include "cloud/ground_truth.h"
+
+#include <cmath>
+
+#include "cloud/triangulation.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::cloud {
+namespace {
+
+using Eigen::Vector3d;
+
+Probe PaperProbe() {
+  return LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
+}
+
+// The probe looking straight down from height h: z_P = -z_W, x_P = x_W.
+RigidTransform Down(double x, double h) {
+  RigidTransform X = RigidTransform::Identity();
+  X.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  X.translation() = Vector3d(x, 0, h);
+  return X;
+}
+
+TEST(GroundTruthTest, FlatPlateStripeIsTheProjectedLine) {
+  const Probe p = PaperProbe();
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-100, -100, 0}, {100, 100, 10}});
+  const RayCaster rc(w);
+  const RigidTransform X_WP = Down(0, 160);  // plate top 150 mm from O
+  const auto truth = TrueStripe(p, 0, X_WP, rc, 0, 639);
+  int valid = 0;
+  for (int u = 0; u < 480; ++u) {
+    // The top face is valid; the bottom face, also on L_u, is hidden from the camera.
+    ASSERT_EQ(truth[u].size(), 2u) << "column " << u;
+    const TruthCrossing& t = truth[u][0];
+    EXPECT_EQ(t.flag, TruthFlag::kValid);
+    EXPECT_EQ(truth[u][1].flag, TruthFlag::kCameraOccluded);
+    EXPECT_NEAR(truth[u][1].p_W.z(), 0, 1e-9);
+    // The crossing lies on the plate top, on the laser plane, and projects to (u, v).
+    EXPECT_NEAR(t.p_W.z(), 10, 1e-9);
+    EXPECT_NEAR(t.p_W.y(), 0, 1e-6);
+    const auto uv = p.cameras[0].Project(X_WP.inverse() * t.p_W);
+    EXPECT_NEAR(uv.x(), u, 1e-6);
+    EXPECT_NEAR(uv.y(), t.v, 1e-6);
+    const Vector3d to_o = X_WP.translation() - t.p_W;
+    EXPECT_NEAR(
+        t.irradiance, to_o.normalized().z() * p.laser.reference_distance_mm / to_o.norm(), 1e-9);
+    ++valid;
+  }
+  EXPECT_EQ(valid, 480);
+}
+
+TEST(GroundTruthTest, FloorBehindTheWallIsNotMeasurable) {
+  // Paper Fig. 3: O (and the cameras, which sit beside the sheet, not across it) are above the
+  // high side; the floor just in front of the wall is hidden from both.
+  const Probe p = PaperProbe();
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-60, -40, 0}, {60, 40, 10}});
+  w.parts.push_back(BoxSolid{{-20, -40, 10}, {60, 40, 50}});
+  const RayCaster rc(w);
+  const RigidTransform X_WP = Down(-7, 200);
+  for (int cam = 0; cam < 2; ++cam) {
+    const auto truth = TrueStripe(p, cam, X_WP, rc, 0, 639);
+    int hidden = 0, floor_valid = 0, top_valid = 0, wall = 0, shared = 0;
+    for (const auto& col : truth)
+      for (const auto& t : col) {
+        const bool floor = std::abs(t.p_W.z() - 10) < 1e-9;
+        // The edge of the hidden strip: the ray from O = (-7, 200) over the wall top (-20, 50)
+        // reaches the floor at x = -7 - 13 * 190 / 150 = -23.47.
+        if (floor && t.p_W.x() > -23.3) {
+          ++hidden;
+          EXPECT_NE(t.flag, TruthFlag::kValid) << t.p_W.transpose();
+          shared += t.p_W.x() > -20;  // the plate top under the block is not a surface
+        }
+        if (floor && t.p_W.x() < -23.7 && t.flag == TruthFlag::kValid) ++floor_valid;
+        if (std::abs(t.p_W.z() - 50) < 1e-9 && t.flag == TruthFlag::kValid) ++top_valid;
+        if (std::abs(t.p_W.x() + 20) < 1e-9) ++wall;
+      }
+    EXPECT_GT(hidden, 3) << "cam " << cam;
+    EXPECT_EQ(shared, 0);
+    EXPECT_GT(floor_valid, 50);
+    EXPECT_GT(top_valid, 50);
+    EXPECT_GT(wall, 0);  // the wall face is on the laser plane too
+  }
+}
+
+TEST(GroundTruthTest, LaserShadowSeenByTheCamera) {
+  // A thin post under O hides the floor next to it from the laser but not from the cameras:
+  // the ray from O = (0, 160) past the post's top corner (1, 110) meets the floor at x = 3.
+  const Probe p = PaperProbe();
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-60, -40, 0}, {60, 40, 10}});
+  w.parts.push_back(BoxSolid{{-1, -1, 10}, {1, 1, 110}});
+  const RayCaster rc(w);
+  const auto truth = TrueStripe(p, 0, Down(0, 160), rc, 0, 639);
+  int shadowed = 0, valid_beyond = 0;
+  for (const auto& col : truth)
+    for (const auto& t : col) {
+      if (std::abs(t.p_W.z() - 10) > 1e-9) continue;
+      const double ax = std::abs(t.p_W.x());
+      if (ax > 1.3 && ax < 2.7) {
+        EXPECT_EQ(t.flag, TruthFlag::kLaserShadowed) << t.p_W.transpose();
+        ++shadowed;
+      }
+      if (ax > 3.3) valid_beyond += t.flag == TruthFlag::kValid;
+    }
+  EXPECT_GT(shadowed, 4);
+  EXPECT_GT(valid_beyond, 400);
+}
+
+TEST(GroundTruthTest, PointErrorsAlongTheRay) {
+  const Probe p = PaperProbe();
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-100, -100, 0}, {100, 100, 10}});
+  const RayCaster rc(w);
+  const RigidTransform X_WP = Down(0, 160);
+  const auto truth = TrueStripe(p, 1, X_WP, rc, 0, 639);
+  image_proc::StripeProfile prof(480);
+  for (int u = 0; u < 480; ++u) {
+    prof[u].valid = true;
+    prof[u].v = truth[u][0].v + (u == 100 ? 2.0 : 0.0);  // one sample 2 px off
+  }
+  PointCloud cloud;
+  AddProfile(p, 1, X_WP, 0, prof, &cloud);
+  const auto errors = PointErrors(cloud, p, {X_WP}, rc);
+  ASSERT_EQ(errors.size(), 480u);
+  const ErrorStats s = SummarizeErrors(errors);
+  EXPECT_EQ(s.outliers, 1u);  // 2 px at 150 mm is about 0.7 mm
+  EXPECT_GT(s.max_mm, 0.5);
+  EXPECT_LT(s.p95_mm, 1e-6);
+  const StripeComparison c = CompareStripe(prof, truth);
+  EXPECT_EQ(c.matched, 480u);
+  EXPECT_NEAR(c.RmsPx(), 2.0 / std::sqrt(480.0), 1e-6);
+}
+
+TEST(GroundTruthTest, ComparisonCountsFalseDetectionsAndMisses) {
+  std::vector<std::vector<TruthCrossing>> truth(4);
+  truth[0].push_back({10.0, TruthFlag::kValid, Vector3d::Zero(), 1});
+  truth[1].push_back({10.0, TruthFlag::kLaserShadowed, Vector3d::Zero(), 1});
+  truth[3].push_back({10.0, TruthFlag::kValid, Vector3d::Zero(), 1});
+  image_proc::StripeProfile prof(4);
+  prof[0] = {10.1, true, 1, 1};
+  prof[1] = {10.0, true, 1, 1};  // a stripe in a shadow: false
+  prof[2] = {5.0, true, 1, 1};   // no surface there at all: false
+  const StripeComparison c = CompareStripe(prof, truth);
+  EXPECT_EQ(c.truth_valid, 2u);
+  EXPECT_EQ(c.truth_unmeasurable, 1u);
+  EXPECT_EQ(c.matched, 1u);
+  EXPECT_EQ(c.false_detections, 2u);
+  EXPECT_EQ(c.missed, 1u);
+  EXPECT_NEAR(c.BiasPx(), 0.1, 1e-12);
+}
+
+}  // namespace
+}  // namespace povscan::cloud

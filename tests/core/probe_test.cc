@@ -1,0 +1,115 @@
+#include "core/probe.h"
+
+#include <Eigen/Core>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan {
+namespace {
+
+using Eigen::Vector3d;
+
+Probe PaperProbe() {
+  return LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
+}
+
+TEST(ProbeTest, ReproducesThePapersFigures) {
+  const Probe p = PaperProbe();
+  ASSERT_EQ(p.cameras.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    // ComputeFieldOfView projects the four sensor corners onto the laser plane.
+    const FieldOfView f = ComputeFieldOfView(p, k);
+    EXPECT_NEAR(f.near_mm, 71, 1e-9);
+    EXPECT_NEAR(f.far_mm, 242, 1e-9);
+    EXPECT_NEAR(f.width_near_mm, 31, 1e-9);
+    EXPECT_NEAR(f.width_far_mm, 83, 1e-9);
+    EXPECT_EQ(p.cameras[k].width, 480);  // 480 samples along the line
+    // The trapezoid's sides meet at O', on the laser axis but not at the laser origin O.
+    EXPECT_NEAR(f.apex_P.x(), 0, 1e-9);
+    EXPECT_NEAR(f.apex_P.z(), 71 - 15.5 * (242 - 71) / (41.5 - 15.5), 1e-9);
+    EXPECT_GT(f.apex_P.norm(), 25);
+    // Depth resolution: finer at near range than at far.
+    EXPECT_NEAR(f.mm_per_px_near, 0.0998, 5e-4);
+    EXPECT_NEAR(f.mm_per_px_far, 0.7154, 5e-4);
+  }
+}
+
+TEST(ProbeTest, CamerasSitOnBothSidesOfTheSheet) {
+  const Probe p = PaperProbe();
+  const double y0 = p.cameras[0].X_PC.translation().y(), y1 = p.cameras[1].X_PC.translation().y();
+  EXPECT_GT(y0, 10);
+  EXPECT_LT(y1, -10);
+  EXPECT_NEAR(y0, -y1, 1e-12);
+}
+
+TEST(ProbeTest, FrameRateDependsOnTheWindow) {
+  const Probe p = PaperProbe();
+  EXPECT_NEAR(p.timing.MaxFrameRate(640), 50, 0.01);
+  EXPECT_NEAR(p.timing.MaxFrameRate(128), 150, 0.01);
+  EXPECT_DOUBLE_EQ(p.timing.MaxFrameRate(16), 150);  // capped
+  EXPECT_GT(p.timing.MaxFrameRate(320), 50);
+  EXPECT_LT(p.timing.MaxFrameRate(320), 150);
+}
+
+TEST(ProbeTest, ProjectionAgreesWithOpenCv) {
+  const Probe p = PaperProbe();
+  for (const auto& c : p.cameras) {
+    std::vector<cv::Point3d> pts;
+    std::vector<Eigen::Vector2d> ours;
+    for (double x : {-30.0, 0.0, 12.5, 35.0})
+      for (double z : {80.0, 150.0, 230.0}) {
+        const Vector3d p_P(x * z / 242, 0.3, z);
+        pts.emplace_back(p_P.x(), p_P.y(), p_P.z());
+        ours.push_back(c.Project(p_P));
+      }
+    const RigidTransform X_CP = c.X_PC.inverse();
+    cv::Mat R, rvec, tvec, K;
+    cv::eigen2cv(Eigen::Matrix3d(X_CP.linear()), R);
+    cv::Rodrigues(R, rvec);
+    cv::eigen2cv(Eigen::Vector3d(X_CP.translation()), tvec);
+    cv::eigen2cv(c.K(), K);
+    std::vector<cv::Point2d> cv_px;
+    cv::projectPoints(pts, rvec, tvec, K, cv::noArray(), cv_px);
+    for (size_t i = 0; i < pts.size(); ++i) {
+      EXPECT_NEAR(cv_px[i].x, ours[i].x(), 1e-9);
+      EXPECT_NEAR(cv_px[i].y, ours[i].y(), 1e-9);
+    }
+  }
+}
+
+TEST(ProbeTest, PixelToPlaneInvertsProjection) {
+  const Probe p = PaperProbe();
+  const Vector3d q(12.3, 0, 173.2);
+  for (int k = 0; k < 2; ++k) {
+    const auto uv = p.cameras[k].Project(q);
+    Vector3d back;
+    ASSERT_TRUE(p.PixelToLaserPlane(k, uv.x(), uv.y(), &back));
+    EXPECT_TRUE(test::CompareMatrices(back, q, 1e-9));
+  }
+}
+
+TEST(ProbeTest, RowWindowCoversTheDepthBand) {
+  const Probe p = PaperProbe();
+  const auto rows = p.RowWindow(0, 140, 180, 0);
+  const auto v140 = p.cameras[0].Project(Vector3d(0, 0, 140)).y();
+  const auto v180 = p.cameras[0].Project(Vector3d(0, 0, 180)).y();
+  EXPECT_LE(rows[0], std::min(v140, v180));
+  EXPECT_GE(rows[1], std::max(v140, v180));
+  EXPECT_LT(rows[1] - rows[0], 200);
+  const auto full = p.RowWindow(0, 71, 242, 0);
+  EXPECT_EQ(full[0], 0);
+  EXPECT_EQ(full[1], 639);
+}
+
+TEST(ProbeTest, ImpossibleDesignIsRefused) {
+  EXPECT_THROW(LoadProbe(LoadYamlString("design: { near_mm: 100, far_mm: 90 }")), Error);
+  EXPECT_THROW(LoadProbe(LoadYamlString("design: { depth_pixels: 4000, line_samples: 100 }")),
+               Error);
+  EXPECT_THROW(LoadProbe(LoadYamlString("lazer: {}")), Error);
+}
+
+}  // namespace
+}  // namespace povscan

@@ -1,0 +1,101 @@
+#include "core/ray_caster.h"
+
+#include <cmath>
+#include <random>
+
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan {
+namespace {
+
+using Eigen::Vector3d;
+using test::CompareMatrices;
+
+TEST(RayCasterTest, BoxTopAndSide) {
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-10, -10, 0}, {10, 10, 5}});
+  const RayCaster rc(w);
+  const auto top = rc.Cast({1, 2, 100}, {0, 0, -1});
+  ASSERT_TRUE(top);
+  EXPECT_DOUBLE_EQ(top->t, 95);
+  EXPECT_TRUE(CompareMatrices(top->n_W, Vector3d(0, 0, 1), 0));
+  const auto side = rc.Cast({-50, 0, 2}, {1, 0, 0});
+  ASSERT_TRUE(side);
+  EXPECT_DOUBLE_EQ(side->p_W.x(), -10);
+  EXPECT_TRUE(CompareMatrices(side->n_W, Vector3d(-1, 0, 0), 0));
+  EXPECT_FALSE(rc.Cast({0, 0, 100}, {0, 0, 1}));
+}
+
+TEST(RayCasterTest, SphereObliqueHitIsOnTheSurface) {
+  Workpiece w;
+  w.parts.push_back(SphereSolid{{3, -2, 10}, 7.5});
+  const RayCaster rc(w);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-6, 6);
+  int hits = 0;
+  for (int i = 0; i < 500; ++i) {
+    const Vector3d o(0, 0, 200);
+    const Vector3d target(3 + u(rng), -2 + u(rng), 10);
+    const Vector3d d = (target - o).normalized();
+    const auto h = rc.Cast(o, d);
+    if (!h) continue;
+    ++hits;
+    EXPECT_NEAR((h->p_W - Vector3d(3, -2, 10)).norm(), 7.5, 1e-10);
+    EXPECT_LT(h->n_W.dot(d), 0);
+  }
+  EXPECT_GT(hits, 300);
+}
+
+TEST(RayCasterTest, CylinderSideAndCap) {
+  Workpiece w;
+  w.parts.push_back(CylinderSolid{{0, 0, 0}, {0, 0, 20}, 5});
+  const RayCaster rc(w);
+  const auto cap = rc.Cast({1, 1, 50}, {0, 0, -1});
+  ASSERT_TRUE(cap);
+  EXPECT_DOUBLE_EQ(cap->p_W.z(), 20);
+  const auto side = rc.Cast({-30, 0, 10}, {1, 0, 0});
+  ASSERT_TRUE(side);
+  EXPECT_NEAR(side->p_W.x(), -5, 1e-12);
+  EXPECT_FALSE(rc.Cast({6, 0, 50}, {0, 0, -1}));
+}
+
+TEST(RayCasterTest, UnionTakesTheNearestSurface) {
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-10, -10, 0}, {10, 10, 5}});
+  w.parts.push_back(SphereSolid{{0, 0, 5}, 3});
+  const RayCaster rc(w);
+  const auto h = rc.Cast({0, 0, 100}, {0, 0, -1});
+  ASSERT_TRUE(h);
+  EXPECT_NEAR(h->p_W.z(), 8, 1e-12);
+  EXPECT_EQ(h->part, 1);
+  EXPECT_FALSE(rc.SegmentClear({0, 0, 100}, {0, 0, 6}));
+  EXPECT_TRUE(rc.SegmentClear({0, 0, 100}, {0, 0, 8}, 1e-6));
+}
+
+TEST(RayCasterTest, MeshHitIsRefinedInDouble) {
+  // A tilted square plate of two triangles; every hit must lie on its plane to 1e-9 mm.
+  MeshSolid m;
+  const Vector3d n = Vector3d(0.2, -0.3, 1).normalized();
+  const Vector3d a = n.unitOrthogonal(), b = n.cross(a);
+  const Vector3d c(1.234, 5.678, 30);
+  for (const auto& [s, t] :
+       std::vector<std::pair<double, double>>{{-40, -40}, {40, -40}, {40, 40}, {-40, 40}})
+    m.vertices.push_back(c + s * a + t * b);
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  Workpiece w;
+  w.parts.push_back(m);
+  const RayCaster rc(w);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-20, 20);
+  for (int i = 0; i < 200; ++i) {
+    const Vector3d o(u(rng), u(rng), 250);
+    const Vector3d d = (Vector3d(u(rng), u(rng), 0) - o).normalized();
+    const auto h = rc.Cast(o, d);
+    ASSERT_TRUE(h);
+    EXPECT_NEAR((h->p_W - c).dot(n), 0, 1e-9);
+    EXPECT_NEAR(std::abs(h->n_W.dot(n)), 1, 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace povscan

@@ -1,0 +1,106 @@
+#include "core/yaml_reader.h"
+
+#include <gmock/gmock.h>
+
+#include "core/error.h"
+#include "core/scene.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+// Runs `f` and returns the Error's message; fails the test if nothing is thrown.
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no povscan::Error thrown";
+  return "";
+}
+
+struct Params {
+  double speed{50};
+  int count{3};
+  std::string mode{"a"};
+  Eigen::Vector3d v{0, 0, 0};
+};
+
+Params Load(const std::string& text) {
+  const YamlNode root = LoadYamlString(text, "test.yaml");
+  Params p;
+  YamlMap m(root);
+  m.Get("speed", &p.speed, Positive());
+  m.Get("count", &p.count, Between(1, 10));
+  m.GetChoice("mode", &p.mode, {"a", "b"});
+  m.Get("v", &p.v);
+  m.Finish();
+  return p;
+}
+
+TEST(YamlReaderTest, DefaultsAndValues) {
+  const Params d = Load("{}");
+  EXPECT_EQ(d.speed, 50);
+  EXPECT_EQ(d.count, 3);
+  const Params p = Load("speed: 2.5\ncount: 7\nmode: b\nv: [1, 2, 3]\n");
+  EXPECT_EQ(p.speed, 2.5);
+  EXPECT_EQ(p.count, 7);
+  EXPECT_EQ(p.mode, "b");
+  EXPECT_EQ(p.v, Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(YamlReaderTest, UnknownKeyNamesFileLineAndKey) {
+  const std::string msg = ErrorOf([] { Load("speed: 1\nsped: 2\n"); });
+  EXPECT_THAT(msg,
+              AllOf(HasSubstr("test.yaml:2"), HasSubstr("unknown key 'sped'"), HasSubstr("speed")));
+}
+
+TEST(YamlReaderTest, OutOfRangeNamesValueAndExpectation) {
+  const std::string msg = ErrorOf([] { Load("count: 1\nspeed: -4\n"); });
+  EXPECT_THAT(msg,
+              AllOf(HasSubstr("test.yaml:2"),
+                    HasSubstr("'speed'"),
+                    HasSubstr("-4"),
+                    HasSubstr("a number > 0")));
+  EXPECT_THAT(ErrorOf([] { Load("count: 11"); }), HasSubstr("[1, 10]"));
+}
+
+TEST(YamlReaderTest, WrongTypes) {
+  EXPECT_THAT(ErrorOf([] { Load("speed: fast"); }), HasSubstr("'fast' is not a number"));
+  EXPECT_THAT(ErrorOf([] { Load("count: 2.5"); }), HasSubstr("not a whole number"));
+  EXPECT_THAT(ErrorOf([] { Load("v: [1, 2]"); }), HasSubstr("a list of 2; expected a list of 3"));
+  EXPECT_THAT(ErrorOf([] { Load("speed: [1]"); }), HasSubstr("expected a number"));
+  EXPECT_THAT(ErrorOf([] { Load("mode: c"); }), HasSubstr("'c' is not one of: a | b"));
+  EXPECT_THAT(ErrorOf([] { Load("speed: .nan"); }), HasSubstr("not finite"));
+}
+
+TEST(YamlReaderTest, SyntaxErrorNamesLine) {
+  EXPECT_THAT(ErrorOf([] { Load("speed: 1\n  - x: [\n"); }), HasSubstr("test.yaml:"));
+}
+
+TEST(YamlReaderTest, WorkpieceErrors) {
+  auto load = [](const std::string& t) { LoadWorkpiece(LoadYamlString(t, "w.yaml")); };
+  EXPECT_THAT(ErrorOf([&] { load("parts: [ { box: { min: [0,0,0], max: [1,1,-1] } } ]"); }),
+              HasSubstr("box max must exceed min"));
+  EXPECT_THAT(ErrorOf([&] { load("parts: [ { cone: { r: 1 } } ]"); }),
+              HasSubstr("unknown part type 'cone'"));
+  EXPECT_THAT(ErrorOf([&] { load("albedo: 1.5\nparts: []"); }), HasSubstr("'albedo'"));
+  EXPECT_THAT(ErrorOf([&] { load("albedo: 0.5"); }), HasSubstr("missing required key 'parts'"));
+  EXPECT_THAT(ErrorOf([&] { load("parts: [ { sphere: { center: [0,0,0], radius: 0 } } ]"); }),
+              HasSubstr("parts[0].sphere.radius"));
+  EXPECT_THAT(ErrorOf([&] { load("parts: [ { mesh: { file: nowhere.stl } } ]"); }),
+              AllOf(HasSubstr("parts[0].mesh.file"), HasSubstr("nowhere.stl")));
+}
+
+TEST(YamlReaderTest, PoseIsZyzDegrees) {
+  const RigidTransform X = ReadPose(LoadYamlString("{ xyz: [1, 2, 3], ypr: [90, 0, 0] }"));
+  EXPECT_TRUE(test::CompareMatrices(X * Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 3, 3), 1e-12));
+}
+
+}  // namespace
+}  // namespace povscan

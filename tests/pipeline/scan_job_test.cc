@@ -1,0 +1,164 @@
+// A small end-to-end scan through the real povray binary: the step block on a 96 x 128 sensor,
+// two passes of three frames.
+
+#include "pipeline/scan_job.h"
+
+#include <unistd.h>
+
+#include <fstream>
+
+#include "cloud/ply_io.h"
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kConfig = test::SourceDir() / "tests/pipeline/data/small_step.yaml";
+
+class ScanJobTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // ctest runs each test in its own process, possibly in parallel: one folder per process.
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("povscan_test_scan_job_" + std::to_string(getpid())));
+    fs::remove_all(*dir_);
+    ScanOptions opt;
+    opt.progress = false;
+    render_ = new RenderSummary(RenderScan(LoadSceneConfig(kConfig), *dir_, opt));
+    summary_ = new ReconstructSummary(ReconstructScan(*dir_, opt));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete render_;
+    delete summary_;
+    delete dir_;
+  }
+  static fs::path* dir_;
+  static RenderSummary* render_;
+  static ReconstructSummary* summary_;
+};
+fs::path* ScanJobTest::dir_ = nullptr;
+RenderSummary* ScanJobTest::render_ = nullptr;
+ReconstructSummary* ScanJobTest::summary_ = nullptr;
+
+TEST_F(ScanJobTest, RendersEveryFrameAndCamera) {
+  EXPECT_EQ(render_->frames, 6);
+  EXPECT_EQ(render_->images, 12);
+  EXPECT_EQ(render_->stats.rendered, 12);
+  for (int f = 0; f < 6; ++f)
+    for (int c = 0; c < 2; ++c) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "f%06d_cam%d", f, c);
+      EXPECT_TRUE(fs::exists(*dir_ / "images" / (std::string(name) + ".png"))) << name;
+      EXPECT_TRUE(fs::exists(*dir_ / "scenes" / (std::string(name) + ".pov"))) << name;
+    }
+  // The window of interest is a band of the 128 rows, not all of them.
+  for (const auto& r : render_->window.rows) {
+    EXPECT_GT(r[0], 0);
+    EXPECT_LT(r[1], 127);
+  }
+  EXPECT_GT(render_->window.max_frame_rate_hz, 100);
+}
+
+TEST_F(ScanJobTest, CloudMatchesTheTruth) {
+  EXPECT_GT(summary_->points, 6 * 2 * 60u);
+  EXPECT_GT(summary_->points_per_camera[0], 0u);
+  EXPECT_GT(summary_->points_per_camera[1], 0u);
+  EXPECT_LT(summary_->errors.rms_mm, 0.031);  // the paper's probe accuracy
+  EXPECT_EQ(summary_->errors.outliers, 0u);
+  EXPECT_EQ(summary_->stripe.false_detections, 0u);
+  EXPECT_EQ(summary_->stripe.wrong, 0u);
+  EXPECT_GT(summary_->stripe.truth_unmeasurable, 0u);  // the wall's shadow
+  const cloud::PointCloud cloud = cloud::ReadPly(*dir_ / "cloud.ply");
+  EXPECT_EQ(cloud.size(), summary_->points);
+}
+
+TEST_F(ScanJobTest, ShadowBehindTheWallIsMissing) {
+  // Pass 0 has O at x = -7, 150 mm above the wall top (z = 50): the shadow on the floor spans
+  // x in [-7 - 13 * 190 / 150, -20] = [-23.5, -20]. Pass 1 (x = 37) does not see that floor.
+  const cloud::PointCloud cloud = cloud::ReadPly(*dir_ / "cloud.ply");
+  int in_shadow = 0, floor_before = 0, top = 0;
+  for (const auto& q : cloud) {
+    const bool floor = std::abs(q.p_W.z() - 10) < 0.5;
+    if (floor && q.p_W.x() > -23.3 && q.p_W.x() < -20) ++in_shadow;
+    if (floor && q.p_W.x() < -24) ++floor_before;
+    if (std::abs(q.p_W.z() - 50) < 0.5) ++top;
+  }
+  EXPECT_EQ(in_shadow, 0);
+  EXPECT_GT(floor_before, 20);
+  EXPECT_GT(top, 100);
+}
+
+TEST_F(ScanJobTest, ReportHasTheFigures) {
+  std::ifstream in(*dir_ / "report.json");
+  const std::string r((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"frames\": 6",
+                          "\"images\": 12",
+                          "\"points\"",
+                          "\"render_seconds\"",
+                          "\"reconstruct_seconds\"",
+                          "\"ground_truth\"",
+                          "\"rms_mm\"",
+                          "\"p95_mm\"",
+                          "\"max_mm\"",
+                          "\"outliers\""})
+    EXPECT_NE(r.find(key), std::string::npos) << key;
+}
+
+TEST_F(ScanJobTest, RerunReusesEveryImage) {
+  ScanOptions opt;
+  opt.progress = false;
+  const RenderSummary again = RenderScan(LoadSceneConfig(kConfig), *dir_, opt);
+  EXPECT_EQ(again.stats.rendered, 0);
+  EXPECT_EQ(again.stats.reused, 12);
+}
+
+TEST_F(ScanJobTest, EveryExtractorFindsTheStripe) {
+  // This small sensor has a fifth of the paper probe's depth resolution (about 1.6 mm/px here),
+  // so its mm figures are not the paper's; the stripe error in pixels is what carries over.
+  for (auto m : {image_proc::ExtractorMethod::kCentreOfGravity,
+                 image_proc::ExtractorMethod::kGaussian3,
+                 image_proc::ExtractorMethod::kOGorman}) {
+    ScanOptions opt;
+    opt.progress = false;
+    opt.extractor = m;
+    const ReconstructSummary s = ReconstructScan(*dir_, opt);
+    EXPECT_EQ(s.extractor, image_proc::MethodName(m));
+    EXPECT_LT(s.stripe.RmsPx(), 0.03) << s.extractor;
+    EXPECT_LT(s.errors.rms_mm, 0.06) << s.extractor;
+    EXPECT_EQ(s.errors.outliers, 0u) << s.extractor;
+    EXPECT_EQ(s.stripe.false_detections, 0u) << s.extractor;
+    EXPECT_GT(s.points, summary_->points * 9 / 10) << s.extractor;
+  }
+}
+
+TEST(ScanJobErrors, TooFastForTheWindowIsRefused) {
+  const auto dir = test::TempDir("fast");
+  std::ifstream in(kConfig);
+  std::string y((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  y.replace(y.find("frame_rate: 25"), 14, "frame_rate: 400");
+  y.replace(y.find("small_probe.yaml"), 16, (kConfig.parent_path() / "small_probe.yaml").string());
+  std::ofstream(dir / "fast.yaml") << y;
+  try {
+    RenderScan(LoadSceneConfig(dir / "fast.yaml"), dir / "out", ScanOptions{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scan.frame_rate"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScanJobErrors, ReconstructWithoutRenderSaysWhatToDo) {
+  const auto dir = test::TempDir("empty");
+  try {
+    ReconstructScan(dir, ScanOptions{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("povscan render"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace povscan::pipeline

@@ -1,0 +1,71 @@
+#include "pipeline/scene_config.h"
+
+#include <gmock/gmock.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::pipeline {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::string ErrorOf(const std::string& yaml) {
+  const auto dir = test::TempDir("cfg");
+  std::ofstream(dir / "scene.yaml") << yaml;
+  try {
+    LoadSceneConfig(dir / "scene.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for:\n" << yaml;
+  return "";
+}
+
+const char* kGood = R"(workpiece:
+  parts:
+    - box: { min: [0, 0, 0], max: [10, 10, 10] }
+probe: PROBE
+scan:
+  region: { min: [0, 0], max: [10, 10] }
+  standoff: 150
+)";
+
+std::string Good() {
+  std::string s = kGood;
+  s.replace(s.find("PROBE"), 5, (test::SourceDir() / "examples/probes/paper_probe.yaml").string());
+  return s;
+}
+
+TEST(SceneConfigTest, ExamplesLoad) {
+  for (const char* f : {"step_block.yaml", "pocket_mould.yaml", "sphere_on_plate.yaml"}) {
+    const SceneConfig c = LoadSceneConfig(test::SourceDir() / "examples" / f);
+    EXPECT_FALSE(c.workpiece.parts.empty()) << f;
+    EXPECT_EQ(c.probe.cameras.size(), 2u) << f;
+  }
+}
+
+TEST(SceneConfigTest, ErrorsNameFileLineKeyAndValue) {
+  EXPECT_THAT(ErrorOf(Good() + "colour: red\n"),
+              AllOf(HasSubstr("scene.yaml:8"), HasSubstr("unknown key 'colour'")));
+  EXPECT_THAT(ErrorOf(Good() + "  speed: -3\n"),
+              AllOf(HasSubstr("scene.yaml:8"), HasSubstr("scan.speed"), HasSubstr("-3")));
+  std::string far = Good();
+  far.replace(far.find("150"), 3, "300");
+  EXPECT_THAT(ErrorOf(far),
+              AllOf(HasSubstr("scan.standoff"), HasSubstr("300"), HasSubstr("[71, 242]")));
+  std::string no_probe = Good();
+  no_probe.replace(no_probe.find("probe: "), 7, "probe: missing/");
+  EXPECT_THAT(ErrorOf(no_probe), AllOf(HasSubstr("key 'probe'"), HasSubstr("no such file")));
+  EXPECT_THAT(ErrorOf("scan: { region: { min: [0,0], max: [1,1] }, standoff: 100 }\n"),
+              HasSubstr("missing required key 'workpiece'"));
+  EXPECT_THAT(ErrorOf(Good() + "extractor: { method: magic }\n"),
+              HasSubstr("unknown extractor 'magic'"));
+  EXPECT_THAT(ErrorOf(Good() + "render: { supersample: 0 }\n"), HasSubstr("render.supersample"));
+}
+
+}  // namespace
+}  // namespace povscan::pipeline
