@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string config, dir, extractor;
   int processes = 0, max_frames = 0;
-  bool no_truth = false, quiet = false;
+  bool no_truth = false, quiet = false, full_frame = false;
 
   auto add_common = [&](CLI::App* sub) {
     sub->add_option("--extractor", extractor, "Stripe extractor: cog | gaussian | ogorman");
@@ -49,15 +49,17 @@ int main(int argc, char** argv) {
   auto* scan = app.add_subcommand("scan", "Render every pose of CONFIG and reconstruct the cloud");
   scan->add_option("CONFIG", config, "Scene file (YAML)")->required();
   scan->add_option("-o,--out", dir, "Output folder")->required();
-  scan->add_option("-j,--processes", processes, "povray processes at once (default: one per core)");
+  scan->add_option("-j,--processes", processes, "povray processes at once (default: 8 per core)");
   scan->add_option("--max-frames", max_frames, "Render only the first N frames");
+  scan->add_flag("--full-frame", full_frame, "Render every sensor row, not just the window of interest");
   add_common(scan);
   auto* render = app.add_subcommand("render", "Render every pose of CONFIG into DIR");
   render->add_option("CONFIG", config, "Scene file (YAML)")->required();
   render->add_option("-o,--out", dir, "Output folder")->required();
   render->add_option(
-      "-j,--processes", processes, "povray processes at once (default: one per core)");
+      "-j,--processes", processes, "povray processes at once (default: 8 per core)");
   render->add_option("--max-frames", max_frames, "Render only the first N frames");
+  render->add_flag("--full-frame", full_frame, "Render every sensor row, not just the window of interest");
   render->add_flag("-q,--quiet", quiet, "No progress bar");
   auto* recon = app.add_subcommand("reconstruct", "Rebuild the cloud from the images in DIR");
   recon->add_option("DIR", dir, "A folder written by render or scan")->required();
@@ -75,6 +77,7 @@ int main(int argc, char** argv) {
     pipeline::ScanOptions opt;
     opt.progress = !quiet;
     opt.ground_truth = !no_truth;
+    opt.full_frame = full_frame;
     if (!extractor.empty()) opt.extractor = image_proc::ParseMethod(extractor, "--extractor");
     if (processes < 0) throw Error("--processes", Str("must be >= 0, got ", processes));
     if (processes > 0) opt.processes = processes;

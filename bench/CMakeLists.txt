@@ -1,0 +1,10 @@
+# Benchmarks: speed lives here, never in tests. Build with the project; run by hand:
+#   build/bench/render_bench [CONFIG] [FRAMES]
+#   build/bench/extractor_bench
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE povscan::pipeline)
+target_compile_definitions(render_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+find_package(benchmark REQUIRED)
+add_executable(extractor_bench extractor_bench.cc)
+target_link_libraries(extractor_bench PRIVATE povscan::image_proc benchmark::benchmark)

@@ -169,8 +169,8 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
       j.image_file = dir / "images" / (FrameName(f.index, cam) + ".png");
       j.width = c.probe.cameras[k].width;
       j.height = c.probe.cameras[k].height;
-      j.first_row = out.window.rows[k][0];
-      j.last_row = out.window.rows[k][1];
+      j.first_row = opt.full_frame ? 0 : out.window.rows[k][0];
+      j.last_row = opt.full_frame ? j.height - 1 : out.window.rows[k][1];
       j.dependency_key = dep_key;
       jobs.push_back(std::move(j));
     }
@@ -179,6 +179,7 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
 
   scene_gen::RenderParams rp = c.render;
   if (opt.processes) rp.processes = *opt.processes;
+  if (opt.threads) rp.threads = *opt.threads;
   ProgressBar bar("render", opt.progress);
   out.stats = scene_gen::RenderAll(jobs, rp, [&](int d, int t) { bar.Update(d, t); });
   out.frames = static_cast<int>(out.plan.frames.size());
@@ -386,6 +387,10 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
     st.Set("missed", s.stripe.missed);
     st.Set("rms_px", s.stripe.RmsPx());
     st.Set("bias_px", s.stripe.BiasPx());
+    Json flags = Json::Object();
+    for (int f = 0; f < 5; ++f)
+      flags.Set(cloud::TruthFlagName(static_cast<cloud::TruthFlag>(f)), s.stripe.by_flag[f]);
+    st.Set("truth_crossings", flags);
     report.Set("stripe", st);
   }
   WriteText(dir / "report.json", report.Dump() + "\n");

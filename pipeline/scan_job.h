@@ -25,6 +25,8 @@ struct ScanOptions {
   std::optional<int> processes;                          ///< Overrides `render.processes`.
   std::optional<int> max_frames;                         ///< Overrides `scan.max_frames`.
   bool ground_truth{true};                               ///< Compare with the true geometry.
+  bool full_frame{false};      ///< Render every sensor row, not just the window of interest.
+  std::optional<int> threads;  ///< Overrides `render.threads` (per povray process).
   bool progress{true};                                   ///< Progress bar on stderr.
 };
 

@@ -33,6 +33,7 @@ RenderParams LoadRenderParams(const YamlNode& node) {
   m.Get("aa_threshold", &p.aa_threshold, Between(0, 3));
   m.Get("aa_depth", &p.aa_depth, Between(1, 9));
   m.Get("povray", &p.povray);
+  m.Get("threads", &p.threads, Between(0, 256));
   m.Finish();
   return p;
 }
@@ -99,12 +100,12 @@ std::vector<std::string> PovrayArgs(const RenderJob& job,
       "-D",
       "-V",
       "-P",
-      "+WT1",
       "+SR" + std::to_string(k * job.first_row + 1),
       "+ER" + std::to_string(k * (last + 1)),
       "+L" + TemplateDir().string(),
       "+L" + job.scene_file.parent_path().string(),
   };
+  if (p.threads > 0) a.push_back("+WT" + std::to_string(p.threads));
   if (p.antialias == "none") {
     a.push_back("-A");
   } else {

@@ -19,6 +19,7 @@ struct RenderParams {
   double aa_threshold{0.0};       ///< POV-Ray +A threshold when antialias != none.
   int aa_depth{3};                ///< POV-Ray +R depth when antialias != none.
   std::string povray{"povray"};   ///< The binary (env POVSCAN_POVRAY overrides when set).
+  int threads{1};  ///< Render threads per povray process (+WT); 0 = povray\'s default.
 };
 
 /// A povray process spends most of its wall time asleep in its front end (bench/render_bench.cc
