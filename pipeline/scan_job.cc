@@ -333,8 +333,22 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   }
   s.points = all.size();
   cloud::WritePly(all, dir / "cloud.ply");
-  if (opt.ground_truth)
-    s.errors = cloud::SummarizeErrors(cloud::PointErrors(all, c.probe, poses, truth));
+  if (opt.ground_truth) {
+    const std::vector<double> errors = cloud::PointErrors(all, c.probe, poses, truth);
+    s.errors = cloud::SummarizeErrors(errors);
+    // Every outlier, for looking into: where it came from and how far off it is.
+    std::ostringstream csv;
+    csv << "frame,camera,column,row,intensity,x_mm,y_mm,z_mm,error_mm\n" << std::setprecision(10);
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (!(std::abs(errors[i]) <= s.errors.outlier_threshold_mm)) {
+        const auto& q = all[i];
+        csv << q.frame << ',' << int(q.camera) << ',' << q.column << ',' << q.row << ','
+            << q.intensity << ',' << q.p_W.x() << ',' << q.p_W.y() << ',' << q.p_W.z() << ','
+            << errors[i] << '\n';
+      }
+    }
+    WriteText(dir / "outliers.csv", csv.str());
+  }
   s.reconstruct_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

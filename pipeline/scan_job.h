@@ -9,6 +9,7 @@
 //   DIR/images/*.png     16-bit linear renders (with .key cache files)
 //   DIR/cloud.ply        the cloud (ReconstructScan)
 //   DIR/report.json      figures and ground-truth errors (ReconstructScan)
+//   DIR/outliers.csv     every point further than 0.5 mm from the truth (ReconstructScan)
 
 #include <filesystem>
 #include <optional>

@@ -1,0 +1,83 @@
+#include "scene_gen/pov_writer.h"
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/pov_frame.h"
+#include "scene_gen/povray_runner.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::scene_gen {
+namespace {
+
+using Eigen::Vector3d;
+
+MeshSolid BoxMesh(const Vector3d& lo, const Vector3d& hi) {
+  MeshSolid m;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& t : f) m.triangles.emplace_back(t[0], t[1], t[2]);
+  return m;
+}
+
+TEST(PovWriterTest, CameraVectorsReproduceTheOpenCvRay) {
+  CameraModel c;
+  c.width = 40;
+  c.height = 30;
+  c.fx = 50;
+  c.fy = 55;
+  c.cx = 18.2;
+  c.cy = 16.9;
+  const RigidTransform X_WC = ToTransform({1, 2, 3, 20, 150, -30});
+  const PovCamera pc = MakePovCamera(c, X_WC);
+  for (double u : {0.0, 7.3, 39.0})
+    for (double v : {0.0, 12.5, 29.0}) {
+      const Vector3d pov_dir =
+          pc.direction + ((u + 0.5) / c.width - 0.5) * pc.right + (0.5 - (v + 0.5) / c.height) * pc.up;
+      const Vector3d cv_dir = PovFromWorld(Vector3d(X_WC.linear() * c.RayCamera(u, v)));
+      EXPECT_TRUE(test::CompareMatrices(pov_dir.normalized(), cv_dir, 1e-12)) << u << " " << v;
+    }
+}
+
+TEST(PovWriterTest, MeshRendersLikeTheSameBox) {
+  const Probe p = LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
+  RigidTransform X_WP = RigidTransform::Identity();
+  X_WP.linear() = Vector3d(1, -1, -1).asDiagonal();
+  X_WP.translation() = Vector3d(3, 1, 170);
+  Workpiece box, mesh;
+  box.parts.push_back(BoxSolid{{-30, -20, 0}, {30, 20, 20}});
+  mesh.parts.push_back(BoxMesh({-30, -20, 0}, {30, 20, 20}));
+  EXPECT_NE(WorkpieceInclude(mesh).find("mesh2"), std::string::npos);
+  const auto dir = test::TempDir("mesh");
+  std::vector<RenderJob> jobs;
+  for (const auto& [name, w] : {std::pair{"box", &box}, std::pair{"mesh", &mesh}}) {
+    RenderJob j;
+    const auto sub = dir / name;
+    std::filesystem::create_directories(sub);
+    std::ofstream(sub / "workpiece.inc") << WorkpieceInclude(*w);
+    j.scene_file = sub / "frame.pov";
+    j.scene_text = FrameScene(p, 0, X_WP, 0.6, "workpiece.inc");
+    j.image_file = sub / "frame.png";
+    j.width = 480;
+    j.height = 640;
+    j.first_row = 380;
+    j.last_row = 460;
+    jobs.push_back(j);
+  }
+  RenderAll(jobs, RenderParams{});
+  const cv::Mat a = cv::imread(jobs[0].image_file.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat b = cv::imread(jobs[1].image_file.string(), cv::IMREAD_UNCHANGED);
+  double max_a = 0;
+  cv::minMaxLoc(a, nullptr, &max_a);
+  EXPECT_GT(max_a, 0.3 * 65535);  // the stripe is there
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  double max_diff = 0;
+  cv::minMaxLoc(diff, nullptr, &max_diff);
+  EXPECT_LT(max_diff, 0.002 * 65535);
+}
+
+}  // namespace
+}  // namespace povscan::scene_gen
