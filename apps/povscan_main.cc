@@ -51,15 +51,16 @@ int main(int argc, char** argv) {
   scan->add_option("-o,--out", dir, "Output folder")->required();
   scan->add_option("-j,--processes", processes, "povray processes at once (default: 8 per core)");
   scan->add_option("--max-frames", max_frames, "Render only the first N frames");
-  scan->add_flag("--full-frame", full_frame, "Render every sensor row, not just the window of interest");
+  scan->add_flag(
+      "--full-frame", full_frame, "Render every sensor row, not just the window of interest");
   add_common(scan);
   auto* render = app.add_subcommand("render", "Render every pose of CONFIG into DIR");
   render->add_option("CONFIG", config, "Scene file (YAML)")->required();
   render->add_option("-o,--out", dir, "Output folder")->required();
-  render->add_option(
-      "-j,--processes", processes, "povray processes at once (default: 8 per core)");
+  render->add_option("-j,--processes", processes, "povray processes at once (default: 8 per core)");
   render->add_option("--max-frames", max_frames, "Render only the first N frames");
-  render->add_flag("--full-frame", full_frame, "Render every sensor row, not just the window of interest");
+  render->add_flag(
+      "--full-frame", full_frame, "Render every sensor row, not just the window of interest");
   render->add_flag("-q,--quiet", quiet, "No progress bar");
   auto* recon = app.add_subcommand("reconstruct", "Rebuild the cloud from the images in DIR");
   recon->add_option("DIR", dir, "A folder written by render or scan")->required();

@@ -16,7 +16,8 @@
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   using namespace povscan;
-  const fs::path config = argc > 1 ? argv[1] : fs::path(POVSCAN_SOURCE_DIR) / "examples/step_block.yaml";
+  const fs::path config =
+      argc > 1 ? argv[1] : fs::path(POVSCAN_SOURCE_DIR) / "examples/step_block.yaml";
   const int frames = argc > 2 ? std::stoi(argv[2]) : 24;
   try {
     const auto cfg = pipeline::LoadSceneConfig(config);
@@ -40,8 +41,8 @@ int main(int argc, char** argv) {
               << "images: " << a.images << " (" << frames << " frames x 2 cameras, "
               << cfg.probe.cameras[0].width << "x" << cfg.probe.cameras[0].height << ")\n"
               << "baseline (1 process, full frame, all threads): " << a.stats.wall_s << " s, "
-              << a.images / a.stats.wall_s << " images/s; povray CPU/wall "
-              << a.stats.Utilisation() << "\n"
+              << a.images / a.stats.wall_s << " images/s; povray CPU/wall " << a.stats.Utilisation()
+              << "\n"
               << "povscan (" << scene_gen::DefaultProcesses() << " processes x 1 thread, rows "
               << b.window.rows[0][0] << "-" << b.window.rows[0][1] << "): " << b.stats.wall_s
               << " s, " << b.images / b.stats.wall_s << " images/s; povray CPU/wall "

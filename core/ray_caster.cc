@@ -119,6 +119,26 @@ double TriangleT(const Vector3d& o,
   return e2.dot(q) * inv;
 }
 
+/// One Embree ray query from o along d over [t_near, t_far].
+RTCRayHit EmbreeIntersect(
+    RTCScene scene, const Vector3d& o, const Vector3d& d, float t_near, float t_far) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray.org_x = float(o.x());
+  rh.ray.org_y = float(o.y());
+  rh.ray.org_z = float(o.z());
+  rh.ray.dir_x = float(d.x());
+  rh.ray.dir_y = float(d.y());
+  rh.ray.dir_z = float(d.z());
+  rh.ray.tnear = t_near;
+  rh.ray.tfar = t_far;
+  rh.ray.mask = 0xFFFFFFFF;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, &ctx, &rh);
+  return rh;
+}
+
 }  // namespace
 
 struct RayCaster::Impl {
@@ -192,23 +212,13 @@ std::optional<RayHit> RayCaster::Cast(const Vector3d& o,
   }
   if (impl_->has_meshes) {
     // Embree works in float: query a slightly wider interval, then refine in double.
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    RTCRayHit rh{};
-    rh.ray.org_x = float(o.x());
-    rh.ray.org_y = float(o.y());
-    rh.ray.org_z = float(o.z());
-    rh.ray.dir_x = float(d.x());
-    rh.ray.dir_y = float(d.y());
-    rh.ray.dir_z = float(d.z());
     const double slack = 1e-4 * (1 + std::abs(t_min));
-    rh.ray.tnear = float(std::max(0.0, t_min - slack));
-    rh.ray.tfar =
-        std::isfinite(best.t) ? float(best.t + slack) : std::numeric_limits<float>::infinity();
-    rh.ray.mask = 0xFFFFFFFF;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(impl_->scene, &ctx, &rh);
+    const RTCRayHit rh = EmbreeIntersect(
+        impl_->scene,
+        o,
+        d,
+        float(std::max(0.0, t_min - slack)),
+        std::isfinite(best.t) ? float(best.t + slack) : std::numeric_limits<float>::infinity());
     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
       const int part = impl_->geom_to_part[rh.hit.geomID];
       const MeshSolid& mesh = std::get<MeshSolid>(parts[part]);
@@ -259,20 +269,8 @@ bool RayCaster::Inside(const Vector3d& p) const {
   std::vector<int> crossings(impl_->geom_to_part.size(), 0);
   float t_near = 0;
   for (int guard = 0; guard < 100000; ++guard) {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    RTCRayHit rh{};
-    rh.ray.org_x = float(p.x());
-    rh.ray.org_y = float(p.y());
-    rh.ray.org_z = float(p.z());
-    rh.ray.dir_x = float(d.x());
-    rh.ray.dir_y = float(d.y());
-    rh.ray.dir_z = float(d.z());
-    rh.ray.tnear = t_near;
-    rh.ray.tfar = std::numeric_limits<float>::infinity();
-    rh.ray.mask = 0xFFFFFFFF;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(impl_->scene, &ctx, &rh);
+    const RTCRayHit rh =
+        EmbreeIntersect(impl_->scene, p, d, t_near, std::numeric_limits<float>::infinity());
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
     ++crossings[rh.hit.geomID];
     t_near = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity()) + 1e-5f;

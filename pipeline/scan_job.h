@@ -28,7 +28,7 @@ struct ScanOptions {
   bool ground_truth{true};                               ///< Compare with the true geometry.
   bool full_frame{false};      ///< Render every sensor row, not just the window of interest.
   std::optional<int> threads;  ///< Overrides `render.threads` (per povray process).
-  bool progress{true};                                   ///< Progress bar on stderr.
+  bool progress{true};         ///< Progress bar on stderr.
 };
 
 /// The window of interest and frame-rate figures of a planned scan.

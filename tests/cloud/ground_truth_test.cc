@@ -4,15 +4,14 @@
 
 #include "cloud/triangulation.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::cloud {
 namespace {
 
 using Eigen::Vector3d;
 
-Probe PaperProbe() {
-  return LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
-}
+using test::PaperProbe;
 
 // The probe looking straight down from height h: z_P = -z_W, x_P = x_W.
 RigidTransform Down(double x, double h) {

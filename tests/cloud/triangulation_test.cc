@@ -1,15 +1,14 @@
 #include "cloud/triangulation.h"
 
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::cloud {
 namespace {
 
 using Eigen::Vector3d;
 
-Probe PaperProbe() {
-  return LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
-}
+using test::PaperProbe;
 
 TEST(TriangulationTest, PixelOfALaserPlanePointTriangulatesBack) {
   const Probe p = PaperProbe();

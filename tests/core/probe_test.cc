@@ -6,15 +6,14 @@
 
 #include "core/error.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/paper_probe.h"
 
 namespace povscan {
 namespace {
 
 using Eigen::Vector3d;
 
-Probe PaperProbe() {
-  return LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
-}
+using test::PaperProbe;
 
 TEST(ProbeTest, ReproducesThePapersFigures) {
   const Probe p = PaperProbe();

@@ -6,6 +6,7 @@
 #include "core/pov_frame.h"
 #include "scene_gen/povray_runner.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::scene_gen {
 namespace {
@@ -15,9 +16,20 @@ using Eigen::Vector3d;
 MeshSolid BoxMesh(const Vector3d& lo, const Vector3d& hi) {
   MeshSolid m;
   for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
-  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    m.vertices.emplace_back(
+        i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  const int f[12][3] = {{0, 2, 1},
+                        {1, 2, 3},
+                        {4, 5, 6},
+                        {5, 7, 6},
+                        {0, 1, 4},
+                        {1, 5, 4},
+                        {2, 6, 3},
+                        {3, 6, 7},
+                        {0, 4, 2},
+                        {2, 4, 6},
+                        {1, 3, 5},
+                        {3, 7, 5}};
   for (const auto& t : f) m.triangles.emplace_back(t[0], t[1], t[2]);
   return m;
 }
@@ -34,15 +46,15 @@ TEST(PovWriterTest, CameraVectorsReproduceTheOpenCvRay) {
   const PovCamera pc = MakePovCamera(c, X_WC);
   for (double u : {0.0, 7.3, 39.0})
     for (double v : {0.0, 12.5, 29.0}) {
-      const Vector3d pov_dir =
-          pc.direction + ((u + 0.5) / c.width - 0.5) * pc.right + (0.5 - (v + 0.5) / c.height) * pc.up;
+      const Vector3d pov_dir = pc.direction + ((u + 0.5) / c.width - 0.5) * pc.right +
+                               (0.5 - (v + 0.5) / c.height) * pc.up;
       const Vector3d cv_dir = PovFromWorld(Vector3d(X_WC.linear() * c.RayCamera(u, v)));
       EXPECT_TRUE(test::CompareMatrices(pov_dir.normalized(), cv_dir, 1e-12)) << u << " " << v;
     }
 }
 
 TEST(PovWriterTest, MeshRendersLikeTheSameBox) {
-  const Probe p = LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
+  const Probe p = test::PaperProbe();
   RigidTransform X_WP = RigidTransform::Identity();
   X_WP.linear() = Vector3d(1, -1, -1).asDiagonal();
   X_WP.translation() = Vector3d(3, 1, 170);

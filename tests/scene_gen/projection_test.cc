@@ -20,6 +20,7 @@
 #include "scene_gen/pov_writer.h"
 #include "scene_gen/povray_runner.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::scene_gen {
 namespace {
@@ -127,7 +128,7 @@ double MaxDisagreement(
 }
 
 TEST(ProjectionTest, ProbeCameraAgreesWithOpenCv) {
-  const Probe p = LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe.yaml"));
+  const Probe p = test::PaperProbe();
   const RigidTransform X_WP = ToTransform({5, -3, 170, 30, 172, 10});
   int n = 0;
   const double worst = MaxDisagreement(p.cameras[0], X_WP * p.cameras[0].X_PC, 300, 331, &n);
