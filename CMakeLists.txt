@@ -38,6 +38,7 @@ add_subdirectory(image_proc)
 add_subdirectory(scene_gen)
 add_subdirectory(cloud)
 add_subdirectory(robot)
+add_subdirectory(sync)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
 

@@ -3,12 +3,16 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 
 #include "core/error.h"
 #include "core/probe.h"
 #include "pipeline/scan_job.h"
+#include "pipeline/sync_run.h"
+#include "pipeline/sync_study.h"
+#include "sync/latching_server.h"
 
 namespace {
 
@@ -65,6 +69,47 @@ int main(int argc, char** argv) {
   auto* recon = app.add_subcommand("reconstruct", "Rebuild the cloud from the images in DIR");
   recon->add_option("DIR", dir, "A folder written by render or scan")->required();
   add_common(recon);
+  std::string sync_mode, latch_mode;
+  bool no_interp = false;
+  scan->add_option(
+      "--sync",
+      sync_mode,
+      "Frame poses from: 'planned' (default) or 'tcp' (the LOC/FIN chain on loopback)");
+  scan->add_option("--latch-mode", latch_mode, "With --sync tcp: interrupt | react | sig");
+  scan->add_flag("--no-interpolation", no_interp, "With --sync tcp: no pose interpolation");
+
+  sync::LatchServerParams server_params;
+  std::string out_csv, byte_order = "big";
+  bool once = false;
+  auto* server =
+      app.add_subcommand("latch-server", "Run the Encoder Latching Server (LOC/FIN over TCP)");
+  server->add_option("--port", server_params.port, "TCP port (0 = any free port)")->required();
+  server->add_option("--out", out_csv, "CSV of latched locations (session n > 1: NAME.n.csv)")
+      ->required();
+  server->add_option("--address", server_params.address, "Listen address (default 127.0.0.1)");
+  server->add_option("--byte-order", byte_order, "big (V+ default) | little");
+  server->add_option(
+      "--timeout", server_params.receive_timeout_s, "Close a silent connection after S seconds");
+  server->add_flag("--once", once, "Exit after the first session");
+
+  std::string host = "127.0.0.1";
+  int port = 0;
+  double time_scale = 1;
+  auto* csim = app.add_subcommand("controller-sim",
+                                  "Simulate the V+ controller following CONFIG's scan path");
+  csim->add_option("CONFIG", config, "Scene file (YAML)")->required();
+  csim->add_option("--port", port, "Latching server port")->required();
+  csim->add_option("--host", host, "Latching server address (default 127.0.0.1)");
+  csim->add_option("--latch-mode", latch_mode, "interrupt | react | sig (default: the config's)");
+  csim->add_option(
+      "--time-scale", time_scale, "1 = real time (default), 10 = ten times faster, 0 = unpaced");
+
+  auto* study = app.add_subcommand("sync-study",
+                                   "Registration error per latching mode, speed and interpolation");
+  study->add_option("CONFIG", config, "Scene file (YAML)")->required();
+  study->add_option("-o,--out", dir, "Output folder")->required();
+  study->add_flag("-q,--quiet", quiet, "No progress lines");
+
   std::string probe_file;
   auto* info = app.add_subcommand("probe-info", "Print a probe's field of view and resolution");
   info->add_option("PROBE", probe_file, "Probe file (YAML)")->required();
@@ -84,6 +129,49 @@ int main(int argc, char** argv) {
     if (processes > 0) opt.processes = processes;
     if (max_frames < 0) throw Error("--max-frames", Str("must be >= 0, got ", max_frames));
     if (max_frames > 0) opt.max_frames = max_frames;
+    if (!sync_mode.empty() && sync_mode != "tcp" && sync_mode != "planned")
+      throw Error("--sync", Str("unknown value '", sync_mode, "'; expected planned | tcp"));
+    opt.sync_tcp = sync_mode == "tcp";
+    if (!latch_mode.empty()) opt.latch_mode = sync::ParseLatchMode(latch_mode, "--latch-mode");
+    if (no_interp) opt.interpolate = false;
+    if ((opt.latch_mode || no_interp) && scan->parsed() && !opt.sync_tcp)
+      throw Error("--latch-mode", "needs --sync tcp");
+    if (server->parsed()) {
+      server_params.out_csv = out_csv;
+      server_params.order = sync::ParseByteOrder(byte_order, "--byte-order");
+      if (server_params.port < 0 || server_params.port > 65535)
+        throw Error("--port", Str("must be 0-65535, got ", server_params.port));
+      sync::LatchingServer srv(server_params);
+      std::cerr << "latch-server: listening on " << server_params.address << ":" << srv.port()
+                << "\n";
+      srv.Serve(once, [](const sync::SessionSummary& s) { std::cout << s.Report() << std::endl; });
+      return 0;
+    }
+    if (csim->parsed()) {
+      const auto cfg = pipeline::LoadSceneConfig(config);
+      sync::ControllerParams cp = cfg.controller;
+      if (opt.latch_mode) cp.mode = *opt.latch_mode;
+      if (time_scale < 0) throw Error("--time-scale", Str("must be >= 0, got ", time_scale));
+      cp.time_scale = time_scale;
+      const RayCaster truth(cfg.workpiece);
+      const auto plan = pipeline::PlanFor(cfg, truth);
+      std::vector<double> triggers;
+      for (const auto& f : plan.frames) triggers.push_back(f.time_s);
+      const auto st = sync::RunController(
+          [&](double t) { return robot::PoseAt(plan, t); }, triggers, cp, host, port);
+      std::cout << "controller-sim (" << sync::LatchModeName(cp.mode) << "): " << st.triggers
+                << " pulses, " << st.latched << " latched, " << st.overflows
+                << " dropped (ring full), " << st.sent << " packets sent, then FIN\n";
+      return 0;
+    }
+    if (study->parsed()) {
+      pipeline::SyncStudyOptions so;
+      so.progress = !quiet;
+      const auto rows = pipeline::RunSyncStudy(pipeline::LoadSceneConfig(config), dir, so);
+      std::ifstream md(std::filesystem::path(dir) / "sync_study.md");
+      std::cout << md.rdbuf() << "wrote " << dir << "/sync_study.{csv,md,png}\n";
+      return rows.empty() ? 2 : 0;
+    }
     if (info->parsed()) {
       PrintProbeInfo(LoadProbe(LoadYamlFile(probe_file)));
       return 0;
@@ -91,6 +179,7 @@ int main(int argc, char** argv) {
     if (scan->parsed() || render->parsed()) {
       const auto cfg = pipeline::LoadSceneConfig(config);
       const auto r = pipeline::RenderScan(cfg, dir, opt);
+      if (!r.sync_report.empty()) std::cout << r.sync_report << "\n";
       std::cout << r.frames << " frames, " << r.images << " images: " << r.stats.rendered
                 << " rendered, " << r.stats.reused << " reused, " << std::fixed
                 << std::setprecision(1) << r.stats.wall_s << " s\n";

@@ -20,7 +20,15 @@ std::vector<double> PointErrors(const PointCloud& cloud,
     const Vector3d o = X_WC.translation();
     const Vector3d d = X_WC.linear() * cam.RayCamera(q.column, q.row);
     const auto hit = truth.Cast(o, d);
-    errors[i] = hit ? (q.p_W - o).dot(d) - hit->t : std::numeric_limits<double>::quiet_NaN();
+    if (!hit) {
+      errors[i] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    // |p - p_true|, signed by which side of the surface along the ray. When p was triangulated
+    // with the true pose it lies on this ray and this is the along-ray difference; with a latched
+    // (wrong) pose it is the registration error.
+    const double along = (q.p_W - o).dot(d) - hit->t;
+    errors[i] = std::copysign((q.p_W - hit->p_W).norm(), along);
   }
   return errors;
 }

@@ -23,10 +23,11 @@ struct ErrorStats {
   double outlier_threshold_mm{0.5};
 };
 
-/// The signed error of each point along its camera ray: the ray from the camera centre through the
-/// point's pixel (column, row) is cast into the true geometry; error = (distance to the
-/// reconstructed point) - (distance to the true hit). NaN when the ray meets no surface.
-/// `frame_poses[i]` is X_WP of frame i.
+/// The error of each point: the ray from the camera centre through the point's pixel (column,
+/// row), placed by the TRUE pose `frame_poses[frame]`, is cast into the true geometry; the error
+/// is the distance from the point to that hit, signed + when the point lies behind the surface.
+/// NaN when the ray meets no surface. Points triangulated with another pose (latched) thereby
+/// carry their registration error.
 std::vector<double> PointErrors(const PointCloud& cloud,
                                 const Probe& probe,
                                 const std::vector<RigidTransform>& frame_poses,

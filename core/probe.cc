@@ -106,6 +106,12 @@ FieldOfView ComputeFieldOfView(const Probe& probe, int cam) {
   return f;
 }
 
+double LineWidthAt(const Probe& probe, double depth) {
+  const FieldOfView f = ComputeFieldOfView(probe, 0);
+  return f.width_near_mm +
+         (f.width_far_mm - f.width_near_mm) * (depth - f.near_mm) / (f.far_mm - f.near_mm);
+}
+
 Probe DesignProbe(const ProbeDesign& d, const LaserModel& laser, const SensorTiming& timing) {
   // Half-width grows linearly with depth: w(z) = k (z - z_apex). The apex O' is where the
   // camera's image-vertical axis pierces the laser plane (see docs/probe_design.md).

@@ -88,6 +88,9 @@ struct FieldOfView {
 /// Projects camera `cam`'s sensor corners onto the laser plane and measures the trapezoid.
 FieldOfView ComputeFieldOfView(const Probe& probe, int cam);
 
+/// The scan-line width of camera 0's field of view at `depth_mm` from O (linear in depth).
+double LineWidthAt(const Probe& probe, double depth_mm);
+
 /// Places two cameras symmetrically about the laser plane so that `design`'s range exactly fills
 /// the sensor rows and its widths fill the columns, with the principal point at the sensor centre.
 /// Derivation: docs/probe_design.md.

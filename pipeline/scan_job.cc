@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/ray_caster.h"
 #include "pipeline/json.h"
+#include "pipeline/sync_run.h"
 #include "scene_gen/pov_writer.h"
 
 namespace povscan::pipeline {
@@ -37,7 +38,7 @@ std::string FrameName(int frame, int cam) {
 }
 
 /// Highest and lowest surface seen from above inside the region, by casting a grid of rays down.
-std::array<double, 2> RegionHeights(const SceneConfig& c, const RayCaster& truth) {
+std::array<double, 2> RegionHeightsImpl(const SceneConfig& c, const RayCaster& truth) {
   const auto bounds = c.workpiece.Bounds();
   const Vector2d ext = c.scan.region_max - c.scan.region_min;
   const double step = std::min(1.0, std::min(ext.x(), ext.y()) / 100);
@@ -58,12 +59,6 @@ std::array<double, 2> RegionHeights(const SceneConfig& c, const RayCaster& truth
                        c.scan.region_max.transpose(),
                        "] contains no part of the workpiece");
   return {top, low};
-}
-
-double LineWidthAt(const Probe& probe, double depth) {
-  const FieldOfView f = ComputeFieldOfView(probe, 0);
-  return f.width_near_mm +
-         (f.width_far_mm - f.width_near_mm) * (depth - f.near_mm) / (f.far_mm - f.near_mm);
 }
 
 class ProgressBar {
@@ -102,6 +97,21 @@ void WriteText(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
+std::array<double, 2> RegionHeights(const SceneConfig& c, const RayCaster& truth) {
+  return RegionHeightsImpl(c, truth);
+}
+
+robot::ScanPlan PlanFor(const SceneConfig& c,
+                        const RayCaster& truth,
+                        std::optional<double> speed,
+                        std::optional<int> max_frames) {
+  robot::ScanParams scan = c.scan;
+  if (speed) scan.speed_mm_s = *speed;
+  if (max_frames) scan.max_frames = *max_frames;
+  return robot::PlanScan(
+      scan, RegionHeights(c, truth)[0], LineWidthAt(c.probe, c.scan.standoff_mm));
+}
+
 SensorWindow ComputeSensorWindow(const SceneConfig& c, double z_top, double z_low) {
   SensorWindow w;
   const double z_probe = z_top + c.scan.standoff_mm;
@@ -136,9 +146,7 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
                        "-",
                        out.window.depth_far_mm,
                        " mm)");
-  robot::ScanParams scan = c.scan;
-  if (opt.max_frames) scan.max_frames = *opt.max_frames;
-  out.plan = robot::PlanScan(scan, z_top, LineWidthAt(c.probe, c.scan.standoff_mm));
+  out.plan = PlanFor(c, truth, std::nullopt, opt.max_frames);
   POVSCAN_THROW_UNLESS(!out.plan.frames.empty(), c.file.string(), "the scan has no frames");
 
   fs::create_directories(dir / "scenes");
@@ -203,6 +211,36 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
            << "\nreused: " << out.stats.reused << "\nrender_processes: "
            << (rp.processes > 0 ? rp.processes : scene_gen::DefaultProcesses())
            << "\npovray_cpu_utilisation: " << out.stats.Utilisation() << "\n";
+  if (opt.sync_tcp) {
+    sync::ControllerParams cp = c.controller;
+    if (opt.latch_mode) cp.mode = *opt.latch_mode;
+    sync::InterpolationParams ip = c.interpolation;
+    if (opt.interpolate) ip.interpolate = *opt.interpolate;
+    const LatchRun run = RunLatching(out.plan, cp, dir / "latched.csv");
+    const auto poses = FramePoses(out.plan, run, ip);
+    std::ostringstream csv;
+    csv << "index,time_s,ok,flag,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n"
+        << std::setprecision(17);
+    int flagged = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const VPlusLocation l = ToVPlus(poses[i].X);
+      flagged += !poses[i].ok;
+      csv << i << ',' << out.plan.frames[i].time_s << ',' << (poses[i].ok ? 1 : 0) << ','
+          << (poses[i].ok ? "-" : poses[i].flag) << ',' << l.x << ',' << l.y << ',' << l.z << ','
+          << l.yaw << ',' << l.pitch << ',' << l.roll << '\n';
+    }
+    WriteText(dir / "frames_latched.csv", csv.str());
+    manifest << "poses: latched\nsync:\n  mode: " << sync::LatchModeName(cp.mode)
+             << "\n  interpolate: " << (ip.interpolate ? "true" : "false")
+             << "\n  triggers: " << run.controller.triggers
+             << "\n  latched: " << run.controller.latched
+             << "\n  overflows: " << run.controller.overflows
+             << "\n  packets: " << run.session.stats.packets
+             << "\n  gaps: " << run.session.stats.gaps.size()
+             << "\n  fin: " << (run.session.stats.fin ? "true" : "false")
+             << "\n  frames_flagged: " << flagged << "\n";
+    out.sync_report = run.session.Report();
+  }
   WriteText(dir / "scan.yaml", manifest.str());
   return out;
 }
@@ -264,6 +302,38 @@ std::vector<RigidTransform> ReadFrames(const fs::path& file) {
   return poses;
 }
 
+void ReadLatchedFrames(const fs::path& file,
+                       std::vector<RigidTransform>* poses,
+                       std::vector<bool>* usable) {
+  std::ifstream in(file);
+  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read latched frame poses");
+  std::string line;
+  std::getline(in, line);
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    const std::string where = Str(file.string(), ":", line_no);
+    POVSCAN_THROW_UNLESS(cells.size() == 10, where, "expected 10 columns, got ", cells.size());
+    try {
+      const size_t i = std::stoul(cells[0]);
+      POVSCAN_THROW_UNLESS(i < poses->size(), where, "frame ", i, " is not in frames.csv");
+      (*usable)[i] = cells[2] == "1";
+      (*poses)[i] = ToTransform({std::stod(cells[4]),
+                                 std::stod(cells[5]),
+                                 std::stod(cells[6]),
+                                 std::stod(cells[7]),
+                                 std::stod(cells[8]),
+                                 std::stod(cells[9])});
+    } catch (const std::invalid_argument&) {
+      throw Error(where, Str("not a number in '", line, "'"));
+    }
+  }
+}
+
 }  // namespace
 
 ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) {
@@ -271,6 +341,11 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   const Manifest man = ReadManifest(dir);
   const SceneConfig c = LoadSceneConfig(man.config);
   const std::vector<RigidTransform> poses = ReadFrames(dir / "frames.csv");
+  // The poses the cloud is built with: the planned (true) ones, or the latched ones (--sync tcp).
+  std::vector<RigidTransform> used = poses;
+  std::vector<bool> usable(poses.size(), true);
+  const bool latched = man.raw["poses"] && man.raw["poses"].as<std::string>() == "latched";
+  if (latched) ReadLatchedFrames(dir / "frames_latched.csv", &used, &usable);
   image_proc::ExtractorParams ep = c.extractor;
   if (opt.extractor) ep.method = *opt.extractor;
   const int n_cam = static_cast<int>(c.probe.cameras.size());
@@ -306,7 +381,8 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
         const cv::Mat f = image_proc::ToFloatImage(raw);
         const auto& rows = man.rows[cam];
         const auto profile = image_proc::ExtractStripe(f, ep, rows[0], rows[1]);
-        cloud::AddProfile(c.probe, cam, poses[frame], frame, profile, &per_image[i]);
+        if (usable[frame])
+          cloud::AddProfile(c.probe, cam, used[frame], frame, profile, &per_image[i]);
         if (opt.ground_truth) {
           const auto t = cloud::TrueStripe(c.probe, cam, poses[frame], truth, rows[0], rows[1]);
           comparisons[i] = cloud::CompareStripe(profile, t);
@@ -332,6 +408,8 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
     s.stripe.Add(comparisons[i]);
   }
   s.points = all.size();
+  s.poses = latched ? "latched" : "true";
+  for (bool u : usable) s.frames_flagged += !u;
   cloud::WritePly(all, dir / "cloud.ply");
   if (opt.ground_truth) {
     const std::vector<double> errors = cloud::PointErrors(all, c.probe, poses, truth);
@@ -361,6 +439,17 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   for (size_t n : s.points_per_camera) per_cam.Push(n);
   report.Set("points_per_camera", per_cam);
   report.Set("extractor", s.extractor);
+  report.Set("poses", s.poses);
+  if (latched) {
+    Json sy = Json::Object();
+    const YAML::Node n = man.raw["sync"];
+    sy.Set("mode", n["mode"].as<std::string>());
+    sy.Set("interpolate", n["interpolate"].as<bool>());
+    for (const char* k : {"triggers", "latched", "overflows", "packets", "gaps", "frames_flagged"})
+      sy.Set(k, n[k].as<double>());
+    sy.Set("fin", n["fin"].as<bool>());
+    report.Set("sync", sy);
+  }
   report.Set("render_seconds", s.render_seconds);
   report.Set("reconstruct_seconds", s.reconstruct_seconds);
   report.Set("frames_per_second",

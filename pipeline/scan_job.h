@@ -16,6 +16,7 @@
 #include <string>
 
 #include "cloud/ground_truth.h"
+#include "core/ray_caster.h"
 #include "pipeline/scene_config.h"
 
 namespace povscan::pipeline {
@@ -26,9 +27,12 @@ struct ScanOptions {
   std::optional<int> processes;                          ///< Overrides `render.processes`.
   std::optional<int> max_frames;                         ///< Overrides `scan.max_frames`.
   bool ground_truth{true};                               ///< Compare with the true geometry.
-  bool full_frame{false};      ///< Render every sensor row, not just the window of interest.
-  std::optional<int> threads;  ///< Overrides `render.threads` (per povray process).
-  bool progress{true};         ///< Progress bar on stderr.
+  bool full_frame{false};  ///< Render every sensor row, not just the window of interest.
+  bool sync_tcp{false};    ///< Take frame poses from the latching chain over loopback TCP.
+  std::optional<sync::LatchMode> latch_mode;  ///< Overrides `sync.controller.mode`.
+  std::optional<bool> interpolate;            ///< Overrides `sync.interpolation.interpolate`.
+  std::optional<int> threads;                 ///< Overrides `render.threads` (per povray process).
+  bool progress{true};                        ///< Progress bar on stderr.
 };
 
 /// The window of interest and frame-rate figures of a planned scan.
@@ -42,12 +46,23 @@ struct SensorWindow {
 /// Computes the window of interest for a scan of `config` from the heights its region holds.
 SensorWindow ComputeSensorWindow(const SceneConfig& config, double z_top, double z_low);
 
+/// Highest and lowest surface seen from above inside the scan region (a 1 mm grid of rays down).
+/// Throws Error if the region holds no part.
+std::array<double, 2> RegionHeights(const SceneConfig& config, const RayCaster& truth);
+
+/// The scan path of `config`, optionally at another speed or cut to max_frames.
+robot::ScanPlan PlanFor(const SceneConfig& config,
+                        const RayCaster& truth,
+                        std::optional<double> speed = std::nullopt,
+                        std::optional<int> max_frames = std::nullopt);
+
 /// What rendering did.
 struct RenderSummary {
   int frames{0}, images{0};
   scene_gen::RenderStats stats;
   SensorWindow window;
   robot::ScanPlan plan;
+  std::string sync_report;  ///< The latching session's summary, with --sync tcp.
 };
 
 /// Plans the scan of `config`, writes scenes and the manifest into `dir`, renders every image.
@@ -63,6 +78,8 @@ struct ReconstructSummary {
   std::string extractor;
   cloud::ErrorStats errors;        ///< Point errors against the truth.
   cloud::StripeComparison stripe;  ///< Stripe-level comparison against the truth.
+  std::string poses{"true"};       ///< "true" (planned) or "latched" (--sync tcp).
+  int frames_flagged{0};           ///< Frames without a latched pose (not reconstructed).
   std::vector<size_t> points_per_camera;
   /// A few lines for the terminal.
   std::string BriefReport() const;

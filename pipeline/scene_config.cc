@@ -24,6 +24,12 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
   c.scan = robot::LoadScanParams(m.Need("scan"));
   if (auto r = m.Maybe("render")) c.render = scene_gen::LoadRenderParams(*r);
   if (auto e = m.Maybe("extractor")) c.extractor = image_proc::LoadExtractorParams(*e);
+  if (auto s = m.Maybe("sync")) {
+    YamlMap sm(*s);
+    if (auto n = sm.Maybe("controller")) c.controller = sync::LoadControllerParams(*n);
+    if (auto n = sm.Maybe("interpolation")) c.interpolation = sync::LoadInterpolationParams(*n);
+    sm.Finish();
+  }
   m.Finish();
   const auto standoff = root.Child("scan").Child("standoff");
   POVSCAN_THROW_UNLESS(

@@ -8,17 +8,21 @@
 #include "image_proc/stripe_extractor.h"
 #include "robot/scan_path.h"
 #include "scene_gen/povray_runner.h"
+#include "sync/controller_sim.h"
+#include "sync/pose_interpolation.h"
 
 namespace povscan::pipeline {
 
 /// Everything a scene file says.
 struct SceneConfig {
-  std::filesystem::path file;             ///< The YAML file (absolute).
-  Workpiece workpiece;                    ///< `workpiece:`
-  Probe probe;                            ///< `probe:` a path or the same keys inline.
-  robot::ScanParams scan;                 ///< `scan:`
-  scene_gen::RenderParams render;         ///< `render:` (optional)
-  image_proc::ExtractorParams extractor;  ///< `extractor:` (optional)
+  std::filesystem::path file;               ///< The YAML file (absolute).
+  Workpiece workpiece;                      ///< `workpiece:`
+  Probe probe;                              ///< `probe:` a path or the same keys inline.
+  robot::ScanParams scan;                   ///< `scan:`
+  scene_gen::RenderParams render;           ///< `render:` (optional)
+  image_proc::ExtractorParams extractor;    ///< `extractor:` (optional)
+  sync::ControllerParams controller;        ///< `sync.controller:` (optional; for --sync tcp)
+  sync::InterpolationParams interpolation;  ///< `sync.interpolation:` (optional)
 };
 
 /// Loads and checks a scene file. Relative paths resolve against the file's folder.

@@ -1,5 +1,6 @@
 #include "robot/scan_path.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -62,6 +63,13 @@ struct Sampler {
     const double len = (b - a).norm();
     if (len <= 0) return;
     const Vector2d dir = (b - a) / len;
+    PathSegment seg;
+    seg.t0 = s / speed;
+    seg.t1 = (s + len) / speed;
+    seg.X_start = ProbePoseAlong(a, dir, z);
+    seg.X_end = ProbePoseAlong(b, dir, z);
+    seg.capture = capture;
+    plan->segments.push_back(seg);
     if (capture) {
       if (next_s < s) next_s = s;
       while (next_s <= s + len + 1e-9) {
@@ -104,7 +112,14 @@ ScanPlan PlanScan(const ScanParams& p, double z_top, double line_width_mm) {
       a[across] = b[across] = c;
       a[along] = (i % 2 == 0) ? p.region_min[along] : p.region_max[along];
       b[along] = (i % 2 == 0) ? p.region_max[along] : p.region_min[along];
-      if (i > 0) smp.Segment(prev_end, a, z, i, false);
+      if (i > 0) {
+        smp.Segment(prev_end, a, z, i, false);
+        // The arm turns the probe round while it moves across: from the last pass's orientation
+        // to the next one's.
+        PathSegment& t = plan.segments.back();
+        t.X_start.linear() = plan.segments[plan.segments.size() - 2].X_end.linear();
+        t.X_end.linear() = ProbePoseAlong(a, (b - a).normalized(), z).linear();
+      }
       smp.Segment(a, b, z, i, true);
       prev_end = b;
     }
@@ -136,6 +151,23 @@ ScanPlan PlanScan(const ScanParams& p, double z_top, double line_width_mm) {
   if (p.max_frames > 0 && static_cast<int>(plan.frames.size()) > p.max_frames)
     plan.frames.resize(p.max_frames);
   return plan;
+}
+
+RigidTransform PoseAt(const ScanPlan& plan, double t) {
+  POVSCAN_THROW_UNLESS(!plan.segments.empty(), "scan", "the plan has no path");
+  auto it = std::upper_bound(
+      plan.segments.begin(), plan.segments.end(), t, [](double tt, const PathSegment& s) {
+        return tt < s.t1;
+      });
+  if (it == plan.segments.end()) return plan.segments.back().X_end;
+  const PathSegment& s = *it;
+  const double u = std::clamp((t - s.t0) / (s.t1 - s.t0), 0.0, 1.0);
+  RigidTransform X = RigidTransform::Identity();
+  X.translation() = (1 - u) * s.X_start.translation() + u * s.X_end.translation();
+  X.linear() = Eigen::Quaterniond(s.X_start.linear())
+                   .slerp(u, Eigen::Quaterniond(s.X_end.linear()))
+                   .toRotationMatrix();
+  return X;
 }
 
 }  // namespace povscan::robot

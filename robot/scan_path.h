@@ -40,20 +40,32 @@ struct ScanFrame {
   RigidTransform X_WP;  ///< Probe pose in the world at the trigger.
 };
 
+/// One straight piece of the path, traversed at constant speed.
+struct PathSegment {
+  double t0{0}, t1{0};            ///< Start and end time, s.
+  RigidTransform X_start, X_end;  ///< Probe poses at t0 and t1 (orientation SLERPs between them).
+  bool capture{false};            ///< Frames are triggered along it.
+};
+
 /// A sampled scan path.
 struct ScanPlan {
-  std::vector<ScanFrame> frames;  ///< In trigger order.
-  int passes{0};                  ///< Raster passes or spiral turns.
-  double line_width_mm{0};        ///< Scan-line width at the standoff.
-  double pass_spacing_mm{0};      ///< Lateral spacing of neighbouring passes.
-  double probe_z_mm{0};           ///< Height of the laser origin.
-  double path_length_mm{0};       ///< Length travelled, transitions included.
-  double scan_time_s{0};          ///< Time of the whole path at `speed`.
+  std::vector<PathSegment> segments;  ///< The continuous path, in time order.
+  std::vector<ScanFrame> frames;      ///< In trigger order.
+  int passes{0};                      ///< Raster passes or spiral turns.
+  double line_width_mm{0};            ///< Scan-line width at the standoff.
+  double pass_spacing_mm{0};          ///< Lateral spacing of neighbouring passes.
+  double probe_z_mm{0};               ///< Height of the laser origin.
+  double path_length_mm{0};           ///< Length travelled, transitions included.
+  double scan_time_s{0};              ///< Time of the whole path at `speed`.
 };
 
 /// Plans the path. `z_top` is the highest surface point in the region; `line_width_mm` the line's
 /// width at the standoff (from the probe's field of view).
 ScanPlan PlanScan(const ScanParams& params, double z_top, double line_width_mm);
+
+/// The probe pose at time t along the plan's path (clamped to its start and end): the trajectory
+/// the controller follows.
+RigidTransform PoseAt(const ScanPlan& plan, double t);
 
 /// The probe pose at XY `p` moving along unit XY direction `motion`, laser origin at height z.
 RigidTransform ProbePoseAlong(const Eigen::Vector2d& p, const Eigen::Vector2d& motion, double z);

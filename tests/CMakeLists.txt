@@ -31,3 +31,19 @@ povscan_test(cloud ground_truth povscan::cloud)
 povscan_test(robot scan_path povscan::robot)
 povscan_test(pipeline scene_config povscan::pipeline)
 povscan_test(pipeline scan_job povscan::pipeline povscan::opencv)
+povscan_test(sync loc_packet povscan::sync)
+povscan_test(sync latching_server povscan::sync)
+povscan_test(sync controller_sim povscan::sync)
+povscan_test(sync pose_interpolation povscan::sync)
+povscan_test(pipeline sync_study povscan::pipeline)
+
+# The fuzz target's corpus, replayed with the regular compiler (tests/fuzz/run.sh fuzzes with clang).
+add_executable(stream_decoder_replay fuzz/replay_main.cc fuzz/stream_decoder_fuzz.cc)
+target_link_libraries(stream_decoder_replay PRIVATE povscan::sync)
+target_include_directories(stream_decoder_replay PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME fuzz_corpus_replay COMMAND stream_decoder_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+set_tests_properties(fuzz_corpus_replay PROPERTIES LABELS sync)
+
+# The povscan program end to end: exit codes, messages, latch-server + controller-sim.
+add_test(NAME cli_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_end_to_end PROPERTIES LABELS apps)

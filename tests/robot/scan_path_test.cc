@@ -91,3 +91,26 @@ TEST(ScanPathTest, YamlErrors) {
 
 }  // namespace
 }  // namespace povscan::robot
+
+namespace povscan::robot {
+namespace {
+
+TEST(ScanPathPoseAtTest, FramesLieOnTheContinuousPath) {
+  ScanParams p;
+  p.region_min = {-30, -40};
+  p.region_max = {60, 40};
+  const ScanPlan plan = PlanScan(p, 50, 55);
+  for (const auto& f : plan.frames)
+    EXPECT_TRUE(test::CompareMatrices(PoseAt(plan, f.time_s).matrix(), f.X_WP.matrix(), 1e-9))
+        << "frame " << f.index;
+  // Mid-transition the probe is half-way across and half-way turned (yaw 90 of 180 degrees).
+  const PathSegment& t = plan.segments[1];
+  EXPECT_FALSE(t.capture);
+  const RigidTransform mid = PoseAt(plan, 0.5 * (t.t0 + t.t1));
+  EXPECT_NEAR(mid.translation().x(), 15, 1e-9);
+  EXPECT_NEAR(std::abs(mid.linear().col(1).x()), 1, 1e-9);  // y_P points across, along x
+  EXPECT_NEAR(mid.linear().col(2).z(), -1, 1e-12);          // still looking down
+}
+
+}  // namespace
+}  // namespace povscan::robot

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# End-to-end checks of the povscan program itself: exit codes and messages on bad input, and the
+# latch-server / controller-sim pair talking over loopback. Usage: cli_test.sh POVSCAN SOURCE_DIR
+set -uo pipefail
+POVSCAN=$1
+SRC=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"; kill $(jobs -p) 2>/dev/null' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+# Bad input: exit code 2 and one line naming the problem.
+"$POVSCAN" scan "$TMP/none.yaml" -o "$TMP/o" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "missing config: exit $rc"
+grep -q "none.yaml: no such file" "$TMP/err" || fail "missing config message: $(cat "$TMP/err")"
+printf 'workpiece: { parts: [ { box: { min: [0,0,0], max: [1,1,1] } } ] }\nprobe: %s\nscan: { region: { min: [0,0], max: [1,1] }, standoff: 100, sped: 3 }\n' \
+  "$SRC/examples/probes/paper_probe.yaml" > "$TMP/bad.yaml"
+"$POVSCAN" render "$TMP/bad.yaml" -o "$TMP/o" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "unknown key: exit $rc"
+grep -q "bad.yaml:3 key 'scan.sped': unknown key 'sped'" "$TMP/err" || fail "unknown key message: $(cat "$TMP/err")"
+"$POVSCAN" scan "$SRC/examples/step_block.yaml" -o "$TMP/o" --extractor sobel 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "bad extractor: exit $rc"
+grep -q "unknown extractor 'sobel'" "$TMP/err" || fail "bad extractor message"
+"$POVSCAN" controller-sim "$SRC/examples/step_block.yaml" --port 1 --time-scale 0 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "no server: exit $rc"
+grep -q "cannot connect to the latching server" "$TMP/err" || fail "no server message: $(cat "$TMP/err")"
+"$POVSCAN" --help >/dev/null || fail "--help"
+
+# latch-server + controller-sim over loopback.
+"$POVSCAN" latch-server --port 0 --out "$TMP/latched.csv" --once >"$TMP/server.out" 2>"$TMP/server.err" &
+server=$!
+for _ in $(seq 50); do grep -q listening "$TMP/server.err" && break; sleep 0.1; done
+port=$(sed -n 's/.*listening on 127.0.0.1:\([0-9]*\).*/\1/p' "$TMP/server.err")
+[ -n "$port" ] || fail "server did not report its port: $(cat "$TMP/server.err")"
+"$POVSCAN" controller-sim "$SRC/tests/pipeline/data/small_sync.yaml" --port "$port" --time-scale 0 \
+  --latch-mode interrupt >"$TMP/sim.out" || fail "controller-sim failed"
+wait $server || fail "server exit code"
+grep -q "162 pulses, 162 latched, 0 dropped" "$TMP/sim.out" || fail "sim summary: $(cat "$TMP/sim.out")"
+grep -q "162 packets, 0 gaps, 0 duplicates, 0 bytes skipped, 0 truncated, 0 non-finite, FIN received" \
+  "$TMP/server.out" || fail "server summary: $(cat "$TMP/server.out")"
+rows=$(($(wc -l < "$TMP/latched.csv") - 1))
+[ $rows -eq 162 ] || fail "CSV has $rows rows"
+head -1 "$TMP/latched.csv" | grep -qx "index,timestamp_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg" || fail "CSV header"
+echo "cli_test: all checks passed"
