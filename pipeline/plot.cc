@@ -18,7 +18,10 @@ const cv::Scalar kColours[] = {{180, 119, 31},
                                {189, 103, 148},
                                {75, 86, 140},
                                {194, 119, 227},
-                               {127, 127, 127}};
+                               {127, 127, 127},
+                               {34, 189, 188},
+                               {207, 190, 23}};
+constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 
 std::string Tick(double v) {
   char buf[32];
@@ -76,7 +79,7 @@ void WriteLinePlot(const std::vector<PlotSeries>& series,
         img, Tick(spec.log_y ? std::pow(10.0, y) : y), {8, Y + 5}, font, 0.45, cv::Scalar(0, 0, 0));
   }
   for (size_t k = 0; k < series.size(); ++k) {
-    const cv::Scalar c = kColours[k % 8];
+    const cv::Scalar c = kColours[k % kNumColours];
     std::vector<cv::Point> pts;
     for (size_t i = 0; i < series[k].x.size(); ++i)
       if (std::isfinite(series[k].y[i]) && (!spec.log_y || series[k].y[i] > 0))
@@ -88,7 +91,7 @@ void WriteLinePlot(const std::vector<PlotSeries>& series,
     cv::putText(
         img, series[k].label, {spec.width - right + 46, ly}, font, 0.45, cv::Scalar(0, 0, 0));
   }
-  cv::putText(img, spec.title, {left, 30}, font, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, spec.title, {left, 20}, font, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img,
               spec.x_label,
               {area.x + area.width / 2 - 60, spec.height - 20},
@@ -97,7 +100,7 @@ void WriteLinePlot(const std::vector<PlotSeries>& series,
               cv::Scalar(0, 0, 0),
               1,
               cv::LINE_AA);
-  cv::putText(img, spec.y_label, {8, top - 12}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, spec.y_label, {8, top - 8}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write plot");
 }
 

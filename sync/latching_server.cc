@@ -55,7 +55,7 @@ LatchingServer::LatchingServer(LatchServerParams params) : params_(std::move(par
     throw Error("--address", Str("not an IPv4 address: '", params_.address, "'"));
   }
   if (bind(listen_fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 ||
-      listen(listen_fd_, 4) != 0) {
+      listen(listen_fd_, 64) != 0) {
     const std::string err = std::strerror(errno);
     close(listen_fd_);
     throw Error(where, Str("cannot listen: ", err));

@@ -4,6 +4,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -25,6 +26,8 @@ class Client {
  public:
   explicit Client(int port) {
     fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    const int one = 1;  // send each write at once (no Nagle delay waiting for an ACK)
+    setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<uint16_t>(port));
@@ -168,6 +171,30 @@ TEST(LatchingServerTest, TwoSessionsInARowAndABadOneBetween) {
   EXPECT_EQ(sessions[0].csv, f.dir / "latched.csv");
   EXPECT_EQ(sessions[2].csv, f.dir / "latched.3.csv");
   EXPECT_EQ(ReadLatchCsv(sessions[2].csv).size(), 20u);
+}
+
+TEST(LatchingServerTest, StreamSplitAtEveryByteOffset) {
+  // Three packets and FIN, sent as two writes split at every offset, one session per offset.
+  Fixture f("split");
+  auto stream = Packets(0, 3);
+  const auto fin = Fin();
+  stream.insert(stream.end(), fin.begin(), fin.end());
+  std::vector<SessionSummary> sessions;
+  for (size_t k = 0; k <= stream.size(); ++k) {
+    auto session = std::async(std::launch::async, [&] { return f.server->ServeOne(); });
+    {
+      Client c(f.server->port());
+      c.Send(std::vector<uint8_t>(stream.begin(), stream.begin() + k));
+      c.Send(std::vector<uint8_t>(stream.begin() + k, stream.end()));
+    }
+    sessions.push_back(session.get());
+  }
+  ASSERT_EQ(sessions.size(), stream.size() + 1);
+  for (size_t k = 0; k < sessions.size(); ++k) {
+    EXPECT_EQ(sessions[k].stats.packets, 3u) << "split at " << k;
+    EXPECT_TRUE(sessions[k].stats.fin) << "split at " << k;
+    EXPECT_EQ(sessions[k].stats.bytes_skipped, 0u) << "split at " << k;
+  }
 }
 
 TEST(LatchingServerTest, StopUnblocksAccept) {
