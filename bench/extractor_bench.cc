@@ -30,7 +30,7 @@ void BM_Extract(benchmark::State& state) {
   state.counters["frames/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Extract)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Extract)->DenseRange(0, 6)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

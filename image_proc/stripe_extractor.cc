@@ -7,12 +7,31 @@
 
 namespace povscan::image_proc {
 
+const std::vector<ExtractorMethod>& AllMethods() {
+  static const std::vector<ExtractorMethod> all = {ExtractorMethod::kPeak,
+                                                   ExtractorMethod::kCentreOfGravity,
+                                                   ExtractorMethod::kParabola,
+                                                   ExtractorMethod::kGaussian3,
+                                                   ExtractorMethod::kBlaisRioux,
+                                                   ExtractorMethod::kSteger,
+                                                   ExtractorMethod::kOGorman};
+  return all;
+}
+
 std::string MethodName(ExtractorMethod m) {
   switch (m) {
+    case ExtractorMethod::kPeak:
+      return "peak";
     case ExtractorMethod::kCentreOfGravity:
       return "cog";
+    case ExtractorMethod::kParabola:
+      return "parabola";
     case ExtractorMethod::kGaussian3:
       return "gaussian";
+    case ExtractorMethod::kBlaisRioux:
+      return "blais_rioux";
+    case ExtractorMethod::kSteger:
+      return "steger";
     case ExtractorMethod::kOGorman:
       return "ogorman";
   }
@@ -20,12 +39,12 @@ std::string MethodName(ExtractorMethod m) {
 }
 
 ExtractorMethod ParseMethod(const std::string& name, const std::string& source) {
-  for (auto m : {ExtractorMethod::kCentreOfGravity,
-                 ExtractorMethod::kGaussian3,
-                 ExtractorMethod::kOGorman}) {
+  std::string list;
+  for (auto m : AllMethods()) {
     if (MethodName(m) == name) return m;
+    list += (list.empty() ? "" : " | ") + MethodName(m);
   }
-  throw Error(source, Str("unknown extractor '", name, "'; expected cog | gaussian | ogorman"));
+  throw Error(source, Str("unknown extractor '", name, "'; expected ", list));
 }
 
 ExtractorParams LoadExtractorParams(const YamlNode& node) {
@@ -33,11 +52,19 @@ ExtractorParams LoadExtractorParams(const YamlNode& node) {
   YamlMap m(node);
   if (auto n = m.Maybe("method")) p.method = ParseMethod(n->AsString(), n->Source());
   m.Get("min_peak", &p.min_peak, {0, 1, false, true});
-  m.Get("background", &p.background, Between(0, 1));
+  if (auto n = m.Maybe("background")) {
+    if (n->IsScalar() && n->AsString() == "auto") {
+      p.background = -1;
+    } else {
+      p.background = n->AsDouble();
+      CheckRange(*n, p.background, Between(0, 1));
+    }
+  }
   m.Get("window_px", &p.window_px, Between(1, 256));
   m.Get("cog_threshold", &p.cog_threshold, {0, 1, true, false});
   m.Get("edge_level", &p.edge_level, {0, 1, false, false});
   m.Get("min_flank_ratio", &p.min_flank_ratio, {0, 1, true, false});
+  m.Get("steger_sigma_px", &p.steger_sigma_px, {0.3, 10, true, true});
   m.Finish();
   return p;
 }
@@ -72,6 +99,49 @@ bool Gaussian3(const float* x, int n, int k, double bg, double* v) {
   const double d = 0.5 * (la - lc) / den;
   if (std::abs(d) > 1) return false;
   *v = k + d;
+  return true;
+}
+
+bool Parabola(const float* x, int n, int k, double* v) {
+  if (k <= 0 || k >= n - 1) return false;
+  const double a = x[k - 1], b = x[k], c = x[k + 1];
+  const double den = a - 2 * b + c;
+  if (den >= 0) return false;
+  *v = k + 0.5 * (a - c) / den;
+  return true;
+}
+
+// Blais & Rioux 1986: g(i) = x(i-2) + x(i-1) - x(i+1) - x(i+2) is negative before the peak and
+// positive after it; the peak is the zero crossing, interpolated linearly.
+bool BlaisRioux(const float* x, int n, int k, double* v) {
+  auto g = [&](int i) { return double(x[i - 2]) + x[i - 1] - x[i + 1] - x[i + 2]; };
+  if (k < 3 || k > n - 4) return false;
+  for (int i : {k - 1, k}) {
+    const double g0 = g(i), g1 = g(i + 1);
+    if (g0 <= 0 && g1 > 0) {
+      *v = i + g0 / (g0 - g1);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Steger 1998 in one dimension: the offset -r'/r'' of the Gaussian-smoothed profile at the peak.
+bool Steger1D(const float* x, int n, int k, double sigma, double* v) {
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  double r1 = 0, r2 = 0;
+  for (int i = -r; i <= r; ++i) {
+    const int j = k + i;
+    if (j < 0 || j >= n) return false;
+    const double g = std::exp(-i * i / (2 * sigma * sigma));
+    // d/dk of sum_j x(j) G(k - j) = sum_i x(k + i) G'(-i), and G'(-i) = i / sigma^2 G(i).
+    r1 += x[j] * (i / (sigma * sigma)) * g;
+    r2 += x[j] * ((i * i) / (sigma * sigma * sigma * sigma) - 1 / (sigma * sigma)) * g;
+  }
+  if (r2 >= 0) return false;
+  const double t = -r1 / r2;
+  if (std::abs(t) > 1) return false;
+  *v = k + t;
   return true;
 }
 
@@ -114,6 +184,15 @@ StripeSample ExtractLine(const float* x, int n, int first, int last, const Extra
   int k = first;
   for (int i = first + 1; i <= last; ++i)
     if (x[i] > x[k]) k = i;
+  if (p.background < 0) {
+    // Auto: the median of 15 samples spread over the window; the stripe covers only a few.
+    ExtractorParams q = p;
+    float samples[15];
+    for (int i = 0; i < 15; ++i) samples[i] = x[first + (last - first) * i / 14];
+    std::nth_element(samples, samples + 7, samples + 15);
+    q.background = samples[7];
+    return ExtractLine(x, n, first, last, q);
+  }
   const double peak = x[k];
   s.peak = peak;
   if (peak - p.background < p.min_peak) return s;
@@ -126,6 +205,19 @@ StripeSample ExtractLine(const float* x, int n, int first, int last, const Extra
   double v = 0;
   bool ok = false;
   switch (p.method) {
+    case ExtractorMethod::kPeak:
+      v = k;
+      ok = true;
+      break;
+    case ExtractorMethod::kParabola:
+      ok = Parabola(x, n, k, &v);
+      break;
+    case ExtractorMethod::kBlaisRioux:
+      ok = BlaisRioux(x, n, k, &v);
+      break;
+    case ExtractorMethod::kSteger:
+      ok = Steger1D(x, n, k, p.steger_sigma_px, &v);
+      break;
     case ExtractorMethod::kCentreOfGravity:
       ok = CentreOfGravity(x, a, b, p.background, peak, p, &v);
       break;
@@ -143,18 +235,112 @@ StripeSample ExtractLine(const float* x, int n, int first, int last, const Extra
   return s;
 }
 
+namespace {
+
+// Steger 1998 in two dimensions, at the peak pixel of each column that the 1D pass found: Gaussian
+// derivatives give the gradient g and Hessian H; the line normal n is H's eigenvector of largest
+// |eigenvalue|, the centre lies at offset t = -(g . n) / (n' H n) along it, and the stripe's row at
+// column u follows along the tangent.
+void StegerRefine2D(const cv::Mat& img, double sigma, StripeProfile* profile) {
+  const int r = static_cast<int>(std::ceil(3 * sigma));
+  std::vector<double> g0(2 * r + 1), g1(2 * r + 1), g2(2 * r + 1);
+  for (int i = -r; i <= r; ++i) {
+    const double g = std::exp(-i * i / (2 * sigma * sigma));
+    g0[i + r] = g;
+    g1[i + r] = i / (sigma * sigma) * g;  // G'(-i): the kernel is correlated with the image
+    g2[i + r] = (i * i / (sigma * sigma) - 1) / (sigma * sigma) * g;
+  }
+  for (int u = 0; u < img.cols; ++u) {
+    StripeSample& s = (*profile)[u];
+    if (!s.valid) continue;
+    const int k = static_cast<int>(std::lround(s.v));
+    if (u - r < 0 || u + r >= img.cols || k - r < 0 || k + r >= img.rows) {
+      s.valid = false;
+      continue;
+    }
+    double rx = 0, ry = 0, rxx = 0, rxy = 0, ryy = 0;
+    for (int i = -r; i <= r; ++i) {  // rows (y)
+      const float* row = img.ptr<float>(k + i);
+      for (int j = -r; j <= r; ++j) {  // columns (x)
+        const double x = row[u + j];
+        rx += x * g1[j + r] * g0[i + r];
+        ry += x * g0[j + r] * g1[i + r];
+        rxx += x * g2[j + r] * g0[i + r];
+        ryy += x * g0[j + r] * g2[i + r];
+        rxy += x * g1[j + r] * g1[i + r];
+      }
+    }
+    // Eigen-decomposition of the symmetric 2x2 Hessian.
+    const double tr = rxx + ryy, det = rxx * ryy - rxy * rxy;
+    const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+    const double l1 = 0.5 * tr + disc, l2 = 0.5 * tr - disc;
+    const double lambda = std::abs(l1) > std::abs(l2) ? l1 : l2;
+    if (lambda >= 0) {  // not a bright line
+      s.valid = false;
+      continue;
+    }
+    double nx = rxy, ny = lambda - rxx;
+    if (std::abs(nx) + std::abs(ny) < 1e-12)
+      nx = (std::abs(rxx) > std::abs(ryy)) ? 1 : 0, ny = 1 - nx;
+    const double norm = std::hypot(nx, ny);
+    nx /= norm;
+    ny /= norm;
+    const double t = -(rx * nx + ry * ny) / (rxx * nx * nx + 2 * rxy * nx * ny + ryy * ny * ny);
+    if (std::abs(t * nx) > 0.5 || std::abs(t * ny) > 0.5 || std::abs(nx) > 0.99) {
+      s.valid = false;
+      continue;
+    }
+    const double px = u + t * nx, py = k + t * ny;
+    // Along the tangent (-ny, nx) back to column u.
+    s.v = py + (u - px) * (nx / -ny);
+  }
+}
+
+}  // namespace
+
 StripeProfile ExtractStripe(const cv::Mat& image,
                             const ExtractorParams& params,
                             int first_row,
                             int last_row) {
   POVSCAN_THROW_UNLESS(image.type() == CV_32FC1, "ExtractStripe", "expected a CV_32FC1 image");
   if (last_row < 0) last_row = image.rows - 1;
-  cv::Mat columns;  // transpose: each sensor column becomes one contiguous row
-  cv::transpose(image, columns);
-  StripeProfile profile(image.cols);
-  for (int u = 0; u < image.cols; ++u) {
-    profile[u] = ExtractLine(columns.ptr<float>(u), columns.cols, first_row, last_row, params);
+  first_row = std::max(0, first_row);
+  last_row = std::min(last_row, image.rows - 1);
+  const int W = image.cols;
+  StripeProfile profile(W);
+  if (last_row - first_row < 2) return profile;
+  // 1. Each column's peak row, in one row-major sweep (cache friendly, vectorisable).
+  std::vector<float> best(image.ptr<float>(first_row), image.ptr<float>(first_row) + W);
+  std::vector<int> arg(W, first_row);
+  for (int r = first_row + 1; r <= last_row; ++r) {
+    const float* row = image.ptr<float>(r);
+    for (int u = 0; u < W; ++u)
+      if (row[u] > best[u]) {
+        best[u] = row[u];
+        arg[u] = r;
+      }
   }
+  // 2. Each method on a short contiguous copy of the column around its peak.
+  const int reach =
+      std::max(params.window_px, static_cast<int>(std::ceil(3 * params.steger_sigma_px))) + 4;
+  std::vector<float> buf(2 * reach + 1);
+  for (int u = 0; u < W; ++u) {
+    ExtractorParams q = params;
+    if (params.background < 0) {  // auto background from the whole window, as ExtractLine does
+      float samples[15];
+      for (int i = 0; i < 15; ++i)
+        samples[i] = image.at<float>(first_row + (last_row - first_row) * i / 14, u);
+      std::nth_element(samples, samples + 7, samples + 15);
+      q.background = samples[7];
+    }
+    const int a = std::max(first_row, arg[u] - reach), b = std::min(last_row, arg[u] + reach);
+    for (int r = a; r <= b; ++r) buf[r - a] = image.at<float>(r, u);
+    StripeSample smp = ExtractLine(buf.data(), b - a + 1, 0, b - a, q);
+    smp.v += a;
+    profile[u] = smp;
+  }
+  if (params.method == ExtractorMethod::kSteger)
+    StegerRefine2D(image, params.steger_sigma_px, &profile);
   return profile;
 }
 

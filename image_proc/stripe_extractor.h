@@ -24,27 +24,49 @@ struct StripeSample {
 /// One StripeSample per sensor column.
 using StripeProfile = std::vector<StripeSample>;
 
-/// The extraction methods.
+/// The extraction methods, with the papers they follow.
 enum class ExtractorMethod {
-  kCentreOfGravity,  ///< Thresholded centre of gravity in a window around the peak.
-  kGaussian3,        ///< Three-point Gaussian (log-parabola) fit at the peak.
-  kOGorman,          ///< Midpoint of the two subpixel edges (O'Gorman-style, area sampling).
+  /// The brightest pixel, no subpixel step: the baseline.
+  kPeak,
+  /// Thresholded centre of gravity in a window around the peak (e.g. Fisher & Naidu, "A
+  /// comparison of algorithms for subpixel peak detection", 1996).
+  kCentreOfGravity,
+  /// Vertex of the parabola through the peak sample and its two neighbours (Fisher & Naidu 1996).
+  kParabola,
+  /// Three-point Gaussian: the parabola through the logarithms of the three samples, exact for a
+  /// Gaussian profile (Fisher & Naidu 1996; Naidu & Fisher, BMVC 1991).
+  kGaussian3,
+  /// Zero crossing of the fourth-order FIR derivative g(i) = x(i-2) + x(i-1) - x(i+1) - x(i+2)
+  /// (Blais & Rioux, "Real-time numerical peak detector", Signal Processing 11, 1986).
+  kBlaisRioux,
+  /// Steger's curvilinear detector: the Hessian of the Gaussian-smoothed image gives the line's
+  /// normal n (eigenvector of the largest |eigenvalue|) and the offset t = -(g . n) / (n' H n)
+  /// along it (Steger, "An unbiased detector of curvilinear structures", IEEE TPAMI 20(2), 1998).
+  kSteger,
+  /// Midpoint of the two subpixel edges (O'Gorman-style, area sampling; O'Gorman, IEEE TPAMI
+  /// 18(7), 1996).
+  kOGorman,
 };
+
+/// Every method, in the order above.
+const std::vector<ExtractorMethod>& AllMethods();
 
 /// Parameters shared by the extractors. Defaults suit the default probe's noise-free renders.
 struct ExtractorParams {
   ExtractorMethod method{ExtractorMethod::kGaussian3};  ///< Which algorithm.
-  double min_peak{0.02};      ///< A column whose peak is below this (full scale 1) has no stripe.
-  double background{0.0};     ///< Dark level subtracted before fitting (full scale 1).
+  double min_peak{0.02};   ///< A column whose peak is below this (full scale 1) has no stripe.
+  double background{0.0};  ///< Dark level subtracted before fitting (1 = full scale); "auto" (-1):
+                           ///< the median of 15 samples spread over the window, per sensor column.
   int window_px{8};           ///< Half-width, in rows, of the window around the peak.
   double cog_threshold{0.1};  ///< Centre of gravity: fraction of the peak subtracted as threshold.
   double edge_level{0.5};     ///< O'Gorman: edge level as a fraction of the peak (0.5 = FWHM).
   /// A stripe cut off by an occlusion or shadow edge right next to its peak is refused: both
   /// neighbours of the peak pixel must reach this fraction of the peak (above background).
   double min_flank_ratio{0.05};
+  double steger_sigma_px{1.2};  ///< Steger: sigma of the Gaussian derivative kernels, px.
 };
 
-/// The method's YAML/CLI name: "cog", "gaussian" or "ogorman".
+/// The method's YAML/CLI name: peak, cog, parabola, gaussian, blais_rioux, steger, ogorman.
 std::string MethodName(ExtractorMethod method);
 /// Parses a method name; throws Error(source, ...) listing the valid names.
 ExtractorMethod ParseMethod(const std::string& name, const std::string& source);
@@ -55,6 +77,7 @@ ExtractorParams LoadExtractorParams(const YamlNode& node);
 StripeSample ExtractLine(const float* line, int n, int first, int last, const ExtractorParams& p);
 
 /// Finds the stripe in every column of `image` (CV_32FC1) within rows [first_row, last_row].
+/// Steger uses the 2D neighbourhood of each column's peak; the others work column by column.
 StripeProfile ExtractStripe(const cv::Mat& image,
                             const ExtractorParams& params,
                             int first_row = 0,

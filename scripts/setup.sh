@@ -8,7 +8,7 @@ BUILD_DIR=${1:-build}
 PACKAGES=(
   build-essential cmake pkg-config
   povray                                  # the renderer, run as a separate process
-  libeigen3-dev libyaml-cpp-dev libcli11-dev libembree-dev
+  libeigen3-dev libyaml-cpp-dev libcli11-dev libembree-dev libopenimageio-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -69,7 +69,17 @@ INSTANTIATE_TEST_SUITE_P(
         Case{ExtractorMethod::kOGorman, true, 1.0, 0.03},
         Case{ExtractorMethod::kOGorman, false, 1.5, 0.015},
         Case{ExtractorMethod::kOGorman, true, 1.5, 0.015},
-        Case{ExtractorMethod::kOGorman, true, 2.5, 0.005}),
+        Case{ExtractorMethod::kOGorman, true, 2.5, 0.005},
+        // No subpixel step at all.
+        Case{ExtractorMethod::kPeak, true, 1.5, 0.5 + 1e-9},
+        // A parabola is the wrong model for a Gaussian: a phase-dependent bias.
+        Case{ExtractorMethod::kParabola, true, 1.5, 0.025},
+        Case{ExtractorMethod::kParabola, true, 2.5, 0.01},
+        Case{ExtractorMethod::kBlaisRioux, true, 1.5, 0.015},
+        Case{ExtractorMethod::kBlaisRioux, true, 2.5, 0.008},
+        // Steger's offset comes from a Taylor expansion at the peak pixel.
+        Case{ExtractorMethod::kSteger, true, 1.5, 0.04},
+        Case{ExtractorMethod::kSteger, true, 2.5, 0.02}),
     [](const ::testing::TestParamInfo<Case>& info) {
       const Case& c = info.param;
       return MethodName(c.method) + (c.area ? "_area_" : "_point_") + "sigma" +
@@ -95,7 +105,7 @@ TEST(StripeExtractorTest, NoisyStripeStaysClose) {
       sum_sq += (s.v - centre) * (s.v - centre);
       ++n;
     }
-    EXPECT_LT(std::sqrt(sum_sq / n), 0.05) << MethodName(m);
+    EXPECT_LT(std::sqrt(sum_sq / n), m == ExtractorMethod::kPeak ? 0.35 : 0.05) << MethodName(m);
   }
 }
 
@@ -109,6 +119,52 @@ TEST(StripeExtractorTest, NoStripeIsInvalid) {
     EXPECT_FALSE(ExtractLine(dark.data(), 64, 0, 63, p).valid);
     EXPECT_FALSE(ExtractLine(dim.data(), 64, 0, 63, p).valid);  // below min_peak
   }
+}
+
+TEST(StripeExtractorTest, SkewedStripeEveryMethod) {
+  // A straight Gaussian stripe (sigma 1.5 px) at an angle to the pixel grid; the true row at column
+  // u is known exactly.
+  struct Bound {
+    ExtractorMethod m;
+    double rms;
+  };
+  const std::vector<Bound> bounds = {{ExtractorMethod::kPeak, 0.35},
+                                     {ExtractorMethod::kCentreOfGravity, 0.02},
+                                     {ExtractorMethod::kParabola, 0.025},
+                                     {ExtractorMethod::kGaussian3, 1e-4},
+                                     {ExtractorMethod::kBlaisRioux, 0.015},
+                                     {ExtractorMethod::kSteger, 0.015},
+                                     {ExtractorMethod::kOGorman, 0.012}};
+  for (double deg : {0.0, 10.0, 30.0, 45.0}) {
+    const double th = deg * M_PI / 180, s = 1.5;
+    cv::Mat img(120, 80, CV_32FC1);
+    auto truth = [&](double u) { return 60.3 + std::tan(th) * (u - 40); };
+    for (int v = 0; v < 120; ++v)
+      for (int u = 0; u < 80; ++u) {
+        const double d = (v - truth(u)) * std::cos(th);
+        img.at<float>(v, u) = static_cast<float>(0.8 * std::exp(-d * d / (2 * s * s)));
+      }
+    for (const auto& b : bounds) {
+      ExtractorParams p;
+      p.method = b.m;
+      p.window_px = 12;
+      const StripeProfile prof = ExtractStripe(img, p);
+      double ss = 0;
+      int n = 0;
+      for (int u = 10; u < 70; ++u) {
+        if (!prof[u].valid) continue;
+        ss += std::pow(prof[u].v - truth(u), 2);
+        ++n;
+      }
+      EXPECT_GE(n, 55) << MethodName(b.m) << " at " << deg << " deg";
+      EXPECT_LT(std::sqrt(ss / n), b.rms) << MethodName(b.m) << " at " << deg << " deg";
+    }
+  }
+}
+
+TEST(StripeExtractorTest, EveryMethodHasAName) {
+  EXPECT_EQ(AllMethods().size(), 7u);
+  for (auto m : AllMethods()) EXPECT_EQ(ParseMethod(MethodName(m), "test"), m);
 }
 
 TEST(StripeExtractorTest, WindowLimitsTheSearch) {
@@ -149,6 +205,26 @@ TEST(StripeExtractorTest, ParamsFromYaml) {
 TEST(StripeExtractorTest, SixteenBitImagesScaleToFullScale) {
   cv::Mat m(2, 2, CV_16UC1, cv::Scalar(65535));
   EXPECT_FLOAT_EQ(ToFloatImage(m).at<float>(0, 0), 1.0f);
+}
+
+}  // namespace
+}  // namespace povscan::image_proc
+
+namespace povscan::image_proc {
+namespace {
+
+TEST(StripeExtractorBackgroundTest, AutoBackgroundRemovesADarkLevel) {
+  std::vector<float> line(64);
+  for (int k = 0; k < 64; ++k) line[k] = 0.1f + 0.7f * std::exp(-(k - 30.3) * (k - 30.3) / 4.5);
+  ExtractorParams fixed, autob;
+  fixed.method = autob.method = ExtractorMethod::kCentreOfGravity;
+  fixed.background = 0.1;
+  autob.background = -1;
+  const auto a = ExtractLine(line.data(), 64, 0, 63, fixed),
+             b = ExtractLine(line.data(), 64, 0, 63, autob);
+  ASSERT_TRUE(a.valid && b.valid);
+  EXPECT_NEAR(b.v, a.v, 1e-6);
+  EXPECT_EQ(LoadExtractorParams(LoadYamlString("background: auto")).background, -1);
 }
 
 }  // namespace
