@@ -12,6 +12,7 @@
 #include "pipeline/scan_job.h"
 #include "pipeline/sync_run.h"
 #include "pipeline/sync_study.h"
+#include "pipeline/validate_job.h"
 #include "sync/latching_server.h"
 
 namespace {
@@ -110,6 +111,12 @@ int main(int argc, char** argv) {
   study->add_option("-o,--out", dir, "Output folder")->required();
   study->add_flag("-q,--quiet", quiet, "No progress lines");
 
+  auto* validate =
+      app.add_subcommand("validate", "Compare stripe extractors with the exact truth over a sweep");
+  validate->add_option("CONFIG", config, "Validation file (YAML, a 'validate:' block)")->required();
+  validate->add_option("-o,--out", dir, "Output folder")->required();
+  validate->add_flag("-q,--quiet", quiet, "No progress lines");
+
   std::string probe_file;
   auto* info = app.add_subcommand("probe-info", "Print a probe's field of view and resolution");
   info->add_option("PROBE", probe_file, "Probe file (YAML)")->required();
@@ -171,6 +178,15 @@ int main(int argc, char** argv) {
       std::ifstream md(std::filesystem::path(dir) / "sync_study.md");
       std::cout << md.rdbuf() << "wrote " << dir << "/sync_study.{csv,md,png}\n";
       return rows.empty() ? 2 : 0;
+    }
+    if (validate->parsed()) {
+      const auto rows = pipeline::RunValidation(config, dir, !quiet);
+      std::ifstream md(std::filesystem::path(dir) / "validation.md");
+      std::string line;
+      for (int i = 0; i < 12 && std::getline(md, line); ++i) std::cout << line << "\n";
+      std::cout << "wrote " << dir << "/validation.{csv,md} and plots (" << rows.size()
+                << " rows)\n";
+      return 0;
     }
     if (info->parsed()) {
       PrintProbeInfo(LoadProbe(LoadYamlFile(probe_file)));

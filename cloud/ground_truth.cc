@@ -92,7 +92,7 @@ std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
   const double tan_fan = std::tan(DegToRad(probe.laser.fan_half_angle_deg));
   const double cos_grazing = std::cos(DegToRad(grazing_deg));
   last_row = last_row < 0 ? cam.height - 1 : last_row;
-  constexpr double kEps = 1e-6;  // mm: offsets for shared-face and visibility tests
+  constexpr double kFaceOffset = 1e-3;  // mm: probe points either side of a face
   std::vector<std::vector<TruthCrossing>> out(cam.width);
   for (int u = 0; u < cam.width; ++u) {
     // L_u in the probe frame: two laser-plane points seen by column u.
@@ -114,7 +114,7 @@ std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
       const Vector3d& p = hit->p_W;
       // A face shared inside the union has solid on both sides.
       const bool boundary =
-          truth.Inside(p + kEps * 10 * hit->n_W) != truth.Inside(p - kEps * 10 * hit->n_W);
+          truth.Inside(p + kFaceOffset * hit->n_W) != truth.Inside(p - kFaceOffset * hit->n_W);
       if (!boundary) continue;
       const Vector3d p_C = X_WC.inverse() * p;
       if (p_C.z() <= 0) continue;

@@ -213,13 +213,17 @@ std::optional<RayHit> RayCaster::Cast(const Vector3d& o,
   if (impl_->has_meshes) {
     // Embree works in float: query a slightly wider interval, then refine in double.
     const double slack = 1e-4 * (1 + std::abs(t_min));
-    const RTCRayHit rh = EmbreeIntersect(
-        impl_->scene,
-        o,
-        d,
-        float(std::max(0.0, t_min - slack)),
-        std::isfinite(best.t) ? float(best.t + slack) : std::numeric_limits<float>::infinity());
-    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
+    float t_near = float(std::max(0.0, t_min - slack));
+    // The float query may return a triangle the double refinement puts at or before t_min; then
+    // look again just past it.
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      const RTCRayHit rh = EmbreeIntersect(
+          impl_->scene,
+          o,
+          d,
+          t_near,
+          std::isfinite(best.t) ? float(best.t + slack) : std::numeric_limits<float>::infinity());
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
       const int part = impl_->geom_to_part[rh.hit.geomID];
       const MeshSolid& mesh = std::get<MeshSolid>(parts[part]);
       const Eigen::Vector3i tri = mesh.triangles[rh.hit.primID];
@@ -230,7 +234,10 @@ std::optional<RayHit> RayCaster::Cast(const Vector3d& o,
         best.t = t;
         best.n = n.dot(d) > 0 ? Vector3d(-n) : n;  // face the ray
         best_part = part;
+        break;
       }
+      if (t > t_min) break;  // refined beyond an analytic hit already found
+      t_near = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity());
     }
   }
   if (best_part < 0 || !std::isfinite(best.t)) return std::nullopt;

@@ -250,14 +250,9 @@ void StegerRefine2D(const cv::Mat& img, double sigma, StripeProfile* profile) {
     g1[i + r] = i / (sigma * sigma) * g;  // G'(-i): the kernel is correlated with the image
     g2[i + r] = (i * i / (sigma * sigma) - 1) / (sigma * sigma) * g;
   }
-  for (int u = 0; u < img.cols; ++u) {
-    StripeSample& s = (*profile)[u];
-    if (!s.valid) continue;
-    const int k = static_cast<int>(std::lround(s.v));
-    if (u - r < 0 || u + r >= img.cols || k - r < 0 || k + r >= img.rows) {
-      s.valid = false;
-      continue;
-    }
+  // The centre estimate at pixel (u, k): false if H there is not a bright line's.
+  auto at = [&](int u, int k, double* t_n, double* nx_out, double* ny_out) {
+    if (u - r < 0 || u + r >= img.cols || k - r < 0 || k + r >= img.rows) return false;
     double rx = 0, ry = 0, rxx = 0, rxy = 0, ryy = 0;
     for (int i = -r; i <= r; ++i) {  // rows (y)
       const float* row = img.ptr<float>(k + i);
@@ -275,18 +270,37 @@ void StegerRefine2D(const cv::Mat& img, double sigma, StripeProfile* profile) {
     const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
     const double l1 = 0.5 * tr + disc, l2 = 0.5 * tr - disc;
     const double lambda = std::abs(l1) > std::abs(l2) ? l1 : l2;
-    if (lambda >= 0) {  // not a bright line
-      s.valid = false;
-      continue;
-    }
+    if (lambda >= 0) return false;  // not a bright line
     double nx = rxy, ny = lambda - rxx;
-    if (std::abs(nx) + std::abs(ny) < 1e-12)
-      nx = (std::abs(rxx) > std::abs(ryy)) ? 1 : 0, ny = 1 - nx;
+    if (std::abs(nx) + std::abs(ny) < 1e-12) nx = 0, ny = 1;
     const double norm = std::hypot(nx, ny);
     nx /= norm;
     ny /= norm;
-    const double t = -(rx * nx + ry * ny) / (rxx * nx * nx + 2 * rxy * nx * ny + ryy * ny * ny);
-    if (std::abs(t * nx) > 0.5 || std::abs(t * ny) > 0.5 || std::abs(nx) > 0.99) {
+    if (std::abs(nx) > 0.99) return false;  // a line along the column: no single row
+    *t_n = -(rx * nx + ry * ny) / (rxx * nx * nx + 2 * rxy * nx * ny + ryy * ny * ny);
+    *nx_out = nx;
+    *ny_out = ny;
+    return true;
+  };
+  for (int u = 0; u < img.cols; ++u) {
+    StripeSample& s = (*profile)[u];
+    if (!s.valid) continue;
+    // Steger accepts the pixel whose own centre estimate falls inside it: try the peak pixel,
+    // then the neighbour the estimate points to.
+    int k = static_cast<int>(std::lround(s.v));
+    double t = 0, nx = 0, ny = 1;
+    bool ok = at(u, k, &t, &nx, &ny);
+    if (ok && (std::abs(t * nx) > 0.5 || std::abs(t * ny) > 0.5)) {
+      const int k2 = k + (t * ny > 0 ? 1 : -1);
+      double t2 = 0, nx2 = 0, ny2 = 1;
+      if (at(u, k2, &t2, &nx2, &ny2) && std::abs(t2 * ny2) <= std::abs(t * ny)) {
+        k = k2, t = t2, nx = nx2, ny = ny2;
+      }
+      // Near a pixel boundary both neighbours' second-order estimates can overshoot it slightly:
+      // accept the better one within 0.6 px.
+      ok = std::abs(t * nx) <= 0.6 && std::abs(t * ny) <= 0.6;
+    }
+    if (!ok) {
       s.valid = false;
       continue;
     }

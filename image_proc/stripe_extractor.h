@@ -57,7 +57,7 @@ struct ExtractorParams {
   double min_peak{0.02};   ///< A column whose peak is below this (full scale 1) has no stripe.
   double background{0.0};  ///< Dark level subtracted before fitting (1 = full scale); "auto" (-1):
                            ///< the median of 15 samples spread over the window, per sensor column.
-  int window_px{8};           ///< Half-width, in rows, of the window around the peak.
+  int window_px{8};        ///< Half-width, in rows, of the window around the peak.
   double cog_threshold{0.1};  ///< Centre of gravity: fraction of the peak subtracted as threshold.
   double edge_level{0.5};     ///< O'Gorman: edge level as a fraction of the peak (0.5 = FWHM).
   /// A stripe cut off by an occlusion or shadow edge right next to its peak is refused: both

@@ -48,3 +48,4 @@ set_tests_properties(fuzz_corpus_replay PROPERTIES LABELS sync)
 # The povscan program end to end: exit codes, messages, latch-server + controller-sim.
 add_test(NAME cli_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_end_to_end PROPERTIES LABELS apps)
+povscan_test(pipeline validate_job povscan::pipeline)
