@@ -364,6 +364,16 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   s.extractor = image_proc::MethodName(ep.method);
   s.points_per_camera.assign(n_cam, 0);
 
+  const image_proc::SensorParams ideal;
+  const bool noisy =
+      c.sensor.psf_sigma_px != ideal.psf_sigma_px || c.sensor.ambient != ideal.ambient ||
+      c.sensor.full_well_e != ideal.full_well_e ||
+      c.sensor.dark_offset_dn != ideal.dark_offset_dn ||
+      c.sensor.speckle_contrast != ideal.speckle_contrast || c.sensor.bit_depth != ideal.bit_depth;
+  if (noisy) {
+    fs::create_directories(dir / "sensor");
+    if (!c.extractor.background) ep.background = -1;  // a dark level and ambient light: estimate it
+  }
   std::vector<cloud::PointCloud> per_image(s.images);
   std::vector<cloud::StripeComparison> comparisons(s.images);
   std::atomic<int> next{0}, done{0};
@@ -378,7 +388,14 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
         const cv::Mat raw = cv::imread(img.string(), cv::IMREAD_UNCHANGED);
         POVSCAN_THROW_UNLESS(
             !raw.empty(), img.string(), "missing or unreadable image; rerun render");
-        const cv::Mat f = image_proc::ToFloatImage(raw);
+        cv::Mat f = image_proc::ToFloatImage(raw);
+        if (noisy) {
+          // The sensor model, seeded per image; the digital image is kept with its bit depth.
+          const cv::Mat dn = image_proc::ApplySensor(f, c.sensor, static_cast<uint64_t>(i) + 1);
+          image_proc::WriteDigitalImage(
+              dn, c.sensor.bit_depth, dir / "sensor" / (FrameName(frame, cam) + ".tif"));
+          f = image_proc::NormalizeDigital(dn, c.sensor.bit_depth);
+        }
         const auto& rows = man.rows[cam];
         const auto profile = image_proc::ExtractStripe(f, ep, rows[0], rows[1]);
         if (usable[frame])
@@ -439,6 +456,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   for (size_t n : s.points_per_camera) per_cam.Push(n);
   report.Set("points_per_camera", per_cam);
   report.Set("extractor", s.extractor);
+  report.Set("sensor", noisy ? "model (see sensor/*.tif)" : "ideal");
   report.Set("poses", s.poses);
   if (latched) {
     Json sy = Json::Object();

@@ -24,6 +24,7 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
   c.scan = robot::LoadScanParams(m.Need("scan"));
   if (auto r = m.Maybe("render")) c.render = scene_gen::LoadRenderParams(*r);
   if (auto e = m.Maybe("extractor")) c.extractor = image_proc::LoadExtractorParams(*e);
+  if (auto s = m.Maybe("sensor")) c.sensor = image_proc::LoadSensorParams(*s);
   if (auto s = m.Maybe("sync")) {
     YamlMap sm(*s);
     if (auto n = sm.Maybe("controller")) c.controller = sync::LoadControllerParams(*n);

@@ -5,6 +5,7 @@
 
 #include "core/probe.h"
 #include "core/scene.h"
+#include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "robot/scan_path.h"
 #include "scene_gen/povray_runner.h"
@@ -21,6 +22,7 @@ struct SceneConfig {
   robot::ScanParams scan;                   ///< `scan:`
   scene_gen::RenderParams render;           ///< `render:` (optional)
   image_proc::ExtractorParams extractor;    ///< `extractor:` (optional)
+  image_proc::SensorParams sensor;          ///< `sensor:` (optional; default: ideal, no noise)
   sync::ControllerParams controller;        ///< `sync.controller:` (optional; for --sync tcp)
   sync::InterpolationParams interpolation;  ///< `sync.interpolation:` (optional)
 };

@@ -9,6 +9,7 @@
 
 #include "cloud/ply_io.h"
 #include "core/error.h"
+#include "image_proc/sensor_model.h"
 #include "tests/test_utilities/eigen_matchers.h"
 
 namespace povscan::pipeline {
@@ -158,6 +159,38 @@ TEST(ScanJobErrors, ReconstructWithoutRenderSaysWhatToDo) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("povscan render"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace povscan::pipeline
+
+namespace povscan::pipeline {
+namespace {
+
+TEST(ScanJobSensorTest, SensorModelImagesAreKeptAndNoiseCostsAccuracy) {
+  const auto dir = test::TempDir("sensor");
+  std::ifstream in(kConfig);
+  std::string y((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  y.replace(y.find("small_probe.yaml"), 16, (kConfig.parent_path() / "small_probe.yaml").string());
+  std::ofstream(dir / "ideal.yaml") << y;
+  std::ofstream(dir / "noisy.yaml") << y << "sensor: { preset: industrial_cmos }\n";
+  ScanOptions opt;
+  opt.progress = false;
+  RenderScan(LoadSceneConfig(dir / "ideal.yaml"), dir / "ideal", opt);
+  RenderScan(LoadSceneConfig(dir / "noisy.yaml"), dir / "noisy", opt);
+  const auto ideal = ReconstructScan(dir / "ideal", opt);
+  const auto noisy = ReconstructScan(dir / "noisy", opt);
+  EXPECT_FALSE(fs::exists(dir / "ideal/sensor"));
+  int bits = 0;
+  const cv::Mat dn = image_proc::ReadDigitalImage(dir / "noisy/sensor/f000000_cam0.tif", &bits);
+  EXPECT_EQ(bits, 10);
+  double max_dn = 0;
+  cv::minMaxLoc(dn, nullptr, &max_dn);
+  EXPECT_LE(max_dn, 1023);
+  EXPECT_GT(max_dn, 100);
+  EXPECT_GT(noisy.points, ideal.points * 9 / 10);
+  EXPECT_GT(noisy.stripe.RmsPx(), ideal.stripe.RmsPx());  // noise costs accuracy
+  EXPECT_LT(noisy.stripe.RmsPx(), 0.3);
 }
 
 }  // namespace
