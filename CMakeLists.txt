@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wmaybe-uninitialized warnings inside std::variant's copy of the workpiece's
+# solids wherever a scene is copied (GCC bugs 80635 / 105562); every member has an initialiser.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 
 option(POVSCAN_BUILD_TESTS "Build the unit tests" ON)
 option(POVSCAN_BUILD_BENCH "Build the benchmarks" ON)

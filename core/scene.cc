@@ -32,6 +32,28 @@ Eigen::AlignedBox3d Workpiece::Bounds() const {
   return b;
 }
 
+MeshSolid MakeBoxMesh(const Eigen::Vector3d& origin, const Eigen::Matrix3d& edges) {
+  MeshSolid m;
+  for (int k = 0; k < 8; ++k)
+    m.vertices.push_back(origin + (k & 1 ? 1.0 : 0.0) * edges.col(0) +
+                         (k & 2 ? 1.0 : 0.0) * edges.col(1) + (k & 4 ? 1.0 : 0.0) * edges.col(2));
+  const int f[12][3] = {{0, 2, 1},
+                        {1, 2, 3},
+                        {4, 5, 6},
+                        {5, 7, 6},
+                        {0, 1, 4},
+                        {1, 5, 4},
+                        {2, 6, 3},
+                        {3, 6, 7},
+                        {0, 4, 2},
+                        {2, 4, 6},
+                        {1, 3, 5},
+                        {3, 7, 5}};
+  for (const auto& t : f) m.triangles.emplace_back(t[0], t[1], t[2]);
+  m.source = "box mesh";
+  return m;
+}
+
 RigidTransform ReadPose(const YamlNode& node) {
   YamlMap m(node);
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), ypr = Eigen::Vector3d::Zero();

@@ -47,6 +47,10 @@ struct Workpiece {
   Eigen::AlignedBox3d Bounds() const;
 };
 
+/// A closed triangle mesh of the parallelepiped with one corner at `origin` and edge vectors the
+/// columns of `edges` (outward-facing triangles when the edges are right-handed).
+MeshSolid MakeBoxMesh(const Eigen::Vector3d& origin, const Eigen::Matrix3d& edges);
+
 /// Reads `{ xyz: [x, y, z], ypr: [yaw, pitch, roll] }` (mm, degrees, Z-Y-Z); both keys optional.
 RigidTransform ReadPose(const YamlNode& node);
 

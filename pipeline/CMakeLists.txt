@@ -5,9 +5,3 @@ target_link_libraries(povscan_pipeline
   PUBLIC povscan::core povscan::image_proc povscan::scene_gen povscan::cloud povscan::robot povscan::sync
   PRIVATE povscan::opencv Threads::Threads)
 add_library(povscan::pipeline ALIAS povscan_pipeline)
-# GCC 12 reports a false -Wmaybe-uninitialized inside std::variant's copy of the workpiece's solids
-# (GCC bugs 80635 / 105562) in the jobs that copy scene configurations; the members all have
-# initialisers.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(povscan_pipeline PRIVATE -Wno-maybe-uninitialized)
-endif()

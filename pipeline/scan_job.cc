@@ -16,6 +16,7 @@
 
 #include "cloud/ply_io.h"
 #include "cloud/triangulation.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
 #include "pipeline/json.h"
@@ -272,32 +273,15 @@ Manifest ReadManifest(const fs::path& dir) {
 }
 
 std::vector<RigidTransform> ReadFrames(const fs::path& file) {
-  std::ifstream in(file);
-  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read frames file");
-  std::string line;
-  std::getline(in, line);
   std::vector<RigidTransform> poses;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    std::istringstream ls(line);
-    std::vector<double> v;
-    for (std::string cell; std::getline(ls, cell, ',');) {
-      try {
-        v.push_back(std::stod(cell));
-      } catch (const std::exception&) {
-        throw Error(Str(file.string(), ":", line_no), Str("not a number: '", cell, "'"));
-      }
-    }
-    POVSCAN_THROW_UNLESS(
-        v.size() == 9, Str(file.string(), ":", line_no), "expected 9 columns, got ", v.size());
-    POVSCAN_THROW_UNLESS(static_cast<size_t>(v[0]) == poses.size(),
-                         Str(file.string(), ":", line_no),
+  for (const CsvRow& r : ReadCsv(file, "index,time_s,", 9)) {
+    POVSCAN_THROW_UNLESS(static_cast<size_t>(r.Number(0)) == poses.size(),
+                         r.where,
                          "frame index ",
-                         v[0],
+                         r.cells[0],
                          " out of order");
-    poses.push_back(ToTransform({v[3], v[4], v[5], v[6], v[7], v[8]}));
+    poses.push_back(ToTransform(
+        {r.Number(3), r.Number(4), r.Number(5), r.Number(6), r.Number(7), r.Number(8)}));
   }
   return poses;
 }
@@ -305,32 +289,12 @@ std::vector<RigidTransform> ReadFrames(const fs::path& file) {
 void ReadLatchedFrames(const fs::path& file,
                        std::vector<RigidTransform>* poses,
                        std::vector<bool>* usable) {
-  std::ifstream in(file);
-  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read latched frame poses");
-  std::string line;
-  std::getline(in, line);
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::istringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
-    const std::string where = Str(file.string(), ":", line_no);
-    POVSCAN_THROW_UNLESS(cells.size() == 10, where, "expected 10 columns, got ", cells.size());
-    try {
-      const size_t i = std::stoul(cells[0]);
-      POVSCAN_THROW_UNLESS(i < poses->size(), where, "frame ", i, " is not in frames.csv");
-      (*usable)[i] = cells[2] == "1";
-      (*poses)[i] = ToTransform({std::stod(cells[4]),
-                                 std::stod(cells[5]),
-                                 std::stod(cells[6]),
-                                 std::stod(cells[7]),
-                                 std::stod(cells[8]),
-                                 std::stod(cells[9])});
-    } catch (const std::invalid_argument&) {
-      throw Error(where, Str("not a number in '", line, "'"));
-    }
+  for (const CsvRow& r : ReadCsv(file, "index,time_s,ok,", 10)) {
+    const size_t i = static_cast<size_t>(r.Number(0));
+    POVSCAN_THROW_UNLESS(i < poses->size(), r.where, "frame ", i, " is not in frames.csv");
+    (*usable)[i] = r.cells[2] == "1";
+    (*poses)[i] =
+        ToTransform({r.Number(4), r.Number(5), r.Number(6), r.Number(7), r.Number(8), r.Number(9)});
   }
 }
 

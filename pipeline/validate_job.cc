@@ -183,23 +183,9 @@ Workpiece MakeTarget(const Spec& s, const ValidateCondition& c, double tilt) {
   const Vector3d a = n.unitOrthogonal(), b = n.cross(a);
   // A closed slab 300 x 300 x 20 mm whose front face is the target plane (closed, so that the
   // ground truth can tell its surface from its inside).
-  MeshSolid m;
-  for (int k = 0; k < 8; ++k)
-    m.vertices.push_back(o + 150 * ((k & 1 ? 1 : -1) * a + (k & 2 ? 1 : -1) * b) -
-                         (k & 4 ? 20.0 : 0.0) * n);
-  const int f[12][3] = {{0, 2, 1},
-                        {1, 2, 3},
-                        {4, 5, 6},
-                        {5, 7, 6},
-                        {0, 1, 4},
-                        {1, 5, 4},
-                        {2, 6, 3},
-                        {3, 6, 7},
-                        {0, 4, 2},
-                        {2, 4, 6},
-                        {1, 3, 5},
-                        {3, 7, 5}};
-  for (const auto& t : f) m.triangles.emplace_back(t[0], t[1], t[2]);
+  Eigen::Matrix3d edges;  // (b, a, -n) is right-handed since a x b = n
+  edges << 300 * b, 300 * a, -20 * n;
+  MeshSolid m = MakeBoxMesh(o - 0.5 * (edges.col(0) + edges.col(1)), edges);
   m.source = "validation plane";
   w.parts.push_back(m);
   return w;

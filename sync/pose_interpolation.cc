@@ -4,39 +4,19 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/csv.h"
 #include "core/error.h"
 
 namespace povscan::sync {
 
 std::vector<LatchedSample> ReadLatchCsv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read latched locations");
-  std::string line;
-  std::getline(in, line);
-  POVSCAN_THROW_UNLESS(line.rfind("index,timestamp_s,", 0) == 0,
-                       Str(file.string(), ":1"),
-                       "not a latching-server CSV (header '",
-                       line,
-                       "')");
   std::vector<LatchedSample> out;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    std::istringstream ls(line);
-    std::vector<double> v;
-    for (std::string cell; std::getline(ls, cell, ',');) {
-      try {
-        v.push_back(std::stod(cell));
-      } catch (const std::exception&) {
-        throw Error(Str(file.string(), ":", line_no), Str("not a number: '", cell, "'"));
-      }
-    }
-    POVSCAN_THROW_UNLESS(
-        v.size() == 8, Str(file.string(), ":", line_no), "expected 8 columns, got ", v.size());
+  for (const CsvRow& r : ReadCsv(file, "index,timestamp_s,", 8))
     out.push_back(
-        {static_cast<uint64_t>(v[0]), v[1], ToTransform({v[2], v[3], v[4], v[5], v[6], v[7]})});
-  }
+        {static_cast<uint64_t>(r.Number(0)),
+         r.Number(1),
+         ToTransform(
+             {r.Number(2), r.Number(3), r.Number(4), r.Number(5), r.Number(6), r.Number(7)})});
   return out;
 }
 

@@ -108,22 +108,8 @@ TEST(RayCasterInsideTest, PrimitivesAndClosedMesh) {
   w.parts.push_back(BoxSolid{{0, 0, 0}, {10, 10, 10}});
   w.parts.push_back(SphereSolid{{30, 0, 0}, 5});
   w.parts.push_back(CylinderSolid{{60, 0, 0}, {60, 0, 20}, 4});
-  MeshSolid cube;  // a closed cube of side 10 at x in [90, 100]
-  for (int i = 0; i < 8; ++i)
-    cube.vertices.emplace_back(i & 1 ? 100 : 90, i & 2 ? 10 : 0, i & 4 ? 10 : 0);
-  const int f[12][3] = {{0, 2, 1},
-                        {1, 2, 3},
-                        {4, 5, 6},
-                        {5, 7, 6},
-                        {0, 1, 4},
-                        {1, 5, 4},
-                        {2, 6, 3},
-                        {3, 6, 7},
-                        {0, 4, 2},
-                        {2, 4, 6},
-                        {1, 3, 5},
-                        {3, 7, 5}};
-  for (const auto& t : f) cube.triangles.emplace_back(t[0], t[1], t[2]);
+  // A closed cube of side 10 at x in [90, 100].
+  const MeshSolid cube = MakeBoxMesh({90, 0, 0}, 10 * Eigen::Matrix3d::Identity());
   w.parts.push_back(cube);
   const RayCaster rc(w);
   EXPECT_TRUE(rc.Inside({5, 5, 5}));
