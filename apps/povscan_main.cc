@@ -2,6 +2,7 @@
 // place (with tests) that catches povscan::Error.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +14,7 @@
 #include "pipeline/sync_run.h"
 #include "pipeline/sync_study.h"
 #include "pipeline/validate_job.h"
+#include "robot/kinematics.h"
 #include "sync/latching_server.h"
 
 namespace {
@@ -117,6 +119,20 @@ int main(int argc, char** argv) {
   validate->add_option("-o,--out", dir, "Output folder")->required();
   validate->add_flag("-q,--quiet", quiet, "No progress lines");
 
+  std::string arm_model = "viper_s650";
+  std::vector<double> joints, location;
+  auto* robot = app.add_subcommand("robot", "Adept Viper kinematics");
+  robot->require_subcommand(1);
+  auto* fk =
+      robot->add_subcommand("fk", "Print the flange's V+ location for joint angles (degrees)");
+  fk->add_option("--model", arm_model, "viper_s650 | viper_s850");
+  fk->add_option("--joints", joints, "J1 J2 J3 J4 J5 J6 in degrees")->required()->expected(6);
+  auto* ik = robot->add_subcommand("ik", "Print every joint solution for a flange V+ location");
+  ik->add_option("--model", arm_model, "viper_s650 | viper_s850");
+  ik->add_option("--location", location, "X Y Z YAW PITCH ROLL (mm, degrees, Z-Y-Z)")
+      ->required()
+      ->expected(6);
+
   std::string probe_file;
   auto* info = app.add_subcommand("probe-info", "Print a probe's field of view and resolution");
   info->add_option("PROBE", probe_file, "Probe file (YAML)")->required();
@@ -178,6 +194,36 @@ int main(int argc, char** argv) {
       std::ifstream md(std::filesystem::path(dir) / "sync_study.md");
       std::cout << md.rdbuf() << "wrote " << dir << "/sync_study.{csv,md,png}\n";
       return rows.empty() ? 2 : 0;
+    }
+    if (fk->parsed()) {
+      const auto arm = robot::ArmByName(arm_model, "--model");
+      robot::Joints q;
+      for (int i = 0; i < 6; ++i) {
+        if (!std::isfinite(joints[i])) throw Error("--joints", Str("J", i + 1, " is not finite"));
+        q[i] = joints[i];
+      }
+      std::cout << FormatVPlus(ToVPlus(robot::ForwardKinematics(arm, q)), 4) << "\n";
+      return 0;
+    }
+    if (ik->parsed()) {
+      const auto arm = robot::ArmByName(arm_model, "--model");
+      for (double v : location)
+        if (!std::isfinite(v)) throw Error("--location", "values must be finite");
+      const auto sols = robot::InverseKinematics(
+          arm,
+          ToTransform(
+              {location[0], location[1], location[2], location[3], location[4], location[5]}));
+      if (sols.empty()) throw Error("--location", "out of reach of " + arm_model);
+      std::cout << std::fixed << std::setprecision(4);
+      for (const auto& sl : sols) {
+        for (double v : sl.q) std::cout << std::setw(10) << v << ' ';
+        std::cout << ' ' << sl.branch.Name()
+                  << (sl.within_limits ? "  within limits" : "  OUTSIDE limits")
+                  << (sl.singular.shoulder ? "  shoulder-singular" : "")
+                  << (sl.singular.elbow ? "  elbow-singular" : "")
+                  << (sl.singular.wrist ? "  wrist-singular" : "") << "\n";
+      }
+      return 0;
     }
     if (validate->parsed()) {
       const auto rows = pipeline::RunValidation(config, dir, !quiet);
