@@ -56,8 +56,9 @@ VPlusLocation ToVPlus(const RigidTransform& X) {
 
 std::string FormatVPlus(const VPlusLocation& l, int precision) {
   std::ostringstream os;
-  os << std::fixed << std::setprecision(precision) << l.x << ' ' << l.y << ' ' << l.z << ' '
-     << l.yaw << ' ' << l.pitch << ' ' << l.roll;
+  // + 0.0 turns a negative zero into zero, so that "-0.0000" never appears.
+  os << std::fixed << std::setprecision(precision) << l.x + 0.0 << ' ' << l.y + 0.0 << ' '
+     << l.z + 0.0 << ' ' << l.yaw + 0.0 << ' ' << l.pitch + 0.0 << ' ' << l.roll + 0.0;
   return os.str();
 }
 

@@ -9,6 +9,9 @@ workpiece:
     - box: { min: [-60, -40, 0], max: [60, 40, 10] }    # the base plate; its top is the floor
     - box: { min: [-20, -40, 10], max: [60, 40, 50] }   # the high side; a 40 mm wall at x = -20
 probe: probes/paper_probe.yaml
+robot:
+  model: viper_s650
+  pose: { xyz: [-420, 0, 0], ypr: [0, 0, 0] }
 scan:
   pattern: raster
   region: { min: [-30, -40], max: [60, 40] }

@@ -149,6 +149,14 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
                        " mm)");
   out.plan = PlanFor(c, truth, std::nullopt, opt.max_frames);
   POVSCAN_THROW_UNLESS(!out.plan.frames.empty(), c.file.string(), "the scan has no frames");
+  fs::create_directories(dir);
+  if (c.robot) {
+    // Checks before anything renders: every frame reachable, within limits, away from
+    // singularities.
+    out.arm = robot::PlanArm(*c.robot, c.probe.X_FP, out.plan);
+    robot::WriteJointCsv(*out.arm, dir / "joints.csv");
+    robot::WriteVPlusListing(*out.arm, out.plan, c.scan.speed_mm_s, dir / "scan.v2");
+  }
 
   fs::create_directories(dir / "scenes");
   fs::create_directories(dir / "images");
@@ -241,6 +249,11 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
              << "\n  fin: " << (run.session.stats.fin ? "true" : "false")
              << "\n  frames_flagged: " << flagged << "\n";
     out.sync_report = run.session.Report();
+  }
+  if (out.arm) {
+    manifest << "robot:\n  model: " << c.robot->arm.name << "\n  branch: " << out.arm->branch
+             << "\n  min_wrist_margin_deg: " << out.arm->min_wrist_margin_deg
+             << "\n  min_limit_margin_deg: " << out.arm->min_limit_margin_deg << "\n";
   }
   WriteText(dir / "scan.yaml", manifest.str());
   return out;
@@ -422,6 +435,14 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   report.Set("extractor", s.extractor);
   report.Set("sensor", noisy ? "model (see sensor/*.tif)" : "ideal");
   report.Set("poses", s.poses);
+  if (const YAML::Node r = man.raw["robot"]) {
+    Json rj = Json::Object();
+    rj.Set("model", r["model"].as<std::string>());
+    rj.Set("branch", r["branch"].as<std::string>());
+    rj.Set("min_wrist_margin_deg", r["min_wrist_margin_deg"].as<double>());
+    rj.Set("min_limit_margin_deg", r["min_limit_margin_deg"].as<double>());
+    report.Set("robot", rj);
+  }
   if (latched) {
     Json sy = Json::Object();
     const YAML::Node n = man.raw["sync"];

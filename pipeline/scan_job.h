@@ -62,7 +62,8 @@ struct RenderSummary {
   scene_gen::RenderStats stats;
   SensorWindow window;
   robot::ScanPlan plan;
-  std::string sync_report;  ///< The latching session's summary, with --sync tcp.
+  std::string sync_report;            ///< The latching session's summary, with --sync tcp.
+  std::optional<robot::ArmPlan> arm;  ///< The joint trajectory, when the scene places a robot.
 };
 
 /// Plans the scan of `config`, writes scenes and the manifest into `dir`, renders every image.

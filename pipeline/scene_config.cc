@@ -22,6 +22,7 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
     c.probe = LoadProbe(probe);
   }
   c.scan = robot::LoadScanParams(m.Need("scan"));
+  if (auto r = m.Maybe("robot")) c.robot = robot::LoadRobotPlacement(*r);
   if (auto r = m.Maybe("render")) c.render = scene_gen::LoadRenderParams(*r);
   if (auto e = m.Maybe("extractor")) c.extractor = image_proc::LoadExtractorParams(*e);
   if (auto s = m.Maybe("sensor")) c.sensor = image_proc::LoadSensorParams(*s);

@@ -2,11 +2,13 @@
 // A whole scene file: workpiece, probe, scan, and the optional render and extractor settings.
 
 #include <filesystem>
+#include <optional>
 
 #include "core/probe.h"
 #include "core/scene.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
+#include "robot/arm_plan.h"
 #include "robot/scan_path.h"
 #include "scene_gen/povray_runner.h"
 #include "sync/controller_sim.h"
@@ -16,15 +18,16 @@ namespace povscan::pipeline {
 
 /// Everything a scene file says.
 struct SceneConfig {
-  std::filesystem::path file;               ///< The YAML file (absolute).
-  Workpiece workpiece;                      ///< `workpiece:`
-  Probe probe;                              ///< `probe:` a path or the same keys inline.
-  robot::ScanParams scan;                   ///< `scan:`
-  scene_gen::RenderParams render;           ///< `render:` (optional)
-  image_proc::ExtractorParams extractor;    ///< `extractor:` (optional)
-  image_proc::SensorParams sensor;          ///< `sensor:` (optional; default: ideal, no noise)
-  sync::ControllerParams controller;        ///< `sync.controller:` (optional; for --sync tcp)
-  sync::InterpolationParams interpolation;  ///< `sync.interpolation:` (optional)
+  std::filesystem::path file;                  ///< The YAML file (absolute).
+  Workpiece workpiece;                         ///< `workpiece:`
+  Probe probe;                                 ///< `probe:` a path or the same keys inline.
+  robot::ScanParams scan;                      ///< `scan:`
+  std::optional<robot::RobotPlacement> robot;  ///< `robot:` (optional): the arm carrying the probe.
+  scene_gen::RenderParams render;              ///< `render:` (optional)
+  image_proc::ExtractorParams extractor;       ///< `extractor:` (optional)
+  image_proc::SensorParams sensor;             ///< `sensor:` (optional; default: ideal, no noise)
+  sync::ControllerParams controller;           ///< `sync.controller:` (optional; for --sync tcp)
+  sync::InterpolationParams interpolation;     ///< `sync.interpolation:` (optional)
 };
 
 /// Loads and checks a scene file. Relative paths resolve against the file's folder.

@@ -119,8 +119,14 @@ std::vector<std::string> PovrayArgs(const RenderJob& job,
   return a;
 }
 
+// povray gives up when its worker thread does not start in time, which happens on a loaded
+// machine; such a render is simply tried again.
+constexpr const char* kTransientFailure = "Timed out waiting for worker thread startup";
+constexpr int kMaxAttempts = 3;
+
 struct Running {
   size_t job;
+  int attempt{1};
   fs::path tmp_image;
   fs::path log;
   std::chrono::steady_clock::time_point start;
@@ -188,10 +194,11 @@ RenderStats RenderAll(const std::vector<RenderJob>& jobs,
 
   std::map<pid_t, Running> running;
   size_t next = 0;
-  auto launch = [&](size_t ji) {
+  auto launch = [&](size_t ji, int attempt = 1) {
     const RenderJob& j = jobs[ji];
     Running r;
     r.job = ji;
+    r.attempt = attempt;
     r.tmp_image = j.image_file.parent_path() / (".tmp-" + j.image_file.stem().string() + "-" +
                                                 std::to_string(getpid()) + ".png");
     r.log = j.image_file.parent_path() / (".tmp-" + j.image_file.stem().string() + ".log");
@@ -230,6 +237,11 @@ RenderStats RenderAll(const std::vector<RenderJob>& jobs,
       const std::string log = fs::exists(r.log) ? ReadFile(r.log) : "";
       fs::remove(r.tmp_image);
       fs::remove(r.log);
+      if (log.find(kTransientFailure) != std::string::npos && r.attempt < kMaxAttempts) {
+        ++stats.retried;
+        launch(r.job, r.attempt + 1);
+        return;
+      }
       throw Error(j.scene_file.string(),
                   Str("povray failed (",
                       WIFEXITED(status) ? Str("exit code ", WEXITSTATUS(status))

@@ -45,6 +45,7 @@ struct RenderJob {
 struct RenderStats {
   int rendered{0};         ///< Images rendered by povray this time.
   int reused{0};           ///< Images whose cache key matched and were kept.
+  int retried{0};          ///< Renders tried again after povray's transient worker-thread time-out.
   double wall_s{0};        ///< Wall time of the whole call.
   double child_cpu_s{0};   ///< CPU time (user + sys) of all povray processes.
   double child_wall_s{0};  ///< Sum of the povray processes' wall times.

@@ -18,3 +18,6 @@ timing:                   # 640 rows -> 50 fps; 128 rows -> 150 fps
   fixed_ms: 3.3333
   per_row_us: 26.0417
   max_fps: 150
+tool:                     # the probe on the robot flange: laser origin O 100 mm out along the flange axis
+  xyz: [0, 0, 100]
+  ypr: [0, 0, 0]

@@ -1,0 +1,99 @@
+#include "robot/arm_plan.h"
+
+#include <fstream>
+
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::robot {
+namespace {
+
+ScanPlan SmallRaster() {
+  ScanParams p;
+  p.region_min = {-30, -40};
+  p.region_max = {60, 40};
+  p.frame_rate_hz = 10;  // 5 mm between frames
+  return PlanScan(p, 50, 55);
+}
+
+RobotPlacement Viper(double x) {
+  RobotPlacement r;
+  r.arm = ArmByName("viper_s650");
+  r.X_WB.translation() = Eigen::Vector3d(x, 0, 0);
+  return r;
+}
+
+RigidTransform Tool() {
+  RigidTransform X_FP = RigidTransform::Identity();
+  X_FP.translation() = Eigen::Vector3d(0, 0, 100);
+  return X_FP;
+}
+
+TEST(ArmPlanTest, EveryFrameGetsContinuousJointsOnOneBranchPerPass) {
+  const ScanPlan plan = SmallRaster();
+  const RobotPlacement robot = Viper(-420);
+  const ArmPlan arm = PlanArm(robot, Tool(), plan);
+  ASSERT_EQ(arm.samples.size(), plan.frames.size());
+  for (size_t i = 0; i < arm.samples.size(); ++i) {
+    // The joints put the probe where the scan wants it.
+    const RigidTransform X_WP =
+        robot.X_WB * ForwardKinematics(robot.arm, arm.samples[i].q) * Tool();
+    EXPECT_TRUE(test::CompareMatrices(X_WP.matrix(), plan.frames[i].X_WP.matrix(), 1e-9))
+        << "frame " << i;
+    if (i == 0 || arm.samples[i].pass != arm.samples[i - 1].pass) continue;
+    for (int j = 0; j < 6; ++j) {
+      EXPECT_LT(std::abs(arm.samples[i].q[j] - arm.samples[i - 1].q[j]), 5.0)
+          << "frame " << i << " J" << j + 1;
+    }
+  }
+  EXPECT_GT(arm.min_wrist_margin_deg, 5);
+  EXPECT_GT(arm.min_limit_margin_deg, 0);
+  EXPECT_FALSE(arm.branch.empty());
+}
+
+TEST(ArmPlanTest, OutOfReachIsRefusedWithTheFirstFrame) {
+  try {
+    PlanArm(Viper(-2000), Tool(), SmallRaster());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 0 (pass 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("out of reach"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ArmPlanTest, CsvAndVPlusListing) {
+  const ScanPlan plan = SmallRaster();
+  const ArmPlan arm = PlanArm(Viper(-420), Tool(), plan);
+  const auto dir = test::TempDir("arm");
+  WriteJointCsv(arm, dir / "joints.csv");
+  WriteVPlusListing(arm, plan, 50, dir / "scan.v2");
+  std::ifstream csv(dir / "joints.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.substr(0, 26), "time_s,pass,x_mm,y_mm,z_mm");
+  int rows = 0;
+  for (std::string l; std::getline(csv, l);) ++rows;
+  EXPECT_EQ(rows, static_cast<int>(plan.frames.size()));
+  std::ifstream v2(dir / "scan.v2");
+  const std::string text((std::istreambuf_iterator<char>(v2)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.rfind(".PROGRAM scan()", 0), 0u);
+  size_t moves = 0;
+  for (size_t p = text.find("MOVES TRANS("); p != std::string::npos;
+       p = text.find("MOVES TRANS(", p + 1))
+    ++moves;
+  EXPECT_EQ(moves, 2u * static_cast<size_t>(plan.passes));  // each pass's start and end
+  EXPECT_NE(text.find(".END"), std::string::npos);
+  EXPECT_EQ(text.find("-0.000,"), std::string::npos);
+}
+
+TEST(ArmPlanTest, PlacementFromYaml) {
+  const RobotPlacement r =
+      LoadRobotPlacement(LoadYamlString("model: viper_s850\npose: { xyz: [-400, 10, 0] }"));
+  EXPECT_EQ(r.arm.name, "viper_s850");
+  EXPECT_EQ(r.X_WB.translation().y(), 10);
+  EXPECT_THROW(LoadRobotPlacement(LoadYamlString("model: puma560")), Error);
+  EXPECT_THROW(LoadRobotPlacement(LoadYamlString("pose: {}")), Error);
+}
+
+}  // namespace
+}  // namespace povscan::robot
