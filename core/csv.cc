@@ -8,16 +8,9 @@
 namespace povscan {
 
 double CsvRow::Number(size_t i) const {
-  const std::string& c = cells.at(i);
-  size_t used = 0;
   double v = 0;
-  try {
-    v = std::stod(c, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
   POVSCAN_THROW_UNLESS(
-      used == c.size() && !c.empty(), where, "cell ", i + 1, " is not a number: '", c, "'");
+      ParseNumber(cells.at(i), &v), where, "cell ", i + 1, " is not a number: '", cells.at(i), "'");
   return v;
 }
 

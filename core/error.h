@@ -39,6 +39,20 @@ std::string Str(const Args&... args) {
   return os.str();
 }
 
+/// Parses the whole of `text` as a number; false (and *out untouched) if any of it is not.
+inline bool ParseNumber(const std::string& text, double* out) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (used != text.size() || text.empty()) return false;
+  *out = v;
+  return true;
+}
+
 }  // namespace povscan
 
 /// Throws povscan::Error(source, message) unless `condition` holds. Never compiled out.

@@ -62,14 +62,8 @@ double YamlNode::AsDouble() const {
                               "+.Inf",
                               "+.INF"})
     POVSCAN_THROW_UNLESS(s != special, Source(), "value '", s, "' is not finite");
-  size_t used = 0;
   double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  POVSCAN_THROW_UNLESS(used == s.size() && !s.empty(), Source(), "value '", s, "' is not a number");
+  POVSCAN_THROW_UNLESS(ParseNumber(s, &v), Source(), "value '", s, "' is not a number");
   POVSCAN_THROW_UNLESS(std::isfinite(v), Source(), "value '", s, "' is not finite");
   return v;
 }
