@@ -38,30 +38,6 @@ std::string FrameName(int frame, int cam) {
   return buf;
 }
 
-/// Highest and lowest surface seen from above inside the region, by casting a grid of rays down.
-std::array<double, 2> RegionHeightsImpl(const SceneConfig& c, const RayCaster& truth) {
-  const auto bounds = c.workpiece.Bounds();
-  const Vector2d ext = c.scan.region_max - c.scan.region_min;
-  const double step = std::min(1.0, std::min(ext.x(), ext.y()) / 100);
-  double top = -1e300, low = 1e300;
-  for (double x = c.scan.region_min.x(); x <= c.scan.region_max.x() + 1e-9; x += step) {
-    for (double y = c.scan.region_min.y(); y <= c.scan.region_max.y() + 1e-9; y += step) {
-      const auto hit = truth.Cast(Vector3d(x, y, bounds.max().z() + 10), Vector3d(0, 0, -1));
-      if (!hit) continue;
-      top = std::max(top, hit->p_W.z());
-      low = std::min(low, hit->p_W.z());
-    }
-  }
-  POVSCAN_THROW_UNLESS(top > -1e300,
-                       c.file.string(),
-                       "key 'scan.region': the region [",
-                       c.scan.region_min.transpose(),
-                       "] - [",
-                       c.scan.region_max.transpose(),
-                       "] contains no part of the workpiece");
-  return {top, low};
-}
-
 class ProgressBar {
  public:
   ProgressBar(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {
@@ -99,7 +75,26 @@ void WriteText(const fs::path& p, const std::string& text) {
 }  // namespace
 
 std::array<double, 2> RegionHeights(const SceneConfig& c, const RayCaster& truth) {
-  return RegionHeightsImpl(c, truth);
+  const auto bounds = c.workpiece.Bounds();
+  const Vector2d ext = c.scan.region_max - c.scan.region_min;
+  const double step = std::min(1.0, std::min(ext.x(), ext.y()) / 100);
+  double top = -1e300, low = 1e300;
+  for (double x = c.scan.region_min.x(); x <= c.scan.region_max.x() + 1e-9; x += step) {
+    for (double y = c.scan.region_min.y(); y <= c.scan.region_max.y() + 1e-9; y += step) {
+      const auto hit = truth.Cast(Vector3d(x, y, bounds.max().z() + 10), Vector3d(0, 0, -1));
+      if (!hit) continue;
+      top = std::max(top, hit->p_W.z());
+      low = std::min(low, hit->p_W.z());
+    }
+  }
+  POVSCAN_THROW_UNLESS(top > -1e300,
+                       c.file.string(),
+                       "key 'scan.region': the region [",
+                       c.scan.region_min.transpose(),
+                       "] - [",
+                       c.scan.region_max.transpose(),
+                       "] contains no part of the workpiece");
+  return {top, low};
 }
 
 robot::ScanPlan PlanFor(const SceneConfig& c,
