@@ -104,8 +104,12 @@ robot::ScanPlan PlanFor(const SceneConfig& c,
   robot::ScanParams scan = c.scan;
   if (speed) scan.speed_mm_s = *speed;
   if (max_frames) scan.max_frames = *max_frames;
+  POVSCAN_THROW_UNLESS(scan.pattern != "adaptive",
+                       c.file.string(),
+                       "key 'scan.pattern': adaptive scans are planned from their own stage-1 "
+                       "cloud (povscan scan runs both stages)");
   return robot::PlanScan(
-      scan, RegionHeights(c, truth)[0], LineWidthAt(c.probe, c.scan.standoff_mm));
+      scan, RegionHeights(c, truth)[0], LineWidthAt(c.probe, c.scan.standoff_mm), c.table);
 }
 
 SensorWindow ComputeSensorWindow(const SceneConfig& c, double z_top, double z_low) {
@@ -166,18 +170,22 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
 
   std::vector<scene_gen::RenderJob> jobs;
   std::ostringstream frames_csv;
-  frames_csv << "index,time_s,pass,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg\n"
+  // The probe relative to the part (table frame T, = W without a table), then the robot's X_WP.
+  frames_csv << "index,time_s,pass,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg,table_deg,"
+                "world_x_mm,world_y_mm,world_z_mm,world_yaw_deg,world_pitch_deg,world_roll_deg\n"
              << std::setprecision(17);
   for (const auto& f : out.plan.frames) {
-    const VPlusLocation l = ToVPlus(f.X_WP);
+    const VPlusLocation l = ToVPlus(f.X_TP), w = ToVPlus(f.X_WP);
     frames_csv << f.index << ',' << f.time_s << ',' << f.pass << ',' << l.x << ',' << l.y << ','
-               << l.z << ',' << l.yaw << ',' << l.pitch << ',' << l.roll << '\n';
+               << l.z << ',' << l.yaw << ',' << l.pitch << ',' << l.roll << ',' << f.table_deg
+               << ',' << w.x << ',' << w.y << ',' << w.z << ',' << w.yaw << ',' << w.pitch << ','
+               << w.roll << '\n';
     for (size_t k = 0; k < c.probe.cameras.size(); ++k) {
       const int cam = static_cast<int>(k);
       scene_gen::RenderJob j;
       j.scene_file = dir / "scenes" / (FrameName(f.index, cam) + ".pov");
       j.scene_text =
-          scene_gen::FrameScene(c.probe, cam, f.X_WP, c.workpiece.albedo, "workpiece.inc");
+          scene_gen::FrameScene(c.probe, cam, f.X_TP, c.workpiece.albedo, "workpiece.inc");
       j.image_file = dir / "images" / (FrameName(f.index, cam) + ".png");
       j.width = c.probe.cameras[k].width;
       j.height = c.probe.cameras[k].height;
@@ -227,7 +235,10 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
         << std::setprecision(17);
     int flagged = 0;
     for (size_t i = 0; i < poses.size(); ++i) {
-      const VPlusLocation l = ToVPlus(poses[i].X);
+      // The robot's latched X_WP, brought into the part's frame with the pass's table angle
+      // (the table stands still while frames are taken).
+      const auto& f = out.plan.frames[i];
+      const VPlusLocation l = ToVPlus(f.X_TP * f.X_WP.inverse() * poses[i].X);
       flagged += !poses[i].ok;
       csv << i << ',' << out.plan.frames[i].time_s << ',' << (poses[i].ok ? 1 : 0) << ','
           << (poses[i].ok ? "-" : poses[i].flag) << ',' << l.x << ',' << l.y << ',' << l.z << ','
@@ -282,7 +293,7 @@ Manifest ReadManifest(const fs::path& dir) {
 
 std::vector<RigidTransform> ReadFrames(const fs::path& file) {
   std::vector<RigidTransform> poses;
-  for (const CsvRow& r : ReadCsv(file, "index,time_s,", 9)) {
+  for (const CsvRow& r : ReadCsv(file, "index,time_s,pass,", 16)) {
     POVSCAN_THROW_UNLESS(static_cast<size_t>(r.Number(0)) == poses.size(),
                          r.where,
                          "frame index ",

@@ -23,6 +23,10 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
   }
   c.scan = robot::LoadScanParams(m.Need("scan"));
   if (auto r = m.Maybe("robot")) c.robot = robot::LoadRobotPlacement(*r);
+  if (auto t = m.Maybe("table")) {
+    c.table = robot::LoadRotaryTable(*t);
+    c.workpiece.parts.push_back(c.table->Disc());
+  }
   if (auto r = m.Maybe("render")) c.render = scene_gen::LoadRenderParams(*r);
   if (auto e = m.Maybe("extractor")) c.extractor = image_proc::LoadExtractorParams(*e);
   if (auto s = m.Maybe("sensor")) c.sensor = image_proc::LoadSensorParams(*s);
@@ -44,6 +48,9 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
       ", ",
       c.probe.far_mm,
       "] mm");
+  POVSCAN_THROW_UNLESS(c.table || (c.scan.table_angles.size() == 1 && c.scan.table_angles[0] == 0),
+                       root.Child("scan").Child("table_angles").Source(),
+                       "table angles are set but the scene has no `table:`");
   return c;
 }
 

@@ -23,6 +23,7 @@ struct SceneConfig {
   Probe probe;                                 ///< `probe:` a path or the same keys inline.
   robot::ScanParams scan;                      ///< `scan:`
   std::optional<robot::RobotPlacement> robot;  ///< `robot:` (optional): the arm carrying the probe.
+  std::optional<robot::RotaryTable> table;     ///< `table:` (optional); its disc joins the scene.
   scene_gen::RenderParams render;              ///< `render:` (optional)
   image_proc::ExtractorParams extractor;       ///< `extractor:` (optional)
   image_proc::SensorParams sensor;             ///< `sensor:` (optional; default: ideal, no noise)

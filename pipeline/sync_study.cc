@@ -38,14 +38,17 @@ std::vector<SyncStudyRow> RunSyncStudy(const SceneConfig& c,
     // Exact stripe points of every frame (camera 0), every column_step-th column.
     std::vector<FramePoints> points(plan.frames.size());
     for (size_t f = 0; f < plan.frames.size(); ++f) {
-      const RigidTransform& X = plan.frames[f].X_WP;
-      const auto stripe = cloud::TrueStripe(c.probe, 0, X, truth, 0, -1);
-      const RigidTransform X_PW = X.inverse();
+      // The truth is cast relative to the part (X_TP); the error is measured in the world,
+      // where the controller latches X_WP.
+      const auto& fr = plan.frames[f];
+      const auto stripe = cloud::TrueStripe(c.probe, 0, fr.X_TP, truth, 0, -1);
+      const RigidTransform X_PT = fr.X_TP.inverse();
       for (size_t u = 0; u < stripe.size(); u += static_cast<size_t>(opt.column_step))
         for (const auto& t : stripe[u])
           if (t.flag == cloud::TruthFlag::kValid) {
-            points[f].p_W.push_back(t.p_W);
-            points[f].p_P.push_back(X_PW * t.p_W);
+            const Eigen::Vector3d p_P = X_PT * t.p_W;
+            points[f].p_P.push_back(p_P);
+            points[f].p_W.push_back(fr.X_WP * p_P);
           }
     }
     for (auto mode : opt.modes) {

@@ -1,4 +1,4 @@
 # robot: scan paths (and, later, kinematics, the rotary table and collision checks).
-add_library(povscan_robot arm_plan.cc kinematics.cc scan_path.cc)
+add_library(povscan_robot arm_plan.cc kinematics.cc rotary_table.cc scan_path.cc)
 target_link_libraries(povscan_robot PUBLIC povscan::core)
 add_library(povscan::robot ALIAS povscan_robot)

@@ -99,7 +99,7 @@ ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const S
     for (int i = 0; i < 6; ++i)
       out.min_limit_margin_deg =
           std::min({out.min_limit_margin_deg, s.q[i] - arm.lower[i], arm.upper[i] - s.q[i]});
-    out.samples.push_back({f.time_s, f.pass, ToVPlus(X_BF), s.q, 0});
+    out.samples.push_back({f.time_s, f.pass, ToVPlus(X_BF), s.q, f.table_deg});
   }
   return out;
 }

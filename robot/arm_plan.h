@@ -29,7 +29,7 @@ struct ArmSample {
   int pass{0};
   VPlusLocation flange;  ///< Flange location in the robot base frame (what V+ would report).
   Joints q;              ///< Degrees.
-  double table_deg{0};   ///< Rotary-table angle (0: no table yet).
+  double table_deg{0};   ///< Rotary-table angle at the frame (0 without a table).
 };
 
 /// The joint trajectory and its margins.

@@ -34,10 +34,11 @@ port=$(sed -n 's/.*listening on 127.0.0.1:\([0-9]*\).*/\1/p' "$TMP/server.err")
 "$POVSCAN" controller-sim "$SRC/tests/pipeline/data/small_sync.yaml" --port "$port" --time-scale 0 \
   --latch-mode interrupt >"$TMP/sim.out" || fail "controller-sim failed"
 wait $server || fail "server exit code"
-grep -q "162 pulses, 162 latched, 0 dropped" "$TMP/sim.out" || fail "sim summary: $(cat "$TMP/sim.out")"
-grep -q "162 packets, 0 gaps, 0 duplicates, 0 bytes skipped, 0 truncated, 0 non-finite, FIN received" \
+# Two 40 mm passes at 50 mm/s with 1000 mm/s^2 ramps: 0.85 s each, 86 frames at 100 Hz.
+grep -q "172 pulses, 172 latched, 0 dropped" "$TMP/sim.out" || fail "sim summary: $(cat "$TMP/sim.out")"
+grep -q "172 packets, 0 gaps, 0 duplicates, 0 bytes skipped, 0 truncated, 0 non-finite, FIN received" \
   "$TMP/server.out" || fail "server summary: $(cat "$TMP/server.out")"
 rows=$(($(wc -l < "$TMP/latched.csv") - 1))
-[ $rows -eq 162 ] || fail "CSV has $rows rows"
+[ $rows -eq 172 ] || fail "CSV has $rows rows"
 head -1 "$TMP/latched.csv" | grep -qx "index,timestamp_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg" || fail "CSV header"
 echo "cli_test: all checks passed"

@@ -11,4 +11,5 @@ scan:
   standoff: 150
   speed: 50
   frame_rate: 25
+  acceleration: 0         # constant speed (no ramps): exactly three frames per pass
   pass_overlap: 0.2
