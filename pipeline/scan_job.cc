@@ -128,6 +128,22 @@ SensorWindow ComputeSensorWindow(const SceneConfig& c, double z_top, double z_lo
   return w;
 }
 
+robot::ClearanceReport CheckScanClearance(const SceneConfig& c,
+                                          const robot::ScanPlan& plan,
+                                          const robot::ArmPlan* arm) {
+  std::vector<std::string> names(c.workpiece.parts.size());
+  if (c.table) names.back() = "the rotary table";
+  const robot::CollisionWorld world(c.workpiece, names);
+  const double margin = c.robot ? c.robot->clearance_mm : robot::RobotPlacement{}.clearance_mm;
+  return robot::CheckClearance(plan,
+                               robot::ProbeHousing(c.probe),
+                               world,
+                               margin,
+                               c.robot ? &*c.robot : nullptr,
+                               c.probe.X_FP,
+                               arm);
+}
+
 RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
   RenderSummary out;
   const RayCaster truth(c.workpiece);
@@ -156,6 +172,8 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
     robot::WriteJointCsv(*out.arm, dir / "joints.csv");
     robot::WriteVPlusListing(*out.arm, out.plan, c.scan.speed_mm_s, dir / "scan.v2");
   }
+  // Collisions: the probe (and the arm) against the part and the table, along the whole path.
+  out.clearance = CheckScanClearance(c, out.plan, out.arm ? &*out.arm : nullptr);
 
   fs::create_directories(dir / "scenes");
   fs::create_directories(dir / "images");
@@ -261,6 +279,12 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
              << "\n  min_wrist_margin_deg: " << out.arm->min_wrist_margin_deg
              << "\n  min_limit_margin_deg: " << out.arm->min_limit_margin_deg << "\n";
   }
+  const auto& cl = out.clearance;
+  manifest << "clearance:\n  min_mm: " << cl.closest.distance_mm << "\n  body: \""
+           << cl.closest.body << "\"\n  obstacle: \"" << cl.closest.obstacle
+           << "\"\n  time_s: " << cl.time_s << "\n  frame: " << cl.frame
+           << "\n  margin_mm: " << cl.margin_mm << "\n  poses_checked: " << cl.poses_checked
+           << "\n  arm: " << (out.arm ? "true" : "false") << "\n";
   WriteText(dir / "scan.yaml", manifest.str());
   return out;
 }
@@ -448,6 +472,18 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
     rj.Set("min_wrist_margin_deg", r["min_wrist_margin_deg"].as<double>());
     rj.Set("min_limit_margin_deg", r["min_limit_margin_deg"].as<double>());
     report.Set("robot", rj);
+  }
+  if (const YAML::Node cl = man.raw["clearance"]) {
+    Json cj = Json::Object();
+    cj.Set("min_mm", cl["min_mm"].as<double>());
+    cj.Set("body", cl["body"].as<std::string>());
+    cj.Set("obstacle", cl["obstacle"].as<std::string>());
+    cj.Set("time_s", cl["time_s"].as<double>());
+    cj.Set("frame", cl["frame"].as<double>());
+    cj.Set("margin_mm", cl["margin_mm"].as<double>());
+    cj.Set("poses_checked", cl["poses_checked"].as<double>());
+    cj.Set("arm_checked", cl["arm"].as<bool>());
+    report.Set("clearance", cj);
   }
   if (latched) {
     Json sy = Json::Object();

@@ -56,6 +56,13 @@ robot::ScanPlan PlanFor(const SceneConfig& config,
                         std::optional<double> speed = std::nullopt,
                         std::optional<int> max_frames = std::nullopt);
 
+/// Checks the probe housing and, with `robot:`, the arm along `plan` against the part and the
+/// table (margin `robot.clearance_mm`, 5 mm without a robot). Throws Error at the first pose that
+/// comes too close.
+robot::ClearanceReport CheckScanClearance(const SceneConfig& config,
+                                          const robot::ScanPlan& plan,
+                                          const robot::ArmPlan* arm);
+
 /// What rendering did.
 struct RenderSummary {
   int frames{0}, images{0};
@@ -64,6 +71,7 @@ struct RenderSummary {
   robot::ScanPlan plan;
   std::string sync_report;            ///< The latching session's summary, with --sync tcp.
   std::optional<robot::ArmPlan> arm;  ///< The joint trajectory, when the scene places a robot.
+  robot::ClearanceReport clearance;   ///< The closest approach to the part along the path.
 };
 
 /// Plans the scan of `config`, writes scenes and the manifest into `dir`, renders every image.

@@ -1,5 +1,6 @@
 #include "robot/arm_plan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -16,6 +17,7 @@ RobotPlacement LoadRobotPlacement(const YamlNode& node) {
   r.arm = ArmByName(model.AsString(), model.Source());
   if (auto p = m.Maybe("pose")) r.X_WB = ReadPose(*p);
   m.Get("singularity_margin_deg", &r.singularity_margin_deg, Between(0, 45));
+  m.Get("clearance_mm", &r.clearance_mm, NonNegative());
   m.Finish();
   return r;
 }
@@ -102,6 +104,101 @@ ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const S
     out.samples.push_back({f.time_s, f.pass, ToVPlus(X_BF), s.q, f.table_deg});
   }
   return out;
+}
+
+ClearanceReport CheckClearance(const ScanPlan& plan,
+                               const OrientedBox& housing_P,
+                               const CollisionWorld& world,
+                               double margin_mm,
+                               const RobotPlacement* robot,
+                               const RigidTransform& X_FP,
+                               const ArmPlan* arm,
+                               double step_s) {
+  POVSCAN_THROW_UNLESS(!robot || (arm && arm->samples.size() == plan.frames.size()),
+                       "CheckClearance",
+                       "the arm plan does not match the scan's frames");
+  ClearanceReport rep;
+  rep.margin_mm = margin_mm;
+  // The timeline: every frame, and transit samples between them.
+  struct Pose {
+    double t;
+    int frame;
+  };
+  std::vector<Pose> timeline;
+  size_t next_frame = 0;
+  for (const Move& m : plan.moves) {
+    const bool captures = std::find(m.capture.begin(), m.capture.end(), 1) != m.capture.end();
+    while (next_frame < plan.frames.size() && plan.frames[next_frame].time_s <= m.t1 + 1e-9 &&
+           captures)
+      timeline.push_back({plan.frames[next_frame].time_s, static_cast<int>(next_frame++)});
+    if (captures) continue;
+    for (double t = m.t0; t < m.t1 + 0.5 * step_s; t += step_s)
+      timeline.push_back({std::min(t, m.t1), -1});
+  }
+  std::stable_sort(
+      timeline.begin(), timeline.end(), [](const Pose& a, const Pose& b) { return a.t < b.t; });
+  Joints q = kReady;
+  bool have_q = false;
+  for (const Pose& p : timeline) {
+    if (p.frame < 0 && !plan.frames.empty() && p.t > plan.frames.back().time_s) break;
+    const RigidTransform X_WP = p.frame >= 0 ? plan.frames[p.frame].X_WP : PoseAt(plan, p.t);
+    const double table = p.frame >= 0 ? plan.frames[p.frame].table_deg : TableAt(plan, p.t);
+    const RigidTransform X_TW =
+        plan.table ? plan.table->X_WT(table).inverse() : RigidTransform::Identity();
+    OrientedBox box = housing_P;
+    box.X = X_TW * X_WP * housing_P.X;
+    std::vector<Capsule> caps;
+    if (robot) {
+      if (p.frame >= 0) {
+        q = arm->samples[p.frame].q;
+      } else {
+        const RigidTransform X_BF = robot->X_WB.inverse() * X_WP * X_FP.inverse();
+        IkSolution s;
+        // Between frames the arm may change branch (any solution nearest to where it is); the
+        // frames' joints are the arm plan's.
+        if (!NearestSolution(InverseKinematics(robot->arm, X_BF, robot->singularity_margin_deg),
+                             have_q ? q : kReady,
+                             nullptr,
+                             &s))
+          throw Error(Str("transit at t = ",
+                          p.t,
+                          " s (flange at ",
+                          FormatVPlus(ToVPlus(X_BF), 1),
+                          " in the robot base)"),
+                      "out of reach or outside the joint limits");
+        q = s.q;
+      }
+      have_q = true;
+      const RigidTransform X_TB = X_TW * robot->X_WB;
+      caps = ArmCapsules(robot->arm, q);
+      for (Capsule& c : caps) {
+        c.a = X_TB * c.a;
+        c.b = X_TB * c.b;
+      }
+    }
+    const Clearance c = world.Query(caps, box);
+    ++rep.poses_checked;
+    if (c.distance_mm < rep.closest.distance_mm) {
+      rep.closest = c;
+      rep.time_s = p.t;
+      rep.frame = p.frame;
+    }
+    if (c.distance_mm < margin_mm) {
+      throw Error(
+          p.frame >= 0
+              ? Str("frame ", p.frame, " (pass ", plan.frames[p.frame].pass, ", t = ", p.t, " s)")
+              : Str("transit at t = ", p.t, " s"),
+          Str(c.inside ? Str("collision: the ", c.body, " is inside ")
+              : c.distance_mm <= 0
+                  ? Str("collision: the ", c.body, " overlaps ")
+                  : Str("too close: the ", c.body, " is ", c.distance_mm, " mm from "),
+              c.obstacle,
+              " (clearance margin ",
+              margin_mm,
+              " mm)"));
+    }
+  }
+  return rep;
 }
 
 void WriteJointCsv(const ArmPlan& arm, const std::filesystem::path& file) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/yaml_reader.h"
+#include "robot/collision.h"
 #include "robot/kinematics.h"
 #include "robot/scan_path.h"
 
@@ -18,6 +19,7 @@ struct RobotPlacement {
   ArmModel arm;                                     ///< The model.
   RigidTransform X_WB{RigidTransform::Identity()};  ///< Robot base in the world.
   double singularity_margin_deg{5};                 ///< Refuse poses closer than this.
+  double clearance_mm{5};  ///< Refuse poses where the arm or probe comes closer to the part.
 };
 
 /// Loads `robot:`.
@@ -43,6 +45,28 @@ struct ArmPlan {
 /// Plans the joints for `plan`, the probe mounted on the flange by X_FP. Throws Error naming the
 /// first frame that is out of reach, outside the joint limits, or too near a singularity.
 ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const ScanPlan& plan);
+
+/// The closest approach along a whole scan.
+struct ClearanceReport {
+  Clearance closest;     ///< Distance, body and obstacle.
+  double time_s{0};      ///< When.
+  int frame{-1};         ///< The frame, or -1 during a transit.
+  int poses_checked{0};  ///< Frames plus transit samples.
+  double margin_mm{0};   ///< The margin it was checked against.
+};
+
+/// Checks the probe housing (in P) and, with a robot, the arm's capsules against `world` (the
+/// part in the table frame) at every frame of `plan` and every `step_s` along its transits.
+/// Throws Error naming the first pose closer than `margin_mm` (the body, the obstacle and the
+/// distance). `arm` gives the frames' joints; transits are solved nearest to them.
+ClearanceReport CheckClearance(const ScanPlan& plan,
+                               const OrientedBox& housing_P,
+                               const CollisionWorld& world,
+                               double margin_mm,
+                               const RobotPlacement* robot = nullptr,
+                               const RigidTransform& X_FP = RigidTransform::Identity(),
+                               const ArmPlan* arm = nullptr,
+                               double step_s = 0.02);
 
 /// Writes `time_s,pass,x..roll (flange V+),j1..j6,table_deg` for every frame.
 void WriteJointCsv(const ArmPlan& arm, const std::filesystem::path& file);

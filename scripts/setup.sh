@@ -10,6 +10,7 @@ PACKAGES=(
   povray                                  # the renderer, run as a separate process
   libeigen3-dev libyaml-cpp-dev libcli11-dev libembree-dev libopenimageio-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
+  libfcl-dev                              # collision and clearance checks (robot/)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

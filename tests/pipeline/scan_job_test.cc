@@ -195,3 +195,47 @@ TEST(ScanJobSensorTest, SensorModelImagesAreKeptAndNoiseCostsAccuracy) {
 
 }  // namespace
 }  // namespace povscan::pipeline
+
+namespace povscan::pipeline {
+namespace {
+
+// The rotary table: the probe's frames are taken relative to the turned part, and the cloud is
+// in the table frame (the world at angle 0), so both views land on the part where they belong.
+TEST(ScanJobTableTest, TurnedViewsLandOnThePart) {
+  const auto dir = test::TempDir("table");
+  const fs::path config = test::SourceDir() / "tests/pipeline/data/small_table.yaml";
+  ScanOptions opt;
+  opt.progress = false;
+  const RenderSummary r = RenderScan(LoadSceneConfig(config), dir, opt);
+  ASSERT_EQ(r.frames, 12);
+  const ReconstructSummary s = ReconstructScan(dir, opt);
+  EXPECT_LT(s.errors.rms_mm, 0.06);
+  EXPECT_EQ(s.errors.outliers, 0u);
+  // At 0 deg the line runs across x over y in [-2, 2]; at 90 deg the same world line lies on
+  // the part along y_T (p_T = Rz(-90) p_W).
+  const cloud::PointCloud cloud = cloud::ReadPly(dir / "cloud.ply");
+  double y0_max = 0, x90_max = 0, y90_min = 1e9, y90_max = -1e9;
+  int n0 = 0, n90 = 0;
+  for (const auto& p : cloud) {
+    if (r.plan.frames[p.frame].table_deg == 0) {
+      ++n0;
+      y0_max = std::max(y0_max, std::abs(p.p_W.y()));
+    } else {
+      ++n90;
+      x90_max = std::max(x90_max, std::abs(p.p_W.x()));
+      y90_min = std::min(y90_min, p.p_W.y());
+      y90_max = std::max(y90_max, p.p_W.y());
+    }
+  }
+  EXPECT_GT(n0, 100);
+  EXPECT_GT(n90, 100);
+  EXPECT_LT(y0_max, 2.5);
+  EXPECT_LT(x90_max, 2.5);
+  EXPECT_LT(y90_min, -55);
+  EXPECT_GT(y90_max, 25);
+  // The table is in the collision world: the report names the closest obstacle.
+  EXPECT_GT(r.clearance.closest.distance_mm, 5);
+}
+
+}  // namespace
+}  // namespace povscan::pipeline
