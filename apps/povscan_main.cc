@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   CLI::App app{"povscan: a robot-mounted laser-triangulation scanner simulated with POV-Ray"};
   app.require_subcommand(1);
   std::string config, dir, extractor;
-  int processes = 0, max_frames = 0;
+  int processes = 0, max_frames = 0, overview = -1;
   bool no_truth = false, quiet = false, full_frame = false;
 
   auto add_common = [&](CLI::App* sub) {
@@ -61,6 +61,12 @@ int main(int argc, char** argv) {
   scan->add_flag(
       "--full-frame", full_frame, "Render every sensor row, not just the window of interest");
   add_common(scan);
+  for (auto* sub : {scan}) {
+    sub->add_option("--overview",
+                    overview,
+                    "One overview picture (fixed third camera: arm, probe, sheet, part) per N "
+                    "frames into DIR/overview; 0: none (default: the scene's overview.every)");
+  }
   auto* render = app.add_subcommand("render", "Render every pose of CONFIG into DIR");
   render->add_option("CONFIG", config, "Scene file (YAML)")->required();
   render->add_option("-o,--out", dir, "Output folder")->required();
@@ -69,6 +75,7 @@ int main(int argc, char** argv) {
   render->add_flag(
       "--full-frame", full_frame, "Render every sensor row, not just the window of interest");
   render->add_flag("-q,--quiet", quiet, "No progress bar");
+  render->add_option("--overview", overview, "As for scan: an overview picture per N frames");
   auto* recon = app.add_subcommand("reconstruct", "Rebuild the cloud from the images in DIR");
   recon->add_option("DIR", dir, "A folder written by render or scan")->required();
   add_common(recon);
@@ -152,6 +159,10 @@ int main(int argc, char** argv) {
     if (processes > 0) opt.processes = processes;
     if (max_frames < 0) throw Error("--max-frames", Str("must be >= 0, got ", max_frames));
     if (max_frames > 0) opt.max_frames = max_frames;
+    if (overview < -1 ||
+        (overview < 0 && (scan->count("--overview") + render->count("--overview"))))
+      throw Error("--overview", Str("must be >= 0, got ", overview));
+    if (overview >= 0) opt.overview_every = overview;
     if (!sync_mode.empty() && sync_mode != "tcp" && sync_mode != "planned")
       throw Error("--sync", Str("unknown value '", sync_mode, "'; expected planned | tcp"));
     opt.sync_tcp = sync_mode == "tcp";
@@ -245,6 +256,12 @@ int main(int argc, char** argv) {
       std::cout << r.frames << " frames, " << r.images << " images: " << r.stats.rendered
                 << " rendered, " << r.stats.reused << " reused, " << std::fixed
                 << std::setprecision(1) << r.stats.wall_s << " s\n";
+      std::cout << "min clearance " << std::setprecision(1) << r.clearance.closest.distance_mm
+                << " mm (" << r.clearance.closest.body << " to " << r.clearance.closest.obstacle
+                << ", " << (r.arm ? "arm and probe" : "probe only") << ", "
+                << r.clearance.poses_checked << " poses checked)\n";
+      if (r.overview_images > 0)
+        std::cout << r.overview_images << " overview pictures in " << dir << "/overview\n";
     }
     if (scan->parsed() || recon->parsed()) {
       const auto s = pipeline::ReconstructScan(dir, opt);

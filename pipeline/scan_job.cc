@@ -128,6 +128,66 @@ SensorWindow ComputeSensorWindow(const SceneConfig& c, double z_top, double z_lo
   return w;
 }
 
+namespace {
+
+// The teaching overview: one picture per `every` frames from the fixed third camera.
+int AddOverviewJobs(const SceneConfig& c,
+                    const RenderSummary& out,
+                    const fs::path& dir,
+                    const std::string& dep_key,
+                    const ScanOptions& opt,
+                    std::vector<scene_gen::RenderJob>* jobs) {
+  const int every = opt.overview_every ? *opt.overview_every : c.overview.every;
+  if (every <= 0) return 0;
+  fs::create_directories(dir / "overview");
+  // Frame the part, the probe's path and the arm in every pose shown.
+  Eigen::AlignedBox3d box = c.workpiece.Bounds();
+  for (const auto& f : out.plan.frames) box.extend(f.X_WP.translation());
+  if (out.arm) {
+    for (size_t i = 0; i < out.plan.frames.size(); i += static_cast<size_t>(every))
+      for (const auto& cap : robot::ArmCapsules(c.robot->arm, out.arm->samples[i].q))
+        for (const Vector3d& p : {cap.a, cap.b}) {
+          box.extend(c.robot->X_WB * p + Vector3d::Constant(cap.radius));
+          box.extend(c.robot->X_WB * p - Vector3d::Constant(cap.radius));
+        }
+  }
+  const CameraModel cam = scene_gen::OverviewCamera(c.overview, box);
+  const double floor_z =
+      std::min(c.workpiece.Bounds().min().z(), c.robot ? c.robot->X_WB.translation().z() : 1e300) -
+      0.5;
+  const auto housing = robot::ProbeHousing(c.probe);
+  int n = 0;
+  for (size_t i = 0; i < out.plan.frames.size(); i += static_cast<size_t>(every), ++n) {
+    const auto& f = out.plan.frames[i];
+    scene_gen::OverviewState st;
+    st.X_WP = f.X_WP;
+    st.table_deg = f.table_deg;
+    st.housing_P = housing;
+    if (out.arm) {
+      st.arm_W = robot::ArmCapsules(c.robot->arm, out.arm->samples[i].q);
+      for (auto& cap : st.arm_W) {
+        cap.a = c.robot->X_WB * cap.a;
+        cap.b = c.robot->X_WB * cap.b;
+      }
+    }
+    char name[32];
+    std::snprintf(name, sizeof(name), "overview_%04d", n);
+    scene_gen::RenderJob j;
+    j.scene_file = dir / "overview" / (std::string(name) + ".pov");
+    j.scene_text =
+        scene_gen::OverviewScene(cam, c.probe, st, c.table, floor_z, "../scenes/workpiece.inc");
+    j.image_file = dir / "overview" / (std::string(name) + ".png");
+    j.width = cam.width;
+    j.height = cam.height;
+    j.dependency_key = dep_key;
+    j.display = true;
+    jobs->push_back(std::move(j));
+  }
+  return n;
+}
+
+}  // namespace
+
 robot::ClearanceReport CheckScanClearance(const SceneConfig& c,
                                           const robot::ScanPlan& plan,
                                           const robot::ArmPlan* arm) {
@@ -214,6 +274,7 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
     }
   }
   WriteText(dir / "frames.csv", frames_csv.str());
+  out.overview_images = AddOverviewJobs(c, out, dir, dep_key, opt, &jobs);
 
   scene_gen::RenderParams rp = c.render;
   if (opt.processes) rp.processes = *opt.processes;
@@ -221,7 +282,7 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
   ProgressBar bar("render", opt.progress);
   out.stats = scene_gen::RenderAll(jobs, rp, [&](int d, int t) { bar.Update(d, t); });
   out.frames = static_cast<int>(out.plan.frames.size());
-  out.images = static_cast<int>(jobs.size());
+  out.images = static_cast<int>(jobs.size()) - out.overview_images;
 
   std::ostringstream manifest;
   manifest << std::setprecision(10);

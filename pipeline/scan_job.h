@@ -7,6 +7,8 @@
 //   DIR/frames.csv       one row per laser frame: time and the probe's V+ location
 //   DIR/scenes/*.pov     one scene per frame and camera, plus workpiece.inc
 //   DIR/images/*.png     16-bit linear renders (with .key cache files)
+//   DIR/overview/*.png   with --overview N: the fixed third camera's view every N frames
+//   DIR/joints.csv, DIR/scan.v2   with `robot:`: the joint trajectory and a V+ listing
 //   DIR/cloud.ply        the cloud (ReconstructScan)
 //   DIR/report.json      figures and ground-truth errors (ReconstructScan)
 //   DIR/outliers.csv     every point further than 0.5 mm from the truth (ReconstructScan)
@@ -33,6 +35,7 @@ struct ScanOptions {
   std::optional<bool> interpolate;            ///< Overrides `sync.interpolation.interpolate`.
   std::optional<int> threads;                 ///< Overrides `render.threads` (per povray process).
   bool progress{true};                        ///< Progress bar on stderr.
+  std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
 };
 
 /// The window of interest and frame-rate figures of a planned scan.
@@ -66,6 +69,7 @@ robot::ClearanceReport CheckScanClearance(const SceneConfig& config,
 /// What rendering did.
 struct RenderSummary {
   int frames{0}, images{0};
+  int overview_images{0};  ///< Pictures written to DIR/overview.
   scene_gen::RenderStats stats;
   SensorWindow window;
   robot::ScanPlan plan;

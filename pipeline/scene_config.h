@@ -10,6 +10,7 @@
 #include "image_proc/stripe_extractor.h"
 #include "robot/arm_plan.h"
 #include "robot/scan_path.h"
+#include "scene_gen/overview.h"
 #include "scene_gen/povray_runner.h"
 #include "sync/controller_sim.h"
 #include "sync/pose_interpolation.h"
@@ -25,6 +26,7 @@ struct SceneConfig {
   std::optional<robot::RobotPlacement> robot;  ///< `robot:` (optional): the arm carrying the probe.
   std::optional<robot::RotaryTable> table;     ///< `table:` (optional); its disc joins the scene.
   scene_gen::RenderParams render;              ///< `render:` (optional)
+  scene_gen::OverviewParams overview;          ///< `overview:` (optional): the teaching camera.
   image_proc::ExtractorParams extractor;       ///< `extractor:` (optional)
   image_proc::SensorParams sensor;             ///< `sensor:` (optional; default: ideal, no noise)
   sync::ControllerParams controller;           ///< `sync.controller:` (optional; for --sync tcp)

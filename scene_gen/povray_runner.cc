@@ -86,6 +86,24 @@ std::string PovrayBinary(const RenderParams& params) {
 std::vector<std::string> PovrayArgs(const RenderJob& job,
                                     const RenderParams& p,
                                     const fs::path& out) {
+  if (job.display) {
+    std::vector<std::string> a = {PovrayBinary(p),
+                                  "+I" + job.scene_file.string(),
+                                  "+O" + out.string(),
+                                  "+W" + std::to_string(job.width),
+                                  "+H" + std::to_string(job.height),
+                                  "+FN8",
+                                  "-D",
+                                  "-V",
+                                  "-P",
+                                  "+A0.1",
+                                  "+AM2",
+                                  "+R2",
+                                  "+L" + TemplateDir().string(),
+                                  "+L" + job.scene_file.parent_path().string()};
+    if (p.threads > 0) a.push_back("+WT" + std::to_string(p.threads));
+    return a;
+  }
   const int k = p.supersample;
   const int last = job.last_row < 0 ? job.height - 1 : job.last_row;
   std::vector<std::string> a = {
@@ -250,7 +268,7 @@ RenderStats RenderAll(const std::vector<RenderJob>& jobs,
                       Tail(log, 12)));
     }
     fs::remove(r.log);
-    if (params.supersample > 1) {
+    if (params.supersample > 1 && !j.display) {
       // Box-average k x k sub-samples: their mean position is the pixel centre, so no shift.
       cv::Mat hi = cv::imread(r.tmp_image.string(), cv::IMREAD_UNCHANGED);
       POVSCAN_THROW_UNLESS(!hi.empty(), r.tmp_image.string(), "cannot read povray's output");

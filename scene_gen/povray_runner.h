@@ -39,6 +39,8 @@ struct RenderJob {
   int width{0}, height{0};           ///< Sensor size in pixels (before supersampling).
   int first_row{0}, last_row{-1};    ///< Window of interest, 0-based inclusive; -1 = last row.
   std::string dependency_key;        ///< Hash of everything the text includes (see CacheKey).
+  bool display{false};  ///< A picture for people (overviews): 8-bit sRGB colour, antialiased,
+                        ///< no supersampling or window of interest.
 };
 
 /// What RenderAll did.
