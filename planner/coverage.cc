@@ -1,0 +1,210 @@
+#include "planner/coverage.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <unordered_map>
+
+#include "core/error.h"
+
+namespace povscan::planner {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+CoverageParams LoadCoverageParams(const YamlNode& node) {
+  CoverageParams p;
+  YamlMap m(node);
+  m.Get("sample_step_mm", &p.sample_step_mm, Positive());
+  m.Get("tolerance_mm", &p.tolerance_mm, Positive());
+  m.Get("max_tilt_deg", &p.max_tilt_deg, Between(0, 80));
+  m.Get("tilt_step_deg", &p.tilt_step_deg, Positive());
+  m.Get("max_incidence_deg", &p.max_incidence_deg, Between(0, 90));
+  m.Finish();
+  return p;
+}
+
+namespace {
+
+// Integer cell of a point for a hashed grid.
+struct CellKey {
+  int64_t x, y, z;
+  bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct CellHash {
+  size_t operator()(const CellKey& k) const {
+    return static_cast<size_t>(k.x * 73856093) ^ static_cast<size_t>(k.y * 19349663) ^
+           static_cast<size_t>(k.z * 83492791);
+  }
+};
+CellKey KeyOf(const Vector3d& p, double cell) {
+  return {static_cast<int64_t>(std::floor(p.x() / cell)),
+          static_cast<int64_t>(std::floor(p.y() / cell)),
+          static_cast<int64_t>(std::floor(p.z() / cell))};
+}
+
+bool Scannable(const RayCaster& truth,
+               const Probe& probe,
+               const SurfaceSample& s,
+               double standoff,
+               const CoverageParams& prm) {
+  const double cos_max = std::cos(prm.max_incidence_deg * M_PI / 180);
+  const int steps = static_cast<int>(std::floor(prm.max_tilt_deg / prm.tilt_step_deg + 1e-9));
+  for (int dir = 0; dir < 2; ++dir) {
+    // Pass along y: the laser plane is x-z, the line along x. Pass along x: plane y-z.
+    const Vector3d motion = dir == 0 ? Vector3d::UnitY() : Vector3d::UnitX();
+    const Vector3d across = motion.cross(Vector3d(0, 0, -1));  // x_P
+    for (int k = -steps; k <= steps; ++k) {
+      const double tau = k * prm.tilt_step_deg * M_PI / 180;
+      // z_P turns from straight down towards x_P by tau; O sits back along -z_P.
+      const Vector3d z_P = std::cos(tau) * Vector3d(0, 0, -1) + std::sin(tau) * across;
+      const Vector3d O = s.p - standoff * z_P;
+      if (-z_P.dot(s.n) < cos_max) continue;  // too grazing (or the back face)
+      if (!truth.SegmentClear(O, s.p, 1e-3)) continue;
+      Eigen::Matrix3d R;  // the probe's orientation: x_P across, y_P along the motion, z_P
+      R.col(0) = motion.cross(z_P);
+      R.col(1) = motion;
+      R.col(2) = z_P;
+      for (const auto& c : probe.cameras) {
+        const Vector3d C = O + R * c.X_PC.translation();
+        if ((C - s.p).dot(s.n) <= 0) continue;
+        if (truth.SegmentClear(C, s.p, 1e-3)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<SurfaceSample> SampleScannableSurface(const RayCaster& truth,
+                                                  const Probe& probe,
+                                                  const Vector2d& lo,
+                                                  const Vector2d& hi,
+                                                  double standoff,
+                                                  const CoverageParams& prm) {
+  std::vector<SurfaceSample> out;
+  const double step = prm.sample_step_mm;
+  // Sample centres of a regular grid; rays start well above any part.
+  for (double x = lo.x() + 0.5 * step; x < hi.x(); x += step)
+    for (double y = lo.y() + 0.5 * step; y < hi.y(); y += step) {
+      const auto hit = truth.Cast(Vector3d(x, y, 1e5), Vector3d(0, 0, -1));
+      if (!hit) continue;
+      SurfaceSample s;
+      s.p = hit->p_W;
+      s.n = hit->n_W;
+      s.scannable = Scannable(truth, probe, s, standoff, prm);
+      out.push_back(s);
+    }
+  return out;
+}
+
+CoverageResult MeasureCoverage(const cloud::PointCloud& cloud,
+                               double tol,
+                               std::vector<SurfaceSample>* samples) {
+  std::unordered_map<CellKey, std::vector<Vector3d>, CellHash> grid;
+  for (const auto& q : cloud) grid[KeyOf(q.p_W, tol)].push_back(q.p_W);
+  CoverageResult r;
+  for (auto& s : *samples) {
+    ++r.samples;
+    r.scannable += s.scannable;
+    const CellKey k = KeyOf(s.p, tol);
+    s.covered = false;
+    for (int dx = -1; dx <= 1 && !s.covered; ++dx)
+      for (int dy = -1; dy <= 1 && !s.covered; ++dy)
+        for (int dz = -1; dz <= 1 && !s.covered; ++dz) {
+          auto it = grid.find({k.x + dx, k.y + dy, k.z + dz});
+          if (it == grid.end()) continue;
+          for (const auto& p : it->second)
+            if ((p - s.p).norm() <= tol) {
+              s.covered = true;
+              break;
+            }
+        }
+    if (s.covered) (s.scannable ? r.covered : r.covered_unscannable)++;
+  }
+  return r;
+}
+
+void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
+                      double step,
+                      const std::filesystem::path& png) {
+  POVSCAN_THROW_UNLESS(!samples.empty(), png.string(), "no surface samples to draw");
+  Eigen::AlignedBox2d box;
+  for (const auto& s : samples) box.extend(Vector2d(s.p.x(), s.p.y()));
+  const int scale = std::max(1, static_cast<int>(std::round(2 / step)));  // ~2 px per mm
+  const int w = static_cast<int>(std::round(box.sizes().x() / step)) + 1;
+  const int h = static_cast<int>(std::round(box.sizes().y() / step)) + 1;
+  cv::Mat img(h * scale, w * scale, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (const auto& s : samples) {
+    const int i = static_cast<int>(std::round((s.p.x() - box.min().x()) / step));
+    const int j = h - 1 - static_cast<int>(std::round((s.p.y() - box.min().y()) / step));
+    const cv::Scalar c = !s.scannable ? cv::Scalar(150, 150, 150)
+                         : s.covered  ? cv::Scalar(60, 170, 60)
+                                      : cv::Scalar(40, 40, 220);
+    img(cv::Rect(i * scale, j * scale, scale, scale)).setTo(c);
+  }
+  POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write image");
+}
+
+size_t RemoveRedundant(double cell,
+                       const std::vector<Vector3d>& laser_origin,
+                       cloud::PointCloud* cloud) {
+  POVSCAN_THROW_UNLESS(cell > 0, "redundancy cell", "must be positive, got ", cell);
+  std::unordered_map<CellKey, std::vector<size_t>, CellHash> cells;
+  for (size_t i = 0; i < cloud->size(); ++i) cells[KeyOf((*cloud)[i].p_W, cell)].push_back(i);
+  // Local normals per cell from the neighbourhood's scatter.
+  std::unordered_map<CellKey, Vector3d, CellHash> normal;
+  for (const auto& [k, idx] : cells) {
+    Vector3d mean = Vector3d::Zero();
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    int n = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = cells.find({k.x + dx, k.y + dy, k.z + dz});
+          if (it == cells.end()) continue;
+          for (size_t i : it->second) {
+            mean += (*cloud)[i].p_W;
+            S += (*cloud)[i].p_W * (*cloud)[i].p_W.transpose();
+            ++n;
+          }
+        }
+    mean /= n;
+    S = S / n - mean * mean.transpose();
+    Vector3d nz(0, 0, 1);
+    if (n >= 3) nz = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvectors().col(0);
+    normal[k] = nz;
+  }
+  std::vector<char> keep(cloud->size(), 0);
+  for (const auto& [k, idx] : cells) {
+    size_t best = idx[0];
+    double best_q = -1;
+    for (size_t i : idx) {
+      const auto& q = (*cloud)[i];
+      POVSCAN_THROW_UNLESS(q.frame < laser_origin.size(),
+                           "cloud",
+                           "point of frame ",
+                           q.frame,
+                           " has no laser origin");
+      const Vector3d ray = (q.p_W - laser_origin[q.frame]).normalized();
+      const double quality = q.intensity * std::abs(ray.dot(normal.at(k)));
+      if (quality > best_q) {
+        best_q = quality;
+        best = i;
+      }
+    }
+    keep[best] = 1;
+  }
+  cloud::PointCloud out;
+  out.reserve(cells.size());
+  for (size_t i = 0; i < cloud->size(); ++i)
+    if (keep[i]) out.push_back((*cloud)[i]);
+  const size_t removed = cloud->size() - out.size();
+  *cloud = std::move(out);
+  return removed;
+}
+
+}  // namespace povscan::planner

@@ -1,0 +1,80 @@
+#pragma once
+// Coverage against the ground truth, and redundant-point removal.
+//
+// The surface is sampled uniformly in XY over the scan region by vertical rays: the samples are
+// the 2.5D surface z = f(x, y) that the paper's moulds are (vertical walls have no area seen from
+// above and are not sampled). A sample is *scannable* if some admissible probe pose could measure
+// it at all: the laser origin at the standoff from the sample, in a laser plane across either pass
+// direction (x or y), tilted within +-max_tilt about the pass direction, with
+//   - the laser's segment from O to the sample clear of the part,
+//   - the incidence angle between the laser ray and the surface normal below max_incidence,
+//   - at least one camera centre of that pose with a clear segment to the sample, in front of it.
+// Coverage is the fraction of scannable samples that have a reconstructed point within
+// `tolerance_mm` (default 0.3 mm).
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <vector>
+
+#include "cloud/point_cloud.h"
+#include "core/probe.h"
+#include "core/ray_caster.h"
+#include "core/yaml_reader.h"
+
+namespace povscan::planner {
+
+/// How coverage is measured (`coverage:` in a scene file).
+struct CoverageParams {
+  double sample_step_mm{0.5};    ///< XY spacing of the surface samples.
+  double tolerance_mm{0.3};      ///< A sample is covered by a point this close.
+  double max_tilt_deg{30};       ///< Admissible probe tilt about the pass direction.
+  double tilt_step_deg{5};       ///< Tilts tried when deciding scannability.
+  double max_incidence_deg{80};  ///< Steeper laser incidence is not measurable.
+};
+
+/// Loads `coverage:` (unknown keys are errors).
+CoverageParams LoadCoverageParams(const YamlNode& node);
+
+/// One sample of the true surface.
+struct SurfaceSample {
+  Eigen::Vector3d p;  ///< On the surface, table frame, mm.
+  Eigen::Vector3d n;  ///< Outward normal.
+  bool scannable{false};
+  bool covered{false};
+};
+
+/// The samples over [region_min, region_max], scannability decided for `probe` at `standoff_mm`.
+std::vector<SurfaceSample> SampleScannableSurface(const RayCaster& truth,
+                                                  const Probe& probe,
+                                                  const Eigen::Vector2d& region_min,
+                                                  const Eigen::Vector2d& region_max,
+                                                  double standoff_mm,
+                                                  const CoverageParams& params);
+
+/// Coverage figures.
+struct CoverageResult {
+  size_t samples{0}, scannable{0}, covered{0};  ///< Counts (covered: scannable ones only).
+  size_t covered_unscannable{0};  ///< Samples measured although judged unscannable (should be 0).
+  /// covered / scannable.
+  double Fraction() const { return scannable ? static_cast<double>(covered) / scannable : 0; }
+};
+
+/// Marks every sample with a point of `cloud` within `tolerance_mm` as covered; counts them.
+CoverageResult MeasureCoverage(const cloud::PointCloud& cloud,
+                               double tolerance_mm,
+                               std::vector<SurfaceSample>* samples);
+
+/// A top view of the samples as PNG: covered green, scannable but missed red, unscannable grey.
+void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
+                      double step_mm,
+                      const std::filesystem::path& png);
+
+/// Keeps one point per `cell_mm` cube: the one of best quality, quality = intensity (the
+/// extractor's peak value) times cos(incidence), the angle between the laser ray from the frame's
+/// laser origin (`laser_origin[frame]`) and the local normal (the smallest principal axis of the
+/// points in the cell and its 26 neighbours). Returns the number of points removed.
+size_t RemoveRedundant(double cell_mm,
+                       const std::vector<Eigen::Vector3d>& laser_origin,
+                       cloud::PointCloud* cloud);
+
+}  // namespace povscan::planner

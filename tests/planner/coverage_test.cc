@@ -1,0 +1,125 @@
+// Coverage against the truth on scenes whose answer is known, and redundant-point removal.
+
+#include "planner/coverage.h"
+
+#include <gmock/gmock.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/paper_probe.h"
+
+namespace povscan::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+cloud::PointCloud PointsAt(const std::vector<SurfaceSample>& s, double dz, bool keep_half) {
+  cloud::PointCloud c;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (keep_half && s[i].p.x() >= 0) continue;
+    cloud::CloudPoint q;
+    q.p_W = s[i].p + Vector3d(0, 0, dz);
+    q.intensity = 0.5f;
+    c.push_back(q);
+  }
+  return c;
+}
+
+TEST(CoverageTest, FlatPlateIsAllScannableAndCoveredByItsOwnPoints) {
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-30, -20, 0}, {30, 20, 10}});
+  const RayCaster truth(w);
+  CoverageParams p;
+  p.sample_step_mm = 1;
+  auto s = SampleScannableSurface(truth, test::PaperProbe(), {-20, -10}, {20, 10}, 150, p);
+  ASSERT_EQ(s.size(), 40u * 20u);
+  for (const auto& x : s) {
+    EXPECT_NEAR(x.p.z(), 10, 1e-9);
+    EXPECT_TRUE(x.scannable);
+  }
+  // Points 0.2 mm off the samples: covered at 0.3 mm, not at 0.1 mm.
+  auto r = MeasureCoverage(PointsAt(s, 0.2, false), 0.3, &s);
+  EXPECT_EQ(r.covered, s.size());
+  EXPECT_DOUBLE_EQ(r.Fraction(), 1.0);
+  r = MeasureCoverage(PointsAt(s, 0.2, false), 0.1, &s);
+  EXPECT_EQ(r.covered, 0u);
+  // Only the half x < 0 measured: exactly half covered.
+  r = MeasureCoverage(PointsAt(s, 0, true), 0.3, &s);
+  EXPECT_EQ(r.covered, s.size() / 2);
+  EXPECT_DOUBLE_EQ(r.Fraction(), 0.5);
+}
+
+TEST(CoverageTest, NarrowDeepSlotFloorIsNotScannable) {
+  // A 4 mm wide, 60 mm deep slot along y. Its floor is scannable only with passes along y: the
+  // laser comes straight down the slot and the cameras, 59 mm fore and aft along y_P, look down
+  // its length. A cap over the middle then hides the floor from every admissible pose.
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-40, -40, 0}, {40, 40, 5}});
+  w.parts.push_back(BoxSolid{{-40, -40, 5}, {-2, 40, 65}});
+  w.parts.push_back(BoxSolid{{2, -40, 5}, {40, 40, 65}});
+  const RayCaster truth(w);
+  CoverageParams p;
+  p.sample_step_mm = 1;
+  auto s = SampleScannableSurface(truth, test::PaperProbe(), {-10, -10}, {10, 10}, 150, p);
+  int floor = 0, floor_scannable = 0, top = 0, top_scannable = 0;
+  for (const auto& x : s) {
+    if (x.p.z() < 6) {
+      ++floor;
+      floor_scannable += x.scannable;
+    } else {
+      ++top;
+      top_scannable += x.scannable;
+    }
+  }
+  EXPECT_EQ(floor, 4 * 20);
+  EXPECT_EQ(top_scannable, top);
+  EXPECT_EQ(floor_scannable, floor);
+  w.parts.push_back(BoxSolid{{-2, -30, 60}, {2, 30, 65}});
+  const RayCaster capped(w);
+  auto c = SampleScannableSurface(capped, test::PaperProbe(), {-10, -10}, {10, 10}, 150, p);
+  for (const auto& x : c) EXPECT_TRUE(x.p.z() > 6 || !x.scannable) << x.p.transpose();
+}
+
+TEST(CoverageTest, MapIsWritten) {
+  std::vector<SurfaceSample> s(3);
+  s[0].p = {0, 0, 0};
+  s[0].scannable = true;
+  s[0].covered = true;
+  s[1].p = {1, 0, 0};
+  s[1].scannable = true;
+  s[2].p = {2, 0, 0};
+  const auto dir = test::TempDir("coverage_map");
+  WriteCoverageMap(s, 1, dir / "map.png");
+  EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
+  EXPECT_THROW(WriteCoverageMap({}, 1, dir / "none.png"), Error);
+}
+
+TEST(RedundancyTest, KeepsTheBestPointPerCell) {
+  // Two passes measured the same flat patch: one with the laser straight above (good), one at a
+  // grazing 70 degrees (poor). One point per 1 mm cell survives, from the good pass.
+  cloud::PointCloud c;
+  const std::vector<Vector3d> origins = {{0, 0, 150}, {140, 0, 51}};
+  for (int f = 0; f < 2; ++f)
+    for (double x = 0.25; x < 10; x += 0.5)
+      for (double y = 0.25; y < 10; y += 0.5) {
+        cloud::CloudPoint q;
+        q.p_W = {x, y, 0.001 * f};
+        q.frame = f;
+        q.intensity = 0.6f;
+        c.push_back(q);
+      }
+  const size_t before = c.size();
+  const size_t removed = RemoveRedundant(1.0, origins, &c);
+  EXPECT_EQ(c.size(), 100u);
+  EXPECT_EQ(removed, before - 100);
+  for (const auto& q : c) EXPECT_EQ(q.frame, 0u);
+  cloud::PointCloud bad = c;
+  bad[0].frame = 7;
+  EXPECT_THROW(RemoveRedundant(1.0, origins, &bad), Error);
+}
+
+}  // namespace
+}  // namespace povscan::planner
