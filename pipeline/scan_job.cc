@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -113,10 +114,14 @@ robot::ScanPlan PlanFor(const SceneConfig& c,
 }
 
 SensorWindow ComputeSensorWindow(const SceneConfig& c, double z_top, double z_low) {
-  SensorWindow w;
   const double z_probe = z_top + c.scan.standoff_mm;
-  w.depth_near_mm = std::max(c.probe.near_mm, c.scan.standoff_mm - 1.0);
-  w.depth_far_mm = std::min(c.probe.far_mm, z_probe - z_low + 1.0);
+  return WindowForDepths(c, c.scan.standoff_mm - 1.0, z_probe - z_low + 1.0);
+}
+
+SensorWindow WindowForDepths(const SceneConfig& c, double depth_near, double depth_far) {
+  SensorWindow w;
+  w.depth_near_mm = std::clamp(depth_near, c.probe.near_mm, c.probe.far_mm);
+  w.depth_far_mm = std::clamp(depth_far, c.probe.near_mm, c.probe.far_mm);
   if (w.depth_far_mm < w.depth_near_mm) w.depth_far_mm = w.depth_near_mm;
   for (size_t k = 0; k < c.probe.cameras.size(); ++k) {
     const auto rows =
@@ -205,14 +210,31 @@ robot::ClearanceReport CheckScanClearance(const SceneConfig& c,
 }
 
 RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
-  RenderSummary out;
   const RayCaster truth(c.workpiece);
   const auto [z_top, z_low] = RegionHeights(c, truth);
-  out.window = ComputeSensorWindow(c, z_top, z_low);
-  POVSCAN_THROW_UNLESS(c.scan.frame_rate_hz <= out.window.max_frame_rate_hz + 1e-9,
+  return RenderPlan(c,
+                    PlanFor(c, truth, std::nullopt, opt.max_frames),
+                    ComputeSensorWindow(c, z_top, z_low),
+                    dir,
+                    opt);
+}
+
+RenderSummary RenderPlan(const SceneConfig& c,
+                         robot::ScanPlan plan,
+                         const SensorWindow& window,
+                         const fs::path& dir,
+                         const ScanOptions& opt) {
+  RenderSummary out;
+  out.window = window;
+  out.plan = std::move(plan);
+  double rate = 0;
+  for (const auto& m : out.plan.moves)
+    if (std::find(m.capture.begin(), m.capture.end(), 1) != m.capture.end())
+      rate = std::max(rate, m.frame_rate_hz);
+  POVSCAN_THROW_UNLESS(rate <= out.window.max_frame_rate_hz + 1e-9,
                        Str(c.file.string(), " key 'scan.frame_rate'"),
                        "frame rate ",
-                       c.scan.frame_rate_hz,
+                       rate,
                        " Hz exceeds the sensor's ",
                        out.window.max_frame_rate_hz,
                        " Hz for a ",
@@ -222,7 +244,6 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
                        "-",
                        out.window.depth_far_mm,
                        " mm)");
-  out.plan = PlanFor(c, truth, std::nullopt, opt.max_frames);
   POVSCAN_THROW_UNLESS(!out.plan.frames.empty(), c.file.string(), "the scan has no frames");
   fs::create_directories(dir);
   if (c.robot) {
@@ -294,7 +315,7 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
              << "]";
   manifest << "]\nwindow_depth_mm: [" << out.window.depth_near_mm << ", " << out.window.depth_far_mm
            << "]\nmax_frame_rate_hz: " << out.window.max_frame_rate_hz
-           << "\nframe_rate_hz: " << c.scan.frame_rate_hz << "\npasses: " << out.plan.passes
+           << "\nframe_rate_hz: " << rate << "\npasses: " << out.plan.passes
            << "\npath_length_mm: " << out.plan.path_length_mm
            << "\nscan_time_s: " << out.plan.scan_time_s
            << "\nline_width_mm: " << out.plan.line_width_mm

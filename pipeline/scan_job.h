@@ -83,6 +83,17 @@ RenderSummary RenderScan(const SceneConfig& config,
                          const std::filesystem::path& dir,
                          const ScanOptions& options);
 
+/// Renders a given plan with a given window of interest (the adaptive strategy's passes): the
+/// same checks and outputs as RenderScan.
+RenderSummary RenderPlan(const SceneConfig& config,
+                         robot::ScanPlan plan,
+                         const SensorWindow& window,
+                         const std::filesystem::path& dir,
+                         const ScanOptions& options);
+
+/// The window of interest for depths [near, far] along z_P (clamped to the probe's range).
+SensorWindow WindowForDepths(const SceneConfig& config, double depth_near_mm, double depth_far_mm);
+
 /// What reconstruction found.
 struct ReconstructSummary {
   int frames{0}, images{0};

@@ -1,0 +1,369 @@
+#include "planner/adaptive.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "core/error.h"
+
+namespace povscan::planner {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
+  AdaptiveParams p;
+  YamlMap m(node);
+  m.Get("stage1_speed", &p.stage1_speed_mm_s, Positive());
+  m.Get("stage1_frame_rate", &p.stage1_frame_rate_hz, Positive());
+  m.Get("stage2_speed", &p.stage2_speed_mm_s, NonNegative());
+  m.Get("stage2_frame_rate", &p.stage2_frame_rate_hz, NonNegative());
+  m.Get("cell_mm", &p.cell_mm, Positive());
+  m.Get("max_tilt_deg", &p.max_tilt_deg, Between(0, 60));
+  m.Get("tilt_step_deg", &p.tilt_step_deg, Positive());
+  if (auto s = m.Maybe("standoffs")) {
+    for (const YamlNode& e : s->Elements()) {
+      const double v = e.AsDouble();
+      POVSCAN_THROW_UNLESS(v > 0, e.Source(), "standoff must be positive, got ", v);
+      p.standoffs.push_back(v);
+    }
+  }
+  m.Get("offset_step_mm", &p.offset_step_mm, Positive());
+  m.Get("target_fraction", &p.target_fraction, {0, 1, false, true});
+  m.Get("redundancy_cell_mm", &p.redundancy_cell_mm, Positive());
+  m.Get("min_hole_cells", &p.min_hole_cells, {1, 1e9});
+  m.Get("transit_overhead_s", &p.transit_overhead_s, NonNegative());
+  m.Finish();
+  return p;
+}
+
+namespace {
+
+int AlongAxis(const PlanningContext& c) { return c.scan.pass_direction == "y" ? 1 : 0; }
+Vector3d AcrossUnit(const PlanningContext& c) {
+  return AlongAxis(c) == 1 ? Vector3d::UnitX() : Vector3d::UnitY();
+}
+
+}  // namespace
+
+PlanningContext MakeContext(const Probe& probe,
+                            const robot::ScanParams& scan,
+                            const AdaptiveParams& params,
+                            double z_top) {
+  PlanningContext c;
+  c.probe = &probe;
+  c.fov = MakeFovTrapezoid(probe);
+  c.scan = scan;
+  c.params = params;
+  if (c.params.stage2_speed_mm_s <= 0) c.params.stage2_speed_mm_s = scan.speed_mm_s;
+  if (c.params.stage2_frame_rate_hz <= 0) c.params.stage2_frame_rate_hz = scan.frame_rate_hz;
+  if (c.params.standoffs.empty()) c.params.standoffs = {scan.standoff_mm};
+  for (double s : c.params.standoffs)
+    POVSCAN_THROW_UNLESS(s >= c.fov.near_mm && s <= c.fov.far_mm,
+                         "adaptive.standoffs",
+                         "standoff ",
+                         s,
+                         " mm is outside the probe's range [",
+                         c.fov.near_mm,
+                         ", ",
+                         c.fov.far_mm,
+                         "]");
+  c.grid = Grid::Over(scan.region_min, scan.region_max, {params.cell_mm, params.cell_mm});
+  c.z_top = z_top;
+  return c;
+}
+
+Grid Stage1Grid(const PlanningContext& ctx) {
+  const double spacing = ctx.params.stage1_speed_mm_s / ctx.params.stage1_frame_rate_hz;
+  Vector2d cell = Vector2d::Constant(ctx.params.cell_mm);
+  cell[AlongAxis(ctx)] = std::max(ctx.params.cell_mm, std::ceil(spacing) + 1);
+  return Grid::Over(ctx.scan.region_min, ctx.scan.region_max, cell);
+}
+
+robot::PassSpec AimedPass(const PlanningContext& ctx,
+                          double aim,
+                          double standoff,
+                          double lean_deg,
+                          bool forward,
+                          double speed,
+                          double rate,
+                          int stage) {
+  const int along = AlongAxis(ctx), across = 1 - along;
+  const Vector3d a = AcrossUnit(ctx);
+  const double lean = lean_deg * M_PI / 180;
+  robot::PassSpec p;
+  p.a[along] = forward ? ctx.scan.region_min[along] : ctx.scan.region_max[along];
+  p.b[along] = forward ? ctx.scan.region_max[along] : ctx.scan.region_min[along];
+  p.a[across] = p.b[across] = aim - standoff * std::sin(lean);
+  p.z_mm = ctx.z_top + standoff * std::cos(lean);
+  // z_P leans towards +a by `lean`; in the probe's own terms that is a tilt towards x_P, and
+  // x_P = motion x (-z) flips with the direction of travel.
+  Vector3d motion = Vector3d::Zero();
+  motion[along] = forward ? 1 : -1;
+  const Vector3d x_P = motion.cross(Vector3d(0, 0, -1));
+  p.tilt_deg = lean_deg * x_P.dot(a);
+  p.speed_mm_s = speed;
+  p.frame_rate_hz = rate;
+  p.stage = stage;
+  return p;
+}
+
+Prediction PredictPass(const RayCaster& model,
+                       const PlanningContext& ctx,
+                       const robot::PassSpec& pass,
+                       int rays,
+                       bool keep_points) {
+  const Vector2d d = pass.b - pass.a;
+  const double len = d.norm();
+  const Vector2d dir = d / len;
+  const int steps = std::max(1, static_cast<int>(std::ceil(len / ctx.grid.MinCell())));
+  std::vector<RigidTransform> poses;
+  for (int s = 0; s <= steps; ++s)
+    poses.push_back(
+        robot::ProbePoseAlong(pass.a + (len * s / steps) * dir, dir, pass.z_mm, pass.tilt_deg));
+  return PredictPoses(model, ctx, poses, rays, keep_points);
+}
+
+Prediction PredictPoses(const RayCaster& model,
+                        const PlanningContext& ctx,
+                        const std::vector<RigidTransform>& poses,
+                        int rays,
+                        bool keep_points) {
+  Prediction out;
+  const Probe& probe = *ctx.probe;
+  const double fan = probe.laser.fan_half_angle_deg * M_PI / 180;
+  const double cos_max = std::cos(ctx.max_incidence_deg * M_PI / 180);
+  const Vector3d a = AcrossUnit(ctx);
+  for (const RigidTransform& X : poses) {
+    const Vector3d O = X.translation();
+    const RigidTransform X_PW = X.inverse();
+    for (int r = 0; r < rays; ++r) {
+      const double phi = -fan + 2 * fan * r / (rays - 1);
+      const Vector3d ray = X.linear() * Vector3d(std::sin(phi), 0, std::cos(phi));
+      const auto hit = model.Cast(O, ray);
+      if (!hit) continue;
+      const Vector3d p_P = X_PW * hit->p_W;
+      if (!ctx.fov.Contains({p_P.x(), -p_P.z()})) continue;
+      if (-ray.dot(hit->n_W) < cos_max) continue;
+      bool seen = false;
+      for (const auto& c : probe.cameras) {
+        const Vector3d C = X * c.X_PC.translation();
+        if ((C - hit->p_W).dot(hit->n_W) <= 0) continue;
+        if (model.SegmentClear(C, hit->p_W, 1e-3)) {
+          seen = true;
+          break;
+        }
+      }
+      if (!seen) continue;
+      const int k = ctx.grid.IndexOf(hit->p_W.x(), hit->p_W.y());
+      if (k < 0) continue;
+      out.cells.push_back(k);
+      out.max_across = std::max(out.max_across, hit->p_W.dot(a));
+      out.depth_min = std::min(out.depth_min, p_P.z());
+      out.depth_max = std::max(out.depth_max, p_P.z());
+      if (keep_points) out.points.push_back(hit->p_W);
+    }
+  }
+  std::sort(out.cells.begin(), out.cells.end());
+  out.cells.erase(std::unique(out.cells.begin(), out.cells.end()), out.cells.end());
+  return out;
+}
+
+std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
+                                          int index,
+                                          std::optional<double> last_detected,
+                                          double previous_centre) {
+  const int across = 1 - AlongAxis(ctx);
+  const double lo = ctx.scan.region_min[across], hi = ctx.scan.region_max[across];
+  const double half = ctx.fov.half_near_mm;
+  double c;
+  if (index == 0) {
+    c = lo + half;  // the first trapezoid's upper-left corner at the region's start
+  } else {
+    if (previous_centre + half >= hi - 1e-9) return std::nullopt;  // the last pass reached the end
+    if (last_detected && *last_detected >= hi - 1e-9) return std::nullopt;
+    // The next-pass rule; a pass that detected nothing new still advances by a near width.
+    c = last_detected ? NextPassCentre(*last_detected, ctx.fov) : previous_centre + 2 * half;
+    c = std::max(c, previous_centre + 0.25 * half);
+  }
+  c = std::min(c, hi - half);
+  return AimedPass(ctx,
+                   c,
+                   ctx.scan.standoff_mm,
+                   0,
+                   index % 2 == 0,
+                   ctx.params.stage1_speed_mm_s,
+                   ctx.params.stage1_frame_rate_hz,
+                   1);
+}
+
+namespace {
+
+int CountIn(const std::vector<int>& cells, const std::vector<char>& mask) {
+  int n = 0;
+  for (int k : cells) n += mask[k];
+  return n;
+}
+
+std::vector<double> Leans(const AdaptiveParams& p) {
+  std::vector<double> out{0};
+  for (double t = p.tilt_step_deg; t <= p.max_tilt_deg + 1e-9; t += p.tilt_step_deg) {
+    out.push_back(t);
+    out.push_back(-t);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Prediction> PredictAll(const RayCaster& model,
+                                   const PlanningContext& ctx,
+                                   const std::vector<robot::PassSpec>& passes) {
+  std::vector<Prediction> out(passes.size());
+  const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < n; ++t)
+    threads.emplace_back([&, t] {
+      for (size_t i = t; i < passes.size(); i += n) out[i] = PredictPass(model, ctx, passes[i]);
+    });
+  for (auto& t : threads) t.join();
+  return out;
+}
+
+std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
+                                                 const PlanningContext& ctx,
+                                                 const Hole& hole) {
+  const int along = AlongAxis(ctx), across = 1 - along;
+  std::vector<char> mask(ctx.grid.Size(), 0);
+  for (int k : hole.cells) mask[k] = 1;
+  const double centre = 0.5 * (hole.min[across] + hole.max[across]);
+  std::vector<robot::PassSpec> cands;
+  for (int k = -3; k <= 3; ++k)
+    for (double lean : Leans(ctx.params)) {
+      robot::PassSpec p = AimedPass(ctx,
+                                    centre + k * ctx.params.offset_step_mm,
+                                    ctx.scan.standoff_mm,
+                                    lean,
+                                    true,
+                                    ctx.params.stage1_speed_mm_s,
+                                    ctx.params.stage1_frame_rate_hz,
+                                    1);
+      // Only over the hole's length (and a little more), not the whole region.
+      const double margin = 2 * ctx.grid.cell.maxCoeff() + 5;
+      p.a[along] = std::max(ctx.scan.region_min[along], hole.min[along] - margin);
+      p.b[along] = std::min(ctx.scan.region_max[along], hole.max[along] + margin);
+      if (p.b[along] - p.a[along] < 1) p.b[along] = p.a[along] + 1;
+      cands.push_back(p);
+    }
+  const auto pred = PredictAll(model, ctx, cands);
+  int best = -1, best_n = 0;
+  for (size_t i = 0; i < cands.size(); ++i) {
+    const int n = CountIn(pred[i].cells, mask);
+    if (n > best_n) {
+      best_n = n;
+      best = static_cast<int>(i);
+    }
+  }
+  if (best < 0) return std::nullopt;
+  return cands[best];
+}
+
+CoverPlan PlanStage2(const RayCaster& model,
+                     const PlanningContext& ctx,
+                     const std::function<std::string(const robot::PassSpec&)>& accept) {
+  const int along = AlongAxis(ctx), across = 1 - along;
+  const double lo = ctx.scan.region_min[across], hi = ctx.scan.region_max[across];
+  std::vector<robot::PassSpec> cands;
+  std::vector<double> aims;
+  for (double aim = lo; aim <= hi + 1e-9; aim += ctx.params.offset_step_mm) aims.push_back(aim);
+  for (double standoff : ctx.params.standoffs)
+    for (double lean : Leans(ctx.params))
+      for (double aim : aims)
+        cands.push_back(AimedPass(ctx,
+                                  aim,
+                                  standoff,
+                                  lean,
+                                  true,
+                                  ctx.params.stage2_speed_mm_s,
+                                  ctx.params.stage2_frame_rate_hz,
+                                  2));
+  const auto pred = PredictAll(model, ctx, cands);
+  CoverPlan plan;
+  plan.candidates = static_cast<int>(cands.size());
+  std::vector<char> coverable(ctx.grid.Size(), 0), covered(ctx.grid.Size(), 0);
+  for (const auto& p : pred)
+    for (int k : p.cells) coverable[k] = 1;
+  for (char c : coverable) plan.coverable_cells += c;
+  plan.target_cells = ctx.grid.Size();
+  std::vector<char> dead(cands.size(), 0);
+  const double accel = ctx.scan.acceleration_mm_s2;
+  auto cost = [&](const robot::PassSpec& p) {
+    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, accel}.Duration() +
+           ctx.params.transit_overhead_s;
+  };
+  std::vector<size_t> chosen;
+  while (plan.covered_cells < ctx.params.target_fraction * plan.coverable_cells) {
+    int best = -1;
+    double best_score = 0;
+    for (size_t i = 0; i < cands.size(); ++i) {
+      if (dead[i]) continue;
+      int gain = 0;
+      for (int k : pred[i].cells) gain += !covered[k];
+      const double score = gain / cost(cands[i]);
+      if (gain > 0 && score > best_score) {
+        best_score = score;
+        best = static_cast<int>(i);
+      }
+    }
+    if (best < 0) break;
+    dead[best] = 1;
+    const std::string why = accept ? accept(cands[best]) : "";
+    if (!why.empty()) {
+      ++plan.rejected;
+      if (plan.rejections.size() < 10) plan.rejections.push_back(why);
+      continue;
+    }
+    chosen.push_back(best);
+    plan.greedy_time_s += cost(cands[best]);
+    for (int k : pred[best].cells) {
+      plan.covered_cells += !covered[k];
+      covered[k] = 1;
+    }
+  }
+  // Scan order: across the region, alternating direction (the probe turns round between).
+  std::sort(chosen.begin(), chosen.end(), [&](size_t x, size_t y) {
+    return cands[x].a[across] < cands[y].a[across];
+  });
+  for (size_t i = 0; i < chosen.size(); ++i) {
+    robot::PassSpec p = cands[chosen[i]];
+    if (i % 2 == 1) {
+      // The same pass backwards: the same line of sight, the probe travelling the other way.
+      robot::PassSpec r = p;
+      std::swap(r.a, r.b);
+      r.tilt_deg = -p.tilt_deg;
+      if (!accept || accept(r).empty()) p = r;
+    }
+    plan.passes.push_back(p);
+  }
+  return plan;
+}
+
+double PredictedCoverage(const RayCaster& model,
+                         const PlanningContext& ctx,
+                         const std::vector<Prediction>& predictions) {
+  std::vector<char> surface(ctx.grid.Size(), 0), covered(ctx.grid.Size(), 0);
+  int n_surface = 0;
+  for (int k = 0; k < ctx.grid.Size(); ++k) {
+    const Vector2d c = ctx.grid.Centre(k);
+    surface[k] = model.Cast(Vector3d(c.x(), c.y(), 1e5), Vector3d(0, 0, -1)).has_value();
+    n_surface += surface[k];
+  }
+  for (const auto& p : predictions)
+    for (int k : p.cells) covered[k] = 1;
+  int n = 0;
+  for (int k = 0; k < ctx.grid.Size(); ++k) n += surface[k] && covered[k];
+  return n_surface ? static_cast<double>(n) / n_surface : 0;
+}
+
+}  // namespace povscan::planner

@@ -1,0 +1,151 @@
+#pragma once
+// The paper's two-stage adaptive strategy (Borangiu et al. 2008, section 3), as planning steps
+// that the pipeline runs with real renders in between:
+//   stage 1: fast, coarse passes across the region, each placed by the next-pass rule (its
+//            trapezoid's upper-left corner at the last point the previous pass detected); then
+//            one supplementary pass per occluded area found in the stage-1 height map;
+//   stage 2: slow, full-resolution passes chosen by a greedy set cover over the approximate model:
+//            candidates vary the lateral offset, the height (standoff) and the tilt about the pass
+//            direction, so that the trapezoid's sides clear the walls; each is scored by the cells
+//            it is predicted to measure per second of scan time.
+// Prediction ray-casts the model (the stage-1 height map as a mesh, or for `povscan plan` the
+// scene's own geometry) with the laser fan, the trapezoid and the cameras' lines of sight.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/probe.h"
+#include "core/ray_caster.h"
+#include "core/yaml_reader.h"
+#include "planner/fov_model.h"
+#include "planner/height_map.h"
+#include "robot/scan_path.h"
+
+namespace povscan::planner {
+
+/// `adaptive:` in a scene file.
+struct AdaptiveParams {
+  double stage1_speed_mm_s{150};    ///< Stage 1 flies fast...
+  double stage1_frame_rate_hz{50};  ///< ...at a low frame rate (3 mm between profiles).
+  double stage2_speed_mm_s{0};      ///< 0: the scan's speed.
+  double stage2_frame_rate_hz{0};   ///< 0: the scan's frame rate.
+  double cell_mm{1};                ///< Planning grid cell (stage 2's targets).
+  double max_tilt_deg{30};          ///< Stage-2 tilts about the pass direction, +-this...
+  double tilt_step_deg{10};         ///< ...in these steps.
+  std::vector<double> standoffs;    ///< Stage-2 heights to try (empty: the scan's standoff).
+  double offset_step_mm{5};         ///< Stage-2 lateral offsets, this far apart.
+  double target_fraction{0.995};    ///< Stop when this share of the coverable cells is covered.
+  double redundancy_cell_mm{0.2};   ///< Merged cloud: one point per cube of this size.
+  int min_hole_cells{2};            ///< Smaller unmeasured areas are not occlusions.
+  double transit_overhead_s{0.5};   ///< Per pass, for the set cover's cost.
+};
+
+/// Loads `adaptive:` (unknown keys are errors).
+AdaptiveParams LoadAdaptiveParams(const YamlNode& node);
+
+/// The geometry every planning step shares.
+struct PlanningContext {
+  const Probe* probe{nullptr};
+  FovTrapezoid fov;
+  robot::ScanParams scan;  ///< Region, pass direction, speeds, standoff.
+  AdaptiveParams params;
+  Grid grid;        ///< Over the scan region.
+  double z_top{0};  ///< Highest surface in the region (the part's known bounding box).
+  double max_incidence_deg{80};
+};
+
+/// The stage-1 height map's grid: `cell_mm` across the passes, and along them at least the
+/// stage-1 distance between profiles (so that the gaps between coarse profiles are not holes).
+Grid Stage1Grid(const PlanningContext& ctx);
+
+/// Builds the context for `scan` over its region.
+PlanningContext MakeContext(const Probe& probe,
+                            const robot::ScanParams& scan,
+                            const AdaptiveParams& params,
+                            double z_top);
+
+/// A pass aimed at `aim` (across-axis coordinate on the surface at z_top) from `standoff_mm`,
+/// leaning `lean_deg` about the pass direction (positive: the laser comes from the -across side),
+/// running along the pass axis over the region, forwards or backwards.
+robot::PassSpec AimedPass(const PlanningContext& ctx,
+                          double aim,
+                          double standoff_mm,
+                          double lean_deg,
+                          bool forward,
+                          double speed_mm_s,
+                          double frame_rate_hz,
+                          int stage);
+
+/// What a pass is predicted to measure on `model`: grid cells, and the farthest point along the
+/// across axis.
+struct Prediction {
+  std::vector<int> cells;     ///< Sorted, unique.
+  double max_across{-1e300};  ///< Largest across-axis coordinate of a measured point.
+  double depth_min{1e300}, depth_max{-1e300};  ///< Depth range along z_P of the measured points.
+  std::vector<Eigen::Vector3d> points;         ///< The measured points themselves (if asked for).
+};
+
+/// As PredictPass, for arbitrary probe poses (a spiral's frames, say).
+Prediction PredictPoses(const RayCaster& model,
+                        const PlanningContext& ctx,
+                        const std::vector<RigidTransform>& poses,
+                        int rays = 64,
+                        bool keep_points = false);
+
+/// Casts the laser fan (`rays` rays) every grid cell along the pass; a hit counts if it is inside
+/// the trapezoid, not too grazing, and a camera sees it.
+Prediction PredictPass(const RayCaster& model,
+                       const PlanningContext& ctx,
+                       const robot::PassSpec& pass,
+                       int rays = 64,
+                       bool keep_points = false);
+
+/// Stage 1's first pass (its upper-left corner at the region's start) and the following ones by
+/// the next-pass rule from the last detected across coordinate; nullopt once the region is done.
+std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
+                                          int index,
+                                          std::optional<double> last_detected,
+                                          double previous_centre);
+
+/// The supplementary pass that best covers `hole` on `model` (nullopt if none reaches it).
+std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
+                                                 const PlanningContext& ctx,
+                                                 const Hole& hole);
+
+/// Stage 2's chosen passes and their predicted cover.
+struct CoverPlan {
+  std::vector<robot::PassSpec> passes;  ///< In scan order.
+  int target_cells{0};                  ///< Cells of the region on the model's surface.
+  int coverable_cells{0};               ///< Those some candidate reaches.
+  int covered_cells{0};                 ///< Those the chosen passes reach.
+  int candidates{0};                    ///< Candidates evaluated.
+  int rejected{0};                      ///< Chosen but refused by `accept` (reach, collision).
+  std::vector<std::string> rejections;  ///< Why, for the report.
+  double greedy_time_s{0};              ///< Sum of pass costs.
+  /// covered / coverable.
+  double PredictedFraction() const {
+    return coverable_cells ? static_cast<double>(covered_cells) / coverable_cells : 0;
+  }
+};
+
+/// Greedy set cover over the candidates: the pass with the most newly covered cells per second,
+/// until `target_fraction` of the coverable cells are covered. `accept` vets each chosen pass
+/// (returns an empty string or the reason it is refused). Passes are then ordered to alternate.
+CoverPlan PlanStage2(const RayCaster& model,
+                     const PlanningContext& ctx,
+                     const std::function<std::string(const robot::PassSpec&)>& accept);
+
+/// The predicted share of the grid's surface cells (those the model has) that the predictions
+/// cover together.
+double PredictedCoverage(const RayCaster& model,
+                         const PlanningContext& ctx,
+                         const std::vector<Prediction>& predictions);
+
+/// Predictions of many passes at once (on every core).
+std::vector<Prediction> PredictAll(const RayCaster& model,
+                                   const PlanningContext& ctx,
+                                   const std::vector<robot::PassSpec>& passes);
+
+}  // namespace povscan::planner
