@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/probe.h"
+#include "pipeline/adaptive_job.h"
 #include "pipeline/scan_job.h"
 #include "pipeline/sync_run.h"
 #include "pipeline/sync_study.h"
@@ -128,6 +129,18 @@ int main(int argc, char** argv) {
 
   std::string arm_model = "viper_s650";
   std::vector<double> joints, location;
+  std::string strategy;
+  auto* plan = app.add_subcommand(
+      "plan", "Plan a scan without rendering; predict its coverage with the exact geometry");
+  plan->add_option("CONFIG", config, "Scene file (YAML)")->required();
+  plan->add_option("--strategy", strategy, "raster | spiral | adaptive")->required();
+  plan->add_option("-o,--out", dir, "Output folder (plan.yaml, plan_report.json)")->required();
+  auto* compare = app.add_subcommand(
+      "compare-strategies", "Scan CONFIG with rasters, the spiral and the adaptive strategy");
+  compare->add_option("CONFIG", config, "Scene file (YAML)")->required();
+  compare->add_option("-o,--out", dir, "Output folder")->required();
+  compare->add_option("-j,--processes", processes, "povray processes at once");
+  compare->add_flag("-q,--quiet", quiet, "No progress");
   auto* robot = app.add_subcommand("robot", "Adept Viper kinematics");
   robot->require_subcommand(1);
   auto* fk =
@@ -249,8 +262,25 @@ int main(int argc, char** argv) {
       PrintProbeInfo(LoadProbe(LoadYamlFile(probe_file)));
       return 0;
     }
+    if (plan->parsed()) {
+      std::cout << pipeline::PlanOnly(pipeline::LoadSceneConfig(config), strategy, dir);
+      return 0;
+    }
+    if (compare->parsed()) {
+      std::cout << pipeline::CompareStrategies(pipeline::LoadSceneConfig(config), dir, opt);
+      return 0;
+    }
     if (scan->parsed() || render->parsed()) {
       const auto cfg = pipeline::LoadSceneConfig(config);
+      if (cfg.scan.pattern == "adaptive") {
+        if (render->parsed())
+          throw Error(config, "an adaptive scan plans from its own renders: use 'povscan scan'");
+        if (opt.sync_tcp) throw Error("--sync", "not supported with scan.pattern: adaptive");
+        const auto a = pipeline::RunAdaptiveScan(cfg, dir, opt);
+        std::cout << a.BriefReport() << "wrote " << dir << "/cloud.ply and " << dir
+                  << "/report.json\n";
+        return 0;
+      }
       const auto r = pipeline::RenderScan(cfg, dir, opt);
       if (!r.sync_report.empty()) std::cout << r.sync_report << "\n";
       std::cout << r.frames << " frames, " << r.images << " images: " << r.stats.rendered

@@ -15,6 +15,7 @@ scan:
   region: { min: [-50, -35], max: [50, 35] }
   standoff: 140
   speed: 50
+  transit_speed: 150
   frame_rate: 100
   pass_overlap: 0.2
   pass_direction: y

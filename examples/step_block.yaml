@@ -17,6 +17,7 @@ scan:
   region: { min: [-30, -40], max: [60, 40] }
   standoff: 150           # mm from the laser origin to the highest point of the region
   speed: 50               # mm/s along a pass
+  transit_speed: 150      # mm/s between passes
   frame_rate: 100         # laser frames per second: 0.5 mm between profiles
   pass_overlap: 0.2       # fraction of the line width shared by neighbouring passes
   pass_direction: y

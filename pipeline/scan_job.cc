@@ -532,6 +532,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
       }
     }
     WriteText(dir / "outliers.csv", csv.str());
+    if (opt.coverage) s.coverage = MeasureScanCoverage(c, truth, all, dir / "coverage.png");
   }
   s.reconstruct_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -622,9 +623,34 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
       flags.Set(cloud::TruthFlagName(static_cast<cloud::TruthFlag>(f)), s.stripe.by_flag[f]);
     st.Set("truth_crossings", flags);
     report.Set("stripe", st);
+    if (s.coverage) report.Set("coverage", CoverageJson(*s.coverage, c.coverage));
   }
   WriteText(dir / "report.json", report.Dump() + "\n");
   return s;
+}
+
+planner::CoverageResult MeasureScanCoverage(const SceneConfig& c,
+                                            const RayCaster& truth,
+                                            const cloud::PointCloud& cloud,
+                                            const fs::path& png) {
+  auto samples = planner::SampleScannableSurface(
+      truth, c.probe, c.scan.region_min, c.scan.region_max, c.scan.standoff_mm, c.coverage);
+  const auto r = planner::MeasureCoverage(cloud, c.coverage.tolerance_mm, &samples);
+  if (!png.empty() && !samples.empty())
+    planner::WriteCoverageMap(samples, c.coverage.sample_step_mm, png);
+  return r;
+}
+
+Json CoverageJson(const planner::CoverageResult& r, const planner::CoverageParams& p) {
+  Json j = Json::Object();
+  j.Set("fraction", r.Fraction());
+  j.Set("samples", r.samples);
+  j.Set("scannable", r.scannable);
+  j.Set("covered", r.covered);
+  j.Set("covered_unscannable", r.covered_unscannable);
+  j.Set("tolerance_mm", p.tolerance_mm);
+  j.Set("sample_step_mm", p.sample_step_mm);
+  return j;
 }
 
 std::string ReconstructSummary::BriefReport() const {
@@ -642,6 +668,10 @@ std::string ReconstructSummary::BriefReport() const {
        << stripe.false_detections << " false detections, " << stripe.missed << " missed of "
        << stripe.truth_valid << " measurable columns\n";
   }
+  if (coverage)
+    os << std::setprecision(2) << "coverage: " << 100 * coverage->Fraction() << " % of "
+       << coverage->scannable << " scannable surface samples (" << coverage->samples
+       << " in the region)\n";
   return os.str();
 }
 

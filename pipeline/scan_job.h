@@ -12,6 +12,7 @@
 //   DIR/cloud.ply        the cloud (ReconstructScan)
 //   DIR/report.json      figures and ground-truth errors (ReconstructScan)
 //   DIR/outliers.csv     every point further than 0.5 mm from the truth (ReconstructScan)
+//   DIR/coverage.png     covered / missed / unscannable surface, top view (ReconstructScan)
 
 #include <filesystem>
 #include <optional>
@@ -19,6 +20,7 @@
 
 #include "cloud/ground_truth.h"
 #include "core/ray_caster.h"
+#include "pipeline/json.h"
 #include "pipeline/scene_config.h"
 
 namespace povscan::pipeline {
@@ -36,6 +38,7 @@ struct ScanOptions {
   std::optional<int> threads;                 ///< Overrides `render.threads` (per povray process).
   bool progress{true};                        ///< Progress bar on stderr.
   std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
+  bool coverage{true};  ///< With ground_truth: coverage of the scannable surface (coverage.png).
 };
 
 /// The window of interest and frame-rate figures of a planned scan.
@@ -105,9 +108,19 @@ struct ReconstructSummary {
   std::string poses{"true"};       ///< "true" (planned) or "latched" (--sync tcp).
   int frames_flagged{0};           ///< Frames without a latched pose (not reconstructed).
   std::vector<size_t> points_per_camera;
+  std::optional<planner::CoverageResult> coverage;  ///< Of the region's scannable surface.
   /// A few lines for the terminal.
   std::string BriefReport() const;
 };
+
+/// The coverage of `cloud` (table frame) over the scan region of `config`; writes `png` if set.
+planner::CoverageResult MeasureScanCoverage(const SceneConfig& config,
+                                            const RayCaster& truth,
+                                            const cloud::PointCloud& cloud,
+                                            const std::filesystem::path& png = {});
+
+/// The `coverage` block of a report.
+Json CoverageJson(const planner::CoverageResult& result, const planner::CoverageParams& params);
 
 /// Reconstructs the cloud from the images in `dir`, writes cloud.ply and report.json.
 ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);

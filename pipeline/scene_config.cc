@@ -27,6 +27,8 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
     c.table = robot::LoadRotaryTable(*t);
     c.workpiece.parts.push_back(c.table->Disc());
   }
+  if (auto a = m.Maybe("adaptive")) c.adaptive = planner::LoadAdaptiveParams(*a);
+  if (auto v = m.Maybe("coverage")) c.coverage = planner::LoadCoverageParams(*v);
   if (auto o = m.Maybe("overview")) c.overview = scene_gen::LoadOverviewParams(*o);
   if (auto r = m.Maybe("render")) c.render = scene_gen::LoadRenderParams(*r);
   if (auto e = m.Maybe("extractor")) c.extractor = image_proc::LoadExtractorParams(*e);

@@ -8,6 +8,8 @@
 #include "core/scene.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
+#include "planner/adaptive.h"
+#include "planner/coverage.h"
 #include "robot/arm_plan.h"
 #include "robot/scan_path.h"
 #include "scene_gen/overview.h"
@@ -27,6 +29,8 @@ struct SceneConfig {
   std::optional<robot::RotaryTable> table;     ///< `table:` (optional); its disc joins the scene.
   scene_gen::RenderParams render;              ///< `render:` (optional)
   scene_gen::OverviewParams overview;          ///< `overview:` (optional): the teaching camera.
+  planner::AdaptiveParams adaptive;            ///< `adaptive:` (optional): the two-stage strategy.
+  planner::CoverageParams coverage;            ///< `coverage:` (optional): how it is measured.
   image_proc::ExtractorParams extractor;       ///< `extractor:` (optional)
   image_proc::SensorParams sensor;             ///< `sensor:` (optional; default: ideal, no noise)
   sync::ControllerParams controller;           ///< `sync.controller:` (optional; for --sync tcp)

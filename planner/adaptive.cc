@@ -17,6 +17,7 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   YamlMap m(node);
   m.Get("stage1_speed", &p.stage1_speed_mm_s, Positive());
   m.Get("stage1_frame_rate", &p.stage1_frame_rate_hz, Positive());
+  m.Get("stage1_standoff", &p.stage1_standoff_mm, NonNegative());
   m.Get("stage2_speed", &p.stage2_speed_mm_s, NonNegative());
   m.Get("stage2_frame_rate", &p.stage2_frame_rate_hz, NonNegative());
   m.Get("cell_mm", &p.cell_mm, Positive());
@@ -50,7 +51,8 @@ Vector3d AcrossUnit(const PlanningContext& c) {
 PlanningContext MakeContext(const Probe& probe,
                             const robot::ScanParams& scan,
                             const AdaptiveParams& params,
-                            double z_top) {
+                            double z_top,
+                            double z_low) {
   PlanningContext c;
   c.probe = &probe;
   c.fov = MakeFovTrapezoid(probe);
@@ -58,8 +60,20 @@ PlanningContext MakeContext(const Probe& probe,
   c.params = params;
   if (c.params.stage2_speed_mm_s <= 0) c.params.stage2_speed_mm_s = scan.speed_mm_s;
   if (c.params.stage2_frame_rate_hz <= 0) c.params.stage2_frame_rate_hz = scan.frame_rate_hz;
-  if (c.params.standoffs.empty()) c.params.standoffs = {scan.standoff_mm};
-  for (double s : c.params.standoffs)
+  const double span = z_top - z_low;
+  if (c.params.stage1_standoff_mm <= 0)
+    c.params.stage1_standoff_mm =
+        std::max(scan.standoff_mm, std::min(c.fov.far_mm, c.fov.far_mm - span - 5));
+  if (c.params.standoffs.empty()) {
+    c.params.standoffs = {scan.standoff_mm};
+    if (c.params.stage1_standoff_mm > scan.standoff_mm + 1)
+      for (double v :
+           {0.5 * (scan.standoff_mm + c.params.stage1_standoff_mm), c.params.stage1_standoff_mm})
+        c.params.standoffs.push_back(v);
+  }
+  std::vector<double> all = c.params.standoffs;
+  all.push_back(c.params.stage1_standoff_mm);
+  for (double s : all)
     POVSCAN_THROW_UNLESS(s >= c.fov.near_mm && s <= c.fov.far_mm,
                          "adaptive.standoffs",
                          "standoff ",
@@ -71,6 +85,7 @@ PlanningContext MakeContext(const Probe& probe,
                          "]");
   c.grid = Grid::Over(scan.region_min, scan.region_max, {params.cell_mm, params.cell_mm});
   c.z_top = z_top;
+  c.z_low = z_low;
   return c;
 }
 
@@ -132,7 +147,15 @@ Prediction PredictPoses(const RayCaster& model,
                         bool keep_points) {
   Prediction out;
   const Probe& probe = *ctx.probe;
-  const double fan = probe.laser.fan_half_angle_deg * M_PI / 180;
+  // Only the part of the fan the trapezoid can contain (seen from O it is widest at one of its
+  // ends), with rays close enough that neighbouring hits are less than a cell apart at far range.
+  const FovTrapezoid& t = ctx.fov;
+  const double fan = std::min(
+      probe.laser.fan_half_angle_deg * M_PI / 180,
+      std::max(std::atan2(t.half_near_mm, t.near_mm), std::atan2(t.half_far_mm, t.far_mm)) + 1e-3);
+  if (rays <= 0)
+    rays = std::max(
+        8, static_cast<int>(std::ceil(2 * t.far_mm * std::tan(fan) / (0.7 * ctx.grid.MinCell()))));
   const double cos_max = std::cos(ctx.max_incidence_deg * M_PI / 180);
   const Vector3d a = AcrossUnit(ctx);
   for (const RigidTransform& X : poses) {
@@ -156,10 +179,10 @@ Prediction PredictPoses(const RayCaster& model,
         }
       }
       if (!seen) continue;
+      out.max_across = std::max(out.max_across, hit->p_W.dot(a));  // beyond the region too
       const int k = ctx.grid.IndexOf(hit->p_W.x(), hit->p_W.y());
       if (k < 0) continue;
       out.cells.push_back(k);
-      out.max_across = std::max(out.max_across, hit->p_W.dot(a));
       out.depth_min = std::min(out.depth_min, p_P.z());
       out.depth_max = std::max(out.depth_max, p_P.z());
       if (keep_points) out.points.push_back(hit->p_W);
@@ -182,7 +205,7 @@ std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
     c = lo + half;  // the first trapezoid's upper-left corner at the region's start
   } else {
     if (previous_centre + half >= hi - 1e-9) return std::nullopt;  // the last pass reached the end
-    if (last_detected && *last_detected >= hi - 1e-9) return std::nullopt;
+    if (last_detected && *last_detected >= hi - 0.5) return std::nullopt;  // data to the end
     // The next-pass rule; a pass that detected nothing new still advances by a near width.
     c = last_detected ? NextPassCentre(*last_detected, ctx.fov) : previous_centre + 2 * half;
     c = std::max(c, previous_centre + 0.25 * half);
@@ -190,7 +213,7 @@ std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
   c = std::min(c, hi - half);
   return AimedPass(ctx,
                    c,
-                   ctx.scan.standoff_mm,
+                   ctx.params.stage1_standoff_mm,
                    0,
                    index % 2 == 0,
                    ctx.params.stage1_speed_mm_s,
@@ -225,7 +248,8 @@ std::vector<Prediction> PredictAll(const RayCaster& model,
   std::vector<std::thread> threads;
   for (unsigned t = 0; t < n; ++t)
     threads.emplace_back([&, t] {
-      for (size_t i = t; i < passes.size(); i += n) out[i] = PredictPass(model, ctx, passes[i]);
+      for (size_t i = t; i < passes.size(); i += n)
+        out[i] = PredictPass(model, ctx, passes[i]);  // rays chosen per grid
     });
   for (auto& t : threads) t.join();
   return out;
@@ -243,7 +267,7 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
     for (double lean : Leans(ctx.params)) {
       robot::PassSpec p = AimedPass(ctx,
                                     centre + k * ctx.params.offset_step_mm,
-                                    ctx.scan.standoff_mm,
+                                    ctx.params.stage1_standoff_mm,
                                     lean,
                                     true,
                                     ctx.params.stage1_speed_mm_s,
@@ -271,7 +295,8 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
 
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
-                     const std::function<std::string(const robot::PassSpec&)>& accept) {
+                     const std::function<std::string(const robot::PassSpec&)>& accept,
+                     double start_across) {
   const int along = AlongAxis(ctx), across = 1 - along;
   const double lo = ctx.scan.region_min[across], hi = ctx.scan.region_max[across];
   std::vector<robot::PassSpec> cands;
@@ -335,6 +360,9 @@ CoverPlan PlanStage2(const RayCaster& model,
   std::sort(chosen.begin(), chosen.end(), [&](size_t x, size_t y) {
     return cands[x].a[across] < cands[y].a[across];
   });
+  if (!chosen.empty() && std::abs(cands[chosen.back()].a[across] - start_across) <
+                             std::abs(cands[chosen.front()].a[across] - start_across))
+    std::reverse(chosen.begin(), chosen.end());
   for (size_t i = 0; i < chosen.size(); ++i) {
     robot::PassSpec p = cands[chosen[i]];
     if (i % 2 == 1) {

@@ -28,13 +28,16 @@ namespace povscan::planner {
 /// `adaptive:` in a scene file.
 struct AdaptiveParams {
   double stage1_speed_mm_s{150};    ///< Stage 1 flies fast...
-  double stage1_frame_rate_hz{50};  ///< ...at a low frame rate (3 mm between profiles).
+  double stage1_frame_rate_hz{50};  ///< ...at a low frame rate (3 mm between profiles)...
+  double stage1_standoff_mm{0};     ///< ...and high (wide, coarse lines); 0: the highest that
+                                    ///< keeps the region's depth span in the probe's range.
   double stage2_speed_mm_s{0};      ///< 0: the scan's speed.
   double stage2_frame_rate_hz{0};   ///< 0: the scan's frame rate.
   double cell_mm{1};                ///< Planning grid cell (stage 2's targets).
   double max_tilt_deg{30};          ///< Stage-2 tilts about the pass direction, +-this...
   double tilt_step_deg{10};         ///< ...in these steps.
-  std::vector<double> standoffs;    ///< Stage-2 heights to try (empty: the scan's standoff).
+  std::vector<double> standoffs;    ///< Stage-2 heights to try (empty: the scan's standoff, the
+                                    ///< stage-1 standoff and half-way between).
   double offset_step_mm{5};         ///< Stage-2 lateral offsets, this far apart.
   double target_fraction{0.995};    ///< Stop when this share of the coverable cells is covered.
   double redundancy_cell_mm{0.2};   ///< Merged cloud: one point per cube of this size.
@@ -53,6 +56,7 @@ struct PlanningContext {
   AdaptiveParams params;
   Grid grid;        ///< Over the scan region.
   double z_top{0};  ///< Highest surface in the region (the part's known bounding box).
+  double z_low{0};  ///< Lowest surface in the region.
   double max_incidence_deg{80};
 };
 
@@ -64,7 +68,8 @@ Grid Stage1Grid(const PlanningContext& ctx);
 PlanningContext MakeContext(const Probe& probe,
                             const robot::ScanParams& scan,
                             const AdaptiveParams& params,
-                            double z_top);
+                            double z_top,
+                            double z_low);
 
 /// A pass aimed at `aim` (across-axis coordinate on the surface at z_top) from `standoff_mm`,
 /// leaning `lean_deg` about the pass direction (positive: the laser comes from the -across side),
@@ -91,15 +96,16 @@ struct Prediction {
 Prediction PredictPoses(const RayCaster& model,
                         const PlanningContext& ctx,
                         const std::vector<RigidTransform>& poses,
-                        int rays = 64,
+                        int rays = 0,
                         bool keep_points = false);
 
-/// Casts the laser fan (`rays` rays) every grid cell along the pass; a hit counts if it is inside
+/// Casts the laser fan every grid cell along the pass (`rays` rays across the part of the fan the
+/// trapezoid can hold; 0: enough for hits less than a cell apart); a hit counts if it is inside
 /// the trapezoid, not too grazing, and a camera sees it.
 Prediction PredictPass(const RayCaster& model,
                        const PlanningContext& ctx,
                        const robot::PassSpec& pass,
-                       int rays = 64,
+                       int rays = 0,
                        bool keep_points = false);
 
 /// Stage 1's first pass (its upper-left corner at the region's start) and the following ones by
@@ -132,10 +138,12 @@ struct CoverPlan {
 
 /// Greedy set cover over the candidates: the pass with the most newly covered cells per second,
 /// until `target_fraction` of the coverable cells are covered. `accept` vets each chosen pass
-/// (returns an empty string or the reason it is refused). Passes are then ordered to alternate.
+/// (returns an empty string or the reason it is refused). Passes are then ordered across the
+/// region, alternating direction, starting at the end nearer to `start_across`.
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
-                     const std::function<std::string(const robot::PassSpec&)>& accept);
+                     const std::function<std::string(const robot::PassSpec&)>& accept,
+                     double start_across = -1e300);
 
 /// The predicted share of the grid's surface cells (those the model has) that the predictions
 /// cover together.

@@ -61,7 +61,7 @@ TEST(HeightMapTest, HolesAreTheUnmeasuredAreas) {
 
 TEST(AdaptivePlanTest, AimedPassLooksAtItsAimFromTheStandoff) {
   const Probe probe = test::PaperProbe();
-  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50);
+  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50, 10);
   for (bool forward : {true, false})
     for (double lean : {-20.0, 0.0, 25.0}) {
       const robot::PassSpec p = AimedPass(ctx, 12, 150, lean, forward, 50, 100, 2);
@@ -78,7 +78,7 @@ TEST(AdaptivePlanTest, AimedPassLooksAtItsAimFromTheStandoff) {
 TEST(AdaptivePlanTest, Stage1FollowsTheNextPassRuleAndFindsTheWallShadow) {
   const Probe probe = test::PaperProbe();
   const RayCaster truth(StepBlock());
-  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50);
+  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50, 10);
   std::vector<robot::PassSpec> passes;
   cloud::PointCloud points;
   std::optional<double> last;
@@ -91,7 +91,7 @@ TEST(AdaptivePlanTest, Stage1FollowsTheNextPassRuleAndFindsTheWallShadow) {
     } else {
       EXPECT_NEAR(p->a.x(), std::min(*last + ctx.fov.half_near_mm, 60 - 15.5), 1e-9);
     }
-    const Prediction pr = PredictPass(truth, ctx, *p, 64, true);
+    const Prediction pr = PredictPass(truth, ctx, *p, 0, true);
     ASSERT_FALSE(pr.cells.empty());
     last = pr.max_across;
     prev = p->a.x();
@@ -120,7 +120,7 @@ TEST(AdaptivePlanTest, Stage1FollowsTheNextPassRuleAndFindsTheWallShadow) {
 TEST(AdaptivePlanTest, Stage2CoversWhatRasterPassesCannot) {
   const Probe probe = test::PaperProbe();
   const RayCaster truth(StepBlock());
-  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50);
+  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50, 10);
   int vetted = 0;
   const CoverPlan plan = PlanStage2(truth, ctx, [&](const robot::PassSpec&) {
     ++vetted;

@@ -1,0 +1,70 @@
+#pragma once
+// The adaptive two-stage scan with real renders (planner/adaptive.h for the planning steps), the
+// planning-only `povscan plan`, and `povscan compare-strategies`.
+//
+// Output folder of an adaptive scan:
+//   DIR/stage1/pass_NN/    one scan folder per stage-1 pass (its images, cloud and report)
+//   DIR/stage1/supp_NN/    one per supplementary pass (an occlusion stage 1 found)
+//   DIR/stage2/pass_NN/    one per stage-2 pass
+//   DIR/cloud.ply          every pass merged, one best point per cell
+//   DIR/plan.yaml          the passes in scan order
+//   DIR/height_map.png     stage 1's height map (grey) and unmeasured cells (red)
+//   DIR/coverage.png       covered / missed / unscannable surface
+//   DIR/report.json        coverage, stages, passes, path_length_mm, scan_time_s,
+//                          redundant_removed, ground truth of the merged cloud
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pipeline/scan_job.h"
+#include "planner/adaptive.h"
+
+namespace povscan::pipeline {
+
+/// One pass that was (or would be) scanned.
+struct PassRecord {
+  std::string name;                                       ///< "stage1/pass_00", ...
+  robot::PassSpec spec;                                   ///< Its geometry.
+  int frames{0};                                          ///< Laser frames.
+  size_t points{0};                                       ///< Points reconstructed.
+  double predicted_depth_min{0}, predicted_depth_max{0};  ///< From the model (window of interest).
+};
+
+/// What an adaptive scan did.
+struct AdaptiveSummary {
+  std::vector<PassRecord> passes;  ///< In scan order.
+  int stage1_passes{0}, supplementary_passes{0}, stage2_passes{0};
+  int holes_found{0};         ///< Occluded areas in the stage-1 height map.
+  planner::CoverPlan stage2;  ///< The set cover's figures.
+  int frames{0};
+  size_t points_merged{0}, points{0}, redundant_removed{0};
+  double path_length_mm{0}, scan_time_s{0};  ///< Of the whole motion, transits and turns included.
+  double render_seconds{0}, reconstruct_seconds{0};
+  cloud::ErrorStats errors;  ///< Of the final cloud against the truth.
+  planner::CoverageResult coverage;
+  double min_clearance_mm{0};
+  /// A few lines for the terminal.
+  std::string BriefReport() const;
+};
+
+/// Runs both stages for real: plan, render, reconstruct, re-plan, render, reconstruct, merge.
+AdaptiveSummary RunAdaptiveScan(const SceneConfig& config,
+                                const std::filesystem::path& dir,
+                                const ScanOptions& options);
+
+/// `povscan plan`: plans `strategy` (raster | spiral | adaptive) without rendering, predicting
+/// with the scene's exact geometry as the model (stage 1's detections included); writes
+/// DIR/plan.yaml and DIR/plan_report.json. Returns the report's text.
+std::string PlanOnly(const SceneConfig& config,
+                     const std::string& strategy,
+                     const std::filesystem::path& dir);
+
+/// `povscan compare-strategies`: scans the part with rasters (pass overlaps 0.2, 0.4, 0.6),
+/// the spiral and the adaptive strategy; writes DIR/strategies.csv, DIR/strategies.md and
+/// DIR/coverage_<name>.png. Returns the Markdown.
+std::string CompareStrategies(const SceneConfig& config,
+                              const std::filesystem::path& dir,
+                              const ScanOptions& options);
+
+}  // namespace povscan::pipeline
