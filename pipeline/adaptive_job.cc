@@ -145,7 +145,7 @@ AdaptiveRun RunStages(const SceneConfig& c,
     const RayCaster model(Workpiece{0.6, {map.ToMesh(floor_z)}});
     int k = 0;
     for (const auto& h : holes) {
-      auto p = planner::SupplementaryPass(model, ctx, h);
+      auto p = planner::SupplementaryPass(model, ctx, h, g1);
       if (!p) continue;
       if (!Vet(c, PlanOf(c, {*p})).empty()) continue;
       const SensorWindow w = FitWindow(c, planner::PredictPass(model, ctx, *p), &*p);

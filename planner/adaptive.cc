@@ -255,12 +255,23 @@ std::vector<Prediction> PredictAll(const RayCaster& model,
   return out;
 }
 
+std::vector<char> HoleMask(const PlanningContext& ctx, const Hole& hole, const Grid& hole_grid) {
+  std::vector<char> in_hole(hole_grid.Size(), 0), mask(ctx.grid.Size(), 0);
+  for (int k : hole.cells) in_hole[k] = 1;
+  for (int k = 0; k < ctx.grid.Size(); ++k) {
+    const Vector2d c = ctx.grid.Centre(k);
+    const int h = hole_grid.IndexOf(c.x(), c.y());
+    mask[k] = h >= 0 && in_hole[h];
+  }
+  return mask;
+}
+
 std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
                                                  const PlanningContext& ctx,
-                                                 const Hole& hole) {
+                                                 const Hole& hole,
+                                                 const Grid& hole_grid) {
   const int along = AlongAxis(ctx), across = 1 - along;
-  std::vector<char> mask(ctx.grid.Size(), 0);
-  for (int k : hole.cells) mask[k] = 1;
+  const std::vector<char> mask = HoleMask(ctx, hole, hole_grid);
   const double centre = 0.5 * (hole.min[across] + hole.max[across]);
   std::vector<robot::PassSpec> cands;
   for (int k = -3; k <= 3; ++k)

@@ -115,10 +115,15 @@ std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
                                           std::optional<double> last_detected,
                                           double previous_centre);
 
-/// The supplementary pass that best covers `hole` on `model` (nullopt if none reaches it).
+/// The supplementary pass that best covers `hole` (cells of `hole_grid`, the stage-1 grid) on
+/// `model`; nullopt if no candidate reaches it.
 std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
                                                  const PlanningContext& ctx,
-                                                 const Hole& hole);
+                                                 const Hole& hole,
+                                                 const Grid& hole_grid);
+
+/// The cells of `ctx.grid` whose centres fall in `hole`'s cells of `hole_grid`.
+std::vector<char> HoleMask(const PlanningContext& ctx, const Hole& hole, const Grid& hole_grid);
 
 /// Stage 2's chosen passes and their predicted cover.
 struct CoverPlan {

@@ -329,7 +329,9 @@ ScanPlan PlanScan(const ScanParams& p,
     const double r_max = 0.5 * (p.region_max - p.region_min).norm();
     const double k = spacing / (2 * M_PI);
     const double step = p.speed_mm_s / p.frame_rate_hz;
-    const double phi0 = 0.5 * line_width_mm / k;  // start where the line just covers the centre
+    // From the centre outwards until the line's inner end has passed the region's corner: the
+    // turns' annuli (one line wide, `spacing` apart) then cover every point of the region.
+    const double phi0 = 1e-3;
     int turn_base = 0;
     for (double angle : p.table_angles) {
       double phi = phi0;
@@ -337,7 +339,7 @@ ScanPlan PlanScan(const ScanParams& p,
       std::vector<Vector2d> pts{prev};
       std::vector<char> cap;
       std::vector<int> pass;
-      while (k * phi <= r_max) {
+      while (k * phi - 0.5 * line_width_mm <= r_max) {
         const double r = k * phi;
         phi += std::min(0.01, 0.25 * step / std::hypot(r, k));
         const Vector2d q = c + k * phi * Vector2d(std::cos(phi), std::sin(phi));

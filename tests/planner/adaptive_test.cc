@@ -101,20 +101,26 @@ TEST(AdaptivePlanTest, Stage1FollowsTheNextPassRuleAndFindsTheWallShadow) {
   }
   EXPECT_GE(passes.size(), 2u);
   // The floor strip in the wall's laser shadow (x in about [-23.5, -20]) is the one occlusion.
-  const auto holes = FindHoles(BuildHeightMap(points, Stage1Grid(ctx)), 2);
+  const Grid g1 = Stage1Grid(ctx);
+  const auto holes = FindHoles(BuildHeightMap(points, g1), 2);
   ASSERT_GE(holes.size(), 1u);
   const Hole* shadow = nullptr;
   for (const auto& h : holes)
     if (h.max.x() < -19 && h.min.x() > -26 && h.max.y() - h.min.y() > 60) shadow = &h;
   ASSERT_NE(shadow, nullptr) << holes.size() << " holes, first at " << holes[0].min.transpose()
                              << " - " << holes[0].max.transpose();
-  // A supplementary pass reaches it: it is predicted to measure most of its cells.
-  const auto supp = SupplementaryPass(truth, ctx, *shadow);
+  // A supplementary pass reaches it: it is predicted to measure most of its area.
+  const auto supp = SupplementaryPass(truth, ctx, *shadow, g1);
   ASSERT_TRUE(supp);
   const Prediction sp = PredictPass(truth, ctx, *supp);
-  int hit = 0;
-  for (int k : shadow->cells) hit += std::binary_search(sp.cells.begin(), sp.cells.end(), k);
-  EXPECT_GT(hit, 0.8 * shadow->cells.size());
+  const std::vector<char> mask = HoleMask(ctx, *shadow, g1);
+  int in_hole = 0, hit = 0;
+  for (int k = 0; k < ctx.grid.Size(); ++k) {
+    in_hole += mask[k];
+    hit += mask[k] && std::binary_search(sp.cells.begin(), sp.cells.end(), k);
+  }
+  ASSERT_GT(in_hole, 0);
+  EXPECT_GT(hit, 0.8 * in_hole);
 }
 
 TEST(AdaptivePlanTest, Stage2CoversWhatRasterPassesCannot) {

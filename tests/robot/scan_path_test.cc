@@ -70,11 +70,19 @@ TEST(ScanPathTest, SpiralStaysNearTheRegionAndKeepsSpeed) {
     EXPECT_LE(std::abs(t.y()), 40 + 25 + 1e-9);
     EXPECT_NEAR(plan.frames[i].X_WP.linear().col(2).z(), -1, 1e-12);
     if (i > 0 && plan.frames[i].time_s - plan.frames[i - 1].time_s < 0.0101) {
-      // Consecutive frames 0.5 mm apart along the arc: the chord is a little shorter.
+      // Consecutive frames 0.5 mm apart along the arc (the chord is a little shorter), except
+      // near the centre, where the probe's turn rate (360 deg/s) limits the speed: there the
+      // tangent turns by v / r rad/s, so only beyond r = 50 / (2 pi) = 8 mm is 50 mm/s allowed.
       const double chord = (t - plan.frames[i - 1].X_WP.translation()).norm();
-      EXPECT_NEAR(chord, 0.5, 0.01);
+      const double r = std::hypot(t.x(), t.y());
+      EXPECT_LE(chord, 0.5 + 1e-6);
+      if (r > 12) {
+        EXPECT_NEAR(chord, 0.5, 0.01) << "r = " << r;
+      }
     }
   }
+  // The spiral starts at the centre: its first frame is there.
+  EXPECT_LT(plan.frames.front().X_WP.translation().head<2>().norm(), 1);
 }
 
 TEST(ScanPathTest, YamlErrors) {

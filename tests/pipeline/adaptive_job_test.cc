@@ -1,0 +1,75 @@
+// A small end-to-end adaptive scan through the real povray binary: stage 1, the occlusion behind
+// the wall, stage 2, the merge; it covers what the raster of the same region cannot.
+
+#include "pipeline/adaptive_job.h"
+
+#include <gmock/gmock.h>
+
+#include <fstream>
+
+#include "cloud/ply_io.h"
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kConfig = test::SourceDir() / "tests/pipeline/data/small_adaptive.yaml";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
+  const fs::path dir = test::TempDir("adaptive");
+  ScanOptions opt;
+  opt.progress = false;
+  const SceneConfig c = LoadSceneConfig(kConfig);
+  const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", opt);
+  EXPECT_GE(a.stage1_passes, 2);
+  EXPECT_GE(a.holes_found, 1);  // the wall's laser shadow on the floor
+  EXPECT_GE(a.supplementary_passes, 1);
+  EXPECT_GE(a.stage2_passes, 1);
+  EXPECT_GE(a.coverage.Fraction(), 0.99) << a.BriefReport();
+  EXPECT_EQ(a.coverage.covered_unscannable, 0u);
+  EXPECT_LT(a.errors.rms_mm, 0.1);
+  EXPECT_EQ(a.errors.outliers, 0u);
+  EXPECT_GT(a.redundant_removed, 0u);
+  EXPECT_EQ(a.points + a.redundant_removed, a.points_merged);
+  EXPECT_EQ(cloud::ReadPly(dir / "adaptive" / "cloud.ply").size(), a.points);
+  EXPECT_GT(a.scan_time_s, 0);
+  const std::string report = Slurp(dir / "adaptive" / "report.json");
+  for (const char* key : {"\"coverage\"",
+                          "\"stages\"",
+                          "\"passes\"",
+                          "\"path_length_mm\"",
+                          "\"scan_time_s\"",
+                          "\"redundant_removed\""})
+    EXPECT_NE(report.find(key), std::string::npos) << key;
+  EXPECT_TRUE(fs::exists(dir / "adaptive" / "plan.yaml"));
+  EXPECT_TRUE(fs::exists(dir / "adaptive" / "coverage.png"));
+  // The raster of the same region leaves the strip behind the wall unmeasured.
+  SceneConfig r = c;
+  r.scan.pattern = "raster";
+  RenderScan(r, dir / "raster", opt);
+  const ReconstructSummary rs = ReconstructScan(dir / "raster", opt);
+  ASSERT_TRUE(rs.coverage);
+  EXPECT_LT(rs.coverage->Fraction(), a.coverage.Fraction() - 0.02);
+}
+
+TEST(AdaptiveJobTest, PlanOnlyWritesThePlanAndItsPrediction) {
+  const fs::path dir = test::TempDir("plan_only");
+  const SceneConfig c = LoadSceneConfig(kConfig);
+  for (const char* s : {"raster", "spiral", "adaptive"}) {
+    const std::string report = PlanOnly(c, s, dir / s);
+    EXPECT_NE(report.find("\"predicted_coverage\""), std::string::npos) << s;
+    EXPECT_TRUE(fs::exists(dir / s / "plan.yaml")) << s;
+    EXPECT_TRUE(fs::exists(dir / s / "plan_report.json")) << s;
+  }
+  EXPECT_THROW(PlanOnly(c, "zigzag", dir / "bad"), Error);
+}
+
+}  // namespace
+}  // namespace povscan::pipeline
