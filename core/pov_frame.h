@@ -29,4 +29,16 @@ inline Eigen::Affine3d PovFromFrame(const Eigen::Isometry3d& X_WF) {
   return A;
 }
 
+/// A world motion X (p_W -> X p_W) acting on points already in POV-Ray coordinates:
+/// p_Pov -> S X S p_Pov. Moves objects that were written in POV coordinates (the workpiece
+/// include turned by the rotary table).
+inline Eigen::Affine3d PovMotion(const Eigen::Isometry3d& X) {
+  Eigen::Matrix3d S;
+  S << 1, 0, 0, 0, 0, 1, 0, 1, 0;
+  Eigen::Affine3d A = Eigen::Affine3d::Identity();
+  A.linear() = S * X.linear() * S;
+  A.translation() = S * X.translation();
+  return A;
+}
+
 }  // namespace povscan

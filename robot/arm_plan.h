@@ -29,7 +29,9 @@ RobotPlacement LoadRobotPlacement(const YamlNode& node);
 struct ArmSample {
   double time_s{0};
   int pass{0};
-  VPlusLocation flange;  ///< Flange location in the robot base frame (what V+ would report).
+  VPlusLocation tool;    ///< Tool (probe) location in the robot base frame: flange * TOOL,
+                         ///< what V+ reports with the probe's TOOL transform set.
+  VPlusLocation flange;  ///< Flange location in the robot base frame (no TOOL).
   Joints q;              ///< Degrees.
   double table_deg{0};   ///< Rotary-table angle at the frame (0 without a table).
 };
@@ -38,6 +40,7 @@ struct ArmSample {
 struct ArmPlan {
   std::vector<ArmSample> samples;    ///< One per frame.
   std::string branch;                ///< The branch of the first pass.
+  VPlusLocation tool_transform;      ///< X_FP as a V+ TOOL transform.
   double min_wrist_margin_deg{180};  ///< Smallest |q5| (and |180 - |q5||) along the scan.
   double min_limit_margin_deg{360};  ///< Smallest distance of any joint to its limit.
 };
@@ -68,10 +71,12 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
                                const ArmPlan* arm = nullptr,
                                double step_s = 0.02);
 
-/// Writes `time_s,pass,x..roll (flange V+),j1..j6,table_deg` for every frame.
+/// Writes `time_s,pass,tool x..roll,flange x..roll,j1..j6,table_deg` for every frame (V+
+/// locations in the robot base frame: mm, degrees, Z-Y-Z).
 void WriteJointCsv(const ArmPlan& arm, const std::filesystem::path& file);
 
-/// Writes a V+-style listing of the motion: MOVES to each pass's start and end at the scan speed.
+/// Writes a V+-style listing of the motion: the TOOL transform, then MOVES of the tool to each
+/// pass's start and end at the scan speed.
 void WriteVPlusListing(const ArmPlan& arm,
                        const ScanPlan& plan,
                        double speed_mm_s,

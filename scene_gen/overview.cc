@@ -63,44 +63,10 @@ CameraModel OverviewCamera(const OverviewParams& p, const Eigen::AlignedBox3d& b
 
 namespace {
 
-std::string V(const Vector3d& v_W) {
-  const Vector3d p = PovFromWorld(v_W);
-  std::ostringstream os;
-  os << std::setprecision(10) << '<' << p.x() << ", " << p.y() << ", " << p.z() << '>';
-  return os.str();
-}
-
-std::string RawV(const Vector3d& p) {
-  std::ostringstream os;
-  os << std::setprecision(10) << '<' << p.x() << ", " << p.y() << ", " << p.z() << '>';
-  return os.str();
-}
-
-// `transform { matrix ... }` taking frame F's coordinates to POV's, for X_WF.
-std::string Matrix(const RigidTransform& X_WF) {
-  const Eigen::Affine3d M = PovFromFrame(X_WF);
-  std::ostringstream os;
-  os << std::setprecision(10) << "transform { matrix <";
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) os << M.linear()(j, i) << ", ";
-  os << M.translation().x() << ", " << M.translation().y() << ", " << M.translation().z() << "> }";
-  return os.str();
-}
-
-// The same rigid motion X acting on POV-Ray coordinates (for objects already converted).
-std::string PovMotion(const RigidTransform& X) {
-  Eigen::Matrix3d S;
-  S << 1, 0, 0, 0, 0, 1, 0, 1, 0;
-  RigidTransform A = RigidTransform::Identity();
-  A.linear() = S * X.linear() * S;
-  A.translation() = S * X.translation();
-  std::ostringstream os;
-  os << std::setprecision(10) << "transform { matrix <";
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) os << A.linear()(j, i) << ", ";
-  os << A.translation().x() << ", " << A.translation().y() << ", " << A.translation().z() << "> }";
-  return os.str();
-}
+std::string V(const Vector3d& v_W) { return PovVector(v_W); }
+std::string RawV(const Vector3d& p) { return PovLiteral(p); }
+// Taking frame F's coordinates to POV's, for X_WF.
+std::string Matrix(const RigidTransform& X_WF) { return PovTransform(PovFromFrame(X_WF)); }
 
 }  // namespace
 
@@ -132,7 +98,7 @@ std::string OverviewScene(const CameraModel& cam,
   const double sigma = std::max(2.0, probe.laser.stripe_sigma_mm);  // wide enough to show
   const double tan_fan = std::tan(probe.laser.fan_half_angle_deg * M_PI / 180);
   os << "#declare Povscan_ProbeToPov = " << Matrix(s.X_WP) << "\n";
-  os << "object { Povscan_Workpiece " << PovMotion(X_WT)
+  os << "object { Povscan_Workpiece " << PovTransform(PovMotion(X_WT))
      << "\n  texture { pigment { rgb <0.78, 0.76, 0.70> } finish { ambient 0.15 diffuse 0.75 "
         "specular 0.1 } }\n"
      << "  texture { pigment { function { exp(-(y*y) / (2*" << sigma << "*" << sigma

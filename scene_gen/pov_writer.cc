@@ -6,23 +6,28 @@
 #include "core/pov_frame.h"
 
 namespace povscan::scene_gen {
-namespace {
-
 using Eigen::Vector3d;
 
-std::string V(const Vector3d& v_W) {
-  const Vector3d p = PovFromWorld(v_W);
+std::string PovLiteral(const Vector3d& p) {
   std::ostringstream os;
   os << std::setprecision(17) << '<' << p.x() << ", " << p.y() << ", " << p.z() << '>';
   return os.str();
 }
 
-std::string RawV(const Vector3d& p) {
+std::string PovVector(const Vector3d& v_W) { return PovLiteral(PovFromWorld(v_W)); }
+
+std::string PovTransform(const Eigen::Affine3d& M) {
   std::ostringstream os;
-  os << std::setprecision(17) << '<' << p.x() << ", " << p.y() << ", " << p.z() << '>';
+  os << std::setprecision(17) << "transform { matrix <";
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) os << M.linear()(j, i) << ", ";
+  os << M.translation().x() << ", " << M.translation().y() << ", " << M.translation().z() << "> }";
   return os.str();
 }
 
+namespace {
+std::string V(const Vector3d& v_W) { return PovVector(v_W); }
+std::string RawV(const Vector3d& p) { return PovLiteral(p); }
 }  // namespace
 
 std::string WorkpieceInclude(const Workpiece& w) {
@@ -91,11 +96,7 @@ std::string FrameScene(const Probe& probe,
   os << "Povscan_Camera(" << RawV(pc.location) << ", " << RawV(pc.direction) << ", "
      << RawV(pc.right) << ", " << RawV(pc.up) << ")\n";
   os << "Povscan_Laser_Light(" << V(X_WP.translation()) << ", " << power << ")\n";
-  os << "#declare Povscan_ProbeToPov = transform { matrix <";
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) os << M.linear()(j, i) << ", ";
-  os << M.translation().x() << ", " << M.translation().y() << ", " << M.translation().z()
-     << "> }\n";
+  os << "#declare Povscan_ProbeToPov = " << PovTransform(M) << "\n";
   os << "object { Povscan_Workpiece\n  texture {\n    Povscan_Laser_Pigment("
      << laser.stripe_sigma_mm << ", " << std::tan(DegToRad(laser.fan_half_angle_deg)) << ", "
      << r_min << ", Povscan_ProbeToPov)\n    Povscan_Lambert_Finish(" << albedo << ")\n  }\n}\n";

@@ -13,6 +13,13 @@ namespace povscan::scene_gen {
 /// Meshes are written as mesh2.
 std::string WorkpieceInclude(const Workpiece& workpiece);
 
+/// "<x, y, z>" of a world point or direction, in POV-Ray coordinates.
+std::string PovVector(const Eigen::Vector3d& v_W);
+/// "<x, y, z>" of a vector already in POV-Ray coordinates (or in a frame a transform places).
+std::string PovLiteral(const Eigen::Vector3d& v);
+/// "transform { matrix <...> }" of an affine map on POV-Ray coordinates.
+std::string PovTransform(const Eigen::Affine3d& M);
+
 /// The POV-Ray camera vectors that reproduce an OpenCV pinhole camera at X_WC, in POV coordinates.
 struct PovCamera {
   Eigen::Vector3d location, direction, right, up;

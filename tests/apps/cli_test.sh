@@ -41,4 +41,19 @@ grep -q "172 packets, 0 gaps, 0 duplicates, 0 bytes skipped, 0 truncated, 0 non-
 rows=$(($(wc -l < "$TMP/latched.csv") - 1))
 [ $rows -eq 172 ] || fail "CSV has $rows rows"
 head -1 "$TMP/latched.csv" | grep -qx "index,timestamp_s,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,roll_deg" || fail "CSV header"
+# plan: a plan and its predicted coverage without rendering; bad strategy and overview values.
+"$POVSCAN" plan "$SRC/tests/pipeline/data/small_adaptive.yaml" --strategy raster -o "$TMP/plan" \
+  >"$TMP/plan.out" || fail "plan failed"
+grep -q '"predicted_coverage"' "$TMP/plan/plan_report.json" || fail "plan_report.json"
+grep -q '^passes:' "$TMP/plan/plan.yaml" || fail "plan.yaml"
+"$POVSCAN" plan "$SRC/tests/pipeline/data/small_adaptive.yaml" --strategy zigzag -o "$TMP/p2" \
+  2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "bad strategy: exit $rc"
+grep -q "unknown strategy 'zigzag'" "$TMP/err" || fail "bad strategy message: $(cat "$TMP/err")"
+"$POVSCAN" scan "$SRC/tests/pipeline/data/small_step.yaml" -o "$TMP/o" --overview -3 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "bad overview: exit $rc"
+grep -q "\-\-overview" "$TMP/err" || fail "bad overview message: $(cat "$TMP/err")"
+"$POVSCAN" render "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "render adaptive: exit $rc"
+grep -q "use 'povscan scan'" "$TMP/err" || fail "render adaptive message: $(cat "$TMP/err")"
 echo "cli_test: all checks passed"

@@ -37,5 +37,15 @@ TEST(PovFrameTest, FrameMapAgreesWithPointMap) {
       CompareMatrices(PovFromFrame(X_WF) * p_F, PovFromWorld(Eigen::Vector3d(X_WF * p_F)), 1e-12));
 }
 
+TEST(PovFrameTest, MotionOnPovCoordinatesMatchesTheWorldMotion) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.2, -0.3, 0.9).normalized()).matrix();
+  X.translation() = Eigen::Vector3d(4, -5, 6);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(-7, 0.5, 11)}) {
+    const Eigen::Vector3d moved = PovMotion(X) * PovFromWorld(p);
+    EXPECT_TRUE(test::CompareMatrices(moved, PovFromWorld(X * p), 1e-12));
+  }
+}
+
 }  // namespace
 }  // namespace povscan

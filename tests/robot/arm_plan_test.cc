@@ -70,13 +70,25 @@ TEST(ArmPlanTest, CsvAndVPlusListing) {
   std::ifstream csv(dir / "joints.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.substr(0, 26), "time_s,pass,x_mm,y_mm,z_mm");
+  EXPECT_EQ(header.rfind("time_s,pass,tool_x_mm,", 0), 0u) << header;
+  EXPECT_NE(header.find(",flange_x_mm,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",j6_deg,table_deg"), std::string::npos) << header;
   int rows = 0;
   for (std::string l; std::getline(csv, l);) ++rows;
   EXPECT_EQ(rows, static_cast<int>(plan.frames.size()));
+  // The tool's location is the flange's times the TOOL transform, i.e. the probe's pose.
+  for (size_t i = 0; i < arm.samples.size(); i += 17) {
+    const RigidTransform X_BT = ToTransform(arm.samples[i].tool);
+    EXPECT_TRUE(test::CompareMatrices(
+        X_BT.matrix(), (ToTransform(arm.samples[i].flange) * Tool()).matrix(), 1e-9));
+    EXPECT_TRUE(test::CompareMatrices(
+        (Viper(-420).X_WB * X_BT).matrix(), plan.frames[i].X_WP.matrix(), 1e-9));
+  }
   std::ifstream v2(dir / "scan.v2");
   const std::string text((std::istreambuf_iterator<char>(v2)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text.rfind(".PROGRAM scan()", 0), 0u);
+  EXPECT_NE(text.find("TOOL TRANS(0.000, 0.000, 100.000, 0.000, 0.000, 0.000)"), std::string::npos)
+      << text;
   size_t moves = 0;
   for (size_t p = text.find("MOVES TRANS("); p != std::string::npos;
        p = text.find("MOVES TRANS(", p + 1))
