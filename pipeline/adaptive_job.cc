@@ -348,6 +348,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   planner_json.Set("covered_cells", run.stage2.covered_cells);
   planner_json.Set("predicted_fraction", run.stage2.PredictedFraction());
   planner_json.Set("rejected", run.stage2.rejected);
+  planner_json.Set("pruned", run.stage2.pruned);
   Json why = Json::Array();
   for (const auto& w : run.stage2.rejections) why.Push(w);
   planner_json.Set("rejections", why);

@@ -367,6 +367,33 @@ CoverPlan PlanStage2(const RayCaster& model,
       covered[k] = 1;
     }
   }
+  // Reverse delete: drop chosen passes, dearest first, while the rest still reach the target.
+  {
+    std::vector<size_t> order(chosen.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+      return cost(cands[chosen[x]]) > cost(cands[chosen[y]]);
+    });
+    std::vector<char> dropped(chosen.size(), 0);
+    for (size_t o : order) {
+      std::vector<int> count(ctx.grid.Size(), 0);
+      for (size_t i = 0; i < chosen.size(); ++i)
+        if (!dropped[i] && i != o)
+          for (int k : pred[chosen[i]].cells) ++count[k];
+      int covered_without = 0;
+      for (int k = 0; k < ctx.grid.Size(); ++k) covered_without += count[k] > 0;
+      if (covered_without >= ctx.params.target_fraction * plan.coverable_cells) {
+        dropped[o] = 1;
+        plan.covered_cells = covered_without;
+        plan.greedy_time_s -= cost(cands[chosen[o]]);
+        ++plan.pruned;
+      }
+    }
+    std::vector<size_t> kept;
+    for (size_t i = 0; i < chosen.size(); ++i)
+      if (!dropped[i]) kept.push_back(chosen[i]);
+    chosen.swap(kept);
+  }
   // Scan order: across the region, alternating direction (the probe turns round between).
   std::sort(chosen.begin(), chosen.end(), [&](size_t x, size_t y) {
     return cands[x].a[across] < cands[y].a[across];
