@@ -67,6 +67,7 @@ struct AdaptiveRun {
   int holes{0}, stage1{0}, supplementary{0};
   planner::HeightMap stage1_map;
   robot::ScanPlan combined;
+  double stage1_end_s{0};  ///< Time of the last stage-1 frame in the combined motion.
 };
 
 double Across(const planner::PlanningContext& ctx, const Vector3d& p) {
@@ -173,6 +174,9 @@ AdaptiveRun RunStages(const SceneConfig& c,
   for (const auto& r : run.records) all.push_back(r.spec);
   all.insert(all.end(), s2.begin(), s2.end());
   run.combined = PlanOf(c, all);
+  for (const auto& f : run.combined.frames)
+    if (f.pass < static_cast<int>(run.records.size()))
+      run.stage1_end_s = std::max(run.stage1_end_s, f.time_s);
   const std::string why = Vet(c, run.combined);
   POVSCAN_THROW_UNLESS(why.empty(), "adaptive plan", "the combined motion is refused: ", why);
   for (size_t i = 0; i < s2.size(); ++i) {
@@ -309,6 +313,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   report.Set("redundancy_cell_mm", c.adaptive.redundancy_cell_mm);
   report.Set("path_length_mm", s.path_length_mm);
   report.Set("scan_time_s", s.scan_time_s);
+  report.Set("stage1_end_s", run.stage1_end_s);
   report.Set("render_seconds", s.render_seconds);
   report.Set("reconstruct_seconds", s.reconstruct_seconds);
   if (opt.ground_truth) {
