@@ -214,8 +214,7 @@ void WriteJointCsv(const ArmPlan& arm, const std::filesystem::path& file) {
   for (const auto& s : arm.samples) {
     out << s.time_s << ',' << s.pass;
     for (const VPlusLocation& l : {s.tool, s.flange})
-      out << ',' << l.x << ',' << l.y << ',' << l.z << ',' << l.yaw << ',' << l.pitch << ','
-          << l.roll;
+      for (double v : {l.x, l.y, l.z, l.yaw, l.pitch, l.roll}) out << ',' << v + 0.0;  // no "-0"
     for (double q : s.q) out << ',' << q;
     out << ',' << s.table_deg << '\n';
   }
