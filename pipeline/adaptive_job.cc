@@ -354,6 +354,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   planner_json.Set("predicted_fraction", run.stage2.PredictedFraction());
   planner_json.Set("rejected", run.stage2.rejected);
   planner_json.Set("pruned", run.stage2.pruned);
+  planner_json.Set("improved_from", run.stage2.improved_from);
   Json why = Json::Array();
   for (const auto& w : run.stage2.rejections) why.Push(w);
   planner_json.Set("rejections", why);

@@ -332,7 +332,7 @@ CoverPlan PlanStage2(const RayCaster& model,
     for (int k : p.cells) coverable[k] = 1;
   for (char c : coverable) plan.coverable_cells += c;
   plan.target_cells = ctx.grid.Size();
-  std::vector<char> dead(cands.size(), 0);
+  std::vector<char> dead(cands.size(), 0), refused(cands.size(), 0);
   const double accel = ctx.scan.acceleration_mm_s2;
   auto cost = [&](const robot::PassSpec& p) {
     return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, accel}.Duration() +
@@ -356,6 +356,7 @@ CoverPlan PlanStage2(const RayCaster& model,
     dead[best] = 1;
     const std::string why = accept ? accept(cands[best]) : "";
     if (!why.empty()) {
+      refused[best] = 1;
       ++plan.rejected;
       if (plan.rejections.size() < 10) plan.rejections.push_back(why);
       continue;
@@ -393,6 +394,83 @@ CoverPlan PlanStage2(const RayCaster& model,
     for (size_t i = 0; i < chosen.size(); ++i)
       if (!dropped[i]) kept.push_back(chosen[i]);
     chosen.swap(kept);
+  }
+  // Exhaustive search of the small covers the greedy may have missed: every single pass, pair
+  // and (among the 150 largest candidates) triple that reaches the target more cheaply.
+  if (chosen.size() >= 2) {
+    const size_t words = (ctx.grid.Size() + 63) / 64;
+    std::vector<std::vector<uint64_t>> bits(cands.size(), std::vector<uint64_t>(words, 0));
+    for (size_t i = 0; i < cands.size(); ++i)
+      for (int k : pred[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
+    const double need = ctx.params.target_fraction * plan.coverable_cells;
+    double best_cost = 0;
+    for (size_t i : chosen) best_cost += cost(cands[i]);
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      std::vector<size_t> ids;
+      for (size_t i = 0; i < cands.size(); ++i)
+        if (!refused[i] && !pred[i].cells.empty()) ids.push_back(i);
+      std::sort(ids.begin(), ids.end(), [&](size_t x, size_t y) {
+        return pred[x].cells.size() > pred[y].cells.size();
+      });
+      std::vector<size_t> best_set;
+      double found = best_cost;
+      auto count = [&](std::initializer_list<size_t> set) {
+        int n = 0;
+        for (size_t w = 0; w < words; ++w) {
+          uint64_t u = 0;
+          for (size_t i : set) u |= bits[i][w];
+          n += __builtin_popcountll(u);
+        }
+        return n;
+      };
+      for (size_t a = 0; a < ids.size(); ++a) {
+        const double ca = cost(cands[ids[a]]);
+        if (ca < found && count({ids[a]}) >= need) {
+          found = ca;
+          best_set = {ids[a]};
+        }
+        for (size_t b = a + 1; b < ids.size(); ++b) {
+          const double cb = ca + cost(cands[ids[b]]);
+          if (cb < found && count({ids[a], ids[b]}) >= need) {
+            found = cb;
+            best_set = {ids[a], ids[b]};
+          }
+          if (chosen.size() < 4 || a >= 150 || b >= 150) continue;
+          for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c) {
+            const double cc = cb + cost(cands[ids[c]]);
+            if (cc < found && count({ids[a], ids[b], ids[c]}) >= need) {
+              found = cc;
+              best_set = {ids[a], ids[b], ids[c]};
+            }
+          }
+        }
+      }
+      if (best_set.empty()) break;
+      bool ok = true;
+      for (size_t i : best_set) {
+        if (std::find(chosen.begin(), chosen.end(), i) != chosen.end()) continue;
+        const std::string why = accept ? accept(cands[i]) : "";
+        if (!why.empty()) {
+          refused[i] = 1;
+          ++plan.rejected;
+          if (plan.rejections.size() < 10) plan.rejections.push_back(why);
+          ok = false;
+        }
+      }
+      if (!ok) continue;
+      plan.improved_from = static_cast<int>(chosen.size());
+      chosen = best_set;
+      best_cost = found;
+      plan.greedy_time_s = found;
+      std::vector<char> cov(ctx.grid.Size(), 0);
+      plan.covered_cells = 0;
+      for (size_t i : chosen)
+        for (int k : pred[i].cells) {
+          plan.covered_cells += !cov[k];
+          cov[k] = 1;
+        }
+      break;
+    }
   }
   // Scan order: across the region, alternating direction (the probe turns round between).
   std::sort(chosen.begin(), chosen.end(), [&](size_t x, size_t y) {

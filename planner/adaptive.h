@@ -133,7 +133,8 @@ struct CoverPlan {
   int covered_cells{0};                 ///< Those the chosen passes reach.
   int candidates{0};                    ///< Candidates evaluated.
   int rejected{0};                      ///< Chosen but refused by `accept` (reach, collision).
-  int pruned{0};  ///< Chosen, then dropped: the others cover enough without them.
+  int pruned{0};         ///< Chosen, then dropped: the others cover enough without them.
+  int improved_from{0};  ///< Passes of the greedy cover that a cheaper exhaustive one replaced.
   std::vector<std::string> rejections;  ///< Why, for the report.
   double greedy_time_s{0};              ///< Sum of pass costs.
   /// covered / coverable.
@@ -144,7 +145,9 @@ struct CoverPlan {
 
 /// Greedy set cover over the candidates: the pass with the most newly covered cells per second,
 /// until `target_fraction` of the coverable cells are covered; then a reverse delete drops
-/// chosen passes (dearest first) that the others make unnecessary. `accept` vets each chosen pass
+/// chosen passes (dearest first) that the others make unnecessary, and an exhaustive search of
+/// all single passes, pairs and (with four or more chosen) triples of the largest candidates
+/// replaces the cover with a cheaper one where there is one. `accept` vets each chosen pass
 /// (returns an empty string or the reason it is refused). Passes are then ordered across the
 /// region, alternating direction, starting at the end nearer to `start_across`.
 CoverPlan PlanStage2(const RayCaster& model,
