@@ -396,13 +396,14 @@ CoverPlan PlanStage2(const RayCaster& model,
     chosen.swap(kept);
   }
   // Exhaustive search of the small covers the greedy may have missed: every single pass, pair
-  // and (among the 150 largest candidates) triple that reaches the target more cheaply.
+  // and (among the 150 largest candidates) triple that covers as many cells more cheaply.
   if (chosen.size() >= 2) {
     const size_t words = (ctx.grid.Size() + 63) / 64;
     std::vector<std::vector<uint64_t>> bits(cands.size(), std::vector<uint64_t>(words, 0));
     for (size_t i = 0; i < cands.size(); ++i)
       for (int k : pred[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
-    const double need = ctx.params.target_fraction * plan.coverable_cells;
+    // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
+    const double need = plan.covered_cells;
     double best_cost = 0;
     for (size_t i : chosen) best_cost += cost(cands[i]);
     for (int attempt = 0; attempt < 5; ++attempt) {

@@ -147,7 +147,7 @@ struct CoverPlan {
 /// until `target_fraction` of the coverable cells are covered; then a reverse delete drops
 /// chosen passes (dearest first) that the others make unnecessary, and an exhaustive search of
 /// all single passes, pairs and (with four or more chosen) triples of the largest candidates
-/// replaces the cover with a cheaper one where there is one. `accept` vets each chosen pass
+/// replaces the cover with a cheaper one that covers as many cells, where there is one. `accept` vets each chosen pass
 /// (returns an empty string or the reason it is refused). Passes are then ordered across the
 /// region, alternating direction, starting at the end nearer to `start_across`.
 CoverPlan PlanStage2(const RayCaster& model,
