@@ -276,6 +276,9 @@ int main(int argc, char** argv) {
         if (render->parsed())
           throw Error(config, "an adaptive scan plans from its own renders: use 'povscan scan'");
         if (opt.sync_tcp) throw Error("--sync", "not supported with scan.pattern: adaptive");
+        if (opt.max_frames)
+          throw Error("--max-frames",
+                      "not supported with scan.pattern: adaptive (its passes are planned)");
         const auto a = pipeline::RunAdaptiveScan(cfg, dir, opt);
         std::cout << a.BriefReport() << "wrote " << dir << "/cloud.ply and " << dir
                   << "/report.json\n";

@@ -56,4 +56,7 @@ grep -q "\-\-overview" "$TMP/err" || fail "bad overview message: $(cat "$TMP/err
 "$POVSCAN" render "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "render adaptive: exit $rc"
 grep -q "use 'povscan scan'" "$TMP/err" || fail "render adaptive message: $(cat "$TMP/err")"
+"$POVSCAN" scan "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" --max-frames 3 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "adaptive max-frames: exit $rc"
+grep -q "\-\-max-frames.*adaptive" "$TMP/err" || fail "adaptive max-frames message: $(cat "$TMP/err")"
 echo "cli_test: all checks passed"
