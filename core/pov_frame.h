@@ -8,6 +8,13 @@
 
 namespace povscan {
 
+/// The y/z swap S between the world and POV-Ray coordinates (its own inverse).
+inline Eigen::Matrix3d PovSwap() {
+  Eigen::Matrix3d S;
+  S << 1, 0, 0, 0, 0, 1, 0, 1, 0;
+  return S;
+}
+
 /// A point or direction in the world expressed in POV-Ray coordinates: (x, z, y).
 inline Eigen::Vector3d PovFromWorld(const Eigen::Vector3d& v_W) {
   return Eigen::Vector3d(v_W.x(), v_W.z(), v_W.y());
@@ -21,8 +28,7 @@ inline Eigen::Vector3d WorldFromPov(const Eigen::Vector3d& v_Pov) {
 /// The affine map taking coordinates in frame F (pose X_WF in the world) to POV-Ray coordinates:
 /// p_Pov = S * X_WF * p_F, with S the y/z swap. Used for patterns defined in a body frame.
 inline Eigen::Affine3d PovFromFrame(const Eigen::Isometry3d& X_WF) {
-  Eigen::Matrix3d S;
-  S << 1, 0, 0, 0, 0, 1, 0, 1, 0;
+  const Eigen::Matrix3d S = PovSwap();
   Eigen::Affine3d A = Eigen::Affine3d::Identity();
   A.linear() = S * X_WF.linear();
   A.translation() = S * X_WF.translation();
@@ -33,8 +39,7 @@ inline Eigen::Affine3d PovFromFrame(const Eigen::Isometry3d& X_WF) {
 /// p_Pov -> S X S p_Pov. Moves objects that were written in POV coordinates (the workpiece
 /// include turned by the rotary table).
 inline Eigen::Affine3d PovMotion(const Eigen::Isometry3d& X) {
-  Eigen::Matrix3d S;
-  S << 1, 0, 0, 0, 0, 1, 0, 1, 0;
+  const Eigen::Matrix3d S = PovSwap();
   Eigen::Affine3d A = Eigen::Affine3d::Identity();
   A.linear() = S * X.linear() * S;
   A.translation() = S * X.translation();

@@ -70,10 +70,6 @@ struct AdaptiveRun {
   double stage1_end_s{0};  ///< Time of the last stage-1 frame in the combined motion.
 };
 
-double Across(const planner::PlanningContext& ctx, const Vector3d& p) {
-  return ctx.scan.pass_direction == "y" ? p.x() : p.y();
-}
-
 // The window of interest a pass needs from its predicted depths; the pass slows down (same
 // spacing between profiles) if the sensor cannot keep its frame rate for that window.
 SensorWindow FitWindow(const SceneConfig& c,
@@ -125,8 +121,9 @@ AdaptiveRun RunStages(const SceneConfig& c,
     POVSCAN_THROW_UNLESS(why.empty(), Str("stage-1 pass ", i), "refused: ", why);
     PassData d = scan_pass(Str("stage1/", PassName("pass", i)), *p, w1);
     last.reset();
-    for (const auto& q : d.cloud) last = std::max(last.value_or(-1e300), Across(ctx, q.p_W));
-    prev = p->a[c.scan.pass_direction == "y" ? 0 : 1];
+    for (const auto& q : d.cloud)
+      last = std::max(last.value_or(-1e300), q.p_W.dot(planner::AcrossUnit(ctx)));
+    prev = p->a[1 - planner::AlongAxis(ctx)];
     stage1.insert(stage1.end(), d.cloud.begin(), d.cloud.end());
     record(Str("stage1/", PassName("pass", i)), *p, w1, std::move(d));
     ++run.stage1;
@@ -165,7 +162,7 @@ AdaptiveRun RunStages(const SceneConfig& c,
       model,
       ctx,
       [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); },
-      c.scan.pass_direction == "y" ? last_pass.b.x() : last_pass.b.y());
+      last_pass.b[1 - planner::AlongAxis(ctx)]);
   std::vector<robot::PassSpec> s2 = run.stage2.passes;
   std::vector<SensorWindow> w2;
   for (auto& p : s2) w2.push_back(FitWindow(c, planner::PredictPass(model, ctx, p), &p));

@@ -39,14 +39,11 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   return p;
 }
 
-namespace {
-
 int AlongAxis(const PlanningContext& c) { return c.scan.pass_direction == "y" ? 1 : 0; }
+
 Vector3d AcrossUnit(const PlanningContext& c) {
   return AlongAxis(c) == 1 ? Vector3d::UnitX() : Vector3d::UnitY();
 }
-
-}  // namespace
 
 PlanningContext MakeContext(const Probe& probe,
                             const robot::ScanParams& scan,

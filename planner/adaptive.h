@@ -64,6 +64,11 @@ struct PlanningContext {
 /// stage-1 distance between profiles (so that the gaps between coarse profiles are not holes).
 Grid Stage1Grid(const PlanningContext& ctx);
 
+/// The world axis (0: x, 1: y) the passes run along, from `scan.pass_direction`.
+int AlongAxis(const PlanningContext& ctx);
+/// The unit vector across the passes (the axis stage 1 advances along).
+Eigen::Vector3d AcrossUnit(const PlanningContext& ctx);
+
 /// Builds the context for `scan` over its region.
 PlanningContext MakeContext(const Probe& probe,
                             const robot::ScanParams& scan,
@@ -147,9 +152,9 @@ struct CoverPlan {
 /// until `target_fraction` of the coverable cells are covered; then a reverse delete drops
 /// chosen passes (dearest first) that the others make unnecessary, and an exhaustive search of
 /// all single passes, pairs and (with four or more chosen) triples of the largest candidates
-/// replaces the cover with a cheaper one that covers as many cells, where there is one. `accept` vets each chosen pass
-/// (returns an empty string or the reason it is refused). Passes are then ordered across the
-/// region, alternating direction, starting at the end nearer to `start_across`.
+/// replaces the cover with a cheaper one that covers as many cells, where there is one. `accept`
+/// vets each chosen pass (returns an empty string or the reason it is refused). Passes are then
+/// ordered across the region, alternating direction, starting at the end nearer to `start_across`.
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
                      const std::function<std::string(const robot::PassSpec&)>& accept,

@@ -107,11 +107,18 @@ double Span(const RigidTransform& a, const RigidTransform& b, double rotation_ra
   return std::max(d, angle * rotation_radius);
 }
 
+// The polyline segment of a move at time t, and the path parameter there.
+size_t SegmentAt(const Move& m, double t, double* d_out = nullptr) {
+  const double d = m.profile.DistanceAt(t - m.t0);
+  if (d_out) *d_out = d;
+  const size_t i = std::upper_bound(m.s.begin(), m.s.end(), d) - m.s.begin();
+  return std::clamp<size_t>(i, 1, m.s.size() - 1) - 1;
+}
+
 RigidTransform PoseOnMove(const Move& m, double t) {
   if (m.waypoints.size() == 1) return m.waypoints[0];
-  const double d = m.profile.DistanceAt(t - m.t0);
-  size_t i = std::upper_bound(m.s.begin(), m.s.end(), d) - m.s.begin();
-  i = std::clamp<size_t>(i, 1, m.s.size() - 1) - 1;
+  double d = 0;
+  const size_t i = SegmentAt(m, t, &d);
   const double len = m.s[i + 1] - m.s[i];
   const double u = len > 0 ? std::clamp((d - m.s[i]) / len, 0.0, 1.0) : 1.0;
   const RigidTransform &A = m.waypoints[i], &B = m.waypoints[i + 1];
@@ -122,12 +129,6 @@ RigidTransform PoseOnMove(const Move& m, double t) {
                    .normalized()
                    .toRotationMatrix();
   return X;
-}
-
-size_t SegmentAt(const Move& m, double t) {
-  const double d = m.profile.DistanceAt(t - m.t0);
-  size_t i = std::upper_bound(m.s.begin(), m.s.end(), d) - m.s.begin();
-  return std::clamp<size_t>(i, 1, m.s.size() - 1) - 1;
 }
 
 // Appends moves to a plan, keeping the probe's pose, the table angle and the clock.
