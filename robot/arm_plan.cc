@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
@@ -57,54 +58,97 @@ ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const S
   const ArmModel& arm = robot.arm;
   const RigidTransform X_BW = robot.X_WB.inverse(), X_PF = X_FP.inverse();
   out.tool_transform = ToVPlus(X_FP);
-  Joints prev = kReady;
-  Branch branch;
-  bool have_branch = false;
-  int prev_pass = -1;
-  for (const ScanFrame& f : plan.frames) {
-    const RigidTransform X_BF = X_BW * f.X_WP * X_PF;
-    const auto sols = InverseKinematics(arm, X_BF, robot.singularity_margin_deg);
-    const std::string where = Str("frame ",
-                                  f.index,
-                                  " (pass ",
-                                  f.pass,
-                                  ", t = ",
-                                  f.time_s,
-                                  " s, flange at ",
-                                  FormatVPlus(ToVPlus(X_BF), 1),
-                                  " in the robot base)");
-    IkSolution s;
-    // Within a pass: the same branch, nearest to the previous joints. At a new pass: any branch,
-    // nearest to where the arm is.
-    const bool same_pass = f.pass == prev_pass;
-    if (!NearestSolution(sols, prev, same_pass && have_branch ? &branch : nullptr, &s)) {
-      throw Error(
-          where,
-          same_pass && have_branch
-              ? Str("cannot stay on branch ", branch.Name(), " within the pass: ", Why(sols, arm))
-              : Why(sols, arm));
+  const size_t n = plan.frames.size();
+  std::vector<RigidTransform> X_BF(n);
+  std::vector<std::vector<IkSolution>> sols(n);
+  for (size_t i = 0; i < n; ++i) {
+    X_BF[i] = X_BW * plan.frames[i].X_WP * X_PF;
+    sols[i] = InverseKinematics(arm, X_BF[i], robot.singularity_margin_deg);
+  }
+  auto where = [&](size_t i) {
+    const ScanFrame& f = plan.frames[i];
+    return Str("frame ",
+               f.index,
+               " (pass ",
+               f.pass,
+               ", t = ",
+               f.time_s,
+               " s, flange at ",
+               FormatVPlus(ToVPlus(X_BF[i]), 1),
+               " in the robot base)");
+  };
+  // Follows frames [b, e) on `branch` from `prev`: their solutions, or the error at the first
+  // frame that cannot stay on it.
+  auto follow = [&](size_t b,
+                    size_t e,
+                    const Branch& branch,
+                    Joints prev,
+                    std::vector<IkSolution>* path) -> std::optional<Error> {
+    path->clear();
+    for (size_t i = b; i < e; ++i) {
+      IkSolution s;
+      if (!NearestSolution(sols[i], prev, &branch, &s))
+        return Error(
+            where(i),
+            Str("cannot stay on branch ", branch.Name(), " within the pass: ", Why(sols[i], arm)));
+      if (s.singular.Any())
+        return Error(where(i),
+                     Str("within ",
+                         robot.singularity_margin_deg,
+                         " deg of a ",
+                         s.singular.wrist   ? "wrist"
+                         : s.singular.elbow ? "elbow"
+                                            : "shoulder",
+                         " singularity"));
+      path->push_back(s);
+      prev = s.q;
     }
-    if (s.singular.Any())
-      throw Error(where,
-                  Str("within ",
-                      robot.singularity_margin_deg,
-                      " deg of a ",
-                      s.singular.wrist   ? "wrist"
-                      : s.singular.elbow ? "elbow"
-                                         : "shoulder",
-                      " singularity"));
-    if (!have_branch) out.branch = s.branch.Name();
-    branch = s.branch;
-    have_branch = true;
-    prev = s.q;
-    prev_pass = f.pass;
-    out.min_wrist_margin_deg =
-        std::min({out.min_wrist_margin_deg, std::abs(s.q[4]), 180 - std::abs(s.q[4])});
-    for (int i = 0; i < 6; ++i)
-      out.min_limit_margin_deg =
-          std::min({out.min_limit_margin_deg, s.q[i] - arm.lower[i], arm.upper[i] - s.q[i]});
-    out.samples.push_back(
-        {f.time_s, f.pass, ToVPlus(X_BF * X_FP), ToVPlus(X_BF), s.q, f.table_deg});
+    return std::nullopt;
+  };
+  Joints prev = kReady;
+  for (size_t b = 0; b < n;) {
+    size_t e = b;
+    while (e < n && plan.frames[e].pass == plan.frames[b].pass) ++e;
+    // A pass keeps one branch throughout. Of the branches the arm could take at its first frame,
+    // the nearest to where the arm is that holds for the whole pass.
+    std::vector<IkSolution> starts;
+    for (const auto& s : sols[b])
+      if (s.within_limits) starts.push_back(s);
+    if (starts.empty()) throw Error(where(b), Why(sols[b], arm));
+    auto dist = [&](const IkSolution& s) {
+      double d = 0;
+      for (int i = 0; i < 6; ++i) d = std::max(d, std::abs(s.q[i] - prev[i]));
+      return d;
+    };
+    std::stable_sort(starts.begin(), starts.end(), [&](const IkSolution& x, const IkSolution& y) {
+      return dist(x) < dist(y);
+    });
+    std::vector<IkSolution> path;
+    std::optional<Error> first_error;
+    bool found = false;
+    for (const auto& s : starts) {
+      const auto err = follow(b, e, s.branch, prev, &path);
+      if (!err) {
+        found = true;
+        break;
+      }
+      if (!first_error) first_error = err;
+    }
+    if (!found) throw *first_error;
+    if (b == 0) out.branch = path.front().branch.Name();
+    for (size_t i = b; i < e; ++i) {
+      const IkSolution& s = path[i - b];
+      const ScanFrame& f = plan.frames[i];
+      out.min_wrist_margin_deg =
+          std::min({out.min_wrist_margin_deg, std::abs(s.q[4]), 180 - std::abs(s.q[4])});
+      for (int k = 0; k < 6; ++k)
+        out.min_limit_margin_deg =
+            std::min({out.min_limit_margin_deg, s.q[k] - arm.lower[k], arm.upper[k] - s.q[k]});
+      out.samples.push_back(
+          {f.time_s, f.pass, ToVPlus(X_BF[i] * X_FP), ToVPlus(X_BF[i]), s.q, f.table_deg});
+    }
+    prev = path.back().q;
+    b = e;
   }
   return out;
 }

@@ -45,7 +45,8 @@ struct ArmPlan {
   double min_limit_margin_deg{360};  ///< Smallest distance of any joint to its limit.
 };
 
-/// Plans the joints for `plan`, the probe mounted on the flange by X_FP. Throws Error naming the
+/// Plans the joints for `plan`, the probe mounted on the flange by X_FP: each pass on one branch,
+/// the nearest to the arm's joints of those that hold for the whole pass. Throws Error naming the
 /// first frame that is out of reach, outside the joint limits, or too near a singularity.
 ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const ScanPlan& plan);
 

@@ -36,6 +36,7 @@ ScanParams LoadScanParams(const YamlNode& node) {
   m.Get("frame_rate", &p.frame_rate_hz, Positive());
   m.Get("pass_overlap", &p.pass_overlap, {0, 1, true, false});
   m.GetChoice("pass_direction", &p.pass_direction, {"x", "y"});
+  m.Get("turn_round", &p.turn_round);
   if (auto a = m.Maybe("table_angles")) {
     p.table_angles.clear();
     for (const YamlNode& e : a->Elements()) p.table_angles.push_back(e.AsDouble());
@@ -97,6 +98,25 @@ RigidTransform ProbePoseAlong(const Vector2d& p,
   return X;
 }
 
+Vector2d Heading(const PassSpec& p) {
+  const Vector2d d = (p.b - p.a).normalized();
+  return p.facing_back ? Vector2d(-d) : d;
+}
+
+PassSpec Reversed(const PassSpec& p, bool turn_round) {
+  PassSpec r = p;
+  std::swap(r.a, r.b);
+  if (turn_round)
+    r.tilt_deg = -p.tilt_deg;
+  else
+    r.facing_back = !p.facing_back;
+  return r;
+}
+
+RigidTransform PassPose(const PassSpec& p, bool at_end) {
+  return ProbePoseAlong(at_end ? p.b : p.a, Heading(p), p.z_mm, p.tilt_deg);
+}
+
 namespace {
 
 // The path parameter between two poses: the larger of the distance and the turn's angle times
@@ -105,6 +125,10 @@ double Span(const RigidTransform& a, const RigidTransform& b, double rotation_ra
   const double d = (b.translation() - a.translation()).norm();
   const double angle = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
   return std::max(d, angle * rotation_radius);
+}
+
+double RotationRadius(double speed, const MotionLimits& l) {
+  return speed / (l.rotation_speed_deg_s * M_PI / 180);
 }
 
 // The polyline segment of a move at time t, and the path parameter there.
@@ -188,7 +212,7 @@ class Builder {
   }
 
   void Append(Move m, double speed, double accel) {
-    const double radius = speed / (lim_.rotation_speed_deg_s * M_PI / 180);
+    const double radius = RotationRadius(speed, lim_);
     m.s = {0};
     for (size_t i = 1; i < m.waypoints.size(); ++i) {
       m.s.push_back(m.s.back() + Span(m.waypoints[i - 1], m.waypoints[i], radius));
@@ -236,20 +260,25 @@ class Builder {
 };
 
 void AddPass(Builder* b, const PassSpec& p, int index) {
-  const Vector2d dir = (p.b - p.a).normalized();
-  b->Polyline(
-      {ProbePoseAlong(p.a, dir, p.z_mm, p.tilt_deg), ProbePoseAlong(p.b, dir, p.z_mm, p.tilt_deg)},
-      {1},
-      {index},
-      p.speed_mm_s,
-      p.frame_rate_hz,
-      p.table_deg,
-      p.stage);
+  b->Polyline({PassPose(p, false), PassPose(p, true)},
+              {1},
+              {index},
+              p.speed_mm_s,
+              p.frame_rate_hz,
+              p.table_deg,
+              p.stage);
 }
 
 void Finish(const Builder& b, ScanPlan* plan) { plan->scan_time_s = b.clock(); }
 
 }  // namespace
+
+double TransitDuration(const RigidTransform& from,
+                       const RigidTransform& to,
+                       const MotionLimits& l) {
+  const double v = l.transit_speed_mm_s;
+  return Trapezoid{Span(from, to, RotationRadius(v, l)), v, l.acceleration_mm_s2}.Duration();
+}
 
 std::vector<PassSpec> RasterPasses(const ScanParams& p, double z, double line_width_mm) {
   POVSCAN_THROW_UNLESS(line_width_mm > 0, "scan", "line width must be positive");
@@ -267,18 +296,18 @@ std::vector<PassSpec> RasterPasses(const ScanParams& p, double z, double line_wi
       PassSpec s;
       const double c = centre + spacing * (i - 0.5 * (n - 1));
       s.a[across] = s.b[across] = c;
-      s.a[along] = (i % 2 == 0) ? p.region_min[along] : p.region_max[along];
-      s.b[along] = (i % 2 == 0) ? p.region_max[along] : p.region_min[along];
+      s.a[along] = p.region_min[along];
+      s.b[along] = p.region_max[along];
       s.z_mm = z;
       s.table_deg = p.table_angles[k];
       s.speed_mm_s = p.speed_mm_s;
       s.frame_rate_hz = p.frame_rate_hz;
-      one.push_back(s);
+      one.push_back(i % 2 == 0 ? s : Reversed(s, p.turn_round));
     }
     // Every other table angle runs the raster backwards, so the probe need not fly back.
     if (k % 2 == 1) {
       std::reverse(one.begin(), one.end());
-      for (auto& s : one) std::swap(s.a, s.b);
+      for (auto& s : one) s = Reversed(s, p.turn_round);
     }
     out.insert(out.end(), one.begin(), one.end());
   }

@@ -35,6 +35,9 @@ struct ScanParams {
   double frame_rate_hz{100};        ///< Laser frames per second.
   double pass_overlap{0.2};         ///< Fraction of the line width shared by neighbouring passes.
   std::string pass_direction{"y"};  ///< Raster only: passes run along x or y.
+  /// false: a pass run the other way keeps the probe's heading and travels backwards (the two
+  /// cameras mirror each other about the laser sheet); true: the probe turns round to face it.
+  bool turn_round{false};
   std::vector<double> table_angles{0};  ///< With a table: the pattern is repeated at each angle.
   int max_frames{0};  ///< If > 0, keep only the first max_frames frames (quick runs).
 };
@@ -53,6 +56,12 @@ struct MotionLimits {
 
 /// The limits a ScanParams (and table) implies.
 MotionLimits LimitsOf(const ScanParams& params, const std::optional<RotaryTable>& table);
+
+/// How long a rest-to-rest transit from probe pose `from` to `to` takes: a trapezoid over the
+/// longer of the distance and the turn (the probe turns no faster than the rotation limit).
+double TransitDuration(const RigidTransform& from,
+                       const RigidTransform& to,
+                       const MotionLimits& limits);
 
 /// Rest-to-rest trapezoidal speed profile over a distance: accelerate at `a`, cruise at `v`,
 /// brake at `a` (a triangle when the distance is too short to reach v). a = 0: no limit.
@@ -75,7 +84,15 @@ struct PassSpec {
   double speed_mm_s{50};             ///< Along the pass.
   double frame_rate_hz{100};         ///< Triggers per second.
   int stage{0};                      ///< Free label (the adaptive planner's stage 1 or 2).
+  bool facing_back{false};           ///< y_P points from b to a: the probe travels backwards.
 };
+
+/// The probe's heading along a pass (its y_P in XY, unit): from a to b, or back if facing_back.
+Eigen::Vector2d Heading(const PassSpec& pass);
+
+/// The same line of sight travelled from b to a: the probe turned round (the tilt about y_P
+/// mirrored) if `turn_round`, else the same poses passed backwards.
+PassSpec Reversed(const PassSpec& pass, bool turn_round);
 
 /// One laser frame: its trigger time and the probe pose then.
 struct ScanFrame {
@@ -146,6 +163,9 @@ RigidTransform ProbePoseAlong(const Eigen::Vector2d& p,
                               const Eigen::Vector2d& motion,
                               double z,
                               double tilt_deg = 0);
+
+/// The probe's pose at the start (a) or the end (b) of a straight pass, facing its Heading.
+RigidTransform PassPose(const PassSpec& pass, bool at_end);
 
 /// Keeps the first `max_frames` frames (and the moves up to the last of them); 0 keeps all.
 void TruncatePlan(int max_frames, ScanPlan* plan);

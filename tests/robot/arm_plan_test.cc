@@ -51,6 +51,53 @@ TEST(ArmPlanTest, EveryFrameGetsContinuousJointsOnOneBranchPerPass) {
   EXPECT_FALSE(arm.branch.empty());
 }
 
+TEST(ArmPlanTest, APassTakesTheNearestBranchThatHoldsForAllOfIt) {
+  // Low and far to the side: from READY the nearest solution at the pass's first frame is
+  // front/elbow-down/noflip, but on that branch the arm leaves its limits or comes within the
+  // 5 deg margin of a singularity before the pass ends; back/elbow-up/flip holds throughout.
+  PassSpec p;
+  p.a = {100, -300};
+  p.b = {250, -300};
+  p.z_mm = 100;
+  p.frame_rate_hz = 10;
+  MotionLimits limits;
+  limits.transit_speed_mm_s = 50;
+  const ScanPlan plan = PlanPasses({p}, limits, std::nullopt);
+  const RobotPlacement robot = Viper(0);
+  const RigidTransform X_FP = Tool();
+  auto flange = [&](const ScanFrame& f) { return f.X_WP * X_FP.inverse(); };
+  IkSolution nearest;
+  ASSERT_TRUE(NearestSolution(InverseKinematics(robot.arm, flange(plan.frames[0]), 5),
+                              {0, -90, 180, 0, 0, 0},
+                              nullptr,
+                              &nearest));
+  EXPECT_EQ(nearest.branch.Name(), "front/elbow-down/noflip");
+  bool holds = true;
+  Joints q = nearest.q;
+  for (const ScanFrame& f : plan.frames) {
+    IkSolution s;
+    holds = holds &&
+            NearestSolution(InverseKinematics(robot.arm, flange(f), 5), q, &nearest.branch, &s) &&
+            !s.singular.Any();
+    if (holds) q = s.q;
+  }
+  EXPECT_FALSE(holds);
+  const ArmPlan arm = PlanArm(robot, X_FP, plan);
+  EXPECT_EQ(arm.branch, "back/elbow-up/flip");
+  ASSERT_EQ(arm.samples.size(), plan.frames.size());
+  for (size_t i = 0; i < arm.samples.size(); ++i) {
+    EXPECT_TRUE(
+        test::CompareMatrices((ForwardKinematics(robot.arm, arm.samples[i].q) * X_FP).matrix(),
+                              plan.frames[i].X_WP.matrix(),
+                              1e-6));
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_GE(arm.samples[i].q[k], robot.arm.lower[k]);
+      EXPECT_LE(arm.samples[i].q[k], robot.arm.upper[k]);
+      if (i > 0) EXPECT_LT(std::abs(arm.samples[i].q[k] - arm.samples[i - 1].q[k]), 20) << i;
+    }
+  }
+}
+
 TEST(ArmPlanTest, OutOfReachIsRefusedWithTheFirstFrame) {
   try {
     PlanArm(Viper(-2000), Tool(), SmallRaster());

@@ -53,8 +53,20 @@ TEST(ScanPathTest, ProbeLooksDownWithCamerasAlongTheMotion) {
   EXPECT_TRUE(test::CompareMatrices(R0.col(2), Vector3d(0, 0, -1), 1e-15));  // z_P down
   EXPECT_TRUE(test::CompareMatrices(R0.col(1), Vector3d(0, 1, 0), 1e-15));   // y_P = motion
   EXPECT_NEAR(R0.determinant(), 1, 1e-15);
-  const auto& R1 = plan.frames[200].X_WP.linear();  // the return pass moves along -y
-  EXPECT_TRUE(test::CompareMatrices(R1.col(1), Vector3d(0, -1, 0), 1e-15));
+  // The return pass moves along -y. By default the probe keeps its heading and travels
+  // backwards; with turn_round it turns to face the motion.
+  const auto& R1 = plan.frames[200].X_WP.linear();
+  EXPECT_TRUE(test::CompareMatrices(R1.col(1), Vector3d(0, 1, 0), 1e-15));
+  EXPECT_LT(plan.frames[201].X_WP.translation().y(), plan.frames[200].X_WP.translation().y());
+  ScanParams turning = Raster();
+  turning.turn_round = true;
+  const ScanPlan turned = PlanScan(turning, 50, 55);
+  EXPECT_TRUE(
+      test::CompareMatrices(turned.frames[200].X_WP.linear().col(1), Vector3d(0, -1, 0), 1e-15));
+  // The same positions at the same times either way (the transit is longer than the turn).
+  for (size_t i = 0; i < plan.frames.size(); ++i)
+    EXPECT_TRUE(test::CompareMatrices(
+        turned.frames[i].X_WP.translation(), plan.frames[i].X_WP.translation(), 1e-9));
 }
 
 TEST(ScanPathTest, SpiralStaysNearTheRegionAndKeepsSpeed) {
@@ -108,6 +120,7 @@ TEST(ScanPathPoseAtTest, FramesLieOnTheContinuousPath) {
   ScanParams p;
   p.region_min = {-30, -40};
   p.region_max = {60, 40};
+  p.turn_round = true;
   const ScanPlan plan = PlanScan(p, 50, 55);
   for (const auto& f : plan.frames)
     EXPECT_TRUE(test::CompareMatrices(PoseAt(plan, f.time_s).matrix(), f.X_WP.matrix(), 1e-9))
@@ -119,6 +132,12 @@ TEST(ScanPathPoseAtTest, FramesLieOnTheContinuousPath) {
   EXPECT_NEAR(mid.translation().x(), 15, 1e-9);
   EXPECT_NEAR(std::abs(mid.linear().col(1).x()), 1, 1e-9);  // y_P points across, along x
   EXPECT_NEAR(mid.linear().col(2).z(), -1, 1e-12);          // still looking down
+  // Without turning round, the heading stays put through the transit.
+  p.turn_round = false;
+  const ScanPlan straight = PlanScan(p, 50, 55);
+  const Move& u = straight.moves[1];
+  EXPECT_TRUE(test::CompareMatrices(
+      PoseAt(straight, 0.5 * (u.t0 + u.t1)).linear(), straight.frames[0].X_WP.linear(), 1e-12));
 }
 
 TEST(TrapezoidTest, RampsCruisesAndBrakes) {
@@ -199,11 +218,16 @@ TEST(ScanPathTest, RotaryTableTurnsBetweenPassesAndFramesCarryItsAngle) {
   EXPECT_EQ(f0.table_deg, 0);
   EXPECT_TRUE(test::CompareMatrices(f0.X_TP.matrix(), f0.X_WP.matrix(), 1e-12));
   EXPECT_EQ(f1.table_deg, 90);
-  // The second raster runs backwards from where the first ended, after a 2 s table turn and the
-  // probe's half turn on the spot (180 deg at 360 deg/s).
+  // The second raster runs backwards from where the first ended, after a 2 s table turn (the
+  // probe, travelling backwards, need not turn round).
   EXPECT_TRUE(test::CompareMatrices(
       f1.X_WP.translation(), plan.frames[2 * 161 - 1].X_WP.translation(), 1e-9));
-  EXPECT_NEAR(f1.time_s - plan.frames[2 * 161 - 1].time_s, 90 / 45.0 + 0.5, 1e-9);
+  EXPECT_NEAR(f1.time_s - plan.frames[2 * 161 - 1].time_s, 90 / 45.0, 1e-9);
+  // Turning round adds the probe's half turn on the spot (180 deg at 360 deg/s).
+  p.turn_round = true;
+  const ScanPlan turned = PlanScan(p, 50, 55, table);
+  EXPECT_NEAR(
+      turned.frames[2 * 161].time_s - turned.frames[2 * 161 - 1].time_s, 90 / 45.0 + 0.5, 1e-9);
   EXPECT_NEAR(TableAt(plan, plan.frames[2 * 161 - 1].time_s + 1.0), 45, 1e-9);
   // Relative to the part, the probe is turned by -90 degrees about the table axis.
   const Vector3d p_W = f1.X_WP.translation(), p_T = f1.X_TP.translation();
