@@ -163,6 +163,8 @@ RayCaster::RayCaster(const Workpiece& workpiece) : impl_(std::make_unique<Impl>(
       POVSCAN_THROW_UNLESS(impl_->device != nullptr, "embree", "rtcNewDevice failed");
       impl_->scene = rtcNewScene(impl_->device);
       rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+      // Watertight: a ray through a shared edge of two triangles hits one of them.
+      rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
     }
     const MeshSolid& mesh = std::get<MeshSolid>(workpiece.parts[i]);
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
