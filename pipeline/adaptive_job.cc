@@ -109,28 +109,29 @@ AdaptiveRun RunStages(const SceneConfig& c,
                     << " points\n";
       };
   // Stage 1: coarse passes by the next-pass rule, each placed from the previous one's data.
+  const planner::PlanningContext ctx1 = planner::WithPassAxis(ctx, planner::Stage1Axis(ctx));
   const double s1 = ctx.params.stage1_standoff_mm;
   const SensorWindow w1 = WindowForDepths(c, s1 - 1, s1 + (z_top - z_low) + 1);
   std::optional<double> last;
   double prev = 0;
   cloud::PointCloud stage1;
   for (int i = 0;; ++i) {
-    auto p = planner::Stage1Pass(ctx, i, last, prev);
+    auto p = planner::Stage1Pass(ctx1, i, last, prev);
     if (!p) break;
     const std::string why = Vet(c, PlanOf(c, {*p}));
     POVSCAN_THROW_UNLESS(why.empty(), Str("stage-1 pass ", i), "refused: ", why);
     PassData d = scan_pass(Str("stage1/", PassName("pass", i)), *p, w1);
     last.reset();
     for (const auto& q : d.cloud)
-      last = std::max(last.value_or(-1e300), q.p_W.dot(planner::AcrossUnit(ctx)));
-    prev = p->a[1 - planner::AlongAxis(ctx)];
+      last = std::max(last.value_or(-1e300), q.p_W.dot(planner::AcrossUnit(ctx1)));
+    prev = p->a[1 - planner::AlongAxis(ctx1)];
     stage1.insert(stage1.end(), d.cloud.begin(), d.cloud.end());
     record(Str("stage1/", PassName("pass", i)), *p, w1, std::move(d));
     ++run.stage1;
     POVSCAN_THROW_UNLESS(i < 200, "stage 1", "more than 200 passes; the region is too wide");
   }
   // Occlusions: unmeasured areas of the stage-1 height map, one supplementary pass each.
-  const planner::Grid g1 = planner::Stage1Grid(ctx);
+  const planner::Grid g1 = planner::Stage1Grid(ctx1);
   planner::HeightMap map = planner::BuildHeightMap(stage1, g1);
   const double floor_z = z_low - 20;
   auto holes = planner::FindHoles(map, c.adaptive.min_hole_cells);
@@ -141,18 +142,27 @@ AdaptiveRun RunStages(const SceneConfig& c,
   if (holes.size() > 12) holes.resize(12);  // the largest; stage 2 covers what remains
   {
     const RayCaster model(Workpiece{0.6, {map.ToMesh(floor_z)}});
-    int k = 0;
+    auto accept = [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); };
+    std::vector<robot::PassSpec> supp;
     for (const auto& h : holes) {
-      auto p = planner::SupplementaryPass(model, ctx, h, g1);
-      if (!p) continue;
-      if (!Vet(c, PlanOf(c, {*p})).empty()) continue;
-      const SensorWindow w = FitWindow(c, planner::PredictPass(model, ctx, *p), &*p);
-      PassData d = scan_pass(Str("stage1/", PassName("supp", k)), *p, w);
-      stage1.insert(stage1.end(), d.cloud.begin(), d.cloud.end());
-      record(Str("stage1/", PassName("supp", k)), *p, w, std::move(d));
-      ++k;
+      auto p = planner::SupplementaryPass(model, ctx1, h, g1);
+      if (p && accept(*p).empty()) supp.push_back(*p);
     }
-    run.supplementary = k;
+    // Flown in the order (and directions) with the least transit time.
+    supp = planner::OrderPasses(supp,
+                                robot::LimitsOf(c.scan, c.table),
+                                c.scan.turn_round,
+                                accept,
+                                robot::PassPose(run.records.back().spec, true));
+    for (size_t k = 0; k < supp.size(); ++k) {
+      robot::PassSpec& p = supp[k];
+      const SensorWindow w = FitWindow(c, planner::PredictPass(model, ctx, p), &p);
+      const std::string name = Str("stage1/", PassName("supp", static_cast<int>(k)));
+      PassData d = scan_pass(name, p, w);
+      stage1.insert(stage1.end(), d.cloud.begin(), d.cloud.end());
+      record(name, p, w, std::move(d));
+    }
+    run.supplementary = static_cast<int>(supp.size());
   }
   run.stage1_map = planner::BuildHeightMap(stage1, g1);
   // Stage 2: the set cover on the approximate model, every pass vetted before it renders.
@@ -162,7 +172,7 @@ AdaptiveRun RunStages(const SceneConfig& c,
       model,
       ctx,
       [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); },
-      last_pass.b[1 - planner::AlongAxis(ctx)]);
+      robot::PassPose(last_pass, true));
   std::vector<robot::PassSpec> s2 = run.stage2.passes;
   std::vector<SensorWindow> w2;
   for (auto& p : s2) w2.push_back(FitWindow(c, planner::PredictPass(model, ctx, p), &p));
@@ -191,6 +201,7 @@ Json PassJson(const PassRecord& r) {
   j.Set("end", Json::Array().Push(r.spec.b.x()).Push(r.spec.b.y()));
   j.Set("z_mm", r.spec.z_mm);
   j.Set("tilt_deg", r.spec.tilt_deg);
+  j.Set("facing_back", r.spec.facing_back);
   j.Set("table_deg", r.spec.table_deg);
   j.Set("speed_mm_s", r.spec.speed_mm_s);
   j.Set("frame_rate_hz", r.spec.frame_rate_hz);
@@ -212,6 +223,7 @@ void WritePlanYaml(const std::string& strategy,
     os << "  - { name: " << r.name << ", stage: " << r.spec.stage << ", start: [" << r.spec.a.x()
        << ", " << r.spec.a.y() << "], end: [" << r.spec.b.x() << ", " << r.spec.b.y()
        << "], z: " << r.spec.z_mm << ", tilt_deg: " << r.spec.tilt_deg
+       << ", facing_back: " << (r.spec.facing_back ? "true" : "false")
        << ", table_deg: " << r.spec.table_deg << ", speed: " << r.spec.speed_mm_s
        << ", frame_rate: " << r.spec.frame_rate_hz << " }\n";
   if (passes.empty()) os << "  []  # one continuous path (spiral); see frames\n";
@@ -458,10 +470,14 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
   std::vector<Row> rows;
   ScanOptions o = opt;
   o.max_frames.reset();
-  auto scan_pattern = [&](const std::string& name, const std::string& pattern, double overlap) {
+  auto scan_pattern = [&](const std::string& name,
+                          const std::string& pattern,
+                          double overlap,
+                          const std::string& direction) {
     SceneConfig cc = c;
     cc.scan.pattern = pattern;
     cc.scan.pass_overlap = overlap;
+    cc.scan.pass_direction = direction;
     const fs::path d = dir / name;
     const RenderSummary r = RenderScan(cc, d, o);
     ReconstructSummary s = ReconstructScan(d, o);
@@ -480,9 +496,16 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
                     fs::copy_options::overwrite_existing);
     if (opt.progress) std::cerr << "compare: " << name << " done\n";
   };
-  for (double overlap : {0.2, 0.4, 0.6})
-    scan_pattern(Str("raster_o", static_cast<int>(std::round(overlap * 100))), "raster", overlap);
-  scan_pattern("spiral", "spiral", c.scan.pass_overlap);
+  // Rasters along the scene's pass direction and across it: the adaptive planner may choose
+  // either, so the cheapest raster is taken over both.
+  const std::string other = c.scan.pass_direction == "y" ? "x" : "y";
+  for (const std::string& dir : {c.scan.pass_direction, other})
+    for (double overlap : {0.2, 0.4, 0.6})
+      scan_pattern(Str("raster_", dir, "_o", static_cast<int>(std::round(overlap * 100))),
+                   "raster",
+                   overlap,
+                   dir);
+  scan_pattern("spiral", "spiral", c.scan.pass_overlap, c.scan.pass_direction);
   {
     const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", o);
     rows.push_back({"adaptive",
@@ -523,10 +546,13 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
        << 100 * ad.coverage << " %): " << cheapest->name << ", " << cheapest->time_s
        << " s; adaptive takes " << ad.time_s << " s = " << 100 * ad.time_s / cheapest->time_s
        << " % of it.\n";
-  else
+  else {
+    double best = 0;
+    for (const auto& r : rows)
+      if (r.name.rfind("raster", 0) == 0) best = std::max(best, r.coverage);
     md << std::setprecision(2) << "No raster reaches the adaptive coverage (" << 100 * ad.coverage
-       << " %); the best raster covers "
-       << 100 * std::max({rows[0].coverage, rows[1].coverage, rows[2].coverage}) << " %.\n";
+       << " %); the best raster covers " << 100 * best << " %.\n";
+  }
   WriteText(dir / "strategies.csv", csv.str());
   WriteText(dir / "strategies.md", md.str());
   return md.str();

@@ -60,9 +60,9 @@ std::string PlanOnly(const SceneConfig& config,
                      const std::string& strategy,
                      const std::filesystem::path& dir);
 
-/// `povscan compare-strategies`: scans the part with rasters (pass overlaps 0.2, 0.4, 0.6),
-/// the spiral and the adaptive strategy; writes DIR/strategies.csv, DIR/strategies.md and
-/// DIR/coverage_<name>.png. Returns the Markdown.
+/// `povscan compare-strategies`: scans the part with rasters (pass overlaps 0.2, 0.4, 0.6, along
+/// the scene's pass direction and across it), the spiral and the adaptive strategy; writes
+/// DIR/strategies.csv, DIR/strategies.md and DIR/coverage_<name>.png. Returns the Markdown.
 std::string CompareStrategies(const SceneConfig& config,
                               const std::filesystem::path& dir,
                               const ScanOptions& options);

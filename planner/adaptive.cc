@@ -35,6 +35,8 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   m.Get("redundancy_cell_mm", &p.redundancy_cell_mm, Positive());
   m.Get("min_hole_cells", &p.min_hole_cells, {1, 1e9});
   m.Get("transit_overhead_s", &p.transit_overhead_s, NonNegative());
+  m.GetChoice("stage1_direction", &p.stage1_direction, {"auto", "scan", "x", "y"});
+  m.GetChoice("stage2_directions", &p.stage2_directions, {"both", "scan"});
   m.Finish();
   return p;
 }
@@ -43,6 +45,27 @@ int AlongAxis(const PlanningContext& c) { return c.scan.pass_direction == "y" ? 
 
 Vector3d AcrossUnit(const PlanningContext& c) {
   return AlongAxis(c) == 1 ? Vector3d::UnitX() : Vector3d::UnitY();
+}
+
+PlanningContext WithPassAxis(const PlanningContext& c, int along) {
+  PlanningContext out = c;
+  out.scan.pass_direction = along == 1 ? "y" : "x";
+  return out;
+}
+
+int Stage1Axis(const PlanningContext& c) {
+  const std::string& d = c.params.stage1_direction;
+  if (d == "x") return 0;
+  if (d == "y") return 1;
+  if (d == "scan") return AlongAxis(c);
+  const Vector2d size = c.scan.region_max - c.scan.region_min;
+  if (std::abs(size.x() - size.y()) < 1e-9) return AlongAxis(c);
+  return size.x() > size.y() ? 0 : 1;
+}
+
+std::vector<int> CandidateAxes(const PlanningContext& c) {
+  if (c.params.stage2_directions == "scan") return {AlongAxis(c)};
+  return {AlongAxis(c), 1 - AlongAxis(c)};
 }
 
 PlanningContext MakeContext(const Probe& probe,
@@ -105,20 +128,20 @@ robot::PassSpec AimedPass(const PlanningContext& ctx,
   const Vector3d a = AcrossUnit(ctx);
   const double lean = lean_deg * M_PI / 180;
   robot::PassSpec p;
-  p.a[along] = forward ? ctx.scan.region_min[along] : ctx.scan.region_max[along];
-  p.b[along] = forward ? ctx.scan.region_max[along] : ctx.scan.region_min[along];
+  p.a[along] = ctx.scan.region_min[along];
+  p.b[along] = ctx.scan.region_max[along];
   p.a[across] = p.b[across] = aim - standoff * std::sin(lean);
   p.z_mm = ctx.z_top + standoff * std::cos(lean);
-  // z_P leans towards +a by `lean`; in the probe's own terms that is a tilt towards x_P, and
-  // x_P = motion x (-z) flips with the direction of travel.
-  Vector3d motion = Vector3d::Zero();
-  motion[along] = forward ? 1 : -1;
-  const Vector3d x_P = motion.cross(Vector3d(0, 0, -1));
+  // z_P leans towards +a by `lean`; in the probe's own terms that is a tilt towards x_P, where
+  // x_P = y_P x z_P = heading x (-z).
+  Vector3d heading = Vector3d::Zero();
+  heading[along] = 1;
+  const Vector3d x_P = heading.cross(Vector3d(0, 0, -1));
   p.tilt_deg = lean_deg * x_P.dot(a);
   p.speed_mm_s = speed;
   p.frame_rate_hz = rate;
   p.stage = stage;
-  return p;
+  return forward ? p : robot::Reversed(p, ctx.scan.turn_round);
 }
 
 Prediction PredictPass(const RayCaster& model,
@@ -128,12 +151,12 @@ Prediction PredictPass(const RayCaster& model,
                        bool keep_points) {
   const Vector2d d = pass.b - pass.a;
   const double len = d.norm();
-  const Vector2d dir = d / len;
+  const Vector2d dir = d / len, heading = robot::Heading(pass);
   const int steps = std::max(1, static_cast<int>(std::ceil(len / ctx.grid.MinCell())));
   std::vector<RigidTransform> poses;
   for (int s = 0; s <= steps; ++s)
     poses.push_back(
-        robot::ProbePoseAlong(pass.a + (len * s / steps) * dir, dir, pass.z_mm, pass.tilt_deg));
+        robot::ProbePoseAlong(pass.a + (len * s / steps) * dir, heading, pass.z_mm, pass.tilt_deg));
   return PredictPoses(model, ctx, poses, rays, keep_points);
 }
 
@@ -155,6 +178,8 @@ Prediction PredictPoses(const RayCaster& model,
         8, static_cast<int>(std::ceil(2 * t.far_mm * std::tan(fan) / (0.7 * ctx.grid.MinCell()))));
   const double cos_max = std::cos(ctx.max_incidence_deg * M_PI / 180);
   const Vector3d a = AcrossUnit(ctx);
+  const Vector3d down(0, 0, -1);
+  const double top_tol = 0.5 * ctx.grid.MinCell();
   for (const RigidTransform& X : poses) {
     const Vector3d O = X.translation();
     const RigidTransform X_PW = X.inverse();
@@ -176,6 +201,10 @@ Prediction PredictPoses(const RayCaster& model,
         }
       }
       if (!seen) continue;
+      // Only a hit on the top surface z = f(x, y) counts for its cell (not a wall's face below
+      // it): that surface is what coverage samples.
+      const auto top = model.Cast(Vector3d(hit->p_W.x(), hit->p_W.y(), O.z() + 1e3), down);
+      if (!top || top->p_W.z() - hit->p_W.z() > top_tol) continue;
       out.max_across = std::max(out.max_across, hit->p_W.dot(a));  // beyond the region too
       const int k = ctx.grid.IndexOf(hit->p_W.x(), hit->p_W.y());
       if (k < 0) continue;
@@ -196,7 +225,8 @@ std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
                                           double previous_centre) {
   const int across = 1 - AlongAxis(ctx);
   const double lo = ctx.scan.region_min[across], hi = ctx.scan.region_max[across];
-  const double half = ctx.fov.half_near_mm;
+  const FovTrapezoid top = ctx.fov.CutAbove(ctx.params.stage1_standoff_mm);
+  const double half = top.half_near_mm;
   double c;
   if (index == 0) {
     c = lo + half;  // the first trapezoid's upper-left corner at the region's start
@@ -204,7 +234,7 @@ std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
     if (previous_centre + half >= hi - 1e-9) return std::nullopt;  // the last pass reached the end
     if (last_detected && *last_detected >= hi - 0.5) return std::nullopt;  // data to the end
     // The next-pass rule; a pass that detected nothing new still advances by a near width.
-    c = last_detected ? NextPassCentre(*last_detected, ctx.fov) : previous_centre + 2 * half;
+    c = last_detected ? NextPassCentre(*last_detected, top) : previous_centre + 2 * half;
     c = std::max(c, previous_centre + 0.25 * half);
   }
   c = std::min(c, hi - half);
@@ -267,27 +297,30 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
                                                  const PlanningContext& ctx,
                                                  const Hole& hole,
                                                  const Grid& hole_grid) {
-  const int along = AlongAxis(ctx), across = 1 - along;
   const std::vector<char> mask = HoleMask(ctx, hole, hole_grid);
-  const double centre = 0.5 * (hole.min[across] + hole.max[across]);
   std::vector<robot::PassSpec> cands;
-  for (int k = -3; k <= 3; ++k)
-    for (double lean : Leans(ctx.params)) {
-      robot::PassSpec p = AimedPass(ctx,
-                                    centre + k * ctx.params.offset_step_mm,
-                                    ctx.params.stage1_standoff_mm,
-                                    lean,
-                                    true,
-                                    ctx.params.stage1_speed_mm_s,
-                                    ctx.params.stage1_frame_rate_hz,
-                                    1);
-      // Only over the hole's length (and a little more), not the whole region.
-      const double margin = 2 * ctx.grid.cell.maxCoeff() + 5;
-      p.a[along] = std::max(ctx.scan.region_min[along], hole.min[along] - margin);
-      p.b[along] = std::min(ctx.scan.region_max[along], hole.max[along] + margin);
-      if (p.b[along] - p.a[along] < 1) p.b[along] = p.a[along] + 1;
-      cands.push_back(p);
-    }
+  for (int along : CandidateAxes(ctx)) {
+    const PlanningContext c = WithPassAxis(ctx, along);
+    const int across = 1 - along;
+    const double centre = 0.5 * (hole.min[across] + hole.max[across]);
+    for (int k = -3; k <= 3; ++k)
+      for (double lean : Leans(ctx.params)) {
+        robot::PassSpec p = AimedPass(c,
+                                      centre + k * ctx.params.offset_step_mm,
+                                      ctx.params.stage1_standoff_mm,
+                                      lean,
+                                      true,
+                                      ctx.params.stage1_speed_mm_s,
+                                      ctx.params.stage1_frame_rate_hz,
+                                      1);
+        // Only over the hole's length (and a little more), not the whole region.
+        const double margin = 2 * ctx.grid.cell.maxCoeff() + 5;
+        p.a[along] = std::max(ctx.scan.region_min[along], hole.min[along] - margin);
+        p.b[along] = std::min(ctx.scan.region_max[along], hole.max[along] + margin);
+        if (p.b[along] - p.a[along] < 1) p.b[along] = p.a[along] + 1;
+        cands.push_back(p);
+      }
+  }
   const auto pred = PredictAll(model, ctx, cands);
   int best = -1, best_n = 0;
   for (size_t i = 0; i < cands.size(); ++i) {
@@ -304,23 +337,24 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
                      const std::function<std::string(const robot::PassSpec&)>& accept,
-                     double start_across) {
-  const int along = AlongAxis(ctx), across = 1 - along;
-  const double lo = ctx.scan.region_min[across], hi = ctx.scan.region_max[across];
+                     const std::optional<RigidTransform>& start) {
   std::vector<robot::PassSpec> cands;
-  std::vector<double> aims;
-  for (double aim = lo; aim <= hi + 1e-9; aim += ctx.params.offset_step_mm) aims.push_back(aim);
-  for (double standoff : ctx.params.standoffs)
-    for (double lean : Leans(ctx.params))
-      for (double aim : aims)
-        cands.push_back(AimedPass(ctx,
-                                  aim,
-                                  standoff,
-                                  lean,
-                                  true,
-                                  ctx.params.stage2_speed_mm_s,
-                                  ctx.params.stage2_frame_rate_hz,
-                                  2));
+  for (int along : CandidateAxes(ctx)) {
+    const PlanningContext c = WithPassAxis(ctx, along);
+    const int across = 1 - along;
+    const double lo = ctx.scan.region_min[across], hi = ctx.scan.region_max[across];
+    for (double standoff : ctx.params.standoffs)
+      for (double lean : Leans(ctx.params))
+        for (double aim = lo; aim <= hi + 1e-9; aim += ctx.params.offset_step_mm)
+          cands.push_back(AimedPass(c,
+                                    aim,
+                                    standoff,
+                                    lean,
+                                    true,
+                                    ctx.params.stage2_speed_mm_s,
+                                    ctx.params.stage2_frame_rate_hz,
+                                    2));
+  }
   const auto pred = PredictAll(model, ctx, cands);
   CoverPlan plan;
   plan.candidates = static_cast<int>(cands.size());
@@ -470,25 +504,90 @@ CoverPlan PlanStage2(const RayCaster& model,
       break;
     }
   }
-  // Scan order: across the region, alternating direction (the probe turns round between).
-  std::sort(chosen.begin(), chosen.end(), [&](size_t x, size_t y) {
-    return cands[x].a[across] < cands[y].a[across];
-  });
-  if (!chosen.empty() && std::abs(cands[chosen.back()].a[across] - start_across) <
-                             std::abs(cands[chosen.front()].a[across] - start_across))
-    std::reverse(chosen.begin(), chosen.end());
-  for (size_t i = 0; i < chosen.size(); ++i) {
-    robot::PassSpec p = cands[chosen[i]];
-    if (i % 2 == 1) {
-      // The same pass backwards: the same line of sight, the probe travelling the other way.
-      robot::PassSpec r = p;
-      std::swap(r.a, r.b);
-      r.tilt_deg = -p.tilt_deg;
-      if (!accept || accept(r).empty()) p = r;
-    }
-    plan.passes.push_back(p);
-  }
+  std::vector<robot::PassSpec> passes;
+  for (size_t i : chosen) passes.push_back(cands[i]);
+  plan.passes = OrderPasses(
+      passes, robot::LimitsOf(ctx.scan, std::nullopt), ctx.scan.turn_round, accept, start);
   return plan;
+}
+
+std::vector<robot::PassSpec> OrderPasses(
+    const std::vector<robot::PassSpec>& passes,
+    const robot::MotionLimits& limits,
+    bool turn_round,
+    const std::function<std::string(const robot::PassSpec&)>& accept,
+    const std::optional<RigidTransform>& start) {
+  const int n = static_cast<int>(passes.size());
+  if (n == 0) return {};
+  // Node 2i: pass i as given; node 2i+1: the same line of sight travelled the other way (the
+  // probe turned round or passing backwards, as `turn_round` says), if it is accepted.
+  std::vector<robot::PassSpec> node(2 * n);
+  std::vector<char> usable(2 * n, 1);
+  for (int i = 0; i < n; ++i) {
+    node[2 * i] = passes[i];
+    const robot::PassSpec r = robot::Reversed(passes[i], turn_round);
+    node[2 * i + 1] = r;
+    usable[2 * i + 1] = !accept || accept(r).empty();
+  }
+  const int m = 2 * n;
+  std::vector<double> first(m, 0), link(m * m, 0);
+  for (int u = 0; u < m; ++u) {
+    if (start) first[u] = robot::TransitDuration(*start, robot::PassPose(node[u], false), limits);
+    for (int v = 0; v < m; ++v)
+      link[u * m + v] = robot::TransitDuration(
+          robot::PassPose(node[u], true), robot::PassPose(node[v], false), limits);
+  }
+  std::vector<int> order;  // nodes
+  if (n <= 12) {
+    // Held-Karp: best[mask][u] = least transit time through the passes in mask, ending at u.
+    const size_t full = size_t{1} << n;
+    std::vector<double> best(full * m, 1e300);
+    std::vector<int> from(full * m, -1);
+    for (int u = 0; u < m; ++u)
+      if (usable[u]) best[(size_t{1} << (u / 2)) * m + u] = first[u];
+    for (size_t mask = 1; mask < full; ++mask)
+      for (int u = 0; u < m; ++u) {
+        const double b = best[mask * m + u];
+        if (b >= 1e300) continue;
+        for (int v = 0; v < m; ++v) {
+          if (!usable[v] || (mask >> (v / 2) & 1)) continue;
+          const size_t next = mask | size_t{1} << (v / 2);
+          const double c = b + link[u * m + v];
+          if (c < best[next * m + v]) {
+            best[next * m + v] = c;
+            from[next * m + v] = u;
+          }
+        }
+      }
+    int u = -1;
+    for (int v = 0; v < m; ++v)
+      if (u < 0 || best[(full - 1) * m + v] < best[(full - 1) * m + u]) u = v;
+    for (size_t mask = full - 1; u >= 0;) {
+      order.push_back(u);
+      const int prev = from[mask * m + u];
+      mask &= ~(size_t{1} << (u / 2));
+      u = prev;
+    }
+    std::reverse(order.begin(), order.end());
+  } else {
+    std::vector<char> done(n, 0);
+    int u = -1;
+    for (int k = 0; k < n; ++k) {
+      int v_best = -1;
+      for (int v = 0; v < m; ++v) {
+        if (!usable[v] || done[v / 2]) continue;
+        const double c = u < 0 ? first[v] : link[u * m + v];
+        const double cb = v_best < 0 ? 1e300 : u < 0 ? first[v_best] : link[u * m + v_best];
+        if (c < cb) v_best = v;
+      }
+      done[v_best / 2] = 1;
+      order.push_back(v_best);
+      u = v_best;
+    }
+  }
+  std::vector<robot::PassSpec> out;
+  for (int u : order) out.push_back(node[u]);
+  return out;
 }
 
 double PredictedCoverage(const RayCaster& model,

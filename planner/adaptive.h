@@ -43,6 +43,11 @@ struct AdaptiveParams {
   double redundancy_cell_mm{0.2};   ///< Merged cloud: one point per cube of this size.
   int min_hole_cells{2};            ///< Smaller unmeasured areas are not occlusions.
   double transit_overhead_s{0.5};   ///< Per pass, for the set cover's cost.
+  /// Stage 1's passes run along "x", "y", "scan" (scan.pass_direction) or "auto": the region's
+  /// longer side, for fewer passes and turns.
+  std::string stage1_direction{"auto"};
+  /// Stage-2 and supplementary candidates: "both" pass directions, or only the "scan"'s.
+  std::string stage2_directions{"both"};
 };
 
 /// Loads `adaptive:` (unknown keys are errors).
@@ -69,6 +74,13 @@ int AlongAxis(const PlanningContext& ctx);
 /// The unit vector across the passes (the axis stage 1 advances along).
 Eigen::Vector3d AcrossUnit(const PlanningContext& ctx);
 
+/// The same context with the passes along world axis `along` (0: x, 1: y).
+PlanningContext WithPassAxis(const PlanningContext& ctx, int along);
+/// The axis stage 1's passes run along (`stage1_direction`).
+int Stage1Axis(const PlanningContext& ctx);
+/// The axes stage-2 and supplementary candidates run along (`stage2_directions`).
+std::vector<int> CandidateAxes(const PlanningContext& ctx);
+
 /// Builds the context for `scan` over its region.
 PlanningContext MakeContext(const Probe& probe,
                             const robot::ScanParams& scan,
@@ -78,7 +90,8 @@ PlanningContext MakeContext(const Probe& probe,
 
 /// A pass aimed at `aim` (across-axis coordinate on the surface at z_top) from `standoff_mm`,
 /// leaning `lean_deg` about the pass direction (positive: the laser comes from the -across side),
-/// running along the pass axis over the region, forwards or backwards.
+/// running along the pass axis over the region, forwards or the other way (robot::Reversed: turned
+/// round or travelling backwards, as `scan.turn_round` says).
 robot::PassSpec AimedPass(const PlanningContext& ctx,
                           double aim,
                           double standoff_mm,
@@ -115,6 +128,8 @@ Prediction PredictPass(const RayCaster& model,
 
 /// Stage 1's first pass (its upper-left corner at the region's start) and the following ones by
 /// the next-pass rule from the last detected across coordinate; nullopt once the region is done.
+/// The trapezoid is cut at the part's top (the stage-1 standoff): its corner there is the one
+/// that bounds the data. Passes run along ctx's pass axis.
 std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
                                           int index,
                                           std::optional<double> last_detected,
@@ -154,11 +169,22 @@ struct CoverPlan {
 /// all single passes, pairs and (with four or more chosen) triples of the largest candidates
 /// replaces the cover with a cheaper one that covers as many cells, where there is one. `accept`
 /// vets each chosen pass (returns an empty string or the reason it is refused). Passes are then
-/// ordered across the region, alternating direction, starting at the end nearer to `start_across`.
+/// ordered by OrderPasses from `start`. Candidates run along CandidateAxes.
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
                      const std::function<std::string(const robot::PassSpec&)>& accept,
-                     double start_across = -1e300);
+                     const std::optional<RigidTransform>& start = std::nullopt);
+
+/// The order and direction of travel of `passes` with the least transit time (a pass may run the
+/// other way, robot::Reversed with `turn_round`, if `accept` allows it), starting from the probe
+/// pose `start` if given. Exact (dynamic programming over subsets) up to 12 passes, nearest
+/// neighbour beyond.
+std::vector<robot::PassSpec> OrderPasses(
+    const std::vector<robot::PassSpec>& passes,
+    const robot::MotionLimits& limits,
+    bool turn_round,
+    const std::function<std::string(const robot::PassSpec&)>& accept,
+    const std::optional<RigidTransform>& start = std::nullopt);
 
 /// The predicted share of the grid's surface cells (those the model has) that the predictions
 /// cover together.

@@ -1,5 +1,6 @@
 #include "planner/fov_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace povscan::planner {
@@ -7,9 +8,20 @@ namespace povscan::planner {
 bool FovTrapezoid::Contains(const Point2& p) const {
   const double depth = -p.y();
   if (depth < near_mm - 1e-9 || depth > far_mm + 1e-9) return false;
+  return std::abs(p.x()) <= HalfWidthAt(depth) + 1e-9;
+}
+
+double FovTrapezoid::HalfWidthAt(double depth) const {
   const double u = (depth - near_mm) / (far_mm - near_mm);
-  const double half = half_near_mm + u * (half_far_mm - half_near_mm);
-  return std::abs(p.x()) <= half + 1e-9;
+  return half_near_mm + u * (half_far_mm - half_near_mm);
+}
+
+FovTrapezoid FovTrapezoid::CutAbove(double depth) const {
+  FovTrapezoid t = *this;
+  if (depth <= near_mm) return t;
+  t.near_mm = std::min(depth, far_mm);
+  t.half_near_mm = HalfWidthAt(t.near_mm);
+  return t;
 }
 
 double FovTrapezoid::SideAngle() const {

@@ -31,6 +31,11 @@ struct FovTrapezoid {
   double SideAngle() const;
   /// The upper-left corner: the near range's left end.
   Point2 UpperLeft() const { return {-half_near_mm, -near_mm}; }
+  /// Half width at `depth` along z_P (the sides' line, also outside the depth range).
+  double HalfWidthAt(double depth) const;
+  /// The part at or beyond `depth` (nothing can be nearer, e.g. above a part's known top): the
+  /// near range moves down to it, the sides and the apex stay.
+  FovTrapezoid CutAbove(double depth) const;
 };
 
 /// The trapezoid of `probe` (camera 0's field of view; the design makes both cameras alike).
@@ -47,7 +52,8 @@ PlaneVisibility Visibility(const FovTrapezoid& fov, const std::vector<Point2>& p
 
 /// The paper's rule for the next stage-1 pass: its trapezoid's upper-left corner takes the
 /// horizontal coordinate of the last point detected in the previous pass. Returns the next pass's
-/// centre (laser origin) across the passes, for passes advancing towards +x.
+/// centre (laser origin) across the passes, for passes advancing towards +x. Pass the trapezoid
+/// cut at the part's top (CutAbove) when the part cannot reach the near range.
 double NextPassCentre(double last_detected_x, const FovTrapezoid& fov);
 
 }  // namespace povscan::planner

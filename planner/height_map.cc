@@ -1,6 +1,7 @@
 #include "planner/height_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -70,33 +71,79 @@ MeshSolid HeightMap::ToMesh(double floor_z) const {
     }
     for (int k : hole.cells) h[k] = low;
   }
-  // Vertices at cell centres, plus a skirt at floor_z around the border.
+  // Each cell is a quad over its own footprint. A corner's height is the mean of the cells
+  // around it that lie within a step of this cell's height, so the surface is continuous where
+  // it is smooth and breaks into a vertical wall at the cell edge where it steps (a mould's wall
+  // stays within a cell of where it was measured instead of becoming a slope). Walls close the
+  // breaks between neighbours, and a skirt the border, down to floor_z.
+  const double step = 2 * grid.cell.maxCoeff();
+  auto at = [&](int i, int j) { return h[j * nx + i]; };
+  // Height of cell (i, j) at its corner (ci, cj) (corner indices 0..nx, 0..ny).
+  auto corner = [&](int i, int j, int ci, int cj) {
+    const double own = at(i, j);
+    double sum = 0;
+    int n = 0;
+    for (int jj = cj - 1; jj <= cj; ++jj)
+      for (int ii = ci - 1; ii <= ci; ++ii) {
+        if (ii < 0 || jj < 0 || ii >= nx || jj >= ny) continue;
+        const double v = at(ii, jj);
+        if (std::abs(v - own) <= step) {
+          sum += v;
+          ++n;
+        }
+      }
+    return sum / n;
+  };
   MeshSolid m;
   m.source = "stage-1 height map";
-  for (int k = 0; k < nx * ny; ++k) {
-    const Vector2d c = grid.Centre(k);
-    m.vertices.emplace_back(c.x(), c.y(), h[k]);
-  }
-  auto id = [&](int i, int j) { return j * nx + i; };
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i + 1 < nx; ++i) {
-      m.triangles.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      m.triangles.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
+  auto vertex = [&](int ci, int cj, double z) {
+    m.vertices.emplace_back(
+        grid.origin.x() + ci * grid.cell.x(), grid.origin.y() + cj * grid.cell.y(), z);
+    return static_cast<int>(m.vertices.size()) - 1;
+  };
+  // The four corner vertices of each cell: (i, j), (i+1, j), (i+1, j+1), (i, j+1).
+  std::vector<std::array<int, 4>> quad(nx * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      auto& q = quad[j * nx + i];
+      q = {vertex(i, j, corner(i, j, i, j)),
+           vertex(i + 1, j, corner(i, j, i + 1, j)),
+           vertex(i + 1, j + 1, corner(i, j, i + 1, j + 1)),
+           vertex(i, j + 1, corner(i, j, i, j + 1))};
+      m.triangles.emplace_back(q[0], q[1], q[2]);
+      m.triangles.emplace_back(q[0], q[2], q[3]);
     }
-  // Skirt: each border vertex gets a twin at floor_z; quads between them.
-  std::vector<int> ring;
-  for (int i = 0; i < nx; ++i) ring.push_back(id(i, 0));
-  for (int j = 1; j < ny; ++j) ring.push_back(id(nx - 1, j));
-  for (int i = nx - 2; i >= 0; --i) ring.push_back(id(i, ny - 1));
-  for (int j = ny - 2; j > 0; --j) ring.push_back(id(0, j));
-  const int base = static_cast<int>(m.vertices.size());
-  for (int v : ring) m.vertices.emplace_back(m.vertices[v].x(), m.vertices[v].y(), floor_z);
-  const int n = static_cast<int>(ring.size());
-  for (int r = 0; r < n; ++r) {
-    const int a = ring[r], b = ring[(r + 1) % n], a2 = base + r, b2 = base + (r + 1) % n;
+  // A wall between edge (a, b) of one side and (a2, b2) of the other, where they differ.
+  auto wall = [&](int a, int b, int a2, int b2) {
+    if (m.vertices[a].z() == m.vertices[a2].z() && m.vertices[b].z() == m.vertices[b2].z()) return;
     m.triangles.emplace_back(a, a2, b2);
     m.triangles.emplace_back(a, b2, b);
-  }
+  };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const auto& q = quad[j * nx + i];
+      if (i + 1 < nx) {
+        const auto& r = quad[j * nx + i + 1];
+        wall(q[1], q[2], r[0], r[3]);
+      }
+      if (j + 1 < ny) {
+        const auto& r = quad[(j + 1) * nx + i];
+        wall(q[3], q[2], r[0], r[1]);
+      }
+      // Skirt along the grid's border.
+      auto skirt = [&](int a, int b) {
+        const Eigen::Vector3d pa = m.vertices[a], pb = m.vertices[b];
+        m.vertices.emplace_back(pa.x(), pa.y(), floor_z);
+        m.vertices.emplace_back(pb.x(), pb.y(), floor_z);
+        const int b2 = static_cast<int>(m.vertices.size()) - 1, a2 = b2 - 1;
+        m.triangles.emplace_back(a, a2, b2);
+        m.triangles.emplace_back(a, b2, b);
+      };
+      if (i == 0) skirt(q[3], q[0]);
+      if (i == nx - 1) skirt(q[1], q[2]);
+      if (j == 0) skirt(q[0], q[1]);
+      if (j == ny - 1) skirt(q[2], q[3]);
+    }
   return m;
 }
 

@@ -59,20 +59,62 @@ TEST(HeightMapTest, HolesAreTheUnmeasuredAreas) {
   EXPECT_NEAR(hit->p_W.z(), 10, 1e-6);
 }
 
+TEST(HeightMapTest, MeshKeepsAStepAtTheCellEdgeAndASlopeSmooth) {
+  // 2 mm cells along x, 1 mm along y; a wall at x = 0 between heights 35 and 10, and a 20 %
+  // ramp beyond x = 20.
+  const Grid g = Grid::Over({-20, -5}, {40, 5}, {2, 1});
+  HeightMap m;
+  m.grid = g;
+  m.z.resize(g.Size());
+  auto f = [](double x) { return x < 0 ? 35.0 : x < 20 ? 10.0 : 10 + 0.2 * (x - 20); };
+  for (int k = 0; k < g.Size(); ++k) m.z[k] = f(g.Centre(k).x());
+  m.count.assign(g.Size(), 1);
+  m.confidence.assign(g.Size(), 1);
+  const RayCaster model(Workpiece{0.6, {m.ToMesh(-5)}});
+  const Vector3d down(0, 0, -1);
+  // Flat on both sides right up to the wall, which stands at the cell edge x = 0.
+  for (double x : {-1.9, -0.1})
+    EXPECT_NEAR(model.Cast(Vector3d(x, 0.3, 100), down)->p_W.z(), 35, 1e-4) << x;
+  for (double x : {0.1, 1.9, 18.0})
+    EXPECT_NEAR(model.Cast(Vector3d(x, 0.3, 100), down)->p_W.z(), 10, 1e-4) << x;
+  const auto wall = model.Cast(Vector3d(10, 0.3, 20), Vector3d(-1, 0, 0));
+  ASSERT_TRUE(wall);
+  EXPECT_NEAR(wall->p_W.x(), 0, 1e-4);
+  EXPECT_NEAR(wall->n_W.x(), 1, 1e-6);
+  // The ramp is continuous (no steps between its cells), within a cell of its true height.
+  for (double x = 22.5; x < 38; x += 0.7) {
+    const auto hit = model.Cast(Vector3d(x, -0.2, 100), down);
+    ASSERT_TRUE(hit) << x;
+    EXPECT_NEAR(hit->p_W.z(), f(x), 0.2 * 1 + 1e-4) << x;
+    EXPECT_GT(hit->n_W.z(), 0.97) << x;  // a 20 % slope, not a wall
+  }
+  // The mesh reaches the grid's edges: a ray just inside the border hits the top.
+  EXPECT_NEAR(model.Cast(Vector3d(-19.95, 4.95, 100), down)->p_W.z(), 35, 1e-4);
+  EXPECT_NEAR(model.Cast(Vector3d(39.95, -4.95, 100), down)->p_W.z(), f(39), 1.0);
+}
+
 TEST(AdaptivePlanTest, AimedPassLooksAtItsAimFromTheStandoff) {
   const Probe probe = test::PaperProbe();
-  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50, 10);
-  for (bool forward : {true, false})
-    for (double lean : {-20.0, 0.0, 25.0}) {
-      const robot::PassSpec p = AimedPass(ctx, 12, 150, lean, forward, 50, 100, 2);
-      const RigidTransform X =
-          robot::ProbePoseAlong(p.a, (p.b - p.a).normalized(), p.z_mm, p.tilt_deg);
-      const Vector3d aim = X.translation() + 150 * X.linear().col(2);
-      EXPECT_TRUE(test::CompareMatrices(Vector2d(aim.x(), aim.z()), Vector2d(12, 50), 1e-9))
-          << forward << " " << lean;
-      // Positive lean: the laser comes from the -x side, z_P points towards +x.
-      EXPECT_NEAR(X.linear().col(2).x(), std::sin(lean * M_PI / 180), 1e-12);
-    }
+  for (bool turn_round : {false, true}) {
+    robot::ScanParams scan = Scan();
+    scan.turn_round = turn_round;
+    const PlanningContext ctx = MakeContext(probe, scan, AdaptiveParams{}, 50, 10);
+    for (bool forward : {true, false})
+      for (double lean : {-20.0, 0.0, 25.0}) {
+        const robot::PassSpec p = AimedPass(ctx, 12, 150, lean, forward, 50, 100, 2);
+        EXPECT_EQ(p.b.y() > p.a.y(), forward);
+        // Only a probe that turns round faces -y on the way back.
+        EXPECT_NEAR(robot::Heading(p).y(), turn_round && !forward ? -1 : 1, 1e-12);
+        for (bool at_end : {false, true}) {
+          const RigidTransform X = robot::PassPose(p, at_end);
+          const Vector3d aim = X.translation() + 150 * X.linear().col(2);
+          EXPECT_TRUE(test::CompareMatrices(Vector2d(aim.x(), aim.z()), Vector2d(12, 50), 1e-9))
+              << forward << " " << lean;
+          // Positive lean: the laser comes from the -x side, z_P points towards +x.
+          EXPECT_NEAR(X.linear().col(2).x(), std::sin(lean * M_PI / 180), 1e-12);
+        }
+      }
+  }
 }
 
 TEST(AdaptivePlanTest, Stage1FollowsTheNextPassRuleAndFindsTheWallShadow) {
@@ -83,13 +125,17 @@ TEST(AdaptivePlanTest, Stage1FollowsTheNextPassRuleAndFindsTheWallShadow) {
   cloud::PointCloud points;
   std::optional<double> last;
   double prev = 0;
+  // The block's top is 197 mm below the stage-1 passes: the trapezoid's corner at that depth is
+  // the one the rule places (half width 15.5 + 126 / 171 * 26 mm).
+  EXPECT_NEAR(ctx.params.stage1_standoff_mm, 197, 1e-9);
+  const double half = 15.5 + (197 - 71) / (242.0 - 71) * 26;
   for (int i = 0;; ++i) {
     const auto p = Stage1Pass(ctx, i, last, prev);
     if (!p) break;
     if (i == 0) {
-      EXPECT_NEAR(p->a.x(), -30 + ctx.fov.half_near_mm, 1e-9);
+      EXPECT_NEAR(p->a.x(), -30 + half, 1e-9);
     } else {
-      EXPECT_NEAR(p->a.x(), std::min(*last + ctx.fov.half_near_mm, 60 - 15.5), 1e-9);
+      EXPECT_NEAR(p->a.x(), std::min(*last + half, 60 - half), 1e-9);
     }
     const Prediction pr = PredictPass(truth, ctx, *p, 0, true);
     ASSERT_FALSE(pr.cells.empty());
@@ -147,6 +193,107 @@ TEST(AdaptivePlanTest, Stage2CoversWhatRasterPassesCannot) {
       PlanStage2(truth, ctx, [](const robot::PassSpec&) { return std::string("refused"); });
   EXPECT_TRUE(none.passes.empty());
   EXPECT_GT(none.rejected, 0);
+}
+
+TEST(OrderPassesTest, LeastTransitTimeOverEveryOrderAndDirection) {
+  // Four passes given out of order, two along y and two along x, one tilted.
+  std::vector<robot::PassSpec> passes(4);
+  passes[0].a = {40, -30}, passes[0].b = {40, 30};
+  passes[1].a = {-40, -30}, passes[1].b = {-40, 30};
+  passes[2].a = {-50, 20}, passes[2].b = {50, 20};
+  passes[3].a = {0, -30}, passes[3].b = {0, 30};
+  passes[3].tilt_deg = 20;
+  for (auto& p : passes) p.z_mm = 200;
+  robot::MotionLimits limits;
+  limits.transit_speed_mm_s = 150;
+  RigidTransform start = robot::ProbePoseAlong({-60, -40}, {0, 1}, 220, 0);
+  for (bool turn_round : {false, true}) {
+    const auto order = OrderPasses(passes, limits, turn_round, nullptr, start);
+    ASSERT_EQ(order.size(), 4u);
+    auto time_of = [&](const std::vector<robot::PassSpec>& seq) {
+      double t = robot::TransitDuration(start, robot::PassPose(seq[0], false), limits);
+      for (size_t i = 0; i + 1 < seq.size(); ++i)
+        t += robot::TransitDuration(
+            robot::PassPose(seq[i], true), robot::PassPose(seq[i + 1], false), limits);
+      return t;
+    };
+    // Brute force: every permutation, each pass either way.
+    std::vector<int> perm{0, 1, 2, 3};
+    double best = 1e300;
+    do {
+      for (int dirs = 0; dirs < 16; ++dirs) {
+        std::vector<robot::PassSpec> seq;
+        for (int i = 0; i < 4; ++i)
+          seq.push_back(dirs >> i & 1 ? robot::Reversed(passes[perm[i]], turn_round)
+                                      : passes[perm[i]]);
+        best = std::min(best, time_of(seq));
+      }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    EXPECT_NEAR(time_of(order), best, 1e-9) << turn_round;
+    // Each pass appears once, with its line of sight.
+    for (const auto& p : passes) {
+      int n = 0;
+      for (const auto& q : order) {
+        const bool same =
+            test::CompareMatrices(q.a, p.a, 1e-12) && q.tilt_deg == p.tilt_deg && !q.facing_back;
+        const bool back = test::CompareMatrices(q.a, p.b, 1e-12) &&
+                          test::CompareMatrices(q.b, p.a, 1e-12) &&
+                          (turn_round ? q.tilt_deg == -p.tilt_deg && !q.facing_back
+                                      : q.tilt_deg == p.tilt_deg && q.facing_back);
+        n += same || back;
+      }
+      EXPECT_EQ(n, 1);
+    }
+  }
+  // Refusing every pass run backwards leaves each one as given.
+  const auto forward = OrderPasses(passes, limits, false, [](const robot::PassSpec& p) {
+    return p.facing_back ? std::string("refused") : std::string();
+  });
+  for (const auto& q : forward) EXPECT_FALSE(q.facing_back);
+}
+
+TEST(AdaptivePlanTest, Stage2PassesMayRunAcrossTheScanDirection) {
+  // A flat plate, 64 mm in x by 48 mm in y, with the scene's passes along y; the line is 55 mm
+  // wide at the standoff. Untilted, passes along y need two, one pass along x covers it all.
+  Workpiece plate;
+  plate.parts.push_back(BoxSolid{{-80, -60, 0}, {80, 60, 10}});
+  const RayCaster truth(plate);
+  robot::ScanParams scan;
+  scan.region_min = {-32, -24};
+  scan.region_max = {32, 24};
+  scan.standoff_mm = 150;
+  scan.transit_speed_mm_s = 150;
+  const Probe probe = test::PaperProbe();
+  ASSERT_NEAR(2 * MakeFovTrapezoid(probe).HalfWidthAt(150), 55, 0.5);
+  AdaptiveParams both;
+  both.standoffs = {150};
+  both.max_tilt_deg = 0;
+  AdaptiveParams only_y = both;
+  only_y.stage2_directions = "scan";
+  auto accept = [](const robot::PassSpec&) { return std::string(); };
+  const CoverPlan across = PlanStage2(truth, MakeContext(probe, scan, both, 10, 10), accept);
+  const CoverPlan along = PlanStage2(truth, MakeContext(probe, scan, only_y, 10, 10), accept);
+  ASSERT_EQ(across.passes.size(), 1u);
+  EXPECT_NEAR(across.passes[0].a.y(), across.passes[0].b.y(), 1e-12);  // along x
+  EXPECT_EQ(along.passes.size(), 2u);
+  for (const auto& p : along.passes) EXPECT_NEAR(p.a.x(), p.b.x(), 1e-12);  // along y
+  EXPECT_GE(across.covered_cells, 0.995 * across.coverable_cells);
+  EXPECT_EQ(across.coverable_cells, across.target_cells);
+  EXPECT_LT(across.greedy_time_s, along.greedy_time_s);
+}
+
+TEST(AdaptivePlanTest, Stage1RunsAlongTheRegionsLongerSide) {
+  const Probe probe = test::PaperProbe();
+  robot::ScanParams scan = Scan();  // 90 x 80 mm, passes along y
+  EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, AdaptiveParams{}, 50, 10)), 0);
+  AdaptiveParams p;
+  p.stage1_direction = "scan";
+  EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, p, 50, 10)), 1);
+  p.stage1_direction = "x";
+  scan.region_max = {0, 100};
+  EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, p, 50, 10)), 0);
+  p.stage1_direction = "auto";
+  EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, p, 50, 10)), 1);
 }
 
 }  // namespace

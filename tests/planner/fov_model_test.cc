@@ -75,5 +75,24 @@ TEST(NextPassRuleTest, UpperLeftCornerTakesTheLastDetectedPoint) {
   }
 }
 
+TEST(NextPassRuleTest, TrapezoidCutAtThePartTopWidensTheStep) {
+  const FovTrapezoid t = MakeFovTrapezoid(test::PaperProbe());
+  // A part whose top is 197 mm from the laser: nothing is nearer, so the corner that matters is
+  // the trapezoid's left end at 197 mm (half width 15.5 + 126 / 171 * 26 mm).
+  const FovTrapezoid cut = t.CutAbove(197);
+  const double half = 15.5 + (197 - 71) / (242.0 - 71) * 26;
+  EXPECT_NEAR(cut.near_mm, 197, 1e-12);
+  EXPECT_NEAR(cut.half_near_mm, half, 1e-9);
+  EXPECT_NEAR(NextPassCentre(37.2, cut), 37.2 + half, 1e-9);
+  // The same sides: below the cut both contain the same points; above it the cut contains none.
+  for (double depth = 150; depth <= 242; depth += 1)
+    for (double x = -45; x <= 45; x += 0.5)
+      EXPECT_EQ(cut.Contains({x, -depth}), depth >= 197 && t.Contains({x, -depth}))
+          << x << " " << depth;
+  // Cutting above the near range changes nothing.
+  EXPECT_EQ(t.CutAbove(50).near_mm, t.near_mm);
+  EXPECT_EQ(t.CutAbove(50).half_near_mm, t.half_near_mm);
+}
+
 }  // namespace
 }  // namespace povscan::planner

@@ -16,5 +16,6 @@ scan:
   frame_rate: 25          # 0.4 mm between stage-2 profiles
 adaptive:
   standoffs: [150]
+  stage1_direction: scan  # passes along y, stepping across the wall by the next-pass rule
 coverage:
   tolerance_mm: 0.6
