@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <thread>
 
@@ -393,7 +394,6 @@ CoverPlan PlanStage2(const RayCaster& model,
       continue;
     }
     chosen.push_back(best);
-    plan.greedy_time_s += cost(cands[best]);
     for (int k : pred[best].cells) {
       plan.covered_cells += !covered[k];
       covered[k] = 1;
@@ -417,7 +417,6 @@ CoverPlan PlanStage2(const RayCaster& model,
       if (covered_without >= ctx.params.target_fraction * plan.coverable_cells) {
         dropped[o] = 1;
         plan.covered_cells = covered_without;
-        plan.greedy_time_s -= cost(cands[chosen[o]]);
         ++plan.pruned;
       }
     }
@@ -427,7 +426,43 @@ CoverPlan PlanStage2(const RayCaster& model,
     chosen.swap(kept);
   }
   // Exhaustive search of the small covers the greedy may have missed: every single pass, pair
-  // and (among the 150 largest candidates) triple that covers as many cells more cheaply.
+  // and (among the 150 largest candidates) triple that covers as many cells in less time, the
+  // time being the passes' and the transits' between them in their best order from `start`.
+  const robot::MotionLimits limits = robot::LimitsOf(ctx.scan, std::nullopt);
+  auto duration = [&](const robot::PassSpec& p) {
+    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, accel}.Duration();
+  };
+  // Each candidate either way: its start and end poses, and the transit from `start`.
+  const size_t nc = cands.size();
+  std::vector<std::array<RigidTransform, 2>> head(nc), tail(nc);
+  std::vector<std::array<double, 2>> lead(nc);
+  for (size_t i = 0; i < nc; ++i)
+    for (int o = 0; o < 2; ++o) {
+      const robot::PassSpec p = o ? robot::Reversed(cands[i], ctx.scan.turn_round) : cands[i];
+      head[i][o] = robot::PassPose(p, false);
+      tail[i][o] = robot::PassPose(p, true);
+      lead[i][o] = start ? robot::TransitDuration(*start, head[i][o], limits) : 0;
+    }
+  auto link = [&](size_t i, int oi, size_t j, int oj) {
+    return robot::TransitDuration(tail[i][oi], head[j][oj], limits);
+  };
+  // The least time through a set of up to three passes: every order, each pass either way.
+  auto tour = [&](const std::vector<size_t>& set) {
+    std::vector<size_t> perm = set;
+    std::sort(perm.begin(), perm.end());
+    double best = 1e300;
+    const int n = static_cast<int>(perm.size());
+    do {
+      for (int dirs = 0; dirs < (1 << n); ++dirs) {
+        double t = lead[perm[0]][dirs & 1];
+        for (int k = 1; k < n; ++k)
+          t += link(perm[k - 1], dirs >> (k - 1) & 1, perm[k], dirs >> k & 1);
+        best = std::min(best, t);
+      }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    for (size_t i : set) best += duration(cands[i]);
+    return best;
+  };
   if (chosen.size() >= 2) {
     const size_t words = (ctx.grid.Size() + 63) / 64;
     std::vector<std::vector<uint64_t>> bits(cands.size(), std::vector<uint64_t>(words, 0));
@@ -435,8 +470,14 @@ CoverPlan PlanStage2(const RayCaster& model,
       for (int k : pred[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
     // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
     const double need = plan.covered_cells;
+    std::vector<robot::PassSpec> greedy;
     double best_cost = 0;
-    for (size_t i : chosen) best_cost += cost(cands[i]);
+    for (size_t i : chosen) {
+      greedy.push_back(cands[i]);
+      best_cost += duration(cands[i]);
+    }
+    best_cost += TransitTime(
+        OrderPasses(greedy, limits, ctx.scan.turn_round, nullptr, start), limits, start);
     for (int attempt = 0; attempt < 5; ++attempt) {
       std::vector<size_t> ids;
       for (size_t i = 0; i < cands.size(); ++i)
@@ -455,26 +496,25 @@ CoverPlan PlanStage2(const RayCaster& model,
         }
         return n;
       };
-      for (size_t a = 0; a < ids.size(); ++a) {
-        const double ca = cost(cands[ids[a]]);
-        if (ca < found && count({ids[a]}) >= need) {
-          found = ca;
-          best_set = {ids[a]};
+      // The pass durations bound the time from below; the tour is costed only when they and the
+      // cells allow.
+      auto consider = [&](std::initializer_list<size_t> set, double lower) {
+        if (lower >= found || count(set) < need) return;
+        const double t = tour(set);
+        if (t < found) {
+          found = t;
+          best_set = set;
         }
+      };
+      for (size_t a = 0; a < ids.size(); ++a) {
+        const double ca = duration(cands[ids[a]]);
+        consider({ids[a]}, ca);
         for (size_t b = a + 1; b < ids.size(); ++b) {
-          const double cb = ca + cost(cands[ids[b]]);
-          if (cb < found && count({ids[a], ids[b]}) >= need) {
-            found = cb;
-            best_set = {ids[a], ids[b]};
-          }
-          if (chosen.size() < 4 || a >= 150 || b >= 150) continue;
-          for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c) {
-            const double cc = cb + cost(cands[ids[c]]);
-            if (cc < found && count({ids[a], ids[b], ids[c]}) >= need) {
-              found = cc;
-              best_set = {ids[a], ids[b], ids[c]};
-            }
-          }
+          const double cb = ca + duration(cands[ids[b]]);
+          consider({ids[a], ids[b]}, cb);
+          if (chosen.size() < 3 || a >= 150 || b >= 150) continue;
+          for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c)
+            consider({ids[a], ids[b], ids[c]}, cb + duration(cands[ids[c]]));
         }
       }
       if (best_set.empty()) break;
@@ -493,7 +533,6 @@ CoverPlan PlanStage2(const RayCaster& model,
       plan.improved_from = static_cast<int>(chosen.size());
       chosen = best_set;
       best_cost = found;
-      plan.greedy_time_s = found;
       std::vector<char> cov(ctx.grid.Size(), 0);
       plan.covered_cells = 0;
       for (size_t i : chosen)
@@ -505,10 +544,28 @@ CoverPlan PlanStage2(const RayCaster& model,
     }
   }
   std::vector<robot::PassSpec> passes;
-  for (size_t i : chosen) passes.push_back(cands[i]);
-  plan.passes = OrderPasses(
-      passes, robot::LimitsOf(ctx.scan, std::nullopt), ctx.scan.turn_round, accept, start);
+  double pass_time = 0;
+  for (size_t i : chosen) {
+    passes.push_back(cands[i]);
+    pass_time += duration(cands[i]);
+  }
+  plan.passes = OrderPasses(passes, limits, ctx.scan.turn_round, accept, start);
+  plan.predicted_time_s = pass_time + TransitTime(plan.passes, limits, start);
   return plan;
+}
+
+double TransitTime(const std::vector<robot::PassSpec>& passes,
+                   const robot::MotionLimits& limits,
+                   const std::optional<RigidTransform>& start) {
+  double t = 0;
+  for (size_t i = 0; i < passes.size(); ++i) {
+    const RigidTransform to = robot::PassPose(passes[i], false);
+    if (i > 0)
+      t += robot::TransitDuration(robot::PassPose(passes[i - 1], true), to, limits);
+    else if (start)
+      t += robot::TransitDuration(*start, to, limits);
+  }
+  return t;
 }
 
 std::vector<robot::PassSpec> OrderPasses(

@@ -156,7 +156,7 @@ struct CoverPlan {
   int pruned{0};         ///< Chosen, then dropped: the others cover enough without them.
   int improved_from{0};  ///< Passes of the greedy cover that a cheaper exhaustive one replaced.
   std::vector<std::string> rejections;  ///< Why, for the report.
-  double greedy_time_s{0};              ///< Sum of pass costs.
+  double predicted_time_s{0};           ///< The passes and the transits between them, as ordered.
   /// covered / coverable.
   double PredictedFraction() const {
     return coverable_cells ? static_cast<double>(covered_cells) / coverable_cells : 0;
@@ -166,14 +166,21 @@ struct CoverPlan {
 /// Greedy set cover over the candidates: the pass with the most newly covered cells per second,
 /// until `target_fraction` of the coverable cells are covered; then a reverse delete drops
 /// chosen passes (dearest first) that the others make unnecessary, and an exhaustive search of
-/// all single passes, pairs and (with four or more chosen) triples of the largest candidates
-/// replaces the cover with a cheaper one that covers as many cells, where there is one. `accept`
+/// all single passes, pairs and (with three or more chosen) triples of the largest candidates
+/// replaces the cover with one that covers as many cells in less time (passes plus the transits
+/// of their best order from `start`), where there is one. `accept`
 /// vets each chosen pass (returns an empty string or the reason it is refused). Passes are then
 /// ordered by OrderPasses from `start`. Candidates run along CandidateAxes.
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
                      const std::function<std::string(const robot::PassSpec&)>& accept,
                      const std::optional<RigidTransform>& start = std::nullopt);
+
+/// The transit time through `passes` in the given order (from `start` if given): the robot's
+/// rest-to-rest moves between one pass's end and the next one's start.
+double TransitTime(const std::vector<robot::PassSpec>& passes,
+                   const robot::MotionLimits& limits,
+                   const std::optional<RigidTransform>& start = std::nullopt);
 
 /// The order and direction of travel of `passes` with the least transit time (a pass may run the
 /// other way, robot::Reversed with `turn_round`, if `accept` allows it), starting from the probe

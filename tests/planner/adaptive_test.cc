@@ -279,7 +279,7 @@ TEST(AdaptivePlanTest, Stage2PassesMayRunAcrossTheScanDirection) {
   for (const auto& p : along.passes) EXPECT_NEAR(p.a.x(), p.b.x(), 1e-12);  // along y
   EXPECT_GE(across.covered_cells, 0.995 * across.coverable_cells);
   EXPECT_EQ(across.coverable_cells, across.target_cells);
-  EXPECT_LT(across.greedy_time_s, along.greedy_time_s);
+  EXPECT_LT(across.predicted_time_s, along.predicted_time_s);
 }
 
 TEST(AdaptivePlanTest, Stage1RunsAlongTheRegionsLongerSide) {
