@@ -459,14 +459,56 @@ std::string PlanOnly(const SceneConfig& c0, const std::string& strategy, const f
   return text;
 }
 
+StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
+                                  const std::string& pass_direction) {
+  POVSCAN_THROW_UNLESS(!rows.empty() && rows.back().name == "adaptive",
+                       "compare-strategies",
+                       "the last row must be the adaptive strategy's");
+  using Row = StrategyRow;
+  std::ostringstream csv, md;
+  csv << "strategy,passes,frames,points,path_length_mm,scan_time_s,coverage,rms_mm\n"
+      << std::setprecision(10);
+  md << "| strategy | passes | frames | points | path (mm) | scan time (s) | coverage | RMS (mm) "
+        "|\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : rows) {
+    csv << r.name << ',' << r.passes << ',' << r.frames << ',' << r.points << ',' << r.path_mm
+        << ',' << r.time_s << ',' << r.coverage << ',' << r.rms << '\n';
+    md << std::fixed << "| " << r.name << " | " << r.passes << " | " << r.frames << " | "
+       << r.points << " | " << std::setprecision(0) << r.path_mm << " | " << std::setprecision(2)
+       << r.time_s << " | " << std::setprecision(2) << 100 * r.coverage << " % | "
+       << std::setprecision(4) << r.rms << " |\n";
+  }
+  const Row& ad = rows.back();
+  md << "\n";
+  // The cheapest raster with at least the adaptive coverage: among those along the scene's pass
+  // direction, and among all.
+  auto verdict = [&](const std::string& prefix, const std::string& which) {
+    const Row* cheapest = nullptr;
+    double best = 0;
+    for (const auto& r : rows) {
+      if (r.name.rfind(prefix, 0) != 0) continue;
+      best = std::max(best, r.coverage);
+      if (r.coverage >= ad.coverage && (!cheapest || r.time_s < cheapest->time_s)) cheapest = &r;
+    }
+    md << std::setprecision(2) << "Rasters " << which << ": ";
+    if (cheapest)
+      md << "the cheapest reaching the adaptive coverage (" << 100 * ad.coverage << " %) is "
+         << cheapest->name << ", " << cheapest->time_s << " s; adaptive takes " << ad.time_s
+         << " s = " << 100 * ad.time_s / cheapest->time_s << " % of it.\n";
+    else
+      md << "none reaches the adaptive coverage (" << 100 * ad.coverage << " %); the best covers "
+         << 100 * best << " %.\n";
+  };
+  verdict("raster_" + pass_direction + "_", "along " + pass_direction);
+  md << "\n";
+  verdict("raster_", "in either direction");
+  return {csv.str(), md.str()};
+}
+
 std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
   fs::create_directories(dir);
-  struct Row {
-    std::string name;
-    int passes{0}, frames{0};
-    size_t points{0};
-    double path_mm{0}, time_s{0}, coverage{0}, rms{0};
-  };
+  using Row = StrategyRow;
   std::vector<Row> rows;
   ScanOptions o = opt;
   o.max_frames.reset();
@@ -520,42 +562,10 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
                   dir / "coverage_adaptive.png",
                   fs::copy_options::overwrite_existing);
   }
-  std::ostringstream csv, md;
-  csv << "strategy,passes,frames,points,path_length_mm,scan_time_s,coverage,rms_mm\n"
-      << std::setprecision(10);
-  md << "| strategy | passes | frames | points | path (mm) | scan time (s) | coverage | RMS (mm) "
-        "|\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& r : rows) {
-    csv << r.name << ',' << r.passes << ',' << r.frames << ',' << r.points << ',' << r.path_mm
-        << ',' << r.time_s << ',' << r.coverage << ',' << r.rms << '\n';
-    md << std::fixed << "| " << r.name << " | " << r.passes << " | " << r.frames << " | "
-       << r.points << " | " << std::setprecision(0) << r.path_mm << " | " << std::setprecision(2)
-       << r.time_s << " | " << std::setprecision(2) << 100 * r.coverage << " % | "
-       << std::setprecision(4) << r.rms << " |\n";
-  }
-  const Row& ad = rows.back();
-  const Row* cheapest = nullptr;
-  for (const auto& r : rows)
-    if (r.name.rfind("raster", 0) == 0 && r.coverage >= ad.coverage &&
-        (!cheapest || r.time_s < cheapest->time_s))
-      cheapest = &r;
-  md << "\n";
-  if (cheapest)
-    md << std::setprecision(2) << "Cheapest raster reaching the adaptive coverage ("
-       << 100 * ad.coverage << " %): " << cheapest->name << ", " << cheapest->time_s
-       << " s; adaptive takes " << ad.time_s << " s = " << 100 * ad.time_s / cheapest->time_s
-       << " % of it.\n";
-  else {
-    double best = 0;
-    for (const auto& r : rows)
-      if (r.name.rfind("raster", 0) == 0) best = std::max(best, r.coverage);
-    md << std::setprecision(2) << "No raster reaches the adaptive coverage (" << 100 * ad.coverage
-       << " %); the best raster covers " << 100 * best << " %.\n";
-  }
-  WriteText(dir / "strategies.csv", csv.str());
-  WriteText(dir / "strategies.md", md.str());
-  return md.str();
+  const StrategyTables t = TabulateStrategies(rows, c.scan.pass_direction);
+  WriteText(dir / "strategies.csv", t.csv);
+  WriteText(dir / "strategies.md", t.markdown);
+  return t.markdown;
 }
 
 }  // namespace povscan::pipeline

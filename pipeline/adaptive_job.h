@@ -60,6 +60,25 @@ std::string PlanOnly(const SceneConfig& config,
                      const std::string& strategy,
                      const std::filesystem::path& dir);
 
+/// One strategy's line in the comparison.
+struct StrategyRow {
+  std::string name;  ///< raster_<x|y>_o<overlap %>, spiral, adaptive.
+  int passes{0}, frames{0};
+  size_t points{0};
+  double path_mm{0}, time_s{0}, coverage{0}, rms{0};  ///< Scan time in s; coverage 0-1.
+};
+
+/// The comparison as CSV and Markdown.
+struct StrategyTables {
+  std::string csv, markdown;
+};
+
+/// The table of `rows` (the adaptive strategy's last) and, in the Markdown, the verdicts: the
+/// cheapest raster with at least the adaptive coverage along `pass_direction` and in either
+/// direction, and the adaptive time as a share of it (or that no raster reaches it).
+StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
+                                  const std::string& pass_direction);
+
 /// `povscan compare-strategies`: scans the part with rasters (pass overlaps 0.2, 0.4, 0.6, along
 /// the scene's pass direction and across it), the spiral and the adaptive strategy; writes
 /// DIR/strategies.csv, DIR/strategies.md and DIR/coverage_<name>.png. Returns the Markdown.

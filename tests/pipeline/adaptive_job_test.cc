@@ -71,5 +71,39 @@ TEST(AdaptiveJobTest, PlanOnlyWritesThePlanAndItsPrediction) {
   EXPECT_THROW(PlanOnly(c, "zigzag", dir / "bad"), Error);
 }
 
+TEST(CompareStrategiesTest, VerdictsNameTheCheapestRasterWithTheAdaptiveCoverage) {
+  auto row = [](const char* name, double time_s, double coverage) {
+    StrategyRow r;
+    r.name = name;
+    r.time_s = time_s;
+    r.coverage = coverage;
+    return r;
+  };
+  std::vector<StrategyRow> rows{row("raster_y_o20", 5, 0.99),
+                                row("raster_y_o40", 6, 0.999),
+                                row("raster_x_o20", 4, 1.0),
+                                row("raster_x_o40", 3.9, 0.995),  // cheaper, but covers less
+                                row("spiral", 2, 1.0),            // not a raster
+                                row("adaptive", 3, 0.998)};
+  StrategyTables t = TabulateStrategies(rows, "y");
+  EXPECT_THAT(t.markdown,
+              testing::HasSubstr("Rasters along y: the cheapest reaching the adaptive coverage "
+                                 "(99.80 %) is raster_y_o40, 6.00 s; adaptive takes 3.00 s = "
+                                 "50.00 % of it."));
+  EXPECT_THAT(t.markdown,
+              testing::HasSubstr("Rasters in either direction: the cheapest reaching the adaptive "
+                                 "coverage (99.80 %) is raster_x_o20, 4.00 s; adaptive takes "
+                                 "3.00 s = 75.00 % of it."));
+  EXPECT_EQ(std::count(t.csv.begin(), t.csv.end(), '\n'), 7);  // header and six rows
+  rows.back().coverage = 1.0;
+  t = TabulateStrategies(rows, "y");
+  EXPECT_THAT(t.markdown,
+              testing::HasSubstr("Rasters along y: none reaches the adaptive coverage (100.00 %); "
+                                 "the best covers 99.90 %."));
+  EXPECT_THAT(t.markdown, testing::HasSubstr("is raster_x_o20, 4.00 s"));
+  rows.pop_back();
+  EXPECT_THROW(TabulateStrategies(rows, "y"), Error);
+}
+
 }  // namespace
 }  // namespace povscan::pipeline
