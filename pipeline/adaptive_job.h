@@ -62,10 +62,13 @@ std::string PlanOnly(const SceneConfig& config,
 
 /// One strategy's line in the comparison.
 struct StrategyRow {
-  std::string name;  ///< raster_<x|y>_o<overlap %>, spiral, adaptive.
-  int passes{0}, frames{0};
-  size_t points{0};
-  double path_mm{0}, time_s{0}, coverage{0}, rms{0};  ///< Scan time in s; coverage 0-1.
+  std::string name;          ///< raster_<x|y>_o<overlap %>, spiral, adaptive.
+  int passes{0}, frames{0};  ///< Passes (spiral: turns) and laser frames.
+  size_t points{0};          ///< Points in the cloud.
+  double path_mm{0};         ///< Path of the laser origin, transits included.
+  double time_s{0};          ///< Scan time of the simulated motion.
+  double coverage{0};        ///< Share (0-1) of the scannable surface covered.
+  double rms{0};             ///< RMS error against the truth, mm.
 };
 
 /// The comparison as CSV and Markdown.
