@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# End-to-end checks of the povscan program itself: exit codes and messages on bad input, and the
-# latch-server / controller-sim pair talking over loopback. Usage: cli_test.sh POVSCAN SOURCE_DIR
+# End-to-end checks of the povscan program itself: exit codes and messages on bad input, the
+# latch-server / controller-sim pair talking over loopback, plan and compare-strategies' outputs.
+# Usage: cli_test.sh POVSCAN SOURCE_DIR
 set -uo pipefail
 POVSCAN=$1
 SRC=$2
@@ -59,4 +60,16 @@ grep -q "use 'povscan scan'" "$TMP/err" || fail "render adaptive message: $(cat 
 "$POVSCAN" scan "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" --max-frames 3 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "adaptive max-frames: exit $rc"
 grep -q "\-\-max-frames.*adaptive" "$TMP/err" || fail "adaptive max-frames message: $(cat "$TMP/err")"
+
+# compare-strategies: the table (CSV and Markdown, with both verdicts) and a coverage map for each
+# of the six rasters, the spiral and the adaptive scan.
+"$POVSCAN" compare-strategies "$SRC/tests/pipeline/data/tiny_compare.yaml" -o "$TMP/cmp" \
+  >"$TMP/cmp.out" 2>"$TMP/cmp.err" || fail "compare-strategies failed: $(tail -3 "$TMP/cmp.err")"
+[ "$(wc -l < "$TMP/cmp/strategies.csv")" -eq 9 ] || fail "strategies.csv: $(cat "$TMP/cmp/strategies.csv")"
+grep -q '^Rasters along y: ' "$TMP/cmp/strategies.md" || fail "strategies.md: no verdict along y"
+grep -q '^Rasters in either direction: ' "$TMP/cmp/strategies.md" || fail "strategies.md: no verdict"
+for s in raster_y_o20 raster_y_o40 raster_y_o60 raster_x_o20 raster_x_o40 raster_x_o60 spiral adaptive; do
+  grep -q "^$s," "$TMP/cmp/strategies.csv" || fail "strategies.csv: no $s"
+  [ -s "$TMP/cmp/coverage_$s.png" ] || fail "no coverage_$s.png"
+done
 echo "cli_test: all checks passed"
