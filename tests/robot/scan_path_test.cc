@@ -173,8 +173,8 @@ TEST(ScanPathTest, TrajectoryRespectsSpeedAndAcceleration) {
       max_v = std::max(max_v, (c - a).norm() / (2 * dt));
       max_a = std::max(max_a, (c - 2 * b + a).norm() / (dt * dt));
     }
-    // Transits may go at 120 mm/s (the raster's are slower: the probe's half turn at 360 deg/s
-    // takes longer than the 44 mm); passes reach their 50 mm/s.
+    // Transits may go at 120 mm/s (the raster's 44 mm one, without a turn, reaches it);
+    // passes reach their 50 mm/s.
     EXPECT_LE(max_v, 120 * (1 + 1e-6)) << pattern;
     EXPECT_GT(max_v, 0.99 * 50) << pattern;
     // The spiral's centripetal acceleration adds to the ramps' (v^2 / r on its inner turns).
