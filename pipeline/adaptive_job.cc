@@ -89,6 +89,11 @@ AdaptiveRun RunStages(const SceneConfig& c,
                       const RayCaster& truth,
                       const PassScanner& scan_pass,
                       bool progress) {
+  // The planner's passes all run at table angle 0; other angles would be silently ignored.
+  POVSCAN_THROW_UNLESS(c.scan.table_angles.size() == 1 && c.scan.table_angles[0] == 0,
+                       Str(c.file.string(), " key 'scan.table_angles'"),
+                       "the adaptive strategy plans at table angle 0 only; remove table_angles "
+                       "or scan with pattern raster or spiral");
   const auto [z_top, z_low] = RegionHeights(c, truth);
   const planner::PlanningContext ctx =
       planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low);

@@ -60,6 +60,10 @@ grep -q "use 'povscan scan'" "$TMP/err" || fail "render adaptive message: $(cat 
 "$POVSCAN" scan "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" --max-frames 3 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "adaptive max-frames: exit $rc"
 grep -q "\-\-max-frames.*adaptive" "$TMP/err" || fail "adaptive max-frames message: $(cat "$TMP/err")"
+"$POVSCAN" plan "$SRC/examples/teaching_overview.yaml" --strategy adaptive -o "$TMP/p3" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "adaptive with table angles: exit $rc"
+grep -q "key 'scan.table_angles': the adaptive strategy plans at table angle 0 only" "$TMP/err" \
+  || fail "adaptive with table angles message: $(cat "$TMP/err")"
 
 # compare-strategies: the table (CSV and Markdown, with both verdicts) and a coverage map for each
 # of the six rasters, the spiral and the adaptive scan.
