@@ -332,12 +332,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   report.Set("reconstruct_seconds", s.reconstruct_seconds);
   if (opt.ground_truth) {
     report.Set("coverage", CoverageJson(s.coverage, c.coverage));
-    Json gt = Json::Object();
-    gt.Set("rms_mm", s.errors.rms_mm);
-    gt.Set("p95_mm", s.errors.p95_mm);
-    gt.Set("max_mm", s.errors.max_mm);
-    gt.Set("outliers", s.errors.outliers);
-    report.Set("ground_truth", gt);
+    report.Set("ground_truth", GroundTruthJson(s.errors));
   }
   Json stages = Json::Array();
   auto stage_json = [&](const char* name, const std::string& prefix) {

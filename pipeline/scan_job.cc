@@ -599,15 +599,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   scan.Set("window_rows", rows);
   report.Set("scan", scan);
   if (opt.ground_truth) {
-    Json gt = Json::Object();
-    gt.Set("rms_mm", s.errors.rms_mm);
-    gt.Set("mean_mm", s.errors.mean_mm);
-    gt.Set("p95_mm", s.errors.p95_mm);
-    gt.Set("max_mm", s.errors.max_mm);
-    gt.Set("outliers", s.errors.outliers);
-    gt.Set("outlier_threshold_mm", s.errors.outlier_threshold_mm);
-    gt.Set("no_surface", s.errors.no_surface);
-    report.Set("ground_truth", gt);
+    report.Set("ground_truth", GroundTruthJson(s.errors));
     Json st = Json::Object();
     st.Set("truth_valid_columns", s.stripe.truth_valid);
     st.Set("truth_unmeasurable_columns", s.stripe.truth_unmeasurable);
@@ -639,6 +631,18 @@ planner::CoverageResult MeasureScanCoverage(const SceneConfig& c,
   if (!png.empty() && !samples.empty())
     planner::WriteCoverageMap(samples, c.coverage.sample_step_mm, png);
   return r;
+}
+
+Json GroundTruthJson(const cloud::ErrorStats& e) {
+  Json gt = Json::Object();
+  gt.Set("rms_mm", e.rms_mm);
+  gt.Set("mean_mm", e.mean_mm);
+  gt.Set("p95_mm", e.p95_mm);
+  gt.Set("max_mm", e.max_mm);
+  gt.Set("outliers", e.outliers);
+  gt.Set("outlier_threshold_mm", e.outlier_threshold_mm);
+  gt.Set("no_surface", e.no_surface);
+  return gt;
 }
 
 Json CoverageJson(const planner::CoverageResult& r, const planner::CoverageParams& p) {

@@ -122,6 +122,9 @@ planner::CoverageResult MeasureScanCoverage(const SceneConfig& config,
 /// The `coverage` block of a report.
 Json CoverageJson(const planner::CoverageResult& result, const planner::CoverageParams& params);
 
+/// The `ground_truth` block of a report: the point errors against the true surface.
+Json GroundTruthJson(const cloud::ErrorStats& errors);
+
 /// Reconstructs the cloud from the images in `dir`, writes cloud.ply and report.json.
 ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);
 

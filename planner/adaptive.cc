@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <thread>
+#include <tuple>
 
 #include "core/error.h"
 
@@ -365,10 +366,33 @@ CoverPlan PlanStage2(const RayCaster& model,
   for (char c : coverable) plan.coverable_cells += c;
   plan.target_cells = ctx.grid.Size();
   std::vector<char> dead(cands.size(), 0), refused(cands.size(), 0);
-  const double accel = ctx.scan.acceleration_mm_s2;
-  auto cost = [&](const robot::PassSpec& p) {
-    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, accel}.Duration() +
-           ctx.params.transit_overhead_s;
+  const robot::MotionLimits limits = robot::LimitsOf(ctx.scan, std::nullopt);
+  auto duration = [&](const robot::PassSpec& p) {
+    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, limits.acceleration_mm_s2}.Duration();
+  };
+  // The greedy's cost of a pass: its duration and a transit allowance.
+  auto cost = [&](const robot::PassSpec& p) { return duration(p) + ctx.params.transit_overhead_s; };
+  // Vets candidate i: false (and the refusal recorded) if `accept` refuses it.
+  auto vet = [&](size_t i) {
+    const std::string why = accept ? accept(cands[i]) : "";
+    if (why.empty()) return true;
+    refused[i] = 1;
+    ++plan.rejected;
+    if (plan.rejections.size() < 10) plan.rejections.push_back(why);
+    return false;
+  };
+  // The passes of a set in their least-transit order (vetting each reversal with `check`), and
+  // the time to fly them from `start`.
+  auto fly = [&](const std::vector<size_t>& set,
+                 const std::function<std::string(const robot::PassSpec&)>& check) {
+    std::vector<robot::PassSpec> passes;
+    double t = 0;
+    for (size_t i : set) {
+      passes.push_back(cands[i]);
+      t += duration(cands[i]);
+    }
+    passes = OrderPasses(passes, limits, ctx.scan.turn_round, check, start);
+    return std::make_pair(passes, t + TransitTime(passes, limits, start));
   };
   std::vector<size_t> chosen;
   while (plan.covered_cells < ctx.params.target_fraction * plan.coverable_cells) {
@@ -386,13 +410,7 @@ CoverPlan PlanStage2(const RayCaster& model,
     }
     if (best < 0) break;
     dead[best] = 1;
-    const std::string why = accept ? accept(cands[best]) : "";
-    if (!why.empty()) {
-      refused[best] = 1;
-      ++plan.rejected;
-      if (plan.rejections.size() < 10) plan.rejections.push_back(why);
-      continue;
-    }
+    if (!vet(best)) continue;
     chosen.push_back(best);
     for (int k : pred[best].cells) {
       plan.covered_cells += !covered[k];
@@ -428,56 +446,45 @@ CoverPlan PlanStage2(const RayCaster& model,
   // Exhaustive search of the small covers the greedy may have missed: every single pass, pair
   // and (among the 150 largest candidates) triple that covers as many cells in less time, the
   // time being the passes' and the transits' between them in their best order from `start`.
-  const robot::MotionLimits limits = robot::LimitsOf(ctx.scan, std::nullopt);
-  auto duration = [&](const robot::PassSpec& p) {
-    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, accel}.Duration();
-  };
-  // Each candidate either way: its start and end poses, and the transit from `start`.
-  const size_t nc = cands.size();
-  std::vector<std::array<RigidTransform, 2>> head(nc), tail(nc);
-  std::vector<std::array<double, 2>> lead(nc);
-  for (size_t i = 0; i < nc; ++i)
-    for (int o = 0; o < 2; ++o) {
-      const robot::PassSpec p = o ? robot::Reversed(cands[i], ctx.scan.turn_round) : cands[i];
-      head[i][o] = robot::PassPose(p, false);
-      tail[i][o] = robot::PassPose(p, true);
-      lead[i][o] = start ? robot::TransitDuration(*start, head[i][o], limits) : 0;
-    }
-  auto link = [&](size_t i, int oi, size_t j, int oj) {
-    return robot::TransitDuration(tail[i][oi], head[j][oj], limits);
-  };
-  // The least time through a set of up to three passes: every order, each pass either way.
-  auto tour = [&](const std::vector<size_t>& set) {
-    std::vector<size_t> perm = set;
-    std::sort(perm.begin(), perm.end());
-    double best = 1e300;
-    const int n = static_cast<int>(perm.size());
-    do {
-      for (int dirs = 0; dirs < (1 << n); ++dirs) {
-        double t = lead[perm[0]][dirs & 1];
-        for (int k = 1; k < n; ++k)
-          t += link(perm[k - 1], dirs >> (k - 1) & 1, perm[k], dirs >> k & 1);
-        best = std::min(best, t);
-      }
-    } while (std::next_permutation(perm.begin(), perm.end()));
-    for (size_t i : set) best += duration(cands[i]);
-    return best;
-  };
   if (chosen.size() >= 2) {
+    // Each candidate either way: its start and end poses, and the transit from `start`.
+    const size_t nc = cands.size();
+    std::vector<std::array<RigidTransform, 2>> head(nc), tail(nc);
+    std::vector<std::array<double, 2>> lead(nc);
+    for (size_t i = 0; i < nc; ++i)
+      for (int o = 0; o < 2; ++o) {
+        const robot::PassSpec p = o ? robot::Reversed(cands[i], ctx.scan.turn_round) : cands[i];
+        head[i][o] = robot::PassPose(p, false);
+        tail[i][o] = robot::PassPose(p, true);
+        lead[i][o] = start ? robot::TransitDuration(*start, head[i][o], limits) : 0;
+      }
+    auto link = [&](size_t i, int oi, size_t j, int oj) {
+      return robot::TransitDuration(tail[i][oi], head[j][oj], limits);
+    };
+    // The least time through a set of up to three passes: every order, each pass either way.
+    auto tour = [&](const std::vector<size_t>& set) {
+      std::vector<size_t> perm = set;
+      std::sort(perm.begin(), perm.end());
+      double best = 1e300;
+      const int n = static_cast<int>(perm.size());
+      do {
+        for (int dirs = 0; dirs < (1 << n); ++dirs) {
+          double t = lead[perm[0]][dirs & 1];
+          for (int k = 1; k < n; ++k)
+            t += link(perm[k - 1], dirs >> (k - 1) & 1, perm[k], dirs >> k & 1);
+          best = std::min(best, t);
+        }
+      } while (std::next_permutation(perm.begin(), perm.end()));
+      for (size_t i : set) best += duration(cands[i]);
+      return best;
+    };
     const size_t words = (ctx.grid.Size() + 63) / 64;
     std::vector<std::vector<uint64_t>> bits(cands.size(), std::vector<uint64_t>(words, 0));
     for (size_t i = 0; i < cands.size(); ++i)
       for (int k : pred[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
     // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
     const double need = plan.covered_cells;
-    std::vector<robot::PassSpec> greedy;
-    double best_cost = 0;
-    for (size_t i : chosen) {
-      greedy.push_back(cands[i]);
-      best_cost += duration(cands[i]);
-    }
-    best_cost += TransitTime(
-        OrderPasses(greedy, limits, ctx.scan.turn_round, nullptr, start), limits, start);
+    double best_cost = fly(chosen, nullptr).second;
     for (int attempt = 0; attempt < 5; ++attempt) {
       std::vector<size_t> ids;
       for (size_t i = 0; i < cands.size(); ++i)
@@ -519,16 +526,8 @@ CoverPlan PlanStage2(const RayCaster& model,
       }
       if (best_set.empty()) break;
       bool ok = true;
-      for (size_t i : best_set) {
-        if (std::find(chosen.begin(), chosen.end(), i) != chosen.end()) continue;
-        const std::string why = accept ? accept(cands[i]) : "";
-        if (!why.empty()) {
-          refused[i] = 1;
-          ++plan.rejected;
-          if (plan.rejections.size() < 10) plan.rejections.push_back(why);
-          ok = false;
-        }
-      }
+      for (size_t i : best_set)
+        if (std::find(chosen.begin(), chosen.end(), i) == chosen.end()) ok = vet(i) && ok;
       if (!ok) continue;
       plan.improved_from = static_cast<int>(chosen.size());
       chosen = best_set;
@@ -543,14 +542,7 @@ CoverPlan PlanStage2(const RayCaster& model,
       break;
     }
   }
-  std::vector<robot::PassSpec> passes;
-  double pass_time = 0;
-  for (size_t i : chosen) {
-    passes.push_back(cands[i]);
-    pass_time += duration(cands[i]);
-  }
-  plan.passes = OrderPasses(passes, limits, ctx.scan.turn_round, accept, start);
-  plan.predicted_time_s = pass_time + TransitTime(plan.passes, limits, start);
+  std::tie(plan.passes, plan.predicted_time_s) = fly(chosen, accept);
   return plan;
 }
 
