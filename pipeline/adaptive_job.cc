@@ -67,7 +67,8 @@ struct AdaptiveRun {
   int holes{0}, stage1{0}, supplementary{0};
   planner::HeightMap stage1_map;
   robot::ScanPlan combined;
-  double stage1_end_s{0};  ///< Time of the last stage-1 frame in the combined motion.
+  double stage1_end_s{0};          ///< Time of the last stage-1 frame in the combined motion.
+  std::vector<std::string> notes;  ///< ScanNotes: what the configuration cannot deliver.
 };
 
 // The window of interest a pass needs from its predicted depths; the pass slows down (same
@@ -98,6 +99,9 @@ AdaptiveRun RunStages(const SceneConfig& c,
   const planner::PlanningContext ctx =
       planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low);
   AdaptiveRun run;
+  run.notes = ScanNotes(c, z_top, z_low);
+  if (progress)
+    for (const auto& note : run.notes) std::cerr << "note: " << note << "\n";
   auto record =
       [&](const std::string& name, const robot::PassSpec& p, const SensorWindow& w, PassData d) {
         PassRecord r;
@@ -371,6 +375,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   Json passes = Json::Array();
   for (const auto& r : run.records) passes.Push(PassJson(r));
   report.Set("passes", passes);
+  report.Set("notes", NotesJson(run.notes));
   WriteText(dir / "report.json", report.Dump() + "\n");
   return s;
 }
@@ -454,6 +459,7 @@ std::string PlanOnly(const SceneConfig& c0, const std::string& strategy, const f
   report.Set("frames", plan.frames.size());
   report.Set("path_length_mm", plan.path_length_mm);
   report.Set("scan_time_s", plan.scan_time_s);
+  report.Set("notes", NotesJson(ScanNotes(c, z_top, z_low)));
   const std::string text = report.Dump() + "\n";
   WriteText(dir / "plan_report.json", text);
   return text;

@@ -113,6 +113,55 @@ robot::ScanPlan PlanFor(const SceneConfig& c,
       scan, RegionHeights(c, truth)[0], LineWidthAt(c.probe, c.scan.standoff_mm), c.table);
 }
 
+Json NotesJson(const std::vector<std::string>& notes) {
+  Json j = Json::Array();
+  for (const auto& n : notes) j.Push(n);
+  return j;
+}
+
+std::vector<std::string> ScanNotes(const SceneConfig& c, double z_top, double z_low) {
+  std::vector<std::string> notes;
+  const double z_probe = z_top + c.scan.standoff_mm;
+  if (z_probe - z_low > c.probe.far_mm)
+    notes.push_back(Str("the region's surface spans z ",
+                        z_low,
+                        " to ",
+                        z_top,
+                        " mm, but at standoff ",
+                        c.scan.standoff_mm,
+                        " mm the probe's range ends at z ",
+                        z_probe - c.probe.far_mm,
+                        " mm: lower surface is not measured"));
+  // A surface sample in the middle of a cell of profiles dx apart and line samples dy apart is
+  // sqrt((dx/2)^2 + (dy/2)^2) from the nearest point.
+  double speed = c.scan.speed_mm_s, rate = c.scan.frame_rate_hz;
+  if (c.scan.pattern == "adaptive") {
+    if (c.adaptive.stage2_speed_mm_s > 0) speed = c.adaptive.stage2_speed_mm_s;
+    if (c.adaptive.stage2_frame_rate_hz > 0) rate = c.adaptive.stage2_frame_rate_hz;
+  }
+  const double dx = speed / rate;
+  const double depth = std::min(z_probe - z_low, c.probe.far_mm);
+  const double dy = LineWidthAt(c.probe, depth) / c.probe.cameras.at(0).width;
+  const double gap = std::hypot(dx / 2, dy / 2);
+  auto r2 = [](double v) { return std::round(v * 100) / 100; };  // for the text
+  if (gap > c.coverage.tolerance_mm)
+    notes.push_back(Str("profiles ",
+                        dx,
+                        " mm apart (",
+                        speed,
+                        " mm/s at ",
+                        rate,
+                        " Hz) and line samples ",
+                        r2(dy),
+                        " mm apart leave surface up to ",
+                        r2(gap),
+                        " mm from the nearest point, more than the coverage tolerance (",
+                        c.coverage.tolerance_mm,
+                        " mm): coverage will be low; slow the scan, raise its frame rate or set "
+                        "coverage.tolerance_mm"));
+  return notes;
+}
+
 SensorWindow ComputeSensorWindow(const SceneConfig& c, double z_top, double z_low) {
   const double z_probe = z_top + c.scan.standoff_mm;
   return WindowForDepths(c, c.scan.standoff_mm - 1.0, z_probe - z_low + 1.0);
@@ -212,6 +261,8 @@ robot::ClearanceReport CheckScanClearance(const SceneConfig& c,
 RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
   const RayCaster truth(c.workpiece);
   const auto [z_top, z_low] = RegionHeights(c, truth);
+  if (opt.progress)
+    for (const auto& note : ScanNotes(c, z_top, z_low)) std::cerr << "note: " << note << "\n";
   return RenderPlan(c,
                     PlanFor(c, truth, std::nullopt, opt.max_frames),
                     ComputeSensorWindow(c, z_top, z_low),
@@ -598,6 +649,10 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
   for (const auto& r : man.rows) rows.Push(Json::Array().Push(r[0]).Push(r[1]));
   scan.Set("window_rows", rows);
   report.Set("scan", scan);
+  {
+    const auto [z_top, z_low] = RegionHeights(c, truth);
+    report.Set("notes", NotesJson(ScanNotes(c, z_top, z_low)));
+  }
   if (opt.ground_truth) {
     report.Set("ground_truth", GroundTruthJson(s.errors));
     Json st = Json::Object();

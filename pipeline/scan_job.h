@@ -56,6 +56,14 @@ SensorWindow ComputeSensorWindow(const SceneConfig& config, double z_top, double
 /// Throws Error if the region holds no part.
 std::array<double, 2> RegionHeights(const SceneConfig& config, const RayCaster& truth);
 
+/// What a scan of `config` over surface heights [z_low, z_top] cannot deliver as configured, one
+/// sentence each (empty: nothing): surface beyond the probe's far range at the standoff, or
+/// profiles and line samples too far apart for the coverage tolerance. The scan still runs.
+std::vector<std::string> ScanNotes(const SceneConfig& config, double z_top, double z_low);
+
+/// `notes` as a JSON array of strings (the reports' "notes").
+Json NotesJson(const std::vector<std::string>& notes);
+
 /// The scan path of `config`, optionally at another speed or cut to max_frames.
 robot::ScanPlan PlanFor(const SceneConfig& config,
                         const RayCaster& truth,

@@ -151,6 +151,37 @@ TEST(ScanJobErrors, TooFastForTheWindowIsRefused) {
   }
 }
 
+TEST(ScanNotesTest, SaysWhatTheConfigurationCannotDeliver) {
+  SceneConfig c = LoadSceneConfig(test::SourceDir() / "examples/step_block.yaml");
+  const RayCaster truth(c.workpiece);
+  const auto [z_top, z_low] = RegionHeights(c, truth);
+  ASSERT_DOUBLE_EQ(z_top, 50);
+  ASSERT_DOUBLE_EQ(z_low, 10);
+  // The default demo: 0.5 mm between profiles, the floor at 190 mm (inside 242 mm).
+  EXPECT_TRUE(ScanNotes(c, z_top, z_low).empty());
+
+  // 1.25 mm between profiles: a sample between two of them is more than 0.6 mm from a point.
+  c.scan.speed_mm_s = 125;
+  auto notes = ScanNotes(c, z_top, z_low);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("profiles 1.25 mm apart"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("coverage tolerance (0.3 mm)"), std::string::npos) << notes[0];
+  // A looser tolerance accepts the same scan.
+  c.coverage.tolerance_mm = 0.7;
+  EXPECT_TRUE(ScanNotes(c, z_top, z_low).empty());
+  // An adaptive scan is judged by its stage-2 speed.
+  c.coverage.tolerance_mm = 0.3;
+  c.scan.pattern = "adaptive";
+  c.adaptive.stage2_speed_mm_s = 50;
+  EXPECT_TRUE(ScanNotes(c, z_top, z_low).empty());
+
+  // At standoff 220 mm the range (242 mm) ends at z = 50 + 220 - 242 = 28: the floor is lost.
+  c.scan.standoff_mm = 220;
+  notes = ScanNotes(c, z_top, z_low);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("ends at z 28 mm"), std::string::npos) << notes[0];
+}
+
 TEST(ScanJobErrors, ReconstructWithoutRenderSaysWhatToDo) {
   const auto dir = test::TempDir("empty");
   try {
