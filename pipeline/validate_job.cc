@@ -395,13 +395,17 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
   const ValidateRow* best_default = nullptr;
   for (const auto& r : rows) {
     if (r.samples == 0) continue;
-    if (is_base_except(r.condition, "") && (!best_clean || r.rms_px < best_clean->rms_px))
+    if (is_base_except(r.condition, "noise") && r.condition.noise == "none" &&
+        (!best_clean || r.rms_px < best_clean->rms_px))
       best_clean = &r;
     if (is_base_except(r.condition, "noise") && r.condition.noise == "industrial_cmos" &&
         (!best_default || r.rms_mm < best_default->rms_mm))
       best_default = &r;
   }
   md << std::fixed << std::setprecision(4) << "\n## Targets\n\n";
+  if (!best_clean && !best_default)
+    md << "- None measured: the issue's targets are for the base condition without noise and "
+          "with the industrial_cmos preset; this sweep has neither.\n";
   if (best_clean)
     md << "- Noise-free, base condition: best extractor `" << best_clean->extractor << "`, RMS "
        << best_clean->rms_px << " px (target <= 0.02), bias " << best_clean->bias_px
@@ -409,7 +413,13 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
   if (best_default)
     md << "- Default sensor preset (industrial_cmos), base condition: best 3D RMS `"
        << best_default->extractor << "` " << best_default->rms_mm << " mm (target <= 0.031 mm).\n";
-  for (const auto& axis : kAxes) {
+  // A section per swept axis (the base condition and each value of that axis); the base alone
+  // if nothing is swept.
+  std::vector<std::string> sections;
+  for (const auto& axis : kAxes)
+    if (s.sweeps.count(axis)) sections.push_back(axis);
+  if (sections.empty()) sections.push_back(kAxes.front());
+  for (const auto& axis : sections) {
     md << "\n## " << axis << "\n\n| extractor | " << axis
        << " | samples | bias px | rms px | p99 px | false | dropout | rms mm |\n"
        << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";

@@ -3,6 +3,8 @@
 #include "pipeline/validate_job.h"
 
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include "core/error.h"
 #include "tests/test_utilities/eigen_matchers.h"
@@ -63,6 +65,30 @@ TEST(ValidateJobTest, SmallSweepMeetsTheTargetsAndShowsOGormansEffect) {
   EXPECT_EQ(header,
             "extractor,noise,stripe_sigma_mm,slope_deg,albedo,skew_deg,average_px,samples,bias_px,"
             "rms_px,p99_px,false_rate,dropout_rate,rms_mm");
+}
+
+TEST(ValidateJobTest, ReportNamesTheNoiseFreeRowAndOnlyTheSweptAxes) {
+  const auto dir = test::TempDir("validate_noisy_base");
+  std::ofstream(dir / "v.yaml")
+      << "validate:\n  probe: " << (test::SourceDir() / "examples/probes/paper_probe.yaml").string()
+      << "\n  base: { noise: high }\n  sweeps: { noise: [none], albedo: [0.3] }\n"
+         "  extractors: [cog, gaussian]\n  columns: [200, 239]\n  repeats: 1\n";
+  const auto rows = RunValidation(dir / "v.yaml", dir / "out", false);
+  ASSERT_EQ(rows.size(), 6u);  // base (high), noise none, albedo 0.3; two extractors
+  const ValidateRow* clean = nullptr;
+  for (const auto& r : rows)
+    if (r.condition.noise == "none" && (!clean || r.rms_px < clean->rms_px)) clean = &r;
+  ASSERT_NE(clean, nullptr);
+  std::ifstream in(dir / "out/validation.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The target line reports the noise-free row, not the (noisy) base condition.
+  std::ostringstream expect;
+  expect << std::fixed << std::setprecision(4) << "Noise-free, base condition: best extractor `"
+         << clean->extractor << "`, RMS " << clean->rms_px << " px";
+  EXPECT_NE(md.find(expect.str()), std::string::npos) << md;
+  EXPECT_NE(md.find("## noise"), std::string::npos);
+  EXPECT_NE(md.find("## albedo"), std::string::npos);
+  EXPECT_EQ(md.find("## slope_deg"), std::string::npos) << "an axis that was not swept";
 }
 
 TEST(ValidateJobTest, BadSweepIsRefused) {
