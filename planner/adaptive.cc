@@ -92,6 +92,9 @@ PlanningContext MakeContext(const Probe& probe,
       for (double v :
            {0.5 * (scan.standoff_mm + c.params.stage1_standoff_mm), c.params.stage1_standoff_mm})
         c.params.standoffs.push_back(v);
+    // The widest line on the part's top, its lower surfaces out of range: for the top alone.
+    const double widest = c.fov.far_mm - 5;
+    if (widest > c.params.standoffs.back() + 1) c.params.standoffs.push_back(widest);
   }
   std::vector<double> all = c.params.standoffs;
   all.push_back(c.params.stage1_standoff_mm);
@@ -267,6 +270,49 @@ std::vector<double> Leans(const AdaptiveParams& p) {
   return out;
 }
 
+// The laser plane is normal to the pass direction (tilts are about it), so the cells a pass
+// measures at along-coordinate s are those its frame at s measures: a pass cut to a stretch
+// measures exactly its cells there. Stage 2 charges a pass only the stretch where it adds cells,
+// so a short pass over a strip left between others is not charged the region's length.
+
+// The world axis a pass runs along.
+int AlongOf(const robot::PassSpec& p) {
+  return std::abs(p.b.x() - p.a.x()) >= std::abs(p.b.y() - p.a.y()) ? 0 : 1;
+}
+
+// `p` cut to the cell centres [lo, hi] along its axis, with two cells to spare, inside the region.
+robot::PassSpec CutPass(const PlanningContext& ctx,
+                        const robot::PassSpec& p,
+                        double lo,
+                        double hi) {
+  const int ax = AlongOf(p);
+  const double margin = 2 * ctx.grid.MinCell();
+  lo = std::max(ctx.scan.region_min[ax], lo - margin);
+  hi = std::min(ctx.scan.region_max[ax], hi + margin);
+  robot::PassSpec t = p;
+  const bool up = p.b[ax] >= p.a[ax];
+  t.a[ax] = up ? lo : hi;
+  t.b[ax] = up ? hi : lo;
+  return t;
+}
+
+// The cells of `full` (the prediction of the uncut pass) that `cut` still measures: those whose
+// centres lie at least half a cell inside its ends.
+Prediction CutPrediction(const PlanningContext& ctx,
+                         const robot::PassSpec& cut,
+                         const Prediction& full) {
+  const int ax = AlongOf(cut);
+  const double lo = std::min(cut.a[ax], cut.b[ax]) + 0.5 * ctx.grid.cell[ax] - 1e-9;
+  const double hi = std::max(cut.a[ax], cut.b[ax]) - 0.5 * ctx.grid.cell[ax] + 1e-9;
+  Prediction out = full;
+  out.cells.clear();
+  for (int k : full.cells) {
+    const double c = ctx.grid.Centre(k)[ax];
+    if (c >= lo && c <= hi) out.cells.push_back(k);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Prediction> PredictAll(const RayCaster& model,
@@ -357,7 +403,7 @@ CoverPlan PlanStage2(const RayCaster& model,
                                     ctx.params.stage2_frame_rate_hz,
                                     2));
   }
-  const auto pred = PredictAll(model, ctx, cands);
+  std::vector<Prediction> pred = PredictAll(model, ctx, cands);
   CoverPlan plan;
   plan.candidates = static_cast<int>(cands.size());
   std::vector<char> coverable(ctx.grid.Size(), 0), covered(ctx.grid.Size(), 0);
@@ -395,21 +441,43 @@ CoverPlan PlanStage2(const RayCaster& model,
     return std::make_pair(passes, t + TransitTime(passes, limits, start));
   };
   std::vector<size_t> chosen;
+  // Adds `cut`, candidate `from` cut short, as a candidate of its own (already decided on); its id.
+  auto add_cut = [&](const robot::PassSpec& cut, size_t from) {
+    cands.push_back(cut);
+    pred.push_back(CutPrediction(ctx, cut, pred[from]));
+    dead.push_back(1);
+    refused.push_back(0);
+    return cands.size() - 1;
+  };
   while (plan.covered_cells < ctx.params.target_fraction * plan.coverable_cells) {
     int best = -1;
     double best_score = 0;
+    robot::PassSpec best_spec;
     for (size_t i = 0; i < cands.size(); ++i) {
       if (dead[i]) continue;
+      const int ax = AlongOf(cands[i]);
       int gain = 0;
-      for (int k : pred[i].cells) gain += !covered[k];
-      const double score = gain / cost(cands[i]);
-      if (gain > 0 && score > best_score) {
+      double lo = 1e300, hi = -1e300;
+      for (int k : pred[i].cells)
+        if (!covered[k]) {
+          ++gain;
+          const double c = ctx.grid.Centre(k)[ax];
+          lo = std::min(lo, c);
+          hi = std::max(hi, c);
+        }
+      if (gain == 0) continue;
+      const robot::PassSpec t = CutPass(ctx, cands[i], lo, hi);
+      const double score = gain / cost(t);
+      if (score > best_score) {
         best_score = score;
         best = static_cast<int>(i);
+        best_spec = t;
       }
     }
     if (best < 0) break;
     dead[best] = 1;
+    if ((best_spec.b - best_spec.a).norm() < (cands[best].b - cands[best].a).norm() - 1e-6)
+      best = static_cast<int>(add_cut(best_spec, best));
     if (!vet(best)) continue;
     chosen.push_back(best);
     for (int k : pred[best].cells) {
@@ -485,9 +553,18 @@ CoverPlan PlanStage2(const RayCaster& model,
     // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
     const double need = plan.covered_cells;
     double best_cost = fly(chosen, nullptr).second;
+    // Each candidate's cells in order along its axis, for cutting it to what it adds to another.
+    std::vector<std::vector<int>> along_cells(nc);
+    for (size_t i = 0; i < nc; ++i) {
+      const int ax = AlongOf(cands[i]);
+      along_cells[i] = pred[i].cells;
+      std::stable_sort(along_cells[i].begin(), along_cells[i].end(), [&](int x, int y) {
+        return ctx.grid.Centre(x)[ax] < ctx.grid.Centre(y)[ax];
+      });
+    }
     for (int attempt = 0; attempt < 5; ++attempt) {
       std::vector<size_t> ids;
-      for (size_t i = 0; i < cands.size(); ++i)
+      for (size_t i = 0; i < nc; ++i)
         if (!refused[i] && !pred[i].cells.empty()) ids.push_back(i);
       std::sort(ids.begin(), ids.end(), [&](size_t x, size_t y) {
         return pred[x].cells.size() > pred[y].cells.size();
@@ -524,11 +601,45 @@ CoverPlan PlanStage2(const RayCaster& model,
             consider({ids[a], ids[b], ids[c]}, cb + duration(cands[ids[c]]));
         }
       }
+      // Pairs of a whole pass a and a pass b cut to the stretch where it adds cells to a.
+      std::optional<robot::PassSpec> cut_b;
+      size_t cut_a = 0, cut_from = 0;
+      auto in = [&](size_t i, int k) { return bits[i][k / 64] >> (k % 64) & 1; };
+      for (size_t a : ids) {
+        const double ca = duration(cands[a]);
+        if (ca >= found) continue;
+        for (size_t b : ids) {
+          if (b == a || count({a, b}) < need) continue;
+          const auto& cells = along_cells[b];
+          size_t lo = 0, hi = cells.size();
+          while (lo < hi && in(a, cells[lo])) ++lo;
+          while (hi > lo && in(a, cells[hi - 1])) --hi;
+          if (lo == hi) continue;  // b adds nothing: a alone was considered
+          const int ax = AlongOf(cands[b]);
+          const robot::PassSpec cut = CutPass(
+              ctx, cands[b], ctx.grid.Centre(cells[lo])[ax], ctx.grid.Centre(cells[hi - 1])[ax]);
+          if (ca + duration(cut) >= found) continue;
+          const auto order =
+              OrderPasses({cands[a], cut}, limits, ctx.scan.turn_round, nullptr, start);
+          const double t = ca + duration(cut) + TransitTime(order, limits, start);
+          if (t < found) {
+            found = t;
+            best_set.clear();
+            cut_b = cut;
+            cut_a = a;
+            cut_from = b;
+          }
+        }
+      }
+      if (cut_b) best_set = {cut_a, add_cut(*cut_b, cut_from)};
       if (best_set.empty()) break;
       bool ok = true;
       for (size_t i : best_set)
         if (std::find(chosen.begin(), chosen.end(), i) == chosen.end()) ok = vet(i) && ok;
-      if (!ok) continue;
+      if (!ok) {
+        if (cut_b) refused[cut_from] = 1;  // not found again in the next attempt
+        continue;
+      }
       plan.improved_from = static_cast<int>(chosen.size());
       chosen = best_set;
       best_cost = found;
@@ -541,6 +652,27 @@ CoverPlan PlanStage2(const RayCaster& model,
         }
       break;
     }
+  }
+  // Each chosen pass cut in turn to the stretch where it adds cells to the others (the others as
+  // already cut): together they still measure every cell the whole ones did.
+  for (size_t x = 0; x < chosen.size(); ++x) {
+    std::vector<char> others(ctx.grid.Size(), 0);
+    for (size_t y = 0; y < chosen.size(); ++y)
+      if (y != x)
+        for (int k : pred[chosen[y]].cells) others[k] = 1;
+    const size_t i = chosen[x];
+    const int ax = AlongOf(cands[i]);
+    double lo = 1e300, hi = -1e300;
+    for (int k : pred[i].cells)
+      if (!others[k]) {
+        lo = std::min(lo, ctx.grid.Centre(k)[ax]);
+        hi = std::max(hi, ctx.grid.Centre(k)[ax]);
+      }
+    if (lo > hi) continue;
+    const robot::PassSpec cut = CutPass(ctx, cands[i], lo, hi);
+    if ((cut.b - cut.a).norm() >= (cands[i].b - cands[i].a).norm() - 1e-6) continue;
+    const size_t j = add_cut(cut, i);
+    if (vet(j)) chosen[x] = j;
   }
   std::tie(plan.passes, plan.predicted_time_s) = fly(chosen, accept);
   return plan;

@@ -37,7 +37,8 @@ struct AdaptiveParams {
   double max_tilt_deg{30};          ///< Stage-2 tilts about the pass direction, +-this...
   double tilt_step_deg{10};         ///< ...in these steps.
   std::vector<double> standoffs;    ///< Stage-2 heights to try (empty: the scan's standoff, the
-                                    ///< stage-1 standoff and half-way between).
+                                    ///< stage-1 standoff, half-way between, and 5 mm inside the
+                                    ///< far range: the widest line on the part's top).
   double offset_step_mm{5};         ///< Stage-2 lateral offsets, this far apart.
   double target_fraction{0.995};    ///< Stop when this share of the coverable cells is covered.
   double redundancy_cell_mm{0.2};   ///< Merged cloud: one point per cube of this size.

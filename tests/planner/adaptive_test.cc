@@ -195,6 +195,32 @@ TEST(AdaptivePlanTest, Stage2CoversWhatRasterPassesCannot) {
   EXPECT_GT(none.rejected, 0);
 }
 
+TEST(AdaptivePlanTest, Stage2CutsAPassToTheStripItAdds) {
+  // The step block: from 5 mm inside the far range one pass's line spans the whole 80 mm top,
+  // but the floor in front of the wall (x in [-30, -20]) is then out of range. A pass for that
+  // floor strip is charged only the strip's length, not the region's 90 mm.
+  const Probe probe = test::PaperProbe();
+  const RayCaster truth(StepBlock());
+  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50, 10);
+  const CoverPlan plan = PlanStage2(truth, ctx, nullptr);
+  ASSERT_EQ(plan.passes.size(), 2u);
+  EXPECT_GE(plan.covered_cells, 0.995 * plan.coverable_cells);
+  const robot::PassSpec* strip = nullptr;
+  for (const auto& p : plan.passes)
+    if ((p.b - p.a).norm() < 30) strip = &p;
+  ASSERT_NE(strip, nullptr) << "no short pass";
+  EXPECT_NEAR(strip->a.y(), strip->b.y(), 1e-9);  // along x, over the floor strip
+  EXPECT_GE(std::min(strip->a.x(), strip->b.x()), -30 - 1e-9);
+  EXPECT_LE(std::max(strip->a.x(), strip->b.x()), -15);
+  // The cut passes measure every cell the plan counts: the prediction of the passes as returned.
+  std::vector<char> seen(ctx.grid.Size(), 0);
+  for (const auto& pr : PredictAll(truth, ctx, plan.passes))
+    for (int k : pr.cells) seen[k] = 1;
+  int n = 0;
+  for (char c : seen) n += c;
+  EXPECT_GE(n, plan.covered_cells);
+}
+
 TEST(OrderPassesTest, LeastTransitTimeOverEveryOrderAndDirection) {
   // Four passes given out of order, two along y and two along x, one tilted.
   std::vector<robot::PassSpec> passes(4);
