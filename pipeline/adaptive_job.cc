@@ -152,11 +152,8 @@ AdaptiveRun RunStages(const SceneConfig& c,
   {
     const RayCaster model(Workpiece{0.6, {map.ToMesh(floor_z)}});
     auto accept = [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); };
-    std::vector<robot::PassSpec> supp;
-    for (const auto& h : holes) {
-      auto p = planner::SupplementaryPass(model, ctx1, h, g1);
-      if (p && accept(*p).empty()) supp.push_back(*p);
-    }
+    std::vector<robot::PassSpec> supp =
+        planner::SupplementaryPasses(model, ctx1, holes, g1, accept);
     // Flown in the order (and directions) with the least transit time.
     supp = planner::OrderPasses(supp,
                                 robot::LimitsOf(c.scan, c.table),

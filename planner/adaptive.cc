@@ -382,6 +382,85 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
   return cands[best];
 }
 
+std::vector<robot::PassSpec> SupplementaryPasses(
+    const RayCaster& model,
+    const PlanningContext& ctx,
+    const std::vector<Hole>& holes,
+    const Grid& hole_grid,
+    const std::function<std::string(const robot::PassSpec&)>& accept) {
+  // A group: holes served by one pass, with what each hole's own pass measured in it.
+  struct Group {
+    robot::PassSpec pass;
+    std::vector<size_t> holes;
+  };
+  std::vector<Group> groups;
+  std::vector<std::vector<char>> masks;
+  std::vector<int> own;  // cells of hole h its own pass measures
+  for (size_t h = 0; h < holes.size(); ++h) {
+    masks.push_back(HoleMask(ctx, holes[h], hole_grid));
+    own.push_back(0);
+    auto p = SupplementaryPass(model, ctx, holes[h], hole_grid);
+    if (!p || (accept && !accept(*p).empty())) continue;
+    own[h] = CountIn(PredictPass(model, ctx, *p).cells, masks[h]);
+    if (own[h] > 0) groups.push_back({*p, {h}});
+  }
+  const robot::MotionLimits limits = robot::LimitsOf(ctx.scan, std::nullopt);
+  auto duration = [&](const robot::PassSpec& p) {
+    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, limits.acceleration_mm_s2}.Duration();
+  };
+  const double margin = 2 * ctx.grid.cell.maxCoeff() + 5;
+  // Merge the pair of groups whose one lengthened pass saves the most time, while one does.
+  for (;;) {
+    double best_saving = 1e-3;
+    std::optional<Group> best;
+    size_t best_i = 0, best_j = 0;
+    for (size_t i = 0; i < groups.size(); ++i)
+      for (size_t j = 0; j < groups.size(); ++j) {
+        if (i == j) continue;
+        // Group i's pass over both groups' stretches along its axis.
+        const int ax = AlongOf(groups[i].pass);
+        double lo = std::min(groups[i].pass.a[ax], groups[i].pass.b[ax]);
+        double hi = std::max(groups[i].pass.a[ax], groups[i].pass.b[ax]);
+        for (size_t h : groups[j].holes) {
+          lo = std::min(lo, holes[h].min[ax] - margin);
+          hi = std::max(hi, holes[h].max[ax] + margin);
+        }
+        lo = std::max(lo, ctx.scan.region_min[ax]);
+        hi = std::min(hi, ctx.scan.region_max[ax]);
+        robot::PassSpec p = groups[i].pass;
+        const bool up = p.b[ax] >= p.a[ax];
+        p.a[ax] = up ? lo : hi;
+        p.b[ax] = up ? hi : lo;
+        // Against the two passes and the least transit between them.
+        const RigidTransform ei = robot::PassPose(groups[i].pass, true);
+        const RigidTransform sj = robot::PassPose(groups[j].pass, false);
+        const RigidTransform ej = robot::PassPose(groups[j].pass, true);
+        const RigidTransform si = robot::PassPose(groups[i].pass, false);
+        const double apart = duration(groups[i].pass) + duration(groups[j].pass) +
+                             std::min(robot::TransitDuration(ei, sj, limits),
+                                      robot::TransitDuration(ej, si, limits));
+        const double saving = apart - duration(p);
+        if (saving <= best_saving) continue;
+        Group g{p, groups[i].holes};
+        g.holes.insert(g.holes.end(), groups[j].holes.begin(), groups[j].holes.end());
+        const Prediction pr = PredictPass(model, ctx, p);
+        bool serves = true;
+        for (size_t h : g.holes) serves = serves && CountIn(pr.cells, masks[h]) >= 0.9 * own[h];
+        if (!serves || (accept && !accept(p).empty())) continue;
+        best_saving = saving;
+        best = g;
+        best_i = i;
+        best_j = j;
+      }
+    if (!best) break;
+    groups[best_i] = *best;
+    groups.erase(groups.begin() + static_cast<long>(best_j));
+  }
+  std::vector<robot::PassSpec> out;
+  for (const auto& g : groups) out.push_back(g.pass);
+  return out;
+}
+
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
                      const std::function<std::string(const robot::PassSpec&)>& accept,

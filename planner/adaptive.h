@@ -143,6 +143,16 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
                                                  const Hole& hole,
                                                  const Grid& hole_grid);
 
+/// Stage 1's supplementary passes for `holes`: each hole's SupplementaryPass (if `accept`, a
+/// reach and collision check, takes it), then, while it saves time, two passes replaced by one
+/// lengthened over both stretches if it measures at least 90 % of what each hole's own pass did.
+std::vector<robot::PassSpec> SupplementaryPasses(
+    const RayCaster& model,
+    const PlanningContext& ctx,
+    const std::vector<Hole>& holes,
+    const Grid& hole_grid,
+    const std::function<std::string(const robot::PassSpec&)>& accept);
+
 /// The cells of `ctx.grid` whose centres fall in `hole`'s cells of `hole_grid`.
 std::vector<char> HoleMask(const PlanningContext& ctx, const Hole& hole, const Grid& hole_grid);
 

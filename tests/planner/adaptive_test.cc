@@ -169,6 +169,53 @@ TEST(AdaptivePlanTest, Stage1FollowsTheNextPassRuleAndFindsTheWallShadow) {
   EXPECT_GT(hit, 0.8 * in_hole);
 }
 
+TEST(AdaptivePlanTest, OneSupplementaryPassServesTwoHolesInLine) {
+  // Two stretches of the step block's wall shadow (the floor at x in [-23, -21]), 30 mm apart
+  // along the wall: one pass along y over both is quicker than two and the transit between.
+  const Probe probe = test::PaperProbe();
+  const RayCaster truth(StepBlock());
+  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50, 10);
+  const Grid g = Grid::Over(Scan().region_min, Scan().region_max, {1, 1});
+  auto hole = [&](double y0, double y1) {
+    Hole h;
+    h.min = {1e9, 1e9};
+    h.max = {-1e9, -1e9};
+    for (int k = 0; k < g.Size(); ++k) {
+      const Eigen::Vector2d c = g.Centre(k);
+      if (c.x() < -23 || c.x() > -21 || c.y() < y0 || c.y() > y1) continue;
+      h.cells.push_back(k);
+      h.min = h.min.cwiseMin(c);
+      h.max = h.max.cwiseMax(c);
+    }
+    return h;
+  };
+  const std::vector<Hole> holes = {hole(-35, -20), hole(10, 25)};
+  const auto merged = SupplementaryPasses(truth, ctx, holes, g, nullptr);
+  ASSERT_EQ(merged.size(), 1u);
+  const robot::PassSpec& p = merged[0];
+  EXPECT_NEAR(p.a.x(), p.b.x(), 1e-9);  // along y, over both stretches
+  EXPECT_LE(std::min(p.a.y(), p.b.y()), -35);
+  EXPECT_GE(std::max(p.a.y(), p.b.y()), 25);
+  // It measures at least 90 % of what each hole's own pass does there.
+  const Prediction pm = PredictPass(truth, ctx, p);
+  for (const Hole& h : holes) {
+    const auto mask = HoleMask(ctx, h, g);
+    const auto own = SupplementaryPass(truth, ctx, h, g);
+    ASSERT_TRUE(own);
+    const Prediction po = PredictPass(truth, ctx, *own);
+    int n_own = 0, n_merged = 0;
+    for (int k : po.cells) n_own += mask[k];
+    for (int k : pm.cells) n_merged += mask[k];
+    EXPECT_GT(n_own, 0);
+    EXPECT_GE(n_merged, 0.9 * n_own);
+  }
+  // If the robot refuses every long pass, each hole keeps its own.
+  const auto apart = SupplementaryPasses(truth, ctx, holes, g, [](const robot::PassSpec& q) {
+    return (q.b - q.a).norm() > 40 ? std::string("refused") : std::string();
+  });
+  EXPECT_EQ(apart.size(), 2u);
+}
+
 TEST(AdaptivePlanTest, Stage2CoversWhatRasterPassesCannot) {
   const Probe probe = test::PaperProbe();
   const RayCaster truth(StepBlock());
