@@ -160,7 +160,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the help or the usage error; a usage error is bad input (exit code 2).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     pipeline::ScanOptions opt;

@@ -10,6 +10,11 @@ trap 'rm -rf "$TMP"; kill $(jobs -p) 2>/dev/null' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
 # Bad input: exit code 2 and one line naming the problem.
+"$POVSCAN" scan "$SRC/examples/step_block.yaml" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "missing --out: exit $rc"
+grep -q -- "--out is required" "$TMP/err" || fail "missing --out: $(cat "$TMP/err")"
+"$POVSCAN" scan --help >/dev/null; rc=$?
+[ $rc -eq 0 ] || fail "--help: exit $rc"
 "$POVSCAN" scan "$TMP/none.yaml" -o "$TMP/o" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "missing config: exit $rc"
 grep -q "none.yaml: no such file" "$TMP/err" || fail "missing config message: $(cat "$TMP/err")"
