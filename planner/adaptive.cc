@@ -461,9 +461,342 @@ std::vector<robot::PassSpec> SupplementaryPasses(
   return out;
 }
 
+namespace {
+
+using Accept = std::function<std::string(const robot::PassSpec&)>;
+
+// Stage 2's set cover over the candidates and what each is predicted to measure. PlanStage2 runs
+// its steps in turn: a greedy cover, a reverse delete, an exhaustive search of small covers, and
+// the chosen passes cut to what each adds. Cut passes join the candidates as the search goes.
+class CoverSearch {
+ public:
+  CoverSearch(const PlanningContext& ctx,
+              std::vector<robot::PassSpec> cands,
+              std::vector<Prediction> pred,
+              const Accept& accept,
+              const std::optional<RigidTransform>& start,
+              CoverPlan* plan)
+      : ctx_(ctx),
+        cands_(std::move(cands)),
+        pred_(std::move(pred)),
+        accept_(accept),
+        start_(start),
+        plan_(*plan),
+        limits_(robot::LimitsOf(ctx.scan, std::nullopt)),
+        dead_(cands_.size(), 0),
+        refused_(cands_.size(), 0) {
+    std::vector<char> coverable(ctx_.grid.Size(), 0);
+    for (const auto& p : pred_)
+      for (int k : p.cells) coverable[k] = 1;
+    plan_.candidates = static_cast<int>(cands_.size());
+    plan_.target_cells = ctx_.grid.Size();
+    plan_.coverable_cells = 0;
+    for (char c : coverable) plan_.coverable_cells += c;
+  }
+
+  // Takes the candidate with the most newly covered cells per second, cut to the stretch where it
+  // adds them, until the target share of the coverable cells is covered.
+  void Greedy();
+  // Drops chosen passes, dearest first, while the rest still reach the target.
+  void ReverseDelete();
+  // Every single pass, pair and (among the 150 largest candidates) triple, and every whole pass
+  // paired with another cut to what it adds, that covers as many cells as the chosen ones in
+  // less time (the passes and the transits of their best order from the start).
+  void Exhaustive();
+  // Cuts each chosen pass in turn to the stretch where it adds cells to the others (the others
+  // as already cut): together they still measure every cell the whole ones did.
+  void CutToWhatEachAdds();
+  // The chosen passes in their least-transit order, and their time, into the plan.
+  void Finish() { std::tie(plan_.passes, plan_.predicted_time_s) = Fly(chosen_, accept_); }
+
+ private:
+  double Duration(const robot::PassSpec& p) const {
+    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, limits_.acceleration_mm_s2}
+        .Duration();
+  }
+  // The greedy's cost of a pass: its duration and a transit allowance.
+  double Cost(const robot::PassSpec& p) const {
+    return Duration(p) + ctx_.params.transit_overhead_s;
+  }
+  // Vets candidate i: false (and the refusal recorded) if `accept` refuses it.
+  bool Vet(size_t i) {
+    const std::string why = accept_ ? accept_(cands_[i]) : "";
+    if (why.empty()) return true;
+    refused_[i] = 1;
+    ++plan_.rejected;
+    if (plan_.rejections.size() < 10) plan_.rejections.push_back(why);
+    return false;
+  }
+  // The passes of a set in their least-transit order (each reversal vetted with `check`) and the
+  // time to fly them from the start.
+  std::pair<std::vector<robot::PassSpec>, double> Fly(const std::vector<size_t>& set,
+                                                      const Accept& check) const {
+    std::vector<robot::PassSpec> passes;
+    double t = 0;
+    for (size_t i : set) {
+      passes.push_back(cands_[i]);
+      t += Duration(cands_[i]);
+    }
+    passes = OrderPasses(passes, limits_, ctx_.scan.turn_round, check, start_);
+    return {passes, t + TransitTime(passes, limits_, start_)};
+  }
+  // Adds `cut`, candidate `from` cut short, as a candidate of its own (already decided on).
+  size_t AddCut(const robot::PassSpec& cut, size_t from) {
+    cands_.push_back(cut);
+    pred_.push_back(CutPrediction(ctx_, cut, pred_[from]));
+    dead_.push_back(1);
+    refused_.push_back(0);
+    return cands_.size() - 1;
+  }
+  // Candidate i cut to the along-axis stretch of its cells that `skip` does not hold; nullopt if
+  // it has none.
+  template <typename Skip>
+  std::optional<robot::PassSpec> CutTo(size_t i, Skip skip) const {
+    const int ax = AlongOf(cands_[i]);
+    double lo = 1e300, hi = -1e300;
+    for (int k : pred_[i].cells)
+      if (!skip(k)) {
+        lo = std::min(lo, ctx_.grid.Centre(k)[ax]);
+        hi = std::max(hi, ctx_.grid.Centre(k)[ax]);
+      }
+    if (lo > hi) return std::nullopt;
+    return CutPass(ctx_, cands_[i], lo, hi);
+  }
+  bool Shorter(const robot::PassSpec& cut, size_t i) const {
+    return (cut.b - cut.a).norm() < (cands_[i].b - cands_[i].a).norm() - 1e-6;
+  }
+  // Cells the chosen passes cover together.
+  int CoveredBy(const std::vector<size_t>& set) const {
+    std::vector<char> cov(ctx_.grid.Size(), 0);
+    int n = 0;
+    for (size_t i : set)
+      for (int k : pred_[i].cells) {
+        n += !cov[k];
+        cov[k] = 1;
+      }
+    return n;
+  }
+
+  const PlanningContext& ctx_;
+  std::vector<robot::PassSpec> cands_;
+  std::vector<Prediction> pred_;
+  const Accept& accept_;
+  const std::optional<RigidTransform>& start_;
+  CoverPlan& plan_;
+  const robot::MotionLimits limits_;
+  std::vector<char> dead_, refused_;
+  std::vector<size_t> chosen_;
+};
+
+void CoverSearch::Greedy() {
+  std::vector<char> covered(ctx_.grid.Size(), 0);
+  while (plan_.covered_cells < ctx_.params.target_fraction * plan_.coverable_cells) {
+    int best = -1;
+    double best_score = 0;
+    robot::PassSpec best_spec;
+    for (size_t i = 0; i < cands_.size(); ++i) {
+      if (dead_[i]) continue;
+      int gain = 0;
+      for (int k : pred_[i].cells) gain += !covered[k];
+      if (gain == 0) continue;
+      const robot::PassSpec t = *CutTo(i, [&](int k) { return covered[k] != 0; });
+      const double score = gain / Cost(t);
+      if (score > best_score) {
+        best_score = score;
+        best = static_cast<int>(i);
+        best_spec = t;
+      }
+    }
+    if (best < 0) break;
+    dead_[best] = 1;
+    if (Shorter(best_spec, best)) best = static_cast<int>(AddCut(best_spec, best));
+    if (!Vet(best)) continue;
+    chosen_.push_back(best);
+    for (int k : pred_[best].cells) {
+      plan_.covered_cells += !covered[k];
+      covered[k] = 1;
+    }
+  }
+}
+
+void CoverSearch::ReverseDelete() {
+  std::vector<size_t> order(chosen_.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    return Cost(cands_[chosen_[x]]) > Cost(cands_[chosen_[y]]);
+  });
+  std::vector<char> dropped(chosen_.size(), 0);
+  for (size_t o : order) {
+    std::vector<int> count(ctx_.grid.Size(), 0);
+    for (size_t i = 0; i < chosen_.size(); ++i)
+      if (!dropped[i] && i != o)
+        for (int k : pred_[chosen_[i]].cells) ++count[k];
+    int covered_without = 0;
+    for (int k = 0; k < ctx_.grid.Size(); ++k) covered_without += count[k] > 0;
+    if (covered_without >= ctx_.params.target_fraction * plan_.coverable_cells) {
+      dropped[o] = 1;
+      plan_.covered_cells = covered_without;
+      ++plan_.pruned;
+    }
+  }
+  std::vector<size_t> kept;
+  for (size_t i = 0; i < chosen_.size(); ++i)
+    if (!dropped[i]) kept.push_back(chosen_[i]);
+  chosen_.swap(kept);
+}
+
+void CoverSearch::Exhaustive() {
+  if (chosen_.size() < 2) return;
+  // Each candidate either way: its start and end poses, and the transit from the start.
+  const size_t nc = cands_.size();
+  std::vector<std::array<RigidTransform, 2>> head(nc), tail(nc);
+  std::vector<std::array<double, 2>> lead(nc);
+  for (size_t i = 0; i < nc; ++i)
+    for (int o = 0; o < 2; ++o) {
+      const robot::PassSpec p = o ? robot::Reversed(cands_[i], ctx_.scan.turn_round) : cands_[i];
+      head[i][o] = robot::PassPose(p, false);
+      tail[i][o] = robot::PassPose(p, true);
+      lead[i][o] = start_ ? robot::TransitDuration(*start_, head[i][o], limits_) : 0;
+    }
+  // The least time through a set of up to three passes: every order, each pass either way.
+  auto tour = [&](const std::vector<size_t>& set) {
+    std::vector<size_t> perm = set;
+    std::sort(perm.begin(), perm.end());
+    double best = 1e300;
+    const int n = static_cast<int>(perm.size());
+    do {
+      for (int dirs = 0; dirs < (1 << n); ++dirs) {
+        double t = lead[perm[0]][dirs & 1];
+        for (int k = 1; k < n; ++k)
+          t += robot::TransitDuration(
+              tail[perm[k - 1]][dirs >> (k - 1) & 1], head[perm[k]][dirs >> k & 1], limits_);
+        best = std::min(best, t);
+      }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    for (size_t i : set) best += Duration(cands_[i]);
+    return best;
+  };
+  const size_t words = (ctx_.grid.Size() + 63) / 64;
+  std::vector<std::vector<uint64_t>> bits(nc, std::vector<uint64_t>(words, 0));
+  for (size_t i = 0; i < nc; ++i)
+    for (int k : pred_[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
+  auto count = [&](std::initializer_list<size_t> set) {
+    int n = 0;
+    for (size_t w = 0; w < words; ++w) {
+      uint64_t u = 0;
+      for (size_t i : set) u |= bits[i][w];
+      n += __builtin_popcountll(u);
+    }
+    return n;
+  };
+  auto in = [&](size_t i, int k) { return bits[i][k / 64] >> (k % 64) & 1; };
+  // Each candidate's cells in order along its axis, for cutting it to what it adds to another.
+  std::vector<std::vector<int>> along_cells(nc);
+  for (size_t i = 0; i < nc; ++i) {
+    const int ax = AlongOf(cands_[i]);
+    along_cells[i] = pred_[i].cells;
+    std::stable_sort(along_cells[i].begin(), along_cells[i].end(), [&](int x, int y) {
+      return ctx_.grid.Centre(x)[ax] < ctx_.grid.Centre(y)[ax];
+    });
+  }
+  // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
+  const double need = plan_.covered_cells;
+  double best_cost = Fly(chosen_, nullptr).second;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    std::vector<size_t> ids;
+    for (size_t i = 0; i < nc; ++i)
+      if (!refused_[i] && !pred_[i].cells.empty()) ids.push_back(i);
+    std::sort(ids.begin(), ids.end(), [&](size_t x, size_t y) {
+      return pred_[x].cells.size() > pred_[y].cells.size();
+    });
+    std::vector<size_t> best_set;
+    double found = best_cost;
+    // The pass durations bound the time from below; the tour is costed only when they and the
+    // cells allow.
+    auto consider = [&](std::initializer_list<size_t> set, double lower) {
+      if (lower >= found || count(set) < need) return;
+      const double t = tour(set);
+      if (t < found) {
+        found = t;
+        best_set = set;
+      }
+    };
+    for (size_t a = 0; a < ids.size(); ++a) {
+      const double ca = Duration(cands_[ids[a]]);
+      consider({ids[a]}, ca);
+      for (size_t b = a + 1; b < ids.size(); ++b) {
+        const double cb = ca + Duration(cands_[ids[b]]);
+        consider({ids[a], ids[b]}, cb);
+        if (chosen_.size() < 3 || a >= 150 || b >= 150) continue;
+        for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c)
+          consider({ids[a], ids[b], ids[c]}, cb + Duration(cands_[ids[c]]));
+      }
+    }
+    // A whole pass a and a pass b cut to the stretch where it adds cells to a.
+    std::optional<robot::PassSpec> cut_b;
+    size_t cut_a = 0, cut_from = 0;
+    for (size_t a : ids) {
+      const double ca = Duration(cands_[a]);
+      if (ca >= found) continue;
+      for (size_t b : ids) {
+        if (b == a || count({a, b}) < need) continue;
+        const auto& cells = along_cells[b];
+        size_t lo = 0, hi = cells.size();
+        while (lo < hi && in(a, cells[lo])) ++lo;
+        while (hi > lo && in(a, cells[hi - 1])) --hi;
+        if (lo == hi) continue;  // b adds nothing: a alone was considered
+        const int ax = AlongOf(cands_[b]);
+        const robot::PassSpec cut = CutPass(
+            ctx_, cands_[b], ctx_.grid.Centre(cells[lo])[ax], ctx_.grid.Centre(cells[hi - 1])[ax]);
+        if (ca + Duration(cut) >= found) continue;
+        const auto order =
+            OrderPasses({cands_[a], cut}, limits_, ctx_.scan.turn_round, nullptr, start_);
+        const double t = ca + Duration(cut) + TransitTime(order, limits_, start_);
+        if (t < found) {
+          found = t;
+          best_set.clear();
+          cut_b = cut;
+          cut_a = a;
+          cut_from = b;
+        }
+      }
+    }
+    if (cut_b) best_set = {cut_a, AddCut(*cut_b, cut_from)};
+    if (best_set.empty()) return;
+    bool ok = true;
+    for (size_t i : best_set)
+      if (std::find(chosen_.begin(), chosen_.end(), i) == chosen_.end()) ok = Vet(i) && ok;
+    if (!ok) {
+      if (cut_b) refused_[cut_from] = 1;  // not found again in the next attempt
+      continue;
+    }
+    plan_.improved_from = static_cast<int>(chosen_.size());
+    chosen_ = best_set;
+    best_cost = found;
+    plan_.covered_cells = CoveredBy(chosen_);
+    return;
+  }
+}
+
+void CoverSearch::CutToWhatEachAdds() {
+  for (size_t x = 0; x < chosen_.size(); ++x) {
+    std::vector<char> others(ctx_.grid.Size(), 0);
+    for (size_t y = 0; y < chosen_.size(); ++y)
+      if (y != x)
+        for (int k : pred_[chosen_[y]].cells) others[k] = 1;
+    const size_t i = chosen_[x];
+    const auto cut = CutTo(i, [&](int k) { return others[k] != 0; });
+    if (!cut || !Shorter(*cut, i)) continue;
+    const size_t j = AddCut(*cut, i);
+    if (Vet(j)) chosen_[x] = j;
+  }
+}
+
+}  // namespace
+
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
-                     const std::function<std::string(const robot::PassSpec&)>& accept,
+                     const Accept& accept,
                      const std::optional<RigidTransform>& start) {
   std::vector<robot::PassSpec> cands;
   for (int along : CandidateAxes(ctx)) {
@@ -484,276 +817,12 @@ CoverPlan PlanStage2(const RayCaster& model,
   }
   std::vector<Prediction> pred = PredictAll(model, ctx, cands);
   CoverPlan plan;
-  plan.candidates = static_cast<int>(cands.size());
-  std::vector<char> coverable(ctx.grid.Size(), 0), covered(ctx.grid.Size(), 0);
-  for (const auto& p : pred)
-    for (int k : p.cells) coverable[k] = 1;
-  for (char c : coverable) plan.coverable_cells += c;
-  plan.target_cells = ctx.grid.Size();
-  std::vector<char> dead(cands.size(), 0), refused(cands.size(), 0);
-  const robot::MotionLimits limits = robot::LimitsOf(ctx.scan, std::nullopt);
-  auto duration = [&](const robot::PassSpec& p) {
-    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, limits.acceleration_mm_s2}.Duration();
-  };
-  // The greedy's cost of a pass: its duration and a transit allowance.
-  auto cost = [&](const robot::PassSpec& p) { return duration(p) + ctx.params.transit_overhead_s; };
-  // Vets candidate i: false (and the refusal recorded) if `accept` refuses it.
-  auto vet = [&](size_t i) {
-    const std::string why = accept ? accept(cands[i]) : "";
-    if (why.empty()) return true;
-    refused[i] = 1;
-    ++plan.rejected;
-    if (plan.rejections.size() < 10) plan.rejections.push_back(why);
-    return false;
-  };
-  // The passes of a set in their least-transit order (vetting each reversal with `check`), and
-  // the time to fly them from `start`.
-  auto fly = [&](const std::vector<size_t>& set,
-                 const std::function<std::string(const robot::PassSpec&)>& check) {
-    std::vector<robot::PassSpec> passes;
-    double t = 0;
-    for (size_t i : set) {
-      passes.push_back(cands[i]);
-      t += duration(cands[i]);
-    }
-    passes = OrderPasses(passes, limits, ctx.scan.turn_round, check, start);
-    return std::make_pair(passes, t + TransitTime(passes, limits, start));
-  };
-  std::vector<size_t> chosen;
-  // Adds `cut`, candidate `from` cut short, as a candidate of its own (already decided on); its id.
-  auto add_cut = [&](const robot::PassSpec& cut, size_t from) {
-    cands.push_back(cut);
-    pred.push_back(CutPrediction(ctx, cut, pred[from]));
-    dead.push_back(1);
-    refused.push_back(0);
-    return cands.size() - 1;
-  };
-  while (plan.covered_cells < ctx.params.target_fraction * plan.coverable_cells) {
-    int best = -1;
-    double best_score = 0;
-    robot::PassSpec best_spec;
-    for (size_t i = 0; i < cands.size(); ++i) {
-      if (dead[i]) continue;
-      const int ax = AlongOf(cands[i]);
-      int gain = 0;
-      double lo = 1e300, hi = -1e300;
-      for (int k : pred[i].cells)
-        if (!covered[k]) {
-          ++gain;
-          const double c = ctx.grid.Centre(k)[ax];
-          lo = std::min(lo, c);
-          hi = std::max(hi, c);
-        }
-      if (gain == 0) continue;
-      const robot::PassSpec t = CutPass(ctx, cands[i], lo, hi);
-      const double score = gain / cost(t);
-      if (score > best_score) {
-        best_score = score;
-        best = static_cast<int>(i);
-        best_spec = t;
-      }
-    }
-    if (best < 0) break;
-    dead[best] = 1;
-    if ((best_spec.b - best_spec.a).norm() < (cands[best].b - cands[best].a).norm() - 1e-6)
-      best = static_cast<int>(add_cut(best_spec, best));
-    if (!vet(best)) continue;
-    chosen.push_back(best);
-    for (int k : pred[best].cells) {
-      plan.covered_cells += !covered[k];
-      covered[k] = 1;
-    }
-  }
-  // Reverse delete: drop chosen passes, dearest first, while the rest still reach the target.
-  {
-    std::vector<size_t> order(chosen.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-      return cost(cands[chosen[x]]) > cost(cands[chosen[y]]);
-    });
-    std::vector<char> dropped(chosen.size(), 0);
-    for (size_t o : order) {
-      std::vector<int> count(ctx.grid.Size(), 0);
-      for (size_t i = 0; i < chosen.size(); ++i)
-        if (!dropped[i] && i != o)
-          for (int k : pred[chosen[i]].cells) ++count[k];
-      int covered_without = 0;
-      for (int k = 0; k < ctx.grid.Size(); ++k) covered_without += count[k] > 0;
-      if (covered_without >= ctx.params.target_fraction * plan.coverable_cells) {
-        dropped[o] = 1;
-        plan.covered_cells = covered_without;
-        ++plan.pruned;
-      }
-    }
-    std::vector<size_t> kept;
-    for (size_t i = 0; i < chosen.size(); ++i)
-      if (!dropped[i]) kept.push_back(chosen[i]);
-    chosen.swap(kept);
-  }
-  // Exhaustive search of the small covers the greedy may have missed: every single pass, pair
-  // and (among the 150 largest candidates) triple that covers as many cells in less time, the
-  // time being the passes' and the transits' between them in their best order from `start`.
-  if (chosen.size() >= 2) {
-    // Each candidate either way: its start and end poses, and the transit from `start`.
-    const size_t nc = cands.size();
-    std::vector<std::array<RigidTransform, 2>> head(nc), tail(nc);
-    std::vector<std::array<double, 2>> lead(nc);
-    for (size_t i = 0; i < nc; ++i)
-      for (int o = 0; o < 2; ++o) {
-        const robot::PassSpec p = o ? robot::Reversed(cands[i], ctx.scan.turn_round) : cands[i];
-        head[i][o] = robot::PassPose(p, false);
-        tail[i][o] = robot::PassPose(p, true);
-        lead[i][o] = start ? robot::TransitDuration(*start, head[i][o], limits) : 0;
-      }
-    auto link = [&](size_t i, int oi, size_t j, int oj) {
-      return robot::TransitDuration(tail[i][oi], head[j][oj], limits);
-    };
-    // The least time through a set of up to three passes: every order, each pass either way.
-    auto tour = [&](const std::vector<size_t>& set) {
-      std::vector<size_t> perm = set;
-      std::sort(perm.begin(), perm.end());
-      double best = 1e300;
-      const int n = static_cast<int>(perm.size());
-      do {
-        for (int dirs = 0; dirs < (1 << n); ++dirs) {
-          double t = lead[perm[0]][dirs & 1];
-          for (int k = 1; k < n; ++k)
-            t += link(perm[k - 1], dirs >> (k - 1) & 1, perm[k], dirs >> k & 1);
-          best = std::min(best, t);
-        }
-      } while (std::next_permutation(perm.begin(), perm.end()));
-      for (size_t i : set) best += duration(cands[i]);
-      return best;
-    };
-    const size_t words = (ctx.grid.Size() + 63) / 64;
-    std::vector<std::vector<uint64_t>> bits(cands.size(), std::vector<uint64_t>(words, 0));
-    for (size_t i = 0; i < cands.size(); ++i)
-      for (int k : pred[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
-    // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
-    const double need = plan.covered_cells;
-    double best_cost = fly(chosen, nullptr).second;
-    // Each candidate's cells in order along its axis, for cutting it to what it adds to another.
-    std::vector<std::vector<int>> along_cells(nc);
-    for (size_t i = 0; i < nc; ++i) {
-      const int ax = AlongOf(cands[i]);
-      along_cells[i] = pred[i].cells;
-      std::stable_sort(along_cells[i].begin(), along_cells[i].end(), [&](int x, int y) {
-        return ctx.grid.Centre(x)[ax] < ctx.grid.Centre(y)[ax];
-      });
-    }
-    for (int attempt = 0; attempt < 5; ++attempt) {
-      std::vector<size_t> ids;
-      for (size_t i = 0; i < nc; ++i)
-        if (!refused[i] && !pred[i].cells.empty()) ids.push_back(i);
-      std::sort(ids.begin(), ids.end(), [&](size_t x, size_t y) {
-        return pred[x].cells.size() > pred[y].cells.size();
-      });
-      std::vector<size_t> best_set;
-      double found = best_cost;
-      auto count = [&](std::initializer_list<size_t> set) {
-        int n = 0;
-        for (size_t w = 0; w < words; ++w) {
-          uint64_t u = 0;
-          for (size_t i : set) u |= bits[i][w];
-          n += __builtin_popcountll(u);
-        }
-        return n;
-      };
-      // The pass durations bound the time from below; the tour is costed only when they and the
-      // cells allow.
-      auto consider = [&](std::initializer_list<size_t> set, double lower) {
-        if (lower >= found || count(set) < need) return;
-        const double t = tour(set);
-        if (t < found) {
-          found = t;
-          best_set = set;
-        }
-      };
-      for (size_t a = 0; a < ids.size(); ++a) {
-        const double ca = duration(cands[ids[a]]);
-        consider({ids[a]}, ca);
-        for (size_t b = a + 1; b < ids.size(); ++b) {
-          const double cb = ca + duration(cands[ids[b]]);
-          consider({ids[a], ids[b]}, cb);
-          if (chosen.size() < 3 || a >= 150 || b >= 150) continue;
-          for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c)
-            consider({ids[a], ids[b], ids[c]}, cb + duration(cands[ids[c]]));
-        }
-      }
-      // Pairs of a whole pass a and a pass b cut to the stretch where it adds cells to a.
-      std::optional<robot::PassSpec> cut_b;
-      size_t cut_a = 0, cut_from = 0;
-      auto in = [&](size_t i, int k) { return bits[i][k / 64] >> (k % 64) & 1; };
-      for (size_t a : ids) {
-        const double ca = duration(cands[a]);
-        if (ca >= found) continue;
-        for (size_t b : ids) {
-          if (b == a || count({a, b}) < need) continue;
-          const auto& cells = along_cells[b];
-          size_t lo = 0, hi = cells.size();
-          while (lo < hi && in(a, cells[lo])) ++lo;
-          while (hi > lo && in(a, cells[hi - 1])) --hi;
-          if (lo == hi) continue;  // b adds nothing: a alone was considered
-          const int ax = AlongOf(cands[b]);
-          const robot::PassSpec cut = CutPass(
-              ctx, cands[b], ctx.grid.Centre(cells[lo])[ax], ctx.grid.Centre(cells[hi - 1])[ax]);
-          if (ca + duration(cut) >= found) continue;
-          const auto order =
-              OrderPasses({cands[a], cut}, limits, ctx.scan.turn_round, nullptr, start);
-          const double t = ca + duration(cut) + TransitTime(order, limits, start);
-          if (t < found) {
-            found = t;
-            best_set.clear();
-            cut_b = cut;
-            cut_a = a;
-            cut_from = b;
-          }
-        }
-      }
-      if (cut_b) best_set = {cut_a, add_cut(*cut_b, cut_from)};
-      if (best_set.empty()) break;
-      bool ok = true;
-      for (size_t i : best_set)
-        if (std::find(chosen.begin(), chosen.end(), i) == chosen.end()) ok = vet(i) && ok;
-      if (!ok) {
-        if (cut_b) refused[cut_from] = 1;  // not found again in the next attempt
-        continue;
-      }
-      plan.improved_from = static_cast<int>(chosen.size());
-      chosen = best_set;
-      best_cost = found;
-      std::vector<char> cov(ctx.grid.Size(), 0);
-      plan.covered_cells = 0;
-      for (size_t i : chosen)
-        for (int k : pred[i].cells) {
-          plan.covered_cells += !cov[k];
-          cov[k] = 1;
-        }
-      break;
-    }
-  }
-  // Each chosen pass cut in turn to the stretch where it adds cells to the others (the others as
-  // already cut): together they still measure every cell the whole ones did.
-  for (size_t x = 0; x < chosen.size(); ++x) {
-    std::vector<char> others(ctx.grid.Size(), 0);
-    for (size_t y = 0; y < chosen.size(); ++y)
-      if (y != x)
-        for (int k : pred[chosen[y]].cells) others[k] = 1;
-    const size_t i = chosen[x];
-    const int ax = AlongOf(cands[i]);
-    double lo = 1e300, hi = -1e300;
-    for (int k : pred[i].cells)
-      if (!others[k]) {
-        lo = std::min(lo, ctx.grid.Centre(k)[ax]);
-        hi = std::max(hi, ctx.grid.Centre(k)[ax]);
-      }
-    if (lo > hi) continue;
-    const robot::PassSpec cut = CutPass(ctx, cands[i], lo, hi);
-    if ((cut.b - cut.a).norm() >= (cands[i].b - cands[i].a).norm() - 1e-6) continue;
-    const size_t j = add_cut(cut, i);
-    if (vet(j)) chosen[x] = j;
-  }
-  std::tie(plan.passes, plan.predicted_time_s) = fly(chosen, accept);
+  CoverSearch search(ctx, std::move(cands), std::move(pred), accept, start, &plan);
+  search.Greedy();
+  search.ReverseDelete();
+  search.Exhaustive();
+  search.CutToWhatEachAdds();
+  search.Finish();
   return plan;
 }
 
