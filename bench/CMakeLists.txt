@@ -1,6 +1,7 @@
 # Benchmarks: speed lives here, never in tests. Build with the project; run by hand:
 #   build/bench/render_bench [CONFIG] [FRAMES]
 #   build/bench/extractor_bench
+#   build/bench/plan_bench [CONFIG] [REPEATS]
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE povscan::pipeline)
 target_compile_definitions(render_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -8,3 +9,7 @@ target_compile_definitions(render_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SO
 find_package(benchmark REQUIRED)
 add_executable(extractor_bench extractor_bench.cc)
 target_link_libraries(extractor_bench PRIVATE povscan::image_proc benchmark::benchmark)
+
+add_executable(plan_bench plan_bench.cc)
+target_link_libraries(plan_bench PRIVATE povscan::pipeline)
+target_compile_definitions(plan_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
