@@ -259,6 +259,11 @@ TEST(AdaptivePlanTest, Stage2CutsAPassToTheStripItAdds) {
   EXPECT_NEAR(strip->a.y(), strip->b.y(), 1e-9);  // along x, over the floor strip
   EXPECT_GE(std::min(strip->a.x(), strip->b.x()), -30 - 1e-9);
   EXPECT_LE(std::max(strip->a.x(), strip->b.x()), -15);
+  // The other pass spans the top (x in [-20, 60]) and is itself cut to it: it starts near the
+  // wall, not at the region's edge x = -30.
+  double length = 0;
+  for (const auto& p : plan.passes) length += (p.b - p.a).norm();
+  EXPECT_LT(length, 100) << "the top pass was not cut to the top";
   // The cut passes measure every cell the plan counts: the prediction of the passes as returned.
   std::vector<char> seen(ctx.grid.Size(), 0);
   for (const auto& pr : PredictAll(truth, ctx, plan.passes))
