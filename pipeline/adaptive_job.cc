@@ -99,6 +99,8 @@ AdaptiveRun RunStages(const SceneConfig& c,
   const planner::PlanningContext ctx =
       planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low);
   AdaptiveRun run;
+  // The reach, limit, singularity and collision checks of one pass on its own.
+  auto accept = [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); };
   run.notes = ScanNotes(c, z_top, z_low);
   if (progress)
     for (const auto& note : run.notes) std::cerr << "note: " << note << "\n";
@@ -127,7 +129,7 @@ AdaptiveRun RunStages(const SceneConfig& c,
   for (int i = 0;; ++i) {
     auto p = planner::Stage1Pass(ctx1, i, last, prev);
     if (!p) break;
-    const std::string why = Vet(c, PlanOf(c, {*p}));
+    const std::string why = accept(*p);
     POVSCAN_THROW_UNLESS(why.empty(), Str("stage-1 pass ", i), "refused: ", why);
     PassData d = scan_pass(Str("stage1/", PassName("pass", i)), *p, w1);
     last.reset();
@@ -151,7 +153,6 @@ AdaptiveRun RunStages(const SceneConfig& c,
   if (holes.size() > 12) holes.resize(12);  // the largest; stage 2 covers what remains
   {
     const RayCaster model(Workpiece{0.6, {map.ToMesh(floor_z)}});
-    auto accept = [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); };
     std::vector<robot::PassSpec> supp =
         planner::SupplementaryPasses(model, ctx1, holes, g1, accept);
     // Flown in the order (and directions) with the least transit time.
@@ -174,11 +175,7 @@ AdaptiveRun RunStages(const SceneConfig& c,
   // Stage 2: the set cover on the approximate model, every pass vetted before it renders.
   const RayCaster model(Workpiece{0.6, {run.stage1_map.ToMesh(floor_z)}});
   const auto& last_pass = run.records.back().spec;
-  run.stage2 = planner::PlanStage2(
-      model,
-      ctx,
-      [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); },
-      robot::PassPose(last_pass, true));
+  run.stage2 = planner::PlanStage2(model, ctx, accept, robot::PassPose(last_pass, true));
   std::vector<robot::PassSpec> s2 = run.stage2.passes;
   std::vector<SensorWindow> w2;
   for (auto& p : s2) w2.push_back(FitWindow(c, planner::PredictPass(model, ctx, p), &p));
@@ -544,12 +541,12 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
   // Rasters along the scene's pass direction and across it: the adaptive planner may choose
   // either, so the cheapest raster is taken over both.
   const std::string other = c.scan.pass_direction == "y" ? "x" : "y";
-  for (const std::string& dir : {c.scan.pass_direction, other})
+  for (const std::string& axis : {c.scan.pass_direction, other})
     for (double overlap : {0.2, 0.4, 0.6})
-      scan_pattern(Str("raster_", dir, "_o", static_cast<int>(std::round(overlap * 100))),
+      scan_pattern(Str("raster_", axis, "_o", static_cast<int>(std::round(overlap * 100))),
                    "raster",
                    overlap,
-                   dir);
+                   axis);
   scan_pattern("spiral", "spiral", c.scan.pass_overlap, c.scan.pass_direction);
   {
     const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", o);

@@ -135,9 +135,10 @@ std::vector<std::string> ScanNotes(const SceneConfig& c, double z_top, double z_
   // A surface sample in the middle of a cell of profiles dx apart and line samples dy apart is
   // sqrt((dx/2)^2 + (dy/2)^2) from the nearest point.
   double speed = c.scan.speed_mm_s, rate = c.scan.frame_rate_hz;
-  if (c.scan.pattern == "adaptive") {
-    if (c.adaptive.stage2_speed_mm_s > 0) speed = c.adaptive.stage2_speed_mm_s;
-    if (c.adaptive.stage2_frame_rate_hz > 0) rate = c.adaptive.stage2_frame_rate_hz;
+  if (c.scan.pattern == "adaptive") {  // stage 2's full-resolution passes
+    const auto params = planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low).params;
+    speed = params.stage2_speed_mm_s;
+    rate = params.stage2_frame_rate_hz;
   }
   const double dx = speed / rate;
   const double depth = std::min(z_probe - z_low, c.probe.far_mm);

@@ -280,6 +280,11 @@ int AlongOf(const robot::PassSpec& p) {
   return std::abs(p.b.x() - p.a.x()) >= std::abs(p.b.y() - p.a.y()) ? 0 : 1;
 }
 
+// How long pass `p` takes: a rest-to-rest trapezoid over its length.
+double PassDuration(const robot::PassSpec& p, const robot::MotionLimits& limits) {
+  return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, limits.acceleration_mm_s2}.Duration();
+}
+
 // `p` cut to the cell centres [lo, hi] along its axis, with two cells to spare, inside the region.
 robot::PassSpec CutPass(const PlanningContext& ctx,
                         const robot::PassSpec& p,
@@ -405,19 +410,20 @@ std::vector<robot::PassSpec> SupplementaryPasses(
     if (own[h] > 0) groups.push_back({*p, {h}});
   }
   const robot::MotionLimits limits = robot::LimitsOf(ctx.scan, std::nullopt);
-  auto duration = [&](const robot::PassSpec& p) {
-    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, limits.acceleration_mm_s2}.Duration();
-  };
+  auto duration = [&](const robot::PassSpec& p) { return PassDuration(p, limits); };
   const double margin = 2 * ctx.grid.cell.maxCoeff() + 5;
-  // Merge the pair of groups whose one lengthened pass saves the most time, while one does.
+  // Merge the pair of groups whose one lengthened pass saves the most time, while one does: the
+  // merges are tried in order of saving, and only those are predicted and vetted.
   for (;;) {
-    double best_saving = 1e-3;
-    std::optional<Group> best;
-    size_t best_i = 0, best_j = 0;
+    struct Merge {
+      double saving;
+      size_t i, j;
+      robot::PassSpec pass;  // group i's pass over both groups' stretches along its axis
+    };
+    std::vector<Merge> merges;
     for (size_t i = 0; i < groups.size(); ++i)
       for (size_t j = 0; j < groups.size(); ++j) {
         if (i == j) continue;
-        // Group i's pass over both groups' stretches along its axis.
         const int ax = AlongOf(groups[i].pass);
         double lo = std::min(groups[i].pass.a[ax], groups[i].pass.b[ax]);
         double hi = std::max(groups[i].pass.a[ax], groups[i].pass.b[ax]);
@@ -440,21 +446,27 @@ std::vector<robot::PassSpec> SupplementaryPasses(
                              std::min(robot::TransitDuration(ei, sj, limits),
                                       robot::TransitDuration(ej, si, limits));
         const double saving = apart - duration(p);
-        if (saving <= best_saving) continue;
-        Group g{p, groups[i].holes};
-        g.holes.insert(g.holes.end(), groups[j].holes.begin(), groups[j].holes.end());
-        const Prediction pr = PredictPass(model, ctx, p);
-        bool serves = true;
-        for (size_t h : g.holes) serves = serves && CountIn(pr.cells, masks[h]) >= 0.9 * own[h];
-        if (!serves || (accept && !accept(p).empty())) continue;
-        best_saving = saving;
-        best = g;
-        best_i = i;
-        best_j = j;
+        if (saving > 1e-3) merges.push_back({saving, i, j, p});
       }
-    if (!best) break;
-    groups[best_i] = *best;
-    groups.erase(groups.begin() + static_cast<long>(best_j));
+    std::stable_sort(merges.begin(), merges.end(), [](const Merge& x, const Merge& y) {
+      return x.saving > y.saving;
+    });
+    const Merge* done = nullptr;
+    for (const Merge& m : merges) {
+      const Prediction pr = PredictPass(model, ctx, m.pass);
+      bool serves = true;
+      for (const auto* g : {&groups[m.i], &groups[m.j]})
+        for (size_t h : g->holes) serves = serves && CountIn(pr.cells, masks[h]) >= 0.9 * own[h];
+      if (serves && (!accept || accept(m.pass).empty())) {
+        done = &m;
+        break;
+      }
+    }
+    if (!done) break;
+    Group g{done->pass, groups[done->i].holes};
+    g.holes.insert(g.holes.end(), groups[done->j].holes.begin(), groups[done->j].holes.end());
+    groups[done->i] = g;
+    groups.erase(groups.begin() + static_cast<long>(done->j));
   }
   std::vector<robot::PassSpec> out;
   for (const auto& g : groups) out.push_back(g.pass);
@@ -510,10 +522,7 @@ class CoverSearch {
   void Finish() { std::tie(plan_.passes, plan_.predicted_time_s) = Fly(chosen_, accept_); }
 
  private:
-  double Duration(const robot::PassSpec& p) const {
-    return robot::Trapezoid{(p.b - p.a).norm(), p.speed_mm_s, limits_.acceleration_mm_s2}
-        .Duration();
-  }
+  double Duration(const robot::PassSpec& p) const { return PassDuration(p, limits_); }
   // The greedy's cost of a pass: its duration and a transit allowance.
   double Cost(const robot::PassSpec& p) const {
     return Duration(p) + ctx_.params.transit_overhead_s;
