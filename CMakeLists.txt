@@ -32,6 +32,7 @@ endforeach()
 add_library(povscan::opencv ALIAS povscan_opencv)
 find_package(embree 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Where the POV-Ray templates live when running from the build tree.

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     planner::CoverPlan plan;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = Clock::now();
-      pipeline::PlanOnly(cfg, "adaptive", dir);
+      pipeline::PlanOnly(cfg, robot::ScanPattern::kAdaptive, dir);
       whole = std::min(whole, seconds(t0));
       t0 = Clock::now();
       plan = planner::PlanStage2(truth, ctx, nullptr);

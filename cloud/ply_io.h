@@ -3,6 +3,7 @@
 // Vertex properties: float x, y, z (mm, world frame); uint frame; uchar camera; ushort column;
 // float row; float intensity.
 
+#include <cstdio>
 #include <filesystem>
 
 #include "cloud/point_cloud.h"
@@ -11,6 +12,30 @@ namespace povscan::cloud {
 
 /// Writes `cloud` as binary little-endian PLY. Throws Error if the file cannot be written.
 void WritePly(const PointCloud& cloud, const std::filesystem::path& file);
+
+/// Writes a PLY as its points arrive, holding none of them: the vertices go to a temporary body
+/// file, and Close() writes the header (whose count is known only then) and the body under the
+/// final name. The file is byte-identical to WritePly of the same points in the same order.
+class PlyWriter {
+ public:
+  /// Starts `file` (nothing appears under that name before Close()).
+  explicit PlyWriter(std::filesystem::path file);
+  /// Removes the temporary body if Close() was never reached.
+  ~PlyWriter();
+  PlyWriter(const PlyWriter&) = delete;
+  PlyWriter& operator=(const PlyWriter&) = delete;
+  /// Appends points. Throws Error naming the file if the disk refuses them.
+  void Append(const PointCloud& points);
+  /// Points appended so far.
+  size_t size() const { return count_; }
+  /// Writes the finished file. Throws Error naming the file if it cannot.
+  void Close();
+
+ private:
+  std::filesystem::path file_, body_;
+  std::FILE* out_{nullptr};
+  size_t count_{0};
+};
 
 /// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties).
 PointCloud ReadPly(const std::filesystem::path& file);

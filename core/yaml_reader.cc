@@ -1,5 +1,6 @@
 #include "core/yaml_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -206,15 +207,17 @@ void YamlMap::GetChoice(const std::string& key,
                         const std::vector<std::string>& choices) {
   if (auto c = Maybe(key)) {
     const std::string v = c->AsString();
-    bool ok = false;
     std::string list;
-    for (const auto& ch : choices) {
-      ok = ok || ch == v;
-      list += (list.empty() ? "" : " | ") + ch;
-    }
-    POVSCAN_THROW_UNLESS(ok, c->Source(), "value '", v, "' is not one of: ", list);
+    for (const auto& ch : choices) list += (list.empty() ? "" : " | ") + ch;
+    if (std::find(choices.begin(), choices.end(), v) == choices.end()) ThrowNotOneOf(*c, v, list);
     *out = v;
   }
+}
+
+void YamlMap::ThrowNotOneOf(const YamlNode& node,
+                            const std::string& value,
+                            const std::string& list) {
+  throw Error(node.Source(), Str("value '", value, "' is not one of: ", list));
 }
 
 void YamlMap::Get(const std::string& key, Eigen::Vector2d* out) {

@@ -16,9 +16,42 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace povscan {
+
+/// The names of an enum's values in scene files and on the command line, in documentation order:
+/// `const EnumNames<Axis> kAxisNames = {{"x", Axis::kX}, {"y", Axis::kY}};`.
+template <typename E>
+using EnumNames = std::vector<std::pair<const char*, E>>;
+
+/// "a | b | c": the names of `names`, for messages and --help texts.
+template <typename E>
+std::string ListNames(const EnumNames<E>& names) {
+  std::string list;
+  for (const auto& [name, value] : names) list += (list.empty() ? "" : " | ") + std::string(name);
+  return list;
+}
+
+/// The name of `value` in `names` ("?" if it has none).
+template <typename E>
+const char* NameOf(const EnumNames<E>& names, E value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
+  return "?";
+}
+
+/// Parses `text` as one of `names`; false (and *out untouched) if it is none of them.
+template <typename E>
+bool ParseName(const EnumNames<E>& names, const std::string& text, E* out) {
+  for (const auto& [name, v] : names)
+    if (text == name) {
+      *out = v;
+      return true;
+    }
+  return false;
+}
 
 /// A YAML node together with the file it came from and its key path from the root.
 class YamlNode {
@@ -104,6 +137,14 @@ class YamlMap {
   void Get(const std::string& key, std::string* out);
   /// Reads an optional string that must be one of `choices`.
   void GetChoice(const std::string& key, std::string* out, const std::vector<std::string>& choices);
+  /// Reads an optional enum by its name in `names`; other text is an error listing the names.
+  template <typename E>
+  void GetEnum(const std::string& key, E* out, const EnumNames<E>& names) {
+    if (auto c = Maybe(key)) {
+      const std::string v = c->AsString();
+      if (!ParseName(names, v, out)) ThrowNotOneOf(*c, v, ListNames(names));
+    }
+  }
   void Get(const std::string& key, Eigen::Vector2d* out);
   void Get(const std::string& key, Eigen::Vector3d* out);
   /// Like Get, but the key must be present.
@@ -117,6 +158,9 @@ class YamlMap {
   const YamlNode& node() const { return node_; }
 
  private:
+  [[noreturn]] static void ThrowNotOneOf(const YamlNode& node,
+                                         const std::string& value,
+                                         const std::string& list);
   YamlNode node_;
   std::set<std::string> known_;
 };

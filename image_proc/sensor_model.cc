@@ -10,6 +10,13 @@
 
 namespace povscan::image_proc {
 
+bool IsIdeal(const SensorParams& p) {
+  const SensorParams ideal;
+  return p.psf_sigma_px == ideal.psf_sigma_px && p.ambient == ideal.ambient &&
+         p.full_well_e == ideal.full_well_e && p.dark_offset_dn == ideal.dark_offset_dn &&
+         p.speckle_contrast == ideal.speckle_contrast && p.bit_depth == ideal.bit_depth;
+}
+
 SensorParams SensorPreset(const std::string& name, const std::string& source) {
   SensorParams p;
   if (name == "none") return p;

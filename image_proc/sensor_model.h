@@ -33,6 +33,9 @@ struct SensorParams {
   uint64_t seed{1};            ///< Base seed of every draw.
 };
 
+/// True when `params` change nothing: no blur, no ambient, no noise, no offset, 16 bits.
+bool IsIdeal(const SensorParams& params);
+
 /// Named presets: none (ideal), low, industrial_cmos (a typical 10-bit industrial CMOS), high.
 SensorParams SensorPreset(const std::string& name, const std::string& source = "sensor.preset");
 

@@ -18,33 +18,24 @@ const std::vector<ExtractorMethod>& AllMethods() {
   return all;
 }
 
-std::string MethodName(ExtractorMethod m) {
-  switch (m) {
-    case ExtractorMethod::kPeak:
-      return "peak";
-    case ExtractorMethod::kCentreOfGravity:
-      return "cog";
-    case ExtractorMethod::kParabola:
-      return "parabola";
-    case ExtractorMethod::kGaussian3:
-      return "gaussian";
-    case ExtractorMethod::kBlaisRioux:
-      return "blais_rioux";
-    case ExtractorMethod::kSteger:
-      return "steger";
-    case ExtractorMethod::kOGorman:
-      return "ogorman";
-  }
-  return "?";
+const EnumNames<ExtractorMethod>& MethodNames() {
+  static const EnumNames<ExtractorMethod> names = {{"peak", ExtractorMethod::kPeak},
+                                                   {"cog", ExtractorMethod::kCentreOfGravity},
+                                                   {"parabola", ExtractorMethod::kParabola},
+                                                   {"gaussian", ExtractorMethod::kGaussian3},
+                                                   {"blais_rioux", ExtractorMethod::kBlaisRioux},
+                                                   {"steger", ExtractorMethod::kSteger},
+                                                   {"ogorman", ExtractorMethod::kOGorman}};
+  return names;
 }
 
+std::string MethodName(ExtractorMethod m) { return NameOf(MethodNames(), m); }
+
 ExtractorMethod ParseMethod(const std::string& name, const std::string& source) {
-  std::string list;
-  for (auto m : AllMethods()) {
-    if (MethodName(m) == name) return m;
-    list += (list.empty() ? "" : " | ") + MethodName(m);
-  }
-  throw Error(source, Str("unknown extractor '", name, "'; expected ", list));
+  ExtractorMethod m{};
+  if (!ParseName(MethodNames(), name, &m))
+    throw Error(source, Str("unknown extractor '", name, "'; expected ", ListNames(MethodNames())));
+  return m;
 }
 
 ExtractorParams LoadExtractorParams(const YamlNode& node) {

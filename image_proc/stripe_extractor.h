@@ -66,7 +66,9 @@ struct ExtractorParams {
   double steger_sigma_px{1.2};  ///< Steger: sigma of the Gaussian derivative kernels, px.
 };
 
-/// The method's YAML/CLI name: peak, cog, parabola, gaussian, blais_rioux, steger, ogorman.
+/// The methods' YAML/CLI names: peak, cog, parabola, gaussian, blais_rioux, steger, ogorman.
+const EnumNames<ExtractorMethod>& MethodNames();
+/// The method's YAML/CLI name.
 std::string MethodName(ExtractorMethod method);
 /// Parses a method name; throws Error(source, ...) listing the valid names.
 ExtractorMethod ParseMethod(const std::string& name, const std::string& source);

@@ -11,6 +11,8 @@
 
 #include "cloud/ply_io.h"
 #include "core/error.h"
+#include "pipeline/files.h"
+#include "pipeline/scan_report.h"
 #include "planner/coverage.h"
 #include "planner/height_map.h"
 
@@ -20,12 +22,6 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 namespace {
-
-void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p);
-  POVSCAN_THROW_UNLESS(out.good(), p.string(), "cannot write file");
-  out << text;
-}
 
 std::string PassName(const char* stage, int i) {
   char buf[32];
@@ -40,9 +36,7 @@ robot::ScanPlan PlanOf(const SceneConfig& c, const std::vector<robot::PassSpec>&
 // The reach, joint-limit, singularity and collision checks of a plan: "" or why it is refused.
 std::string Vet(const SceneConfig& c, const robot::ScanPlan& plan) {
   try {
-    std::optional<robot::ArmPlan> arm;
-    if (c.robot) arm = robot::PlanArm(*c.robot, c.probe.X_FP, plan);
-    CheckScanClearance(c, plan, arm ? &*arm : nullptr);
+    VetPlan(c, plan);
     return "";
   } catch (const Error& e) {
     return e.what();
@@ -197,31 +191,30 @@ AdaptiveRun RunStages(const SceneConfig& c,
 }
 
 Json PassJson(const PassRecord& r) {
-  Json j = Json::Object();
-  j.Set("name", r.name);
-  j.Set("stage", r.spec.stage);
-  j.Set("start", Json::Array().Push(r.spec.a.x()).Push(r.spec.a.y()));
-  j.Set("end", Json::Array().Push(r.spec.b.x()).Push(r.spec.b.y()));
-  j.Set("z_mm", r.spec.z_mm);
-  j.Set("tilt_deg", r.spec.tilt_deg);
-  j.Set("facing_back", r.spec.facing_back);
-  j.Set("table_deg", r.spec.table_deg);
-  j.Set("speed_mm_s", r.spec.speed_mm_s);
-  j.Set("frame_rate_hz", r.spec.frame_rate_hz);
-  j.Set("frames", r.frames);
-  j.Set("points", r.points);
-  return j;
+  return {{"name", r.name},
+          {"stage", r.spec.stage},
+          {"start", {r.spec.a.x(), r.spec.a.y()}},
+          {"end", {r.spec.b.x(), r.spec.b.y()}},
+          {"z_mm", r.spec.z_mm},
+          {"tilt_deg", r.spec.tilt_deg},
+          {"facing_back", r.spec.facing_back},
+          {"table_deg", r.spec.table_deg},
+          {"speed_mm_s", r.spec.speed_mm_s},
+          {"frame_rate_hz", r.spec.frame_rate_hz},
+          {"frames", r.frames},
+          {"points", r.points}};
 }
 
-void WritePlanYaml(const std::string& strategy,
+void WritePlanYaml(robot::ScanPattern strategy,
                    const std::vector<PassRecord>& passes,
                    const robot::ScanPlan& plan,
                    const fs::path& file) {
   std::ostringstream os;
   os << std::setprecision(10) << "# povscan plan: the passes in scan order (laser origin start and"
-     << " end, world mm; tilt about the pass direction)\nstrategy: " << strategy
-     << "\npath_length_mm: " << plan.path_length_mm << "\nscan_time_s: " << plan.scan_time_s
-     << "\nframes: " << plan.frames.size() << "\npasses:\n";
+     << " end, world mm; tilt about the pass direction)\nstrategy: "
+     << NameOf(robot::ScanPatternNames(), strategy) << "\npath_length_mm: " << plan.path_length_mm
+     << "\nscan_time_s: " << plan.scan_time_s << "\nframes: " << plan.frames.size()
+     << "\npasses:\n";
   for (const auto& r : passes)
     os << "  - { name: " << r.name << ", stage: " << r.spec.stage << ", start: [" << r.spec.a.x()
        << ", " << r.spec.a.y() << "], end: [" << r.spec.b.x() << ", " << r.spec.b.y()
@@ -256,53 +249,164 @@ void WriteHeightMapPng(const planner::HeightMap& m, const fs::path& png) {
   POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write image");
 }
 
+// Scans each pass for real: its own folder, streamed through RunPlannedScan, its cloud kept in
+// memory for the planner.
+PassScanner RealPasses(const SceneConfig& c,
+                       const fs::path& dir,
+                       const ScanOptions& opt,
+                       AdaptiveSummary* s) {
+  return
+      [&c, dir, opt, s](const std::string& name, const robot::PassSpec& p, const SensorWindow& w) {
+        ScanOptions po = opt;
+        po.progress = false;
+        po.coverage = false;
+        po.max_frames.reset();
+        po.sync_tcp = false;
+        CloudCollector collector;
+        po.observers.push_back(&collector);
+        const ScanSummary r = RunPlannedScan(c, PlanOf(c, {p}), w, dir / name, po, name);
+        s->render_seconds += r.render.stats.wall_s;
+        s->reconstruct_seconds += r.reconstruct.reconstruct_seconds;
+        PassData d;
+        d.cloud = collector.cloud();
+        d.frames = r.render.frames;
+        d.poses_T = collector.poses();
+        if (opt.progress)
+          std::cerr << "adaptive: " << name << ": rendered " << r.render.stats.rendered
+                    << ", reused " << r.render.stats.reused << "\n";
+        return d;
+      };
+}
+
+// Every pass's points in one cloud, frames renumbered across passes; their laser origins.
+struct MergedPasses {
+  cloud::PointCloud cloud;
+  std::vector<RigidTransform> poses;
+  std::vector<Vector3d> origins;
+};
+
+MergedPasses Merge(const std::vector<PassData>& passes) {
+  MergedPasses m;
+  for (const auto& d : passes) {
+    const uint32_t base = static_cast<uint32_t>(m.poses.size());
+    for (auto q : d.cloud) {
+      q.frame += base;
+      m.cloud.push_back(q);
+    }
+    for (const auto& X : d.poses_T) {
+      m.poses.push_back(X);
+      m.origins.push_back(X.translation());
+    }
+  }
+  return m;
+}
+
+// The given-against-used record of an adaptive scan: the frame cap and the latching chain apply
+// to planned paths, not to passes planned from the scan's own data.
+std::vector<SettingUse> AdaptiveSettings(const ScanOptions& opt) {
+  std::vector<SettingUse> u;
+  if (opt.max_frames)
+    u.push_back({"max_frames",
+                 Str(*opt.max_frames),
+                 "0",
+                 "an adaptive scan's passes are planned from its own stage-1 data; every frame of "
+                 "them is scanned"});
+  if (opt.sync_tcp)
+    u.push_back({"poses",
+                 "latched",
+                 "planned",
+                 "the latching chain runs along planned paths (raster, spiral); adaptive passes "
+                 "use the planned poses"});
+  return u;
+}
+
+Json StagesJson(const std::vector<PassRecord>& records) {
+  Json stages = Json::array();
+  auto stage = [&](const char* name, const std::string& prefix) {
+    int n = 0, frames = 0;
+    size_t points = 0;
+    for (const auto& r : records)
+      if (r.name.rfind(prefix, 0) == 0) {
+        ++n;
+        frames += r.frames;
+        points += r.points;
+      }
+    stages.push_back({{"stage", name}, {"passes", n}, {"frames", frames}, {"points", points}});
+  };
+  stage("1", "stage1/pass");
+  stage("1-supplementary", "stage1/supp");
+  stage("2", "stage2/");
+  return stages;
+}
+
+Json CoverJson(const planner::CoverPlan& p) {
+  return {{"candidates", p.candidates},
+          {"coverable_cells", p.coverable_cells},
+          {"covered_cells", p.covered_cells},
+          {"predicted_fraction", p.PredictedFraction()},
+          {"rejected", p.rejected},
+          {"pruned", p.pruned},
+          {"improved_from", p.improved_from},
+          {"rejections", p.rejections}};
+}
+
+Json AdaptiveReport(const SceneConfig& c,
+                    const AdaptiveSummary& s,
+                    const AdaptiveRun& run,
+                    const std::vector<SettingUse>& settings,
+                    bool ground_truth) {
+  Json report;
+  report["config"] = c.file.string();
+  report["strategy"] = "adaptive";
+  report["settings"] = SettingsJson(settings);
+  report["frames"] = s.frames;
+  report["points"] = s.points;
+  report["points_merged"] = s.points_merged;
+  report["redundant_removed"] = s.redundant_removed;
+  report["redundancy_cell_mm"] = c.adaptive.redundancy_cell_mm;
+  report["path_length_mm"] = s.path_length_mm;
+  report["scan_time_s"] = s.scan_time_s;
+  report["stage1_end_s"] = run.stage1_end_s;
+  report["render_seconds"] = s.render_seconds;
+  report["reconstruct_seconds"] = s.reconstruct_seconds;
+  if (ground_truth) {
+    report["coverage"] = CoverageJson(s.coverage, c.coverage);
+    report["ground_truth"] = GroundTruthJson(s.errors);
+  }
+  report["stages"] = StagesJson(run.records);
+  report["occlusions_found"] = s.holes_found;
+  report["stage2_cover"] = CoverJson(run.stage2);
+  Json passes = Json::array();
+  for (const auto& r : run.records) passes.push_back(PassJson(r));
+  report["passes"] = passes;
+  std::vector<std::string> notes = run.notes;
+  for (const auto& u : settings)
+    notes.push_back(Str(u.key, " ", u.given, " is not used: ", u.note));
+  report["notes"] = notes;
+  return report;
+}
+
 }  // namespace
 
 AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
   fs::create_directories(dir);
   const RayCaster truth(c.workpiece);
   AdaptiveSummary s;
-  ScanOptions po = opt;
-  po.progress = false;
-  po.coverage = false;
-  po.max_frames.reset();
-  po.sync_tcp = false;
-  PassScanner real = [&](const std::string& name, const robot::PassSpec& p, const SensorWindow& w) {
-    const fs::path pd = dir / name;
-    const RenderSummary r = RenderPlan(c, PlanOf(c, {p}), w, pd, po);
-    const ReconstructSummary rs = ReconstructScan(pd, po);
-    s.render_seconds += r.stats.wall_s;
-    s.reconstruct_seconds += rs.reconstruct_seconds;
-    PassData d;
-    d.cloud = cloud::ReadPly(pd / "cloud.ply");
-    d.frames = r.frames;
-    for (const auto& f : r.plan.frames) d.poses_T.push_back(f.X_TP);
-    return d;
-  };
-  AdaptiveRun run = RunStages(c, truth, real, opt.progress);
-  // Merge: frames renumbered across passes.
-  cloud::PointCloud all;
-  std::vector<RigidTransform> poses;
-  std::vector<Vector3d> origins;
-  for (const auto& d : run.data) {
-    const uint32_t base = static_cast<uint32_t>(poses.size());
-    for (auto q : d.cloud) {
-      q.frame += base;
-      all.push_back(q);
-    }
-    for (const auto& X : d.poses_T) {
-      poses.push_back(X);
-      origins.push_back(X.translation());
-    }
-  }
-  s.points_merged = all.size();
-  s.redundant_removed = planner::RemoveRedundant(c.adaptive.redundancy_cell_mm, origins, &all);
-  s.points = all.size();
-  s.frames = static_cast<int>(poses.size());
-  cloud::WritePly(all, dir / "cloud.ply");
+  const std::vector<SettingUse> settings = AdaptiveSettings(opt);
+  if (opt.progress)
+    for (const auto& u : settings)
+      std::cerr << "note: " << u.key << " " << u.given << " is not used: " << u.note << "\n";
+  AdaptiveRun run = RunStages(c, truth, RealPasses(c, dir, opt, &s), opt.progress);
+  MergedPasses m = Merge(run.data);
+  s.points_merged = m.cloud.size();
+  s.redundant_removed =
+      planner::RemoveRedundant(c.adaptive.redundancy_cell_mm, m.origins, &m.cloud);
+  s.points = m.cloud.size();
+  s.frames = static_cast<int>(m.poses.size());
+  cloud::WritePly(m.cloud, dir / "cloud.ply");
   if (opt.ground_truth) {
-    s.errors = cloud::SummarizeErrors(cloud::PointErrors(all, c.probe, poses, truth));
-    s.coverage = MeasureScanCoverage(c, truth, all, dir / "coverage.png");
+    s.errors = cloud::SummarizeErrors(cloud::PointErrors(m.cloud, c.probe, m.poses, truth));
+    s.coverage = MeasureScanCoverage(c, truth, m.cloud, dir / "coverage.png");
   }
   s.passes = run.records;
   s.stage1_passes = run.stage1;
@@ -312,65 +416,9 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   s.stage2 = run.stage2;
   s.path_length_mm = run.combined.path_length_mm;
   s.scan_time_s = run.combined.scan_time_s;
-  WritePlanYaml("adaptive", run.records, run.combined, dir / "plan.yaml");
+  WritePlanYaml(robot::ScanPattern::kAdaptive, run.records, run.combined, dir / "plan.yaml");
   WriteHeightMapPng(run.stage1_map, dir / "height_map.png");
-
-  Json report = Json::Object();
-  report.Set("config", c.file.string());
-  report.Set("strategy", "adaptive");
-  report.Set("frames", s.frames);
-  report.Set("points", s.points);
-  report.Set("points_merged", s.points_merged);
-  report.Set("redundant_removed", s.redundant_removed);
-  report.Set("redundancy_cell_mm", c.adaptive.redundancy_cell_mm);
-  report.Set("path_length_mm", s.path_length_mm);
-  report.Set("scan_time_s", s.scan_time_s);
-  report.Set("stage1_end_s", run.stage1_end_s);
-  report.Set("render_seconds", s.render_seconds);
-  report.Set("reconstruct_seconds", s.reconstruct_seconds);
-  if (opt.ground_truth) {
-    report.Set("coverage", CoverageJson(s.coverage, c.coverage));
-    report.Set("ground_truth", GroundTruthJson(s.errors));
-  }
-  Json stages = Json::Array();
-  auto stage_json = [&](const char* name, const std::string& prefix) {
-    Json j = Json::Object();
-    int n = 0, frames = 0;
-    size_t points = 0;
-    for (const auto& r : run.records)
-      if (r.name.rfind(prefix, 0) == 0) {
-        ++n;
-        frames += r.frames;
-        points += r.points;
-      }
-    j.Set("stage", name);
-    j.Set("passes", n);
-    j.Set("frames", frames);
-    j.Set("points", points);
-    stages.Push(j);
-  };
-  stage_json("1", "stage1/pass");
-  stage_json("1-supplementary", "stage1/supp");
-  stage_json("2", "stage2/");
-  report.Set("stages", stages);
-  report.Set("occlusions_found", s.holes_found);
-  Json planner_json = Json::Object();
-  planner_json.Set("candidates", run.stage2.candidates);
-  planner_json.Set("coverable_cells", run.stage2.coverable_cells);
-  planner_json.Set("covered_cells", run.stage2.covered_cells);
-  planner_json.Set("predicted_fraction", run.stage2.PredictedFraction());
-  planner_json.Set("rejected", run.stage2.rejected);
-  planner_json.Set("pruned", run.stage2.pruned);
-  planner_json.Set("improved_from", run.stage2.improved_from);
-  Json why = Json::Array();
-  for (const auto& w : run.stage2.rejections) why.Push(w);
-  planner_json.Set("rejections", why);
-  report.Set("stage2_cover", planner_json);
-  Json passes = Json::Array();
-  for (const auto& r : run.records) passes.Push(PassJson(r));
-  report.Set("passes", passes);
-  report.Set("notes", NotesJson(run.notes));
-  WriteText(dir / "report.json", report.Dump() + "\n");
+  WriteJson(AdaptiveReport(c, s, run, settings, opt.ground_truth), dir / "report.json");
   return s;
 }
 
@@ -394,12 +442,60 @@ std::string AdaptiveSummary::BriefReport() const {
   return os.str();
 }
 
-std::string PlanOnly(const SceneConfig& c0, const std::string& strategy, const fs::path& dir) {
-  POVSCAN_THROW_UNLESS(strategy == "raster" || strategy == "spiral" || strategy == "adaptive",
-                       "--strategy",
-                       "unknown strategy '",
-                       strategy,
-                       "'; expected raster | spiral | adaptive");
+namespace {
+
+// The prediction of an adaptive plan on the exact geometry: its passes and motion.
+struct PredictedPlan {
+  std::vector<PassRecord> records;
+  robot::ScanPlan plan;
+  std::vector<planner::Prediction> predictions;
+};
+
+PredictedPlan PredictAdaptive(const SceneConfig& c,
+                              const RayCaster& truth,
+                              const planner::PlanningContext& ctx) {
+  PredictedPlan out;
+  PassScanner predict = [&](const std::string&, const robot::PassSpec& p, const SensorWindow&) {
+    PassData d;
+    const auto pr = planner::PredictPass(truth, ctx, p, 0, true);
+    for (const auto& q : pr.points) d.cloud.push_back({q});
+    out.predictions.push_back(pr);
+    return d;
+  };
+  AdaptiveRun run = RunStages(c, truth, predict, false);
+  out.records = run.records;
+  out.plan = run.combined;
+  return out;
+}
+
+PredictedPlan PredictPattern(const SceneConfig& c,
+                             const RayCaster& truth,
+                             const planner::PlanningContext& ctx) {
+  PredictedPlan out;
+  out.plan = PlanFor(c, truth);
+  const std::string why = Vet(c, out.plan);
+  POVSCAN_THROW_UNLESS(why.empty(), c.file.string(), "the plan is refused: ", why);
+  std::vector<RigidTransform> poses;
+  for (const auto& f : out.plan.frames) {
+    // Frames about a grid cell apart (the prediction marks cells).
+    if (!poses.empty() &&
+        (f.X_TP.translation() - poses.back().translation()).norm() < 0.9 * ctx.grid.MinCell())
+      continue;
+    poses.push_back(f.X_TP);
+  }
+  out.predictions.push_back(planner::PredictPoses(truth, ctx, poses));
+  for (size_t i = 0; i < out.plan.pass_specs.size(); ++i) {
+    PassRecord r;
+    r.name = PassName("pass", static_cast<int>(i));
+    r.spec = out.plan.pass_specs[i];
+    out.records.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const fs::path& dir) {
   fs::create_directories(dir);
   SceneConfig c = c0;
   c.scan.pattern = strategy;
@@ -407,60 +503,26 @@ std::string PlanOnly(const SceneConfig& c0, const std::string& strategy, const f
   const auto [z_top, z_low] = RegionHeights(c, truth);
   const planner::PlanningContext ctx =
       planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low);
-  std::vector<PassRecord> records;
-  robot::ScanPlan plan;
-  std::vector<planner::Prediction> preds;
-  if (strategy == "adaptive") {
-    PassScanner predict = [&](const std::string&, const robot::PassSpec& p, const SensorWindow&) {
-      PassData d;
-      const auto pr = planner::PredictPass(truth, ctx, p, 0, true);
-      for (const auto& q : pr.points) d.cloud.push_back({q});
-      preds.push_back(pr);
-      return d;
-    };
-    AdaptiveRun run = RunStages(c, truth, predict, false);
-    records = run.records;
-    plan = run.combined;
-  } else {
-    plan = PlanFor(c, truth);
-    const std::string why = Vet(c, plan);
-    POVSCAN_THROW_UNLESS(why.empty(), c.file.string(), "the plan is refused: ", why);
-    std::vector<RigidTransform> poses;
-    for (const auto& f : plan.frames) {
-      // Frames about a grid cell apart (the prediction marks cells).
-      if (!poses.empty() &&
-          (f.X_TP.translation() - poses.back().translation()).norm() < 0.9 * ctx.grid.MinCell())
-        continue;
-      poses.push_back(f.X_TP);
-    }
-    preds.push_back(planner::PredictPoses(truth, ctx, poses));
-    for (size_t i = 0; i < plan.pass_specs.size(); ++i) {
-      PassRecord r;
-      r.name = PassName("pass", static_cast<int>(i));
-      r.spec = plan.pass_specs[i];
-      records.push_back(r);
-    }
-  }
-  const double predicted = planner::PredictedCoverage(truth, ctx, preds);
-  WritePlanYaml(strategy, records, plan, dir / "plan.yaml");
-  Json report = Json::Object();
-  report.Set("config", c.file.string());
-  report.Set("strategy", strategy);
-  report.Set("predicted_coverage", predicted);
-  report.Set("coverage_model",
-             "the scene's exact geometry, on a " + Str(ctx.grid.MinCell()) + " mm grid");
-  report.Set("passes", static_cast<int>(records.empty() ? plan.passes : records.size()));
-  report.Set("frames", plan.frames.size());
-  report.Set("path_length_mm", plan.path_length_mm);
-  report.Set("scan_time_s", plan.scan_time_s);
-  report.Set("notes", NotesJson(ScanNotes(c, z_top, z_low)));
-  const std::string text = report.Dump() + "\n";
-  WriteText(dir / "plan_report.json", text);
-  return text;
+  const PredictedPlan p = strategy == robot::ScanPattern::kAdaptive ? PredictAdaptive(c, truth, ctx)
+                                                                    : PredictPattern(c, truth, ctx);
+  WritePlanYaml(strategy, p.records, p.plan, dir / "plan.yaml");
+  Json report;
+  report["config"] = c.file.string();
+  report["strategy"] = NameOf(robot::ScanPatternNames(), strategy);
+  report["predicted_coverage"] = planner::PredictedCoverage(truth, ctx, p.predictions);
+  report["coverage_model"] =
+      "the scene's exact geometry, on a " + Str(ctx.grid.MinCell()) + " mm grid";
+  report["passes"] = static_cast<int>(p.records.empty() ? p.plan.passes : p.records.size());
+  report["frames"] = p.plan.frames.size();
+  report["path_length_mm"] = p.plan.path_length_mm;
+  report["scan_time_s"] = p.plan.scan_time_s;
+  report["notes"] = ScanNotes(c, z_top, z_low);
+  WriteJson(report, dir / "plan_report.json");
+  return report.dump(2) + "\n";
 }
 
 StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
-                                  const std::string& pass_direction) {
+                                  robot::PassAxis pass_direction) {
   POVSCAN_THROW_UNLESS(!rows.empty() && rows.back().name == "adaptive",
                        "compare-strategies",
                        "the last row must be the adaptive strategy's");
@@ -500,68 +562,83 @@ StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
       md << "none reaches the adaptive coverage (" << 100 * ad.coverage << " %); the best covers "
          << 100 * best << " %.\n";
   };
-  verdict("raster_" + pass_direction + "_", "along " + pass_direction);
+  const std::string axis = NameOf(robot::PassAxisNames(), pass_direction);
+  verdict("raster_" + axis + "_", "along " + axis);
   md << "\n";
   verdict("raster_", "in either direction");
   return {csv.str(), md.str()};
 }
 
+namespace {
+
+// One raster (or the spiral) of the comparison, scanned for real into dir/name.
+StrategyRow ScanStrategy(const SceneConfig& c,
+                         const std::string& name,
+                         robot::ScanPattern pattern,
+                         double overlap,
+                         robot::PassAxis direction,
+                         const fs::path& dir,
+                         const ScanOptions& o) {
+  SceneConfig cc = c;
+  cc.scan.pattern = pattern;
+  cc.scan.pass_overlap = overlap;
+  cc.scan.pass_direction = direction;
+  const fs::path d = dir / name;
+  const ScanSummary s = RunScan(cc, d, o);
+  const auto& plan = s.render.plan;
+  if (fs::exists(d / "coverage.png"))
+    fs::copy_file(d / "coverage.png",
+                  dir / ("coverage_" + name + ".png"),
+                  fs::copy_options::overwrite_existing);
+  return {name,
+          plan.passes,
+          s.render.frames,
+          s.reconstruct.points,
+          plan.path_length_mm,
+          plan.scan_time_s,
+          s.reconstruct.coverage ? s.reconstruct.coverage->Fraction() : 0,
+          s.reconstruct.errors.rms_mm};
+}
+
+}  // namespace
+
 std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
   fs::create_directories(dir);
-  using Row = StrategyRow;
-  std::vector<Row> rows;
+  std::vector<StrategyRow> rows;
   ScanOptions o = opt;
   o.max_frames.reset();
-  auto scan_pattern = [&](const std::string& name,
-                          const std::string& pattern,
-                          double overlap,
-                          const std::string& direction) {
-    SceneConfig cc = c;
-    cc.scan.pattern = pattern;
-    cc.scan.pass_overlap = overlap;
-    cc.scan.pass_direction = direction;
-    const fs::path d = dir / name;
-    const RenderSummary r = RenderScan(cc, d, o);
-    ReconstructSummary s = ReconstructScan(d, o);
-    Row row{name,
-            r.plan.passes,
-            r.frames,
-            s.points,
-            r.plan.path_length_mm,
-            r.plan.scan_time_s,
-            s.coverage ? s.coverage->Fraction() : 0,
-            s.errors.rms_mm};
-    rows.push_back(row);
-    if (fs::exists(d / "coverage.png"))
-      fs::copy_file(d / "coverage.png",
-                    dir / ("coverage_" + name + ".png"),
-                    fs::copy_options::overwrite_existing);
-    if (opt.progress) std::cerr << "compare: " << name << " done\n";
-  };
   // Rasters along the scene's pass direction and across it: the adaptive planner may choose
   // either, so the cheapest raster is taken over both.
-  const std::string other = c.scan.pass_direction == "y" ? "x" : "y";
-  for (const std::string& axis : {c.scan.pass_direction, other})
-    for (double overlap : {0.2, 0.4, 0.6})
-      scan_pattern(Str("raster_", axis, "_o", static_cast<int>(std::round(overlap * 100))),
-                   "raster",
-                   overlap,
-                   axis);
-  scan_pattern("spiral", "spiral", c.scan.pass_overlap, c.scan.pass_direction);
-  {
-    const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", o);
-    rows.push_back({"adaptive",
-                    static_cast<int>(a.passes.size()),
-                    a.frames,
-                    a.points,
-                    a.path_length_mm,
-                    a.scan_time_s,
-                    a.coverage.Fraction(),
-                    a.errors.rms_mm});
-    fs::copy_file(dir / "adaptive" / "coverage.png",
-                  dir / "coverage_adaptive.png",
-                  fs::copy_options::overwrite_existing);
-  }
+  for (const robot::PassAxis axis :
+       {c.scan.pass_direction, robot::OtherAxis(c.scan.pass_direction)})
+    for (double overlap : {0.2, 0.4, 0.6}) {
+      const std::string name = Str("raster_",
+                                   NameOf(robot::PassAxisNames(), axis),
+                                   "_o",
+                                   static_cast<int>(std::round(overlap * 100)));
+      rows.push_back(ScanStrategy(c, name, robot::ScanPattern::kRaster, overlap, axis, dir, o));
+      if (opt.progress) std::cerr << "compare: " << name << " done\n";
+    }
+  rows.push_back(ScanStrategy(c,
+                              "spiral",
+                              robot::ScanPattern::kSpiral,
+                              c.scan.pass_overlap,
+                              c.scan.pass_direction,
+                              dir,
+                              o));
+  if (opt.progress) std::cerr << "compare: spiral done\n";
+  const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", o);
+  rows.push_back({"adaptive",
+                  static_cast<int>(a.passes.size()),
+                  a.frames,
+                  a.points,
+                  a.path_length_mm,
+                  a.scan_time_s,
+                  a.coverage.Fraction(),
+                  a.errors.rms_mm});
+  fs::copy_file(dir / "adaptive" / "coverage.png",
+                dir / "coverage_adaptive.png",
+                fs::copy_options::overwrite_existing);
   const StrategyTables t = TabulateStrategies(rows, c.scan.pass_direction);
   WriteText(dir / "strategies.csv", t.csv);
   WriteText(dir / "strategies.md", t.markdown);

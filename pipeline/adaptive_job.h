@@ -49,6 +49,8 @@ struct AdaptiveSummary {
 };
 
 /// Runs both stages for real: plan, render, reconstruct, re-plan, render, reconstruct, merge.
+/// Every pass streams through RunPlannedScan (with `options.observers`); `--max-frames` and
+/// `--sync tcp` are recorded as given and not used (the passes are planned from the data).
 AdaptiveSummary RunAdaptiveScan(const SceneConfig& config,
                                 const std::filesystem::path& dir,
                                 const ScanOptions& options);
@@ -57,7 +59,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& config,
 /// with the scene's exact geometry as the model (stage 1's detections included); writes
 /// DIR/plan.yaml and DIR/plan_report.json. Returns the report's text.
 std::string PlanOnly(const SceneConfig& config,
-                     const std::string& strategy,
+                     robot::ScanPattern strategy,
                      const std::filesystem::path& dir);
 
 /// One strategy's line in the comparison.
@@ -80,7 +82,7 @@ struct StrategyTables {
 /// cheapest raster with at least the adaptive coverage along `pass_direction` and in either
 /// direction, and the adaptive time as a share of it (or that no raster reaches it).
 StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
-                                  const std::string& pass_direction);
+                                  robot::PassAxis pass_direction);
 
 /// `povscan compare-strategies`: scans the part with rasters (pass overlaps 0.2, 0.4, 0.6, along
 /// the scene's pass direction and across it), the spiral and the adaptive strategy; writes

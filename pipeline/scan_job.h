@@ -1,26 +1,32 @@
 #pragma once
-// The scan job: config -> poses -> POV-Ray scenes -> images (RenderScan), and images -> stripe
-// profiles -> cloud -> ground-truth report (ReconstructScan). Options in, Summary out.
+// The scan job: config -> poses -> POV-Ray scenes -> images -> stripe profiles -> cloud -> report,
+// as one stream. The scan is planned into a typed ScanSession (pipeline/scan_session.h); every
+// image is extracted, triangulated and compared with the truth as soon as povray has rendered it;
+// the points go straight to the PLY and the statistics; observers (pipeline/scan_events.h) see it
+// all happen. `povscan render` stops after the images, `povscan reconstruct` streams the images
+// already in a folder through the same stages. Options in, Summary out.
 //
 // Output folder layout:
-//   DIR/scan.yaml        manifest: config path, window of interest, render figures
-//   DIR/frames.csv       one row per laser frame: time and the probe's V+ location
+//   DIR/session.json     the typed session: settings given and used, frames, images, figures
+//   DIR/frames.csv       one row per laser frame: time and the probe's V+ location (for users)
 //   DIR/scenes/*.pov     one scene per frame and camera, plus workpiece.inc
 //   DIR/images/*.png     16-bit linear renders (with .key cache files)
 //   DIR/overview/*.png   with --overview N: the fixed third camera's view every N frames
 //   DIR/joints.csv, DIR/scan.v2   with `robot:`: the joint trajectory and a V+ listing
-//   DIR/cloud.ply        the cloud (ReconstructScan)
-//   DIR/report.json      figures and ground-truth errors (ReconstructScan)
-//   DIR/outliers.csv     every point further than 0.5 mm from the truth (ReconstructScan)
-//   DIR/coverage.png     covered / missed / unscannable surface, top view (ReconstructScan)
+//   DIR/latched.csv, DIR/frames_latched.csv   with --sync tcp: the latched track, frame poses
+//   DIR/cloud.ply        the cloud
+//   DIR/report.json      figures and ground-truth errors
+//   DIR/outliers.csv     every point further than 0.5 mm from the truth
+//   DIR/coverage.png     covered / missed / unscannable surface, top view, axes in mm
+//   DIR/sensor/*.tif     with a sensor model: the digital images the extractor saw
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
-#include "cloud/ground_truth.h"
 #include "core/ray_caster.h"
-#include "pipeline/json.h"
+#include "pipeline/scan_events.h"
 #include "pipeline/scene_config.h"
 
 namespace povscan::pipeline {
@@ -36,35 +42,24 @@ struct ScanOptions {
   std::optional<sync::LatchMode> latch_mode;  ///< Overrides `sync.controller.mode`.
   std::optional<bool> interpolate;            ///< Overrides `sync.interpolation.interpolate`.
   std::optional<int> threads;                 ///< Overrides `render.threads` (per povray process).
-  bool progress{true};                        ///< Progress bar on stderr.
+  bool progress{true};                        ///< Progress bar and notes on stderr.
   std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
   bool coverage{true};  ///< With ground_truth: coverage of the scannable surface (coverage.png).
+  std::vector<ScanObserver*> observers;  ///< More observers of the scan's events (not owned).
 };
 
-/// The window of interest and frame-rate figures of a planned scan.
-struct SensorWindow {
-  double depth_near_mm{0}, depth_far_mm{0};  ///< Depth range the scan can meet.
-  std::vector<std::array<int, 2>> rows;      ///< Per camera: first and last row rendered.
-  int max_rows{0};                           ///< The widest window, in rows.
-  double max_frame_rate_hz{0};               ///< The sensor's rate for that window.
-};
-
-/// Computes the window of interest for a scan of `config` from the heights its region holds.
-SensorWindow ComputeSensorWindow(const SceneConfig& config, double z_top, double z_low);
-
-/// Highest and lowest surface seen from above inside the scan region (a 1 mm grid of rays down).
-/// Throws Error if the region holds no part.
+/// Highest and lowest surface seen from above inside the scan region of `config`.
 std::array<double, 2> RegionHeights(const SceneConfig& config, const RayCaster& truth);
 
-/// What a scan of `config` over surface heights [z_low, z_top] cannot deliver as configured, one
-/// sentence each (empty: nothing): surface beyond the probe's far range at the standoff, or
-/// profiles and line samples too far apart for the coverage tolerance. The scan still runs.
+/// What a scan of `config` over surface heights [z_low, z_top] cannot deliver as configured
+/// (planner::ScanNotes with the scene's settings).
 std::vector<std::string> ScanNotes(const SceneConfig& config, double z_top, double z_low);
 
-/// `notes` as a JSON array of strings (the reports' "notes").
-Json NotesJson(const std::vector<std::string>& notes);
+/// The window of interest for depths [near, far] along z_P (clamped to the probe's range).
+SensorWindow WindowForDepths(const SceneConfig& config, double depth_near_mm, double depth_far_mm);
 
-/// The scan path of `config`, optionally at another speed or cut to max_frames.
+/// The raster or spiral path of `config`, optionally at another speed or stopped after
+/// max_frames frames. Throws Error for an adaptive scene (its passes come from its own data).
 robot::ScanPlan PlanFor(const SceneConfig& config,
                         const RayCaster& truth,
                         std::optional<double> speed = std::nullopt,
@@ -76,6 +71,17 @@ robot::ScanPlan PlanFor(const SceneConfig& config,
 robot::ClearanceReport CheckScanClearance(const SceneConfig& config,
                                           const robot::ScanPlan& plan,
                                           const robot::ArmPlan* arm);
+
+/// A plan that passed the checks before anything renders.
+struct VettedPlan {
+  std::optional<robot::ArmPlan> arm;  ///< The joints, with `robot:`.
+  robot::ClearanceReport clearance;   ///< The closest approach along the path.
+};
+
+/// The checks of `plan`: with `robot:` every frame reachable, within the joint limits and away
+/// from singularities (robot::PlanArm); then collisions (CheckScanClearance). Throws Error naming
+/// the first pose that fails.
+VettedPlan VetPlan(const SceneConfig& config, const robot::ScanPlan& plan);
 
 /// What rendering did.
 struct RenderSummary {
@@ -89,37 +95,51 @@ struct RenderSummary {
   robot::ClearanceReport clearance;   ///< The closest approach to the part along the path.
 };
 
-/// Plans the scan of `config`, writes scenes and the manifest into `dir`, renders every image.
-RenderSummary RenderScan(const SceneConfig& config,
-                         const std::filesystem::path& dir,
-                         const ScanOptions& options);
-
-/// Renders a given plan with a given window of interest (the adaptive strategy's passes): the
-/// same checks and outputs as RenderScan.
-RenderSummary RenderPlan(const SceneConfig& config,
-                         robot::ScanPlan plan,
-                         const SensorWindow& window,
-                         const std::filesystem::path& dir,
-                         const ScanOptions& options);
-
-/// The window of interest for depths [near, far] along z_P (clamped to the probe's range).
-SensorWindow WindowForDepths(const SceneConfig& config, double depth_near_mm, double depth_far_mm);
-
 /// What reconstruction found.
 struct ReconstructSummary {
   int frames{0}, images{0};
   size_t points{0};
   double render_seconds{0}, reconstruct_seconds{0};
   std::string extractor;
-  cloud::ErrorStats errors;        ///< Point errors against the truth.
-  cloud::StripeComparison stripe;  ///< Stripe-level comparison against the truth.
-  std::string poses{"true"};       ///< "true" (planned) or "latched" (--sync tcp).
-  int frames_flagged{0};           ///< Frames without a latched pose (not reconstructed).
+  cloud::ErrorStats errors;                ///< Point errors against the truth.
+  cloud::StripeComparison stripe;          ///< Stripe-level comparison against the truth.
+  PoseSource poses{PoseSource::kPlanned};  ///< Planned, or latched (--sync tcp).
+  int frames_flagged{0};                   ///< Frames without a latched pose (not reconstructed).
   std::vector<size_t> points_per_camera;
   std::optional<planner::CoverageResult> coverage;  ///< Of the region's scannable surface.
+  std::vector<std::string> notes;  ///< What the configuration cannot deliver; unused settings.
   /// A few lines for the terminal.
   std::string BriefReport() const;
 };
+
+/// What a whole scan did.
+struct ScanSummary {
+  RenderSummary render;
+  ReconstructSummary reconstruct;
+};
+
+/// Plans the raster or spiral of `config` and renders every image into `dir` (`povscan render`).
+RenderSummary RenderScan(const SceneConfig& config,
+                         const std::filesystem::path& dir,
+                         const ScanOptions& options);
+
+/// Plans, renders and reconstructs `config` into `dir` as one stream (`povscan scan` of a raster
+/// or spiral scene).
+ScanSummary RunScan(const SceneConfig& config,
+                    const std::filesystem::path& dir,
+                    const ScanOptions& options);
+
+/// The same for a given plan and window (the adaptive strategy's passes), named `name` in the
+/// events.
+ScanSummary RunPlannedScan(const SceneConfig& config,
+                           robot::ScanPlan plan,
+                           const SensorWindow& window,
+                           const std::filesystem::path& dir,
+                           const ScanOptions& options,
+                           const std::string& name = "scan");
+
+/// Streams the images already in `dir` into the cloud and report (`povscan reconstruct`).
+ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);
 
 /// The coverage of `cloud` (table frame) over the scan region of `config`; writes `png` if set.
 planner::CoverageResult MeasureScanCoverage(const SceneConfig& config,
@@ -127,13 +147,8 @@ planner::CoverageResult MeasureScanCoverage(const SceneConfig& config,
                                             const cloud::PointCloud& cloud,
                                             const std::filesystem::path& png = {});
 
-/// The `coverage` block of a report.
-Json CoverageJson(const planner::CoverageResult& result, const planner::CoverageParams& params);
-
-/// The `ground_truth` block of a report: the point errors against the true surface.
-Json GroundTruthJson(const cloud::ErrorStats& errors);
-
-/// Reconstructs the cloud from the images in `dir`, writes cloud.ply and report.json.
-ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);
+/// The scannable-surface samples of `config`'s region (planner::SampleScannableSurface).
+std::vector<planner::SurfaceSample> CoverageSamples(const SceneConfig& config,
+                                                    const RayCaster& truth);
 
 }  // namespace povscan::pipeline

@@ -9,10 +9,16 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
   c.file = std::filesystem::absolute(file).lexically_normal();
   const YamlNode root = LoadYamlFile(c.file);
   YamlMap m(root);
+  c.inputs.push_back(c.file);
   c.workpiece = LoadWorkpiece(m.Need("workpiece"));
+  for (const Solid& s : c.workpiece.parts)
+    if (const auto* mesh = std::get_if<MeshSolid>(&s);
+        mesh && std::filesystem::exists(mesh->source))
+      c.inputs.push_back(std::filesystem::absolute(mesh->source).lexically_normal());
   const YamlNode probe = m.Need("probe");
   if (probe.IsScalar()) {
     const auto path = probe.AsPath();
+    c.inputs.push_back(std::filesystem::absolute(path).lexically_normal());
     try {
       c.probe = LoadProbe(LoadYamlFile(path));
     } catch (const Error& e) {

@@ -22,6 +22,7 @@ namespace povscan::pipeline {
 /// Everything a scene file says.
 struct SceneConfig {
   std::filesystem::path file;                  ///< The YAML file (absolute).
+  std::vector<std::filesystem::path> inputs;   ///< Every file read: this one, the probe, meshes.
   Workpiece workpiece;                         ///< `workpiece:`
   Probe probe;                                 ///< `probe:` a path or the same keys inline.
   robot::ScanParams scan;                      ///< `scan:`

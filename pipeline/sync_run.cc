@@ -14,15 +14,9 @@ LatchRun RunLatching(const robot::ScanPlan& plan,
   sp.order = controller.order;
   sync::LatchingServer server(sp);
   auto session = std::async(std::launch::async, [&] { return server.ServeOne(); });
-  std::vector<double> triggers;
-  for (const auto& f : plan.frames) triggers.push_back(f.time_s);
   LatchRun run;
   try {
-    run.controller = sync::RunController([&](double t) { return robot::PoseAt(plan, t); },
-                                         triggers,
-                                         controller,
-                                         "127.0.0.1",
-                                         server.port());
+    run.controller = RunControllerSim(plan, controller, "127.0.0.1", server.port());
   } catch (...) {
     server.Stop();
     session.wait();
@@ -41,6 +35,16 @@ std::vector<sync::FramePose> FramePoses(const robot::ScanPlan& plan,
   out.reserve(plan.frames.size());
   for (const auto& f : plan.frames) out.push_back(track.At(f.time_s, params));
   return out;
+}
+
+sync::ControllerStats RunControllerSim(const robot::ScanPlan& plan,
+                                       const sync::ControllerParams& controller,
+                                       const std::string& host,
+                                       int port) {
+  std::vector<double> triggers;
+  for (const auto& f : plan.frames) triggers.push_back(f.time_s);
+  return sync::RunController(
+      [&](double t) { return robot::PoseAt(plan, t); }, triggers, controller, host, port);
 }
 
 }  // namespace povscan::pipeline

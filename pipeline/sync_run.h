@@ -31,4 +31,11 @@ std::vector<sync::FramePose> FramePoses(const robot::ScanPlan& plan,
                                         const LatchRun& run,
                                         const sync::InterpolationParams& params);
 
+/// `povscan controller-sim`: the simulated V+ controller follows `plan`, latching at every frame,
+/// and sends LOC/FIN packets to the latching server at host:port.
+sync::ControllerStats RunControllerSim(const robot::ScanPlan& plan,
+                                       const sync::ControllerParams& controller,
+                                       const std::string& host,
+                                       int port);
+
 }  // namespace povscan::pipeline

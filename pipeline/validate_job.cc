@@ -11,13 +11,14 @@
 #include <sstream>
 
 #include "cloud/ground_truth.h"
-#include "cloud/triangulation.h"
+#include "cloud/stripe_score.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
+#include "pipeline/files.h"
 #include "pipeline/plot.h"
-#include "scene_gen/pov_writer.h"
+#include "scene_gen/frame_job.h"
 #include "scene_gen/povray_runner.h"
 
 namespace povscan::pipeline {
@@ -200,19 +201,18 @@ struct Geometry {
   fs::path image;
 };
 
-}  // namespace
+bool SameCondition(const ValidateCondition& a, const ValidateCondition& b) {
+  return a.noise == b.noise && a.stripe_sigma_mm == b.stripe_sigma_mm &&
+         a.slope_deg == b.slope_deg && a.albedo == b.albedo && a.skew_deg == b.skew_deg &&
+         a.average_px == b.average_px;
+}
 
-std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& dir, bool progress) {
-  const Spec s = LoadSpec(config);
-  fs::create_directories(dir / "renders");
-  // Conditions: the base, each axis varied alone, and the grid's cross product.
+// The base, each axis varied alone, and the grid's cross product; each condition once.
+std::vector<ValidateCondition> Conditions(const Spec& s) {
   std::vector<ValidateCondition> conds = {s.base};
   auto add = [&](const ValidateCondition& c) {
     for (const auto& d : conds)
-      if (d.noise == c.noise && d.stripe_sigma_mm == c.stripe_sigma_mm &&
-          d.slope_deg == c.slope_deg && d.albedo == c.albedo && d.skew_deg == c.skew_deg &&
-          d.average_px == c.average_px)
-        return;
+      if (SameCondition(c, d)) return;
     conds.push_back(c);
   };
   for (const auto& [axis, values] : s.sweeps)
@@ -221,152 +221,123 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
     for (const auto& v1 : s.sweeps.at(s.grid[0]))
       for (const auto& v2 : s.sweeps.at(s.grid[1]))
         add(With(With(s.base, s.grid[0], v1), s.grid[1], v2));
+  return conds;
+}
 
-  // One render per geometry.
-  std::map<std::string, Geometry> geoms;
-  std::vector<scene_gen::RenderJob> jobs;
+// The tilt about y_P that turns the stripe by `skew_deg` in the image (bisection).
+double TiltForSkew(const Spec& s, const ValidateCondition& c) {
+  if (s.target.kind != "plane" || c.skew_deg == 0) return 0;
+  double lo = -70, hi = 70;
+  const bool rising = ImageSkew(s.probe, s.target.depth_mm, c.slope_deg, hi) >
+                      ImageSkew(s.probe, s.target.depth_mm, c.slope_deg, lo);
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    ((ImageSkew(s.probe, s.target.depth_mm, c.slope_deg, mid) < c.skew_deg) == rising ? lo : hi) =
+        mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The target of condition `c`, its truth and the rows its stripe can reach, and its render job.
+Geometry PrepareGeometry(const Spec& s,
+                         const ValidateCondition& c,
+                         const fs::path& dir,
+                         std::vector<scene_gen::RenderJob>* jobs) {
   const RigidTransform X_WP = RigidTransform::Identity();  // the world is the probe frame here
-  const std::string templates_key = scene_gen::TemplatesKey();
-  for (const auto& c : conds) {
-    const std::string key = GeometryKey(c);
-    if (geoms.count(key)) continue;
-    Geometry g;
-    g.cond = c;
-    g.probe = s.probe;
-    g.probe.laser.stripe_sigma_mm = c.stripe_sigma_mm;
-    double tilt = 0;
-    if (s.target.kind == "plane" && c.skew_deg != 0) {
-      double lo = -70, hi = 70;
-      const bool rising = ImageSkew(s.probe, s.target.depth_mm, c.slope_deg, hi) >
-                          ImageSkew(s.probe, s.target.depth_mm, c.slope_deg, lo);
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        ((ImageSkew(s.probe, s.target.depth_mm, c.slope_deg, mid) < c.skew_deg) == rising ? lo
-                                                                                          : hi) =
-            mid;
-      }
-      tilt = 0.5 * (lo + hi);
-    }
-    g.workpiece = MakeTarget(s, c, tilt);
-    const RayCaster truth(g.workpiece);
-    g.truth = cloud::TrueStripe(g.probe, 0, X_WP, truth, 0, -1);
-    double vmin = 1e9, vmax = -1e9;
-    for (int u = s.first_column; u <= s.last_column; ++u)
-      for (const auto& t : g.truth[u])
-        if (t.flag == cloud::TruthFlag::kValid)
-          vmin = std::min(vmin, t.v), vmax = std::max(vmax, t.v);
-    POVSCAN_THROW_UNLESS(
-        vmin <= vmax, s.file.string(), "the target shows no stripe for condition ", key);
-    const int H = g.probe.cameras[0].height;
-    g.first_row = std::max(0, static_cast<int>(vmin) - 20);
-    g.last_row = std::min(H - 1, static_cast<int>(vmax) + 20);
-    const fs::path sub = dir / "renders" / scene_gen::HashText(key).substr(0, 12);
-    fs::create_directories(sub);
-    const std::string inc = scene_gen::WorkpieceInclude(g.workpiece);
-    std::ofstream(sub / "workpiece.inc") << inc;
-    scene_gen::RenderJob j;
-    j.scene_file = sub / "frame.pov";
-    j.scene_text = scene_gen::FrameScene(g.probe, 0, X_WP, c.albedo, "workpiece.inc");
-    j.image_file = sub / "frame.png";
-    j.width = g.probe.cameras[0].width;
-    j.height = H;
-    j.first_row = g.first_row;
-    j.last_row = g.last_row;
-    j.dependency_key = scene_gen::HashText(inc + templates_key);
-    g.image = j.image_file;
-    jobs.push_back(j);
-    geoms.emplace(key, std::move(g));
-  }
-  const auto stats = scene_gen::RenderAll(jobs, scene_gen::RenderParams{});
-  if (progress)
-    std::cerr << "validate: " << jobs.size() << " renders (" << stats.rendered << " new), "
-              << conds.size() << " conditions, " << s.extractors.size() << " extractors\n";
+  const std::string key = GeometryKey(c);
+  Geometry g;
+  g.cond = c;
+  g.probe = s.probe;
+  g.probe.laser.stripe_sigma_mm = c.stripe_sigma_mm;
+  g.workpiece = MakeTarget(s, c, TiltForSkew(s, c));
+  const RayCaster truth(g.workpiece);
+  g.truth = cloud::TrueStripe(g.probe, 0, X_WP, truth, 0, -1);
+  double vmin = 1e9, vmax = -1e9;
+  for (int u = s.first_column; u <= s.last_column; ++u)
+    for (const auto& t : g.truth[u])
+      if (t.flag == cloud::TruthFlag::kValid)
+        vmin = std::min(vmin, t.v), vmax = std::max(vmax, t.v);
+  POVSCAN_THROW_UNLESS(
+      vmin <= vmax, s.file.string(), "the target shows no stripe for condition ", key);
+  const int H = g.probe.cameras[0].height;
+  g.first_row = std::max(0, static_cast<int>(vmin) - 20);
+  g.last_row = std::min(H - 1, static_cast<int>(vmax) + 20);
+  const fs::path sub = dir / "renders" / scene_gen::HashText(key).substr(0, 12);
+  const std::string dep_key = scene_gen::WriteWorkpieceInclude(g.workpiece, sub / "workpiece.inc");
+  jobs->push_back(scene_gen::FrameJob(g.probe,
+                                      0,
+                                      X_WP,
+                                      c.albedo,
+                                      sub / "frame.pov",
+                                      sub / "frame.png",
+                                      {g.first_row, g.last_row},
+                                      dep_key));
+  g.image = jobs->back().image_file;
+  return g;
+}
 
-  std::vector<ValidateRow> rows;
-  for (const auto& c : conds) {
-    const Geometry& g = geoms.at(GeometryKey(c));
-    const cv::Mat ideal =
-        image_proc::ToFloatImage(cv::imread(g.image.string(), cv::IMREAD_UNCHANGED));
-    for (auto m : s.extractors) {
-      ValidateRow r;
-      r.extractor = image_proc::MethodName(m);
-      r.condition = c;
-      std::vector<double> err, err_mm;
-      size_t detected = 0, bad = 0, truth_valid = 0, missed = 0;
-      for (int rep = 0; rep < (c.noise == "none" ? 1 : s.repeats); ++rep) {
-        cv::Mat img = ideal;
-        image_proc::ExtractorParams ep;
-        ep.method = m;
-        if (c.noise != "none") {
-          image_proc::SensorParams sp = image_proc::SensorPreset(c.noise);
-          sp.seed = 1000 + rep;
-          img = image_proc::NormalizeDigital(
-              image_proc::ApplySensor(ideal, sp, std::hash<std::string>{}(GeometryKey(c))),
-              sp.bit_depth);
-          ep.background = -1;
-        }
-        const auto prof = image_proc::ExtractStripe(img, ep, g.first_row, g.last_row);
-        // Per column: the detected and the true row.
-        std::vector<std::pair<int, std::pair<double, double>>> pairs;  // u -> (est, truth)
-        for (int u = s.first_column; u <= s.last_column; ++u) {
-          const cloud::TruthCrossing* t = nullptr;
-          for (const auto& x : g.truth[u])
-            if (x.flag == cloud::TruthFlag::kValid) t = &x;
-          if (t) ++truth_valid;
-          if (!prof[u].valid) {
-            missed += t != nullptr;
-            continue;
-          }
-          ++detected;
-          if (!t || std::abs(prof[u].v - t->v) > 2) {
-            ++bad;
-            continue;
-          }
-          pairs.push_back({u, {prof[u].v, t->v}});
-        }
-        // Average over blocks of average_px columns by a straight-line fit (O'Gorman's averaging).
-        const size_t L = static_cast<size_t>(c.average_px);
-        for (size_t b = 0; b + L <= pairs.size(); b += L) {
-          // The least-squares line through the block passes through its centroid, so its value at
-          // the centre column is the mean of the estimates.
-          double su = 0, sv = 0, st = 0;
-          for (size_t i = b; i < b + L; ++i) {
-            su += pairs[i].first;
-            sv += pairs[i].second.first;
-            st += pairs[i].second.second;
-          }
-          const double uc = su / L, v_fit = sv / L;
-          const double v_true = st / L;  // the truth is straight over a block (planar target)
-          err.push_back(v_fit - v_true);
-          const auto p_est = cloud::TriangulatePixel(g.probe, 0, uc, v_fit);
-          const auto p_true = cloud::TriangulatePixel(g.probe, 0, uc, v_true);
-          if (p_est && p_true) err_mm.push_back((*p_est - *p_true).norm());
-        }
-      }
-      r.samples = err.size();
-      if (!err.empty()) {
-        double sum = 0, sq = 0;
-        std::vector<double> a;
-        for (double e : err) sum += e, sq += e * e, a.push_back(std::abs(e));
-        std::sort(a.begin(), a.end());
-        r.bias_px = sum / err.size();
-        r.rms_px = std::sqrt(sq / err.size());
-        r.p99_px = a[std::min(a.size() - 1, static_cast<size_t>(std::ceil(0.99 * a.size())) - 1)];
-        double sq_mm = 0;
-        for (double e : err_mm) sq_mm += e * e;
-        r.rms_mm = err_mm.empty() ? 0 : std::sqrt(sq_mm / err_mm.size());
-      }
-      r.false_rate = detected ? static_cast<double>(bad) / detected : 0;
-      r.dropout_rate = truth_valid ? static_cast<double>(missed) / truth_valid : 0;
-      rows.push_back(r);
+// One extractor under one condition: every repeat's profile scored against the truth.
+ValidateRow ScoreCondition(const Spec& s,
+                           const Geometry& g,
+                           const ValidateCondition& c,
+                           image_proc::ExtractorMethod m,
+                           const cv::Mat& ideal) {
+  cloud::StripeScoreParams sp;
+  sp.first_column = s.first_column;
+  sp.last_column = s.last_column;
+  sp.average_px = c.average_px;
+  cloud::StripeScore score;
+  for (int rep = 0; rep < (c.noise == "none" ? 1 : s.repeats); ++rep) {
+    cv::Mat img = ideal;
+    image_proc::ExtractorParams ep;
+    ep.method = m;
+    if (c.noise != "none") {
+      image_proc::SensorParams sensor = image_proc::SensorPreset(c.noise);
+      sensor.seed = 1000 + rep;
+      img = image_proc::NormalizeDigital(
+          image_proc::ApplySensor(ideal, sensor, std::hash<std::string>{}(GeometryKey(c))),
+          sensor.bit_depth);
+      ep.background = -1;
     }
+    const auto prof = image_proc::ExtractStripe(img, ep, g.first_row, g.last_row);
+    score.Add(cloud::ScoreStripe(prof, g.truth, g.probe, 0, sp));
   }
+  ValidateRow r;
+  r.extractor = image_proc::MethodName(m);
+  r.condition = c;
+  r.samples = score.err_px.size();
+  r.bias_px = score.BiasPx();
+  r.rms_px = score.RmsPx();
+  r.p99_px = score.P99Px();
+  r.rms_mm = score.RmsMm();
+  r.false_rate = score.FalseRate();
+  r.dropout_rate = score.DropoutRate();
+  return r;
+}
 
-  // Tables.
-  std::ostringstream csv, md;
-  csv << "extractor,noise,stripe_sigma_mm,slope_deg,albedo,skew_deg,average_px,samples,bias_px,rms_"
-         "px,"
-         "p99_px,false_rate,dropout_rate,rms_mm\n";
+bool IsBaseExcept(const Spec& s, const ValidateCondition& c, const std::string& axis) {
+  const ValidateCondition& b = s.base;
+  return (axis == "noise" || c.noise == b.noise) &&
+         (axis == "stripe_sigma_mm" || c.stripe_sigma_mm == b.stripe_sigma_mm) &&
+         (axis == "slope_deg" || c.slope_deg == b.slope_deg) &&
+         (axis == "albedo" || c.albedo == b.albedo) &&
+         (axis == "skew_deg" || c.skew_deg == b.skew_deg) &&
+         (axis == "average_px" || c.average_px == b.average_px);
+}
+
+std::string AxisValue(const ValidateCondition& c, const std::string& axis) {
+  return axis == "noise"             ? c.noise
+         : axis == "stripe_sigma_mm" ? Str(c.stripe_sigma_mm)
+         : axis == "slope_deg"       ? Str(c.slope_deg)
+         : axis == "albedo"          ? Str(c.albedo)
+         : axis == "skew_deg"        ? Str(c.skew_deg)
+                                     : Str(c.average_px);
+}
+
+std::string CsvTable(const std::vector<ValidateRow>& rows) {
+  std::ostringstream csv;
+  csv << "extractor,noise,stripe_sigma_mm,slope_deg,albedo,skew_deg,average_px,samples,bias_px,"
+         "rms_px,p99_px,false_rate,dropout_rate,rms_mm\n";
   for (const auto& r : rows) {
     const auto& c = r.condition;
     csv << std::setprecision(6) << r.extractor << ',' << c.noise << ',' << c.stripe_sigma_mm << ','
@@ -374,34 +345,22 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
         << r.samples << ',' << r.bias_px << ',' << r.rms_px << ',' << r.p99_px << ','
         << r.false_rate << ',' << r.dropout_rate << ',' << r.rms_mm << '\n';
   }
-  std::ofstream(dir / "validation.csv") << csv.str();
-  auto is_base_except = [&](const ValidateCondition& c, const std::string& axis) {
-    const ValidateCondition& b = s.base;
-    return (axis == "noise" || c.noise == b.noise) &&
-           (axis == "stripe_sigma_mm" || c.stripe_sigma_mm == b.stripe_sigma_mm) &&
-           (axis == "slope_deg" || c.slope_deg == b.slope_deg) &&
-           (axis == "albedo" || c.albedo == b.albedo) &&
-           (axis == "skew_deg" || c.skew_deg == b.skew_deg) &&
-           (axis == "average_px" || c.average_px == b.average_px);
-  };
-  md << "# Stripe-extractor validation\n\nConfig `" << s.file.string() << "`: " << s.target.kind
-     << " target at " << s.target.depth_mm << " mm, columns " << s.first_column << "-"
-     << s.last_column << ", " << jobs.size() << " renders. Base condition: noise " << s.base.noise
-     << ", stripe sigma " << s.base.stripe_sigma_mm << " mm, slope " << s.base.slope_deg
-     << " deg, albedo " << s.base.albedo << ", skew " << s.base.skew_deg << " deg, averaging "
-     << s.base.average_px << " px.\n";
-  // Targets.
+  return csv.str();
+}
+
+// The targets: the best noise-free row and the best row with the default sensor preset.
+std::string TargetsMarkdown(const Spec& s, const std::vector<ValidateRow>& rows) {
   const ValidateRow* best_clean = nullptr;
   const ValidateRow* best_default = nullptr;
   for (const auto& r : rows) {
-    if (r.samples == 0) continue;
-    if (is_base_except(r.condition, "noise") && r.condition.noise == "none" &&
-        (!best_clean || r.rms_px < best_clean->rms_px))
+    if (r.samples == 0 || !IsBaseExcept(s, r.condition, "noise")) continue;
+    if (r.condition.noise == "none" && (!best_clean || r.rms_px < best_clean->rms_px))
       best_clean = &r;
-    if (is_base_except(r.condition, "noise") && r.condition.noise == "industrial_cmos" &&
+    if (r.condition.noise == "industrial_cmos" &&
         (!best_default || r.rms_mm < best_default->rms_mm))
       best_default = &r;
   }
+  std::ostringstream md;
   md << std::fixed << std::setprecision(4) << "\n## Targets\n\n";
   if (!best_clean && !best_default)
     md << "- None measured: the issue's targets are for the base condition without noise and "
@@ -413,95 +372,137 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
   if (best_default)
     md << "- Default sensor preset (industrial_cmos), base condition: best 3D RMS `"
        << best_default->extractor << "` " << best_default->rms_mm << " mm (target <= 0.031 mm).\n";
+  return md.str();
+}
+
+std::string MarkdownReport(const Spec& s, const std::vector<ValidateRow>& rows, size_t renders) {
+  std::ostringstream md;
+  md << "# Stripe-extractor validation\n\nConfig `" << s.file.string() << "`: " << s.target.kind
+     << " target at " << s.target.depth_mm << " mm, columns " << s.first_column << "-"
+     << s.last_column << ", " << renders << " renders. Base condition: noise " << s.base.noise
+     << ", stripe sigma " << s.base.stripe_sigma_mm << " mm, slope " << s.base.slope_deg
+     << " deg, albedo " << s.base.albedo << ", skew " << s.base.skew_deg << " deg, averaging "
+     << s.base.average_px << " px.\n";
+  md << TargetsMarkdown(s, rows);
   // A section per swept axis (the base condition and each value of that axis); the base alone
   // if nothing is swept.
   std::vector<std::string> sections;
   for (const auto& axis : kAxes)
     if (s.sweeps.count(axis)) sections.push_back(axis);
   if (sections.empty()) sections.push_back(kAxes.front());
+  md << std::fixed << std::setprecision(4);
   for (const auto& axis : sections) {
     md << "\n## " << axis << "\n\n| extractor | " << axis
        << " | samples | bias px | rms px | p99 px | false | dropout | rms mm |\n"
        << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const auto& r : rows) {
-      if (!is_base_except(r.condition, axis)) continue;
-      const auto& c = r.condition;
-      const std::string value = axis == "noise"             ? c.noise
-                                : axis == "stripe_sigma_mm" ? Str(c.stripe_sigma_mm)
-                                : axis == "slope_deg"       ? Str(c.slope_deg)
-                                : axis == "albedo"          ? Str(c.albedo)
-                                : axis == "skew_deg"        ? Str(c.skew_deg)
-                                                            : Str(c.average_px);
-      md << "| " << r.extractor << " | " << value << " | " << r.samples << " | " << r.bias_px
-         << " | " << r.rms_px << " | " << r.p99_px << " | " << r.false_rate << " | "
-         << r.dropout_rate << " | " << r.rms_mm << " |\n";
+      if (!IsBaseExcept(s, r.condition, axis)) continue;
+      md << "| " << r.extractor << " | " << AxisValue(r.condition, axis) << " | " << r.samples
+         << " | " << r.bias_px << " | " << r.rms_px << " | " << r.p99_px << " | " << r.false_rate
+         << " | " << r.dropout_rate << " | " << r.rms_mm << " |\n";
     }
   }
-  std::ofstream(dir / "validation.md") << md.str();
+  return md.str();
+}
 
-  // Plots: error against noise and against skew, one curve per extractor; O'Gorman's grid.
-  auto plot_axis =
-      [&](const std::string& axis, const std::string& file, const std::string& xlabel) {
-        std::vector<PlotSeries> series;
-        for (auto m : s.extractors) {
-          PlotSeries ps;
-          ps.label = image_proc::MethodName(m);
-          for (const auto& r : rows) {
-            if (r.extractor != ps.label || !is_base_except(r.condition, axis) || r.samples == 0)
-              continue;
-            const auto& c = r.condition;
-            const double x = axis == "noise"
-                                 ? std::find(kNoiseLevels.begin(), kNoiseLevels.end(), c.noise) -
-                                       kNoiseLevels.begin()
-                                 : c.skew_deg;
-            ps.x.push_back(x);
+// Error against noise (or skew), one curve per extractor.
+void PlotAxis(const Spec& s,
+              const std::vector<ValidateRow>& rows,
+              const std::string& axis,
+              const fs::path& file,
+              const std::string& xlabel) {
+  std::vector<PlotSeries> series;
+  for (auto m : s.extractors) {
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& r : rows) {
+      if (r.extractor != image_proc::MethodName(m) || !IsBaseExcept(s, r.condition, axis) ||
+          r.samples == 0)
+        continue;
+      const auto& c = r.condition;
+      const double x =
+          axis == "noise"
+              ? std::find(kNoiseLevels.begin(), kNoiseLevels.end(), c.noise) - kNoiseLevels.begin()
+              : c.skew_deg;
+      pts.push_back({x, r.rms_px});
+    }
+    std::stable_sort(
+        pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    PlotSeries ps{image_proc::MethodName(m), {}, {}};
+    for (const auto& [x, y] : pts) ps.x.push_back(x), ps.y.push_back(y);
+    series.push_back(ps);
+  }
+  PlotSpec spec;
+  spec.title = "Stripe error against " + axis;
+  spec.x_label = xlabel;
+  spec.y_label = "RMS stripe error (px, log)";
+  spec.log_y = true;
+  WriteLinePlot(series, spec, file);
+}
+
+// O'Gorman's grid: per extractor, the error against the second grid axis, a curve per value of
+// the first.
+void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::path& dir) {
+  for (auto m : s.extractors) {
+    std::vector<PlotSeries> series;
+    for (const auto& v1 : s.sweeps.at(s.grid[0])) {
+      PlotSeries ps;
+      ps.label = s.grid[0] + " " + v1;
+      const ValidateCondition c1 = With(s.base, s.grid[0], v1);
+      for (const auto& v2 : s.sweeps.at(s.grid[1])) {
+        const ValidateCondition c = With(c1, s.grid[1], v2);
+        for (const auto& r : rows)
+          if (r.extractor == image_proc::MethodName(m) && SameCondition(r.condition, c) &&
+              r.samples > 0) {
+            ps.x.push_back(LoadYamlString(v2).AsDouble());
             ps.y.push_back(r.rms_px);
           }
-          std::vector<size_t> idx(ps.x.size());
-          for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-          std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return ps.x[a] < ps.x[b]; });
-          PlotSeries sorted{ps.label, {}, {}};
-          for (size_t i : idx) sorted.x.push_back(ps.x[i]), sorted.y.push_back(ps.y[i]);
-          series.push_back(sorted);
-        }
-        PlotSpec spec;
-        spec.title = "Stripe error against " + axis;
-        spec.x_label = xlabel;
-        spec.y_label = "RMS stripe error (px, log)";
-        spec.log_y = true;
-        WriteLinePlot(series, spec, dir / file);
-      };
-  if (s.sweeps.count("noise"))
-    plot_axis("noise", "error_vs_noise.png", "noise: 0 none, 1 low, 2 industrial_cmos, 3 high");
-  if (s.sweeps.count("skew_deg"))
-    plot_axis("skew_deg", "error_vs_skew.png", "skew of the stripe (deg)");
-  if (s.grid.size() == 2) {
-    for (auto m : s.extractors) {
-      std::vector<PlotSeries> series;
-      for (const auto& v1 : s.sweeps.at(s.grid[0])) {
-        PlotSeries ps;
-        ps.label = s.grid[0] + " " + v1;
-        const ValidateCondition c1 = With(s.base, s.grid[0], v1);
-        for (const auto& v2 : s.sweeps.at(s.grid[1])) {
-          const ValidateCondition c = With(c1, s.grid[1], v2);
-          for (const auto& r : rows)
-            if (r.extractor == image_proc::MethodName(m) &&
-                GeometryKey(r.condition) == GeometryKey(c) && r.condition.noise == c.noise &&
-                r.condition.average_px == c.average_px && r.samples > 0) {
-              ps.x.push_back(LoadYamlString(v2).AsDouble());
-              ps.y.push_back(r.rms_px);
-            }
-        }
-        series.push_back(ps);
       }
-      PlotSpec spec;
-      spec.title = image_proc::MethodName(m) + ": RMS error against " + s.grid[1];
-      spec.x_label = s.grid[1];
-      spec.y_label = "RMS stripe error (px, log)";
-      spec.log_y = true;
-      WriteLinePlot(series, spec, dir / ("grid_" + image_proc::MethodName(m) + ".png"));
+      series.push_back(ps);
     }
+    PlotSpec spec;
+    spec.title = image_proc::MethodName(m) + ": RMS error against " + s.grid[1];
+    spec.x_label = s.grid[1];
+    spec.y_label = "RMS stripe error (px, log)";
+    spec.log_y = true;
+    WriteLinePlot(series, spec, dir / ("grid_" + image_proc::MethodName(m) + ".png"));
   }
+}
+
+}  // namespace
+
+std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& dir, bool progress) {
+  const Spec s = LoadSpec(config);
+  fs::create_directories(dir / "renders");
+  const std::vector<ValidateCondition> conds = Conditions(s);
+  // One render per geometry.
+  std::map<std::string, Geometry> geoms;
+  std::vector<scene_gen::RenderJob> jobs;
+  for (const auto& c : conds)
+    if (!geoms.count(GeometryKey(c)))
+      geoms.emplace(GeometryKey(c), PrepareGeometry(s, c, dir, &jobs));
+  const auto stats = scene_gen::RenderAll(jobs, scene_gen::RenderParams{});
+  if (progress)
+    std::cerr << "validate: " << jobs.size() << " renders (" << stats.rendered << " new), "
+              << conds.size() << " conditions, " << s.extractors.size() << " extractors\n";
+  std::vector<ValidateRow> rows;
+  for (const auto& c : conds) {
+    const Geometry& g = geoms.at(GeometryKey(c));
+    const cv::Mat ideal =
+        image_proc::ToFloatImage(cv::imread(g.image.string(), cv::IMREAD_UNCHANGED));
+    POVSCAN_THROW_UNLESS(!ideal.empty(), g.image.string(), "render missing or unreadable");
+    for (auto m : s.extractors) rows.push_back(ScoreCondition(s, g, c, m, ideal));
+  }
+  WriteText(dir / "validation.csv", CsvTable(rows));
+  WriteText(dir / "validation.md", MarkdownReport(s, rows, jobs.size()));
+  if (s.sweeps.count("noise"))
+    PlotAxis(s,
+             rows,
+             "noise",
+             dir / "error_vs_noise.png",
+             "noise: 0 none, 1 low, 2 industrial_cmos, 3 high");
+  if (s.sweeps.count("skew_deg"))
+    PlotAxis(s, rows, "skew_deg", dir / "error_vs_skew.png", "skew of the stripe (deg)");
+  if (s.grid.size() == 2) PlotGrid(s, rows, dir);
   return rows;
 }
 

@@ -37,13 +37,27 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   m.Get("redundancy_cell_mm", &p.redundancy_cell_mm, Positive());
   m.Get("min_hole_cells", &p.min_hole_cells, {1, 1e9});
   m.Get("transit_overhead_s", &p.transit_overhead_s, NonNegative());
-  m.GetChoice("stage1_direction", &p.stage1_direction, {"auto", "scan", "x", "y"});
-  m.GetChoice("stage2_directions", &p.stage2_directions, {"both", "scan"});
+  m.GetEnum("stage1_direction", &p.stage1_direction, Stage1DirectionNames());
+  m.GetEnum("stage2_directions", &p.stage2_directions, Stage2DirectionsNames());
   m.Finish();
   return p;
 }
 
-int AlongAxis(const PlanningContext& c) { return c.scan.pass_direction == "y" ? 1 : 0; }
+const EnumNames<Stage1Direction>& Stage1DirectionNames() {
+  static const EnumNames<Stage1Direction> names = {{"auto", Stage1Direction::kAuto},
+                                                   {"scan", Stage1Direction::kScan},
+                                                   {"x", Stage1Direction::kX},
+                                                   {"y", Stage1Direction::kY}};
+  return names;
+}
+
+const EnumNames<Stage2Directions>& Stage2DirectionsNames() {
+  static const EnumNames<Stage2Directions> names = {{"both", Stage2Directions::kBoth},
+                                                    {"scan", Stage2Directions::kScan}};
+  return names;
+}
+
+int AlongAxis(const PlanningContext& c) { return robot::AxisIndex(c.scan.pass_direction); }
 
 Vector3d AcrossUnit(const PlanningContext& c) {
   return AlongAxis(c) == 1 ? Vector3d::UnitX() : Vector3d::UnitY();
@@ -51,22 +65,28 @@ Vector3d AcrossUnit(const PlanningContext& c) {
 
 PlanningContext WithPassAxis(const PlanningContext& c, int along) {
   PlanningContext out = c;
-  out.scan.pass_direction = along == 1 ? "y" : "x";
+  out.scan.pass_direction = along == 1 ? robot::PassAxis::kY : robot::PassAxis::kX;
   return out;
 }
 
 int Stage1Axis(const PlanningContext& c) {
-  const std::string& d = c.params.stage1_direction;
-  if (d == "x") return 0;
-  if (d == "y") return 1;
-  if (d == "scan") return AlongAxis(c);
+  switch (c.params.stage1_direction) {
+    case Stage1Direction::kX:
+      return 0;
+    case Stage1Direction::kY:
+      return 1;
+    case Stage1Direction::kScan:
+      return AlongAxis(c);
+    case Stage1Direction::kAuto:
+      break;
+  }
   const Vector2d size = c.scan.region_max - c.scan.region_min;
   if (std::abs(size.x() - size.y()) < 1e-9) return AlongAxis(c);
   return size.x() > size.y() ? 0 : 1;
 }
 
 std::vector<int> CandidateAxes(const PlanningContext& c) {
-  if (c.params.stage2_directions == "scan") return {AlongAxis(c)};
+  if (c.params.stage2_directions == Stage2Directions::kScan) return {AlongAxis(c)};
   return {AlongAxis(c), 1 - AlongAxis(c)};
 }
 

@@ -25,6 +25,24 @@
 
 namespace povscan::planner {
 
+/// Which way stage 1's passes run.
+enum class Stage1Direction {
+  kAuto,  ///< Along the region's longer side, for fewer passes and turns.
+  kScan,  ///< Along scan.pass_direction.
+  kX,     ///< Along world x.
+  kY,     ///< Along world y.
+};
+/// Names: auto, scan, x, y.
+const EnumNames<Stage1Direction>& Stage1DirectionNames();
+
+/// Which pass directions stage-2 and supplementary candidates may take.
+enum class Stage2Directions {
+  kBoth,  ///< Along x and along y.
+  kScan,  ///< Only along scan.pass_direction.
+};
+/// Names: both, scan.
+const EnumNames<Stage2Directions>& Stage2DirectionsNames();
+
 /// `adaptive:` in a scene file.
 struct AdaptiveParams {
   double stage1_speed_mm_s{150};    ///< Stage 1 flies fast...
@@ -44,11 +62,11 @@ struct AdaptiveParams {
   double redundancy_cell_mm{0.2};   ///< Merged cloud: one point per cube of this size.
   int min_hole_cells{2};            ///< Smaller unmeasured areas are not occlusions.
   double transit_overhead_s{0.5};   ///< Per pass, for the set cover's cost.
-  /// Stage 1's passes run along "x", "y", "scan" (scan.pass_direction) or "auto": the region's
-  /// longer side, for fewer passes and turns.
-  std::string stage1_direction{"auto"};
-  /// Stage-2 and supplementary candidates: "both" pass directions, or only the "scan"'s.
-  std::string stage2_directions{"both"};
+  /// Stage 1's passes run along x, y, scan (scan.pass_direction) or auto: the region's longer
+  /// side, for fewer passes and turns.
+  Stage1Direction stage1_direction{Stage1Direction::kAuto};
+  /// Stage-2 and supplementary candidates: both pass directions, or only the scan's.
+  Stage2Directions stage2_directions{Stage2Directions::kBoth};
 };
 
 /// Loads `adaptive:` (unknown keys are errors).

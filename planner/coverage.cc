@@ -101,31 +101,55 @@ std::vector<SurfaceSample> SampleScannableSurface(const RayCaster& truth,
   return out;
 }
 
-CoverageResult MeasureCoverage(const cloud::PointCloud& cloud,
-                               double tol,
-                               std::vector<SurfaceSample>* samples) {
-  std::unordered_map<CellKey, std::vector<Vector3d>, CellHash> grid;
-  for (const auto& q : cloud) grid[KeyOf(q.p_W, tol)].push_back(q.p_W);
+// The samples by cell of the tolerance's size: a point covers samples in its cell and the 26
+// around it.
+struct CoverageAccumulator::Index {
+  std::unordered_map<CellKey, std::vector<size_t>, CellHash> cells;
+};
+
+CoverageAccumulator::CoverageAccumulator(std::vector<SurfaceSample> samples, double tol)
+    : samples_(std::move(samples)), tolerance_mm_(tol) {
+  POVSCAN_THROW_UNLESS(tol > 0, "coverage tolerance", "must be positive, got ", tol);
+  auto index = std::make_shared<Index>();
+  for (size_t i = 0; i < samples_.size(); ++i) {
+    samples_[i].covered = false;
+    index->cells[KeyOf(samples_[i].p, tol)].push_back(i);
+  }
+  index_ = std::move(index);
+}
+
+void CoverageAccumulator::Add(const cloud::PointCloud& points) {
+  for (const auto& q : points) {
+    const CellKey k = KeyOf(q.p_W, tolerance_mm_);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = index_->cells.find({k.x + dx, k.y + dy, k.z + dz});
+          if (it == index_->cells.end()) continue;
+          for (size_t i : it->second)
+            if (!samples_[i].covered && (q.p_W - samples_[i].p).norm() <= tolerance_mm_)
+              samples_[i].covered = true;
+        }
+  }
+}
+
+CoverageResult CoverageAccumulator::Result() const {
   CoverageResult r;
-  for (auto& s : *samples) {
+  for (const auto& s : samples_) {
     ++r.samples;
     r.scannable += s.scannable;
-    const CellKey k = KeyOf(s.p, tol);
-    s.covered = false;
-    for (int dx = -1; dx <= 1 && !s.covered; ++dx)
-      for (int dy = -1; dy <= 1 && !s.covered; ++dy)
-        for (int dz = -1; dz <= 1 && !s.covered; ++dz) {
-          auto it = grid.find({k.x + dx, k.y + dy, k.z + dz});
-          if (it == grid.end()) continue;
-          for (const auto& p : it->second)
-            if ((p - s.p).norm() <= tol) {
-              s.covered = true;
-              break;
-            }
-        }
     if (s.covered) (s.scannable ? r.covered : r.covered_unscannable)++;
   }
   return r;
+}
+
+CoverageResult MeasureCoverage(const cloud::PointCloud& cloud,
+                               double tol,
+                               std::vector<SurfaceSample>* samples) {
+  CoverageAccumulator acc(std::move(*samples), tol);
+  acc.Add(cloud);
+  *samples = acc.samples();
+  return acc.Result();
 }
 
 void WriteCoverageMap(const std::vector<SurfaceSample>& samples,

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include "cloud/point_cloud.h"
@@ -57,6 +58,26 @@ struct CoverageResult {
   size_t covered_unscannable{0};  ///< Samples measured although judged unscannable (should be 0).
   /// covered / scannable.
   double Fraction() const { return scannable ? static_cast<double>(covered) / scannable : 0; }
+};
+
+/// Coverage measured as points arrive: the samples are indexed once, and every point added marks
+/// the samples within `tolerance_mm` of it. Memory is that of the samples, not of the cloud.
+class CoverageAccumulator {
+ public:
+  /// Takes the samples (their `covered` flags are reset).
+  CoverageAccumulator(std::vector<SurfaceSample> samples, double tolerance_mm);
+  /// Marks the samples within the tolerance of each point.
+  void Add(const cloud::PointCloud& points);
+  /// The counts so far.
+  CoverageResult Result() const;
+  /// The samples, with `covered` set by the points added so far.
+  const std::vector<SurfaceSample>& samples() const { return samples_; }
+
+ private:
+  struct Index;
+  std::vector<SurfaceSample> samples_;
+  double tolerance_mm_;
+  std::shared_ptr<const Index> index_;
 };
 
 /// Marks every sample with a point of `cloud` within `tolerance_mm` as covered; counts them.

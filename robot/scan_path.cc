@@ -11,10 +11,22 @@ namespace povscan::robot {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
+const EnumNames<ScanPattern>& ScanPatternNames() {
+  static const EnumNames<ScanPattern> names = {{"raster", ScanPattern::kRaster},
+                                               {"spiral", ScanPattern::kSpiral},
+                                               {"adaptive", ScanPattern::kAdaptive}};
+  return names;
+}
+
+const EnumNames<PassAxis>& PassAxisNames() {
+  static const EnumNames<PassAxis> names = {{"x", PassAxis::kX}, {"y", PassAxis::kY}};
+  return names;
+}
+
 ScanParams LoadScanParams(const YamlNode& node) {
   ScanParams p;
   YamlMap m(node);
-  m.GetChoice("pattern", &p.pattern, {"raster", "spiral", "adaptive"});
+  m.GetEnum("pattern", &p.pattern, ScanPatternNames());
   const YamlNode region = m.Need("region");
   {
     YamlMap r(region);
@@ -35,7 +47,7 @@ ScanParams LoadScanParams(const YamlNode& node) {
   m.Get("acceleration", &p.acceleration_mm_s2, NonNegative());
   m.Get("frame_rate", &p.frame_rate_hz, Positive());
   m.Get("pass_overlap", &p.pass_overlap, {0, 1, true, false});
-  m.GetChoice("pass_direction", &p.pass_direction, {"x", "y"});
+  m.GetEnum("pass_direction", &p.pass_direction, PassAxisNames());
   m.Get("turn_round", &p.turn_round);
   if (auto a = m.Maybe("table_angles")) {
     p.table_angles.clear();
@@ -283,7 +295,7 @@ double TransitDuration(const RigidTransform& from,
 std::vector<PassSpec> RasterPasses(const ScanParams& p, double z, double line_width_mm) {
   POVSCAN_THROW_UNLESS(line_width_mm > 0, "scan", "line width must be positive");
   const double spacing = (1 - p.pass_overlap) * line_width_mm;
-  const int along = p.pass_direction == "y" ? 1 : 0, across = 1 - along;
+  const int along = AxisIndex(p.pass_direction), across = 1 - along;
   const double extent = p.region_max[across] - p.region_min[across];
   const double centre = 0.5 * (p.region_max[across] + p.region_min[across]);
   const int n = extent <= line_width_mm
@@ -350,7 +362,7 @@ ScanPlan PlanScan(const ScanParams& p,
   const double spacing = (1 - p.pass_overlap) * line_width_mm;
   const double z = z_top + p.standoff_mm;
   ScanPlan plan;
-  if (p.pattern == "spiral") {
+  if (p.pattern == ScanPattern::kSpiral) {
     plan.table = table;
     Builder b(&plan, LimitsOf(p, table));
     // Archimedean spiral r = spacing * phi / (2 pi) about the region's centre, out to the corner,

@@ -23,10 +23,30 @@
 
 namespace povscan::robot {
 
+/// How the probe sweeps the region.
+enum class ScanPattern {
+  kRaster,    ///< Parallel passes, boustrophedon.
+  kSpiral,    ///< One inward rectangular spiral.
+  kAdaptive,  ///< The paper's two-stage strategy (planner/adaptive.h).
+};
+/// Names in scene files and on the command line: raster, spiral, adaptive.
+const EnumNames<ScanPattern>& ScanPatternNames();
+
+/// A world axis in the XY plane: the direction raster passes run along.
+enum class PassAxis { kX, kY };
+/// Names: x, y.
+const EnumNames<PassAxis>& PassAxisNames();
+/// 0 for x, 1 for y: the index of the axis in a vector.
+inline int AxisIndex(PassAxis axis) { return axis == PassAxis::kY ? 1 : 0; }
+/// The other axis of the plane.
+inline PassAxis OtherAxis(PassAxis axis) {
+  return axis == PassAxis::kY ? PassAxis::kX : PassAxis::kY;
+}
+
 /// The `scan:` block of a scene file.
 struct ScanParams {
-  std::string pattern{"raster"};         ///< raster | spiral | adaptive (planner/).
-  Eigen::Vector2d region_min{-50, -50};  ///< XY area to cover in the world, mm (required).
+  ScanPattern pattern{ScanPattern::kRaster};  ///< raster | spiral | adaptive (planner/).
+  Eigen::Vector2d region_min{-50, -50};       ///< XY area to cover in the world, mm (required).
   Eigen::Vector2d region_max{50, 50};
   double standoff_mm{150};          ///< From the laser origin to the highest point of the region.
   double speed_mm_s{50};            ///< Along a pass.
@@ -34,7 +54,7 @@ struct ScanParams {
   double acceleration_mm_s2{1000};  ///< Every move starts and ends at rest; 0: no limit.
   double frame_rate_hz{100};        ///< Laser frames per second.
   double pass_overlap{0.2};         ///< Fraction of the line width shared by neighbouring passes.
-  std::string pass_direction{"y"};  ///< Raster only: passes run along x or y.
+  PassAxis pass_direction{PassAxis::kY};  ///< Raster only: passes run along x or y.
   /// false: a pass run the other way keeps the probe's heading and travels backwards (the two
   /// cameras mirror each other about the laser sheet); true: the probe turns round to face it.
   bool turn_round{false};

@@ -185,7 +185,8 @@ std::string CacheKey(const RenderJob& job, const RenderParams& p) {
 
 RenderStats RenderAll(const std::vector<RenderJob>& jobs,
                       const RenderParams& params,
-                      const ProgressFn& progress) {
+                      const ProgressFn& progress,
+                      const ImageReadyFn& on_image) {
   const auto t0 = std::chrono::steady_clock::now();
   RenderStats stats;
   const int max_procs = params.processes > 0 ? params.processes : DefaultProcesses();
@@ -209,6 +210,14 @@ RenderStats RenderAll(const std::vector<RenderJob>& jobs,
   }
   int done = stats.reused;
   if (progress) progress(done, static_cast<int>(jobs.size()));
+  if (on_image)
+    for (size_t i = 0, t = 0; i < jobs.size(); ++i) {
+      if (t < todo.size() && todo[t] == i) {
+        ++t;
+        continue;
+      }
+      on_image(i, true);
+    }
 
   std::map<pid_t, Running> running;
   size_t next = 0;
@@ -284,6 +293,7 @@ RenderStats RenderAll(const std::vector<RenderJob>& jobs,
     ++stats.rendered;
     ++done;
     if (progress) progress(done, static_cast<int>(jobs.size()));
+    if (on_image) on_image(r.job, false);
   };
   try {
     while (next < todo.size() || !running.empty()) {

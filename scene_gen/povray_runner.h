@@ -58,6 +58,11 @@ struct RenderStats {
 /// Called after each finished image with (done, total).
 using ProgressFn = std::function<void(int done, int total)>;
 
+/// Called with a job's index as soon as its image is there to read: reused from the cache (before
+/// any render starts; `reused` true) or rendered and renamed into place. An exception thrown from
+/// it stops RenderAll, which ends its povray processes and rethrows.
+using ImageReadyFn = std::function<void(size_t job, bool reused)>;
+
 /// The cache key of a job: a hash of its scene text, its dependencies and the render settings.
 std::string CacheKey(const RenderJob& job, const RenderParams& params);
 
@@ -75,6 +80,7 @@ std::string TemplatesKey();
 /// Throws Error with povray's own message and the scene file's path if a render fails.
 RenderStats RenderAll(const std::vector<RenderJob>& jobs,
                       const RenderParams& params,
-                      const ProgressFn& progress = {});
+                      const ProgressFn& progress = {},
+                      const ImageReadyFn& on_image = {});
 
 }  // namespace povscan::scene_gen

@@ -11,6 +11,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libembree-dev libopenimageio-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   libfcl-dev                              # collision and clearance checks (robot/)
+  nlohmann-json3-dev                      # session.json and the reports (a real JSON library)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

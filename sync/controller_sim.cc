@@ -19,22 +19,20 @@
 
 namespace povscan::sync {
 
-std::string LatchModeName(LatchMode m) {
-  switch (m) {
-    case LatchMode::kInterrupt:
-      return "interrupt";
-    case LatchMode::kReact:
-      return "react";
-    case LatchMode::kSig:
-      return "sig";
-  }
-  return "?";
+const EnumNames<LatchMode>& LatchModeNames() {
+  static const EnumNames<LatchMode> names = {
+      {"interrupt", LatchMode::kInterrupt}, {"react", LatchMode::kReact}, {"sig", LatchMode::kSig}};
+  return names;
 }
 
+std::string LatchModeName(LatchMode m) { return NameOf(LatchModeNames(), m); }
+
 LatchMode ParseLatchMode(const std::string& name, const std::string& source) {
-  for (auto m : {LatchMode::kInterrupt, LatchMode::kReact, LatchMode::kSig})
-    if (LatchModeName(m) == name) return m;
-  throw Error(source, Str("unknown latching mode '", name, "'; expected interrupt | react | sig"));
+  LatchMode m{};
+  if (!ParseName(LatchModeNames(), name, &m))
+    throw Error(source,
+                Str("unknown latching mode '", name, "'; expected ", ListNames(LatchModeNames())));
+  return m;
 }
 
 ControllerParams LoadControllerParams(const YamlNode& node) {

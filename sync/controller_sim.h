@@ -28,6 +28,8 @@ namespace povscan::sync {
 /// How save_locations() notices the probe's pulse.
 enum class LatchMode { kInterrupt, kReact, kSig };
 
+/// Names: interrupt, react, sig.
+const EnumNames<LatchMode>& LatchModeNames();
 /// "interrupt" | "react" | "sig".
 std::string LatchModeName(LatchMode mode);
 /// Parses a mode name; throws Error(source, ...) listing the valid ones.

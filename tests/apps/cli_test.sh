@@ -61,10 +61,7 @@ grep -q "unknown strategy 'zigzag'" "$TMP/err" || fail "bad strategy message: $(
 grep -q "\-\-overview" "$TMP/err" || fail "bad overview message: $(cat "$TMP/err")"
 "$POVSCAN" render "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "render adaptive: exit $rc"
-grep -q "use 'povscan scan'" "$TMP/err" || fail "render adaptive message: $(cat "$TMP/err")"
-"$POVSCAN" scan "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" --max-frames 3 2>"$TMP/err"; rc=$?
-[ $rc -eq 2 ] || fail "adaptive max-frames: exit $rc"
-grep -q "\-\-max-frames.*adaptive" "$TMP/err" || fail "adaptive max-frames message: $(cat "$TMP/err")"
+grep -q "povscan scan runs both stages" "$TMP/err" || fail "render adaptive message: $(cat "$TMP/err")"
 "$POVSCAN" plan "$SRC/examples/teaching_overview.yaml" --strategy adaptive -o "$TMP/p3" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "adaptive with table angles: exit $rc"
 grep -q "key 'scan.table_angles': the adaptive strategy plans at table angle 0 only" "$TMP/err" \

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "cloud/ply_io.h"
 #include "core/error.h"
@@ -26,8 +27,12 @@ TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
   const fs::path dir = test::TempDir("adaptive");
   ScanOptions opt;
   opt.progress = false;
+  // Given, and recorded as not used: the passes are planned from the scan's own data.
+  ScanOptions given = opt;
+  given.max_frames = 3;
+  given.sync_tcp = true;
   const SceneConfig c = LoadSceneConfig(kConfig);
-  const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", opt);
+  const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", given);
   EXPECT_GE(a.stage1_passes, 2);
   EXPECT_GE(a.holes_found, 1);  // the wall's laser shadow on the floor
   EXPECT_GE(a.supplementary_passes, 1);
@@ -48,13 +53,20 @@ TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
                           "\"scan_time_s\"",
                           "\"redundant_removed\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
+  const auto settings = nlohmann::json::parse(report).at("settings");
+  ASSERT_EQ(settings.size(), 2u);
+  EXPECT_EQ(settings[0], nlohmann::json::parse(R"({"key": "max_frames", "given": "3", "used": "0",
+      "note": "an adaptive scan's passes are planned from its own stage-1 data; every frame of them is scanned"})"));
+  EXPECT_EQ(settings[1].at("used"), "planned");
+  EXPECT_THAT(report, testing::HasSubstr("max_frames 3 is not used"));
+  EXPECT_THAT(report, testing::HasSubstr("poses latched is not used"));
+  EXPECT_GT(a.frames, 3);
   EXPECT_TRUE(fs::exists(dir / "adaptive" / "plan.yaml"));
   EXPECT_TRUE(fs::exists(dir / "adaptive" / "coverage.png"));
   // The raster of the same region leaves the strip behind the wall unmeasured.
   SceneConfig r = c;
-  r.scan.pattern = "raster";
-  RenderScan(r, dir / "raster", opt);
-  const ReconstructSummary rs = ReconstructScan(dir / "raster", opt);
+  r.scan.pattern = robot::ScanPattern::kRaster;
+  const ReconstructSummary rs = RunScan(r, dir / "raster", opt).reconstruct;
   ASSERT_TRUE(rs.coverage);
   EXPECT_LT(rs.coverage->Fraction(), a.coverage.Fraction() - 0.02);
 }
@@ -62,13 +74,13 @@ TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
 TEST(AdaptiveJobTest, PlanOnlyWritesThePlanAndItsPrediction) {
   const fs::path dir = test::TempDir("plan_only");
   const SceneConfig c = LoadSceneConfig(kConfig);
-  for (const char* s : {"raster", "spiral", "adaptive"}) {
-    const std::string report = PlanOnly(c, s, dir / s);
+  for (const auto& [s, pattern] : robot::ScanPatternNames()) {
+    const std::string report = PlanOnly(c, pattern, dir / s);
     EXPECT_NE(report.find("\"predicted_coverage\""), std::string::npos) << s;
+    EXPECT_NE(report.find(Str("\"strategy\": \"", s, "\"")), std::string::npos) << s;
     EXPECT_TRUE(fs::exists(dir / s / "plan.yaml")) << s;
     EXPECT_TRUE(fs::exists(dir / s / "plan_report.json")) << s;
   }
-  EXPECT_THROW(PlanOnly(c, "zigzag", dir / "bad"), Error);
 }
 
 TEST(CompareStrategiesTest, VerdictsNameTheCheapestRasterWithTheAdaptiveCoverage) {
@@ -85,7 +97,7 @@ TEST(CompareStrategiesTest, VerdictsNameTheCheapestRasterWithTheAdaptiveCoverage
                                 row("raster_x_o40", 3.9, 0.995),  // cheaper, but covers less
                                 row("spiral", 2, 1.0),            // not a raster
                                 row("adaptive", 3, 0.998)};
-  StrategyTables t = TabulateStrategies(rows, "y");
+  StrategyTables t = TabulateStrategies(rows, robot::PassAxis::kY);
   EXPECT_THAT(t.markdown,
               testing::HasSubstr("Rasters along y: the cheapest reaching the adaptive coverage "
                                  "(99.80 %) is raster_y_o40, 6.00 s; adaptive takes 3.00 s = "
@@ -96,13 +108,13 @@ TEST(CompareStrategiesTest, VerdictsNameTheCheapestRasterWithTheAdaptiveCoverage
                                  "3.00 s = 75.00 % of it."));
   EXPECT_EQ(std::count(t.csv.begin(), t.csv.end(), '\n'), 7);  // header and six rows
   rows.back().coverage = 1.0;
-  t = TabulateStrategies(rows, "y");
+  t = TabulateStrategies(rows, robot::PassAxis::kY);
   EXPECT_THAT(t.markdown,
               testing::HasSubstr("Rasters along y: none reaches the adaptive coverage (100.00 %); "
                                  "the best covers 99.90 %."));
   EXPECT_THAT(t.markdown, testing::HasSubstr("is raster_x_o20, 4.00 s"));
   rows.pop_back();
-  EXPECT_THROW(TabulateStrategies(rows, "y"), Error);
+  EXPECT_THROW(TabulateStrategies(rows, robot::PassAxis::kY), Error);
 }
 
 }  // namespace

@@ -171,7 +171,7 @@ TEST(ScanNotesTest, SaysWhatTheConfigurationCannotDeliver) {
   EXPECT_TRUE(ScanNotes(c, z_top, z_low).empty());
   // An adaptive scan is judged by its stage-2 speed.
   c.coverage.tolerance_mm = 0.3;
-  c.scan.pattern = "adaptive";
+  c.scan.pattern = robot::ScanPattern::kAdaptive;
   c.adaptive.stage2_speed_mm_s = 50;
   EXPECT_TRUE(ScanNotes(c, z_top, z_low).empty());
 

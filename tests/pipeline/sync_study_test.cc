@@ -54,8 +54,8 @@ TEST(SyncRunTest, ScanWithLatchedPoses) {
   opt.sync_tcp = true;
   RenderScan(LoadSceneConfig(kData / "small_sync.yaml"), dir, opt);
   const ReconstructSummary latched = ReconstructScan(dir, opt);
-  EXPECT_EQ(planned.poses, "true");
-  EXPECT_EQ(latched.poses, "latched");
+  EXPECT_EQ(planned.poses, PoseSource::kPlanned);
+  EXPECT_EQ(latched.poses, PoseSource::kLatched);
   EXPECT_GT(latched.points, planned.points / 2);
   EXPECT_LT(latched.errors.rms_mm, 0.1);
   EXPECT_EQ(latched.errors.outliers, 0u);

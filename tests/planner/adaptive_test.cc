@@ -347,7 +347,7 @@ TEST(AdaptivePlanTest, Stage2PassesMayRunAcrossTheScanDirection) {
   both.standoffs = {150};
   both.max_tilt_deg = 0;
   AdaptiveParams only_y = both;
-  only_y.stage2_directions = "scan";
+  only_y.stage2_directions = Stage2Directions::kScan;
   auto accept = [](const robot::PassSpec&) { return std::string(); };
   const CoverPlan across = PlanStage2(truth, MakeContext(probe, scan, both, 10, 10), accept);
   const CoverPlan along = PlanStage2(truth, MakeContext(probe, scan, only_y, 10, 10), accept);
@@ -365,12 +365,12 @@ TEST(AdaptivePlanTest, Stage1RunsAlongTheRegionsLongerSide) {
   robot::ScanParams scan = Scan();  // 90 x 80 mm, passes along y
   EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, AdaptiveParams{}, 50, 10)), 0);
   AdaptiveParams p;
-  p.stage1_direction = "scan";
+  p.stage1_direction = Stage1Direction::kScan;
   EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, p, 50, 10)), 1);
-  p.stage1_direction = "x";
+  p.stage1_direction = Stage1Direction::kX;
   scan.region_max = {0, 100};
   EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, p, 50, 10)), 0);
-  p.stage1_direction = "auto";
+  p.stage1_direction = Stage1Direction::kAuto;
   EXPECT_EQ(Stage1Axis(MakeContext(probe, scan, p, 50, 10)), 1);
 }
 

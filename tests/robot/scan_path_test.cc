@@ -71,7 +71,7 @@ TEST(ScanPathTest, ProbeLooksDownWithCamerasAlongTheMotion) {
 
 TEST(ScanPathTest, SpiralStaysNearTheRegionAndKeepsSpeed) {
   ScanParams p = Raster();
-  p.pattern = "spiral";
+  p.pattern = ScanPattern::kSpiral;
   p.region_min = {-40, -40};
   p.region_max = {40, 40};
   const ScanPlan plan = PlanScan(p, 30, 50);
@@ -159,9 +159,10 @@ TEST(TrapezoidTest, RampsCruisesAndBrakes) {
 // Sampled along the whole path: speed <= the limit and |acceleration| <= the limit (finite
 // differences of the laser origin's position).
 TEST(ScanPathTest, TrajectoryRespectsSpeedAndAcceleration) {
-  for (const std::string pattern : {"raster", "spiral"}) {
+  for (const ScanPattern pattern : {ScanPattern::kRaster, ScanPattern::kSpiral}) {
     ScanParams p = Raster();
     p.pattern = pattern;
+    const std::string name = NameOf(ScanPatternNames(), pattern);
     p.acceleration_mm_s2 = 800;
     p.transit_speed_mm_s = 120;
     const ScanPlan plan = PlanScan(p, 50, 55);
@@ -175,11 +176,11 @@ TEST(ScanPathTest, TrajectoryRespectsSpeedAndAcceleration) {
     }
     // Transits may go at 120 mm/s (the raster's 44 mm one, without a turn, reaches it);
     // passes reach their 50 mm/s.
-    EXPECT_LE(max_v, 120 * (1 + 1e-6)) << pattern;
-    EXPECT_GT(max_v, 0.99 * 50) << pattern;
+    EXPECT_LE(max_v, 120 * (1 + 1e-6)) << name;
+    EXPECT_GT(max_v, 0.99 * 50) << name;
     // The spiral's centripetal acceleration adds to the ramps' (v^2 / r on its inner turns).
-    if (pattern == "raster") {
-      EXPECT_LE(max_a, 800 * (1 + 1e-3)) << pattern;
+    if (pattern == ScanPattern::kRaster) {
+      EXPECT_LE(max_a, 800 * (1 + 1e-3)) << name;
     }
   }
 }

@@ -1,0 +1,67 @@
+#include "apps/commands.h"
+
+#include "core/error.h"
+#include "image_proc/stripe_extractor.h"
+
+namespace povscan::apps {
+
+CLI::App* Commands::Add(const std::string& name,
+                        const std::string& help,
+                        Runner run,
+                        CLI::App* parent) {
+  CLI::App* sub = (parent ? parent : &app_)->add_subcommand(name, help);
+  commands_.emplace_back(sub, std::move(run));
+  return sub;
+}
+
+int Commands::RunParsed() const {
+  for (const auto& [sub, run] : commands_)
+    if (sub->parsed()) return run();
+  return 2;
+}
+
+void AddAnalysisFlags(CLI::App* sub, ScanFlags* f) {
+  sub->add_option("--extractor",
+                  f->extractor,
+                  "Stripe extractor: " + ListNames(image_proc::MethodNames()) +
+                      " (default: the scene's extractor.method)");
+  sub->add_flag("--no-truth", f->no_truth, "Skip the ground-truth comparison");
+  sub->add_flag("-q,--quiet", f->quiet, "No progress bar");
+}
+
+void AddRenderFlags(CLI::App* sub, ScanFlags* f) {
+  sub->add_option("-j,--processes", f->processes, "povray processes at once (default: 8 per core)");
+  sub->add_option("--max-frames", f->max_frames, "Plan and render only the first N frames");
+  sub->add_flag(
+      "--full-frame", f->full_frame, "Render every sensor row, not just the window of interest");
+  sub->add_option("--overview",
+                  f->overview,
+                  "One overview picture (fixed third camera: arm, probe, sheet, part) per N "
+                  "frames into DIR/overview; 0: none (default: the scene's overview.every)");
+}
+
+pipeline::ScanOptions ToScanOptions(const ScanFlags& f, const CLI::App& sub) {
+  pipeline::ScanOptions o;
+  o.progress = !f.quiet;
+  o.ground_truth = !f.no_truth;
+  o.full_frame = f.full_frame;
+  if (!f.extractor.empty()) o.extractor = image_proc::ParseMethod(f.extractor, "--extractor");
+  if (f.processes < 0) throw Error("--processes", Str("must be >= 0, got ", f.processes));
+  if (f.processes > 0) o.processes = f.processes;
+  if (f.max_frames < 0) throw Error("--max-frames", Str("must be >= 0, got ", f.max_frames));
+  if (f.max_frames > 0) o.max_frames = f.max_frames;
+  const bool overview_given = sub.get_option_no_throw("--overview") && sub.count("--overview");
+  if (f.overview < -1 || (f.overview < 0 && overview_given))
+    throw Error("--overview", Str("must be >= 0, got ", f.overview));
+  if (f.overview >= 0) o.overview_every = f.overview;
+  if (!f.sync.empty() && f.sync != "tcp" && f.sync != "planned")
+    throw Error("--sync", Str("unknown value '", f.sync, "'; expected planned | tcp"));
+  o.sync_tcp = f.sync == "tcp";
+  if (!f.latch_mode.empty()) o.latch_mode = sync::ParseLatchMode(f.latch_mode, "--latch-mode");
+  if (f.no_interpolation) o.interpolate = false;
+  if ((o.latch_mode || f.no_interpolation) && !o.sync_tcp)
+    throw Error("--latch-mode", "needs --sync tcp");
+  return o;
+}
+
+}  // namespace povscan::apps

@@ -1,0 +1,81 @@
+// validate, plan, compare-strategies.
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "core/error.h"
+#include "pipeline/adaptive_job.h"
+#include "pipeline/validate_job.h"
+
+namespace povscan::apps {
+
+namespace {
+
+struct StudyArgs {
+  std::string config, dir, strategy;
+  ScanFlags flags;
+  CLI::App* sub{nullptr};
+};
+
+int RunValidate(const StudyArgs& a) {
+  const auto rows = pipeline::RunValidation(a.config, a.dir, !a.flags.quiet);
+  std::ifstream md(std::filesystem::path(a.dir) / "validation.md");
+  std::string line;
+  for (int i = 0; i < 12 && std::getline(md, line); ++i) std::cout << line << "\n";
+  std::cout << "wrote " << a.dir << "/validation.{csv,md} and plots (" << rows.size() << " rows)\n";
+  return 0;
+}
+
+int RunPlan(const StudyArgs& a) {
+  robot::ScanPattern pattern{};
+  if (!ParseName(robot::ScanPatternNames(), a.strategy, &pattern))
+    throw Error("--strategy",
+                Str("unknown strategy '",
+                    a.strategy,
+                    "'; expected ",
+                    ListNames(robot::ScanPatternNames())));
+  std::cout << pipeline::PlanOnly(pipeline::LoadSceneConfig(a.config), pattern, a.dir);
+  return 0;
+}
+
+int RunCompare(const StudyArgs& a) {
+  std::cout << pipeline::CompareStrategies(
+      pipeline::LoadSceneConfig(a.config), a.dir, ToScanOptions(a.flags, *a.sub));
+  return 0;
+}
+
+}  // namespace
+
+void AddStudyCommands(Commands& commands) {
+  auto v = std::make_shared<StudyArgs>();
+  CLI::App* validate = commands.Add("validate",
+                                    "Compare stripe extractors with the exact truth over a sweep",
+                                    [v] { return RunValidate(*v); });
+  validate->add_option("CONFIG", v->config, "Validation file (YAML, a 'validate:' block)")
+      ->required();
+  validate->add_option("-o,--out", v->dir, "Output folder")->required();
+  validate->add_flag("-q,--quiet", v->flags.quiet, "No progress lines");
+
+  auto p = std::make_shared<StudyArgs>();
+  CLI::App* plan = commands.Add(
+      "plan", "Plan a scan without rendering; predict its coverage with the exact geometry", [p] {
+        return RunPlan(*p);
+      });
+  plan->add_option("CONFIG", p->config, "Scene file (YAML)")->required();
+  plan->add_option("--strategy", p->strategy, ListNames(robot::ScanPatternNames()))->required();
+  plan->add_option("-o,--out", p->dir, "Output folder (plan.yaml, plan_report.json)")->required();
+
+  auto c = std::make_shared<StudyArgs>();
+  CLI::App* compare = commands.Add("compare-strategies",
+                                   "Scan CONFIG with rasters, the spiral and the adaptive strategy",
+                                   [c] { return RunCompare(*c); });
+  c->sub = compare;
+  compare->add_option("CONFIG", c->config, "Scene file (YAML)")->required();
+  compare->add_option("-o,--out", c->dir, "Output folder")->required();
+  compare->add_option("-j,--processes", c->flags.processes, "povray processes at once");
+  compare->add_flag("-q,--quiet", c->flags.quiet, "No progress");
+}
+
+}  // namespace povscan::apps

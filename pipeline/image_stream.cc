@@ -1,0 +1,199 @@
+#include "pipeline/image_stream.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cloud/triangulation.h"
+#include "core/error.h"
+#include "image_proc/sensor_model.h"
+
+namespace povscan::pipeline {
+namespace fs = std::filesystem;
+
+image_proc::ExtractorParams ExtractorFor(const SceneConfig& c, image_proc::ExtractorMethod m) {
+  image_proc::ExtractorParams ep = c.extractor;
+  ep.method = m;
+  // A dark level and ambient light: estimate the background unless the scene sets one.
+  if (!image_proc::IsIdeal(c.sensor) && !c.extractor.background) ep.background = -1;
+  return ep;
+}
+
+namespace {
+
+// The render of `info`, checked against the sensor it claims to come from.
+cv::Mat ReadRender(const fs::path& file, const CameraModel& cam) {
+  POVSCAN_THROW_UNLESS(fs::exists(file), file.string(), "image missing; rerun render");
+  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  POVSCAN_THROW_UNLESS(
+      !raw.empty(), file.string(), "image unreadable (truncated or not a PNG); rerun render");
+  POVSCAN_THROW_UNLESS(raw.cols == cam.width && raw.rows == cam.height,
+                       file.string(),
+                       "image is ",
+                       raw.cols,
+                       " x ",
+                       raw.rows,
+                       " px but camera '",
+                       cam.name,
+                       "' is ",
+                       cam.width,
+                       " x ",
+                       cam.height,
+                       "; rerun render");
+  POVSCAN_THROW_UNLESS(raw.type() == CV_16UC1 || raw.type() == CV_8UC1,
+                       file.string(),
+                       "image is not a single-channel 8- or 16-bit render; rerun render");
+  return raw;
+}
+
+}  // namespace
+
+ImageContext MakeImageContext(const SceneConfig& config,
+                              const ScanSession& session,
+                              const fs::path& dir,
+                              const RayCaster* truth) {
+  ImageContext ctx;
+  ctx.config = &config;
+  ctx.session = &session;
+  ctx.dir = dir;
+  ctx.extractor = ExtractorFor(config, session.used.extractor);
+  ctx.sensor_model = !image_proc::IsIdeal(config.sensor);
+  ctx.truth = session.used.ground_truth ? truth : nullptr;
+  for (const auto& f : session.frames) ctx.true_poses.push_back(f.X_TP());
+  return ctx;
+}
+
+ImageResult ProcessImage(const ImageContext& ctx, int i) {
+  const ScanSession& s = *ctx.session;
+  const SceneConfig& c = *ctx.config;
+  const SessionImage& info = s.images.at(i);
+  ImageResult r;
+  r.image = i;
+  const fs::path file = ctx.dir / info.file;
+  cv::Mat f = image_proc::ToFloatImage(ReadRender(file, c.probe.cameras.at(info.camera)));
+  if (ctx.sensor_model) {
+    // The sensor model, seeded per image; the digital image is kept with its bit depth.
+    const cv::Mat dn = image_proc::ApplySensor(f, c.sensor, static_cast<uint64_t>(i) + 1);
+    image_proc::WriteDigitalImage(
+        dn, c.sensor.bit_depth, ctx.dir / "sensor" / (file.stem().string() + ".tif"));
+    f = image_proc::NormalizeDigital(dn, c.sensor.bit_depth);
+  }
+  r.profile = image_proc::ExtractStripe(f, ctx.extractor, info.first_row, info.last_row);
+  if (ctx.keep_pixels) r.pixels = f;
+  if (s.Usable(info.frame))
+    cloud::AddProfile(
+        c.probe, info.camera, s.UsedPose(info.frame), info.frame, r.profile, &r.points);
+  if (ctx.truth) {
+    const RigidTransform X_TP = s.frames[info.frame].X_TP();
+    r.truth =
+        cloud::TrueStripe(c.probe, info.camera, X_TP, *ctx.truth, info.first_row, info.last_row);
+    r.comparison = cloud::CompareStripe(r.profile, r.truth);
+    r.errors = cloud::PointErrors(r.points, c.probe, ctx.true_poses, *ctx.truth);
+  }
+  return r;
+}
+
+ImageStream::ImageStream(const ImageContext& ctx,
+                         ScanEvents* events,
+                         ScanTotals* totals,
+                         int threads)
+    : ctx_(ctx), events_(events), totals_(totals) {
+  for (int t = 0; t < std::max(1, threads); ++t) workers_.emplace_back([this] { Work(); });
+}
+
+ImageStream::~ImageStream() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  work_ready_.notify_all();
+  for (auto& w : workers_) w.join();
+}
+
+void ImageStream::RethrowIfFailed() {
+  if (error_) std::rethrow_exception(error_);
+}
+
+void ImageStream::Push(int image) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    RethrowIfFailed();
+    queue_.push_back(image);
+  }
+  work_ready_.notify_one();
+}
+
+void ImageStream::Finish() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const int n = static_cast<int>(ctx_.session->images.size());
+  progress_.wait(lock, [&] { return error_ || next_to_deliver_ == n; });
+  RethrowIfFailed();
+}
+
+void ImageStream::Work() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    work_ready_.wait(lock, [&] { return stopping_ || error_ || !queue_.empty(); });
+    if (stopping_ || error_) return;
+    const int image = queue_.front();
+    queue_.pop_front();
+    lock.unlock();
+    bool delivering = false;
+    try {
+      ImageResult r = ProcessImage(ctx_, image);
+      lock.lock();
+      ready_.emplace(image, std::move(r));
+      // One thread at a time delivers, in image order, outside the lock.
+      if (delivering_ == 0) {
+        ++delivering_;
+        delivering = true;
+        for (auto it = ready_.find(next_to_deliver_); it != ready_.end() && !error_;
+             it = ready_.find(next_to_deliver_)) {
+          ImageResult next = std::move(it->second);
+          ready_.erase(it);
+          lock.unlock();
+          Deliver(&next);
+          lock.lock();
+          ++next_to_deliver_;
+        }
+        --delivering_;
+        delivering = false;
+        progress_.notify_all();
+      }
+    } catch (...) {
+      if (!lock.owns_lock()) lock.lock();
+      if (!error_) error_ = std::current_exception();
+      if (delivering) --delivering_;
+      progress_.notify_all();
+      work_ready_.notify_all();
+      return;
+    }
+  }
+}
+
+void ImageStream::Deliver(ImageResult* r) {
+  const ScanSession& s = *ctx_.session;
+  const SessionImage& info = s.images[r->image];
+  const SessionFrame& frame = s.frames[info.frame];
+  if (info.camera == 0 && frame.pass != last_pass_) {
+    last_pass_ = frame.pass;
+    events_->Emit([&](ScanObserver& o) { o.OnPassStarted({frame.pass, frame.index}); });
+  }
+  events_->Emit([&](ScanObserver& o) {
+    o.OnProfileExtracted({r->image, info, r->pixels, r->profile, r->truth});
+  });
+  ScanTotals& t = *totals_;
+  ++t.images_done;
+  t.points += r->points.size();
+  t.points_per_camera.resize(std::max<size_t>(t.points_per_camera.size(), info.camera + 1), 0);
+  t.points_per_camera[info.camera] += r->points.size();
+  if (info.camera == 0 && !s.Usable(info.frame)) ++t.frames_flagged;
+  if (ctx_.truth) {
+    t.stripe.Add(r->comparison);
+    t.errors.insert(t.errors.end(), r->errors.begin(), r->errors.end());
+    if (t.coverage) t.coverage->Add(r->points);
+  }
+  events_->Emit([&](ScanObserver& o) {
+    o.OnPointsAdded({r->image, info.frame, info.camera, r->points, r->errors, t});
+  });
+}
+
+}  // namespace povscan::pipeline

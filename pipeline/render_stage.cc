@@ -1,0 +1,127 @@
+#include "pipeline/render_stage.h"
+
+#include <cstdio>
+
+#include "core/error.h"
+#include "robot/collision.h"
+#include "scene_gen/frame_job.h"
+#include "scene_gen/overview.h"
+
+namespace povscan::pipeline {
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+std::string FrameName(int frame, int cam) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "f%06d_cam%d", frame, cam);
+  return buf;
+}
+
+namespace {
+
+// The arm's capsules at frame i, in the world.
+std::vector<robot::Capsule> ArmInWorld(const SceneConfig& c, const robot::ArmPlan& arm, size_t i) {
+  auto caps = robot::ArmCapsules(c.robot->arm, arm.samples[i].q);
+  for (auto& cap : caps) {
+    cap.a = c.robot->X_WB * cap.a;
+    cap.b = c.robot->X_WB * cap.b;
+  }
+  return caps;
+}
+
+// The teaching overview: one picture per `every` frames from the fixed third camera, framing the
+// part, the probe's path and the arm in every pose shown.
+void AddOverviewJobs(const SceneConfig& c,
+                     const PlannedScan& scan,
+                     const fs::path& dir,
+                     const std::string& dep_key,
+                     std::vector<scene_gen::RenderJob>* jobs) {
+  const size_t every = static_cast<size_t>(scan.session.used.overview_every);
+  if (every == 0) return;
+  fs::create_directories(dir / "overview");
+  const auto& frames = scan.plan.frames;
+  Eigen::AlignedBox3d box = c.workpiece.Bounds();
+  for (const auto& f : frames) box.extend(f.X_WP.translation());
+  if (scan.arm)
+    for (size_t i = 0; i < frames.size(); i += every)
+      for (const auto& cap : ArmInWorld(c, *scan.arm, i))
+        for (const Vector3d& p : {cap.a, cap.b}) {
+          box.extend(p + Vector3d::Constant(cap.radius));
+          box.extend(p - Vector3d::Constant(cap.radius));
+        }
+  const CameraModel cam = scene_gen::OverviewCamera(c.overview, box);
+  const double floor_z =
+      std::min(c.workpiece.Bounds().min().z(), c.robot ? c.robot->X_WB.translation().z() : 1e300) -
+      0.5;
+  const auto housing = robot::ProbeHousing(c.probe);
+  int n = 0;
+  for (size_t i = 0; i < frames.size(); i += every, ++n) {
+    scene_gen::OverviewState st;
+    st.X_WP = frames[i].X_WP;
+    st.table_deg = frames[i].table_deg;
+    st.housing_P = housing;
+    if (scan.arm) st.arm_W = ArmInWorld(c, *scan.arm, i);
+    char name[32];
+    std::snprintf(name, sizeof(name), "overview_%04d", n);
+    scene_gen::RenderJob j;
+    j.scene_file = dir / "overview" / (std::string(name) + ".pov");
+    j.scene_text =
+        scene_gen::OverviewScene(cam, c.probe, st, c.table, floor_z, "../scenes/workpiece.inc");
+    j.image_file = dir / "overview" / (std::string(name) + ".png");
+    j.width = cam.width;
+    j.height = cam.height;
+    j.dependency_key = dep_key;
+    j.display = true;
+    jobs->push_back(std::move(j));
+  }
+}
+
+}  // namespace
+
+std::vector<scene_gen::RenderJob> RenderJobs(const SceneConfig& c,
+                                             const PlannedScan& scan,
+                                             const fs::path& dir) {
+  fs::create_directories(dir / "scenes");
+  fs::create_directories(dir / "images");
+  const std::string dep_key =
+      scene_gen::WriteWorkpieceInclude(c.workpiece, dir / "scenes" / "workpiece.inc");
+  std::vector<scene_gen::RenderJob> jobs;
+  jobs.reserve(scan.session.images.size());
+  for (const SessionImage& im : scan.session.images)
+    jobs.push_back(scene_gen::FrameJob(c.probe,
+                                       im.camera,
+                                       scan.plan.frames.at(im.frame).X_TP,
+                                       c.workpiece.albedo,
+                                       dir / im.scene,
+                                       dir / im.file,
+                                       {im.first_row, im.last_row},
+                                       dep_key));
+  AddOverviewJobs(c, scan, dir, dep_key, &jobs);
+  return jobs;
+}
+
+scene_gen::RenderParams RenderSettings(const SceneConfig& c,
+                                       std::optional<int> processes,
+                                       std::optional<int> threads) {
+  scene_gen::RenderParams rp = c.render;
+  if (processes) rp.processes = *processes;
+  if (threads) rp.threads = *threads;
+  return rp;
+}
+
+scene_gen::RenderStats RenderImages(const std::vector<scene_gen::RenderJob>& jobs,
+                                    const scene_gen::RenderParams& params,
+                                    const ScanSession& session,
+                                    ScanEvents* events,
+                                    const std::function<void(int)>& on_image) {
+  const size_t images = session.images.size();
+  auto ready = [&](size_t job, bool reused) {
+    if (job >= images) return;  // an overview picture
+    const int i = static_cast<int>(job);
+    events->Emit([&](ScanObserver& o) { o.OnImageRendered({i, session.images[job], reused}); });
+    if (on_image) on_image(i);
+  };
+  return scene_gen::RenderAll(jobs, params, {}, ready);
+}
+
+}  // namespace povscan::pipeline

@@ -1,0 +1,54 @@
+#pragma once
+// What a scan needs to know before it is planned in detail: the heights of the surface in its
+// region, the window of interest those heights need on the sensor and the frame rate that window
+// allows, and what the configuration cannot deliver (surface out of range, profiles too sparse).
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/probe.h"
+#include "core/ray_caster.h"
+#include "planner/adaptive.h"
+#include "planner/coverage.h"
+#include "robot/scan_path.h"
+
+namespace povscan::planner {
+
+/// The window of interest and frame-rate figures of a planned scan.
+struct SensorWindow {
+  double depth_near_mm{0}, depth_far_mm{0};  ///< Depth range the scan can meet, along z_P.
+  std::vector<std::array<int, 2>> rows;      ///< Per camera: first and last row rendered.
+  int max_rows{0};                           ///< The widest window, in rows.
+  double max_frame_rate_hz{0};               ///< The sensor's rate for that window.
+};
+
+/// Rows above and below the depth band left for the stripe's flanks.
+constexpr double kWindowMarginPx = 12;
+
+/// The window of interest for depths [near, far] along z_P (clamped to the probe's range).
+SensorWindow WindowForDepths(const Probe& probe, double depth_near_mm, double depth_far_mm);
+
+/// The window a scan at `standoff_mm` above surface heights [z_low, z_top] needs (1 mm spare).
+SensorWindow WindowForHeights(const Probe& probe, double standoff_mm, double z_top, double z_low);
+
+/// Highest and lowest surface seen from above inside the region (a grid of vertical rays at most
+/// 1 mm apart). Throws Error(source, ...) if the region holds no part.
+std::array<double, 2> RegionHeights(const RayCaster& truth,
+                                    const Eigen::AlignedBox3d& part_bounds,
+                                    const Eigen::Vector2d& region_min,
+                                    const Eigen::Vector2d& region_max,
+                                    const std::string& source);
+
+/// What a scan over surface heights [z_low, z_top] cannot deliver as configured, one sentence
+/// each (empty: nothing): surface beyond the probe's far range at the standoff, or profiles and
+/// line samples too far apart for the coverage tolerance (for an adaptive scan: stage 2's).
+std::vector<std::string> ScanNotes(const Probe& probe,
+                                   const robot::ScanParams& scan,
+                                   const AdaptiveParams& adaptive,
+                                   const CoverageParams& coverage,
+                                   double z_top,
+                                   double z_low);
+
+}  // namespace povscan::planner
