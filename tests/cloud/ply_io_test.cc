@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "core/error.h"
 #include "tests/test_utilities/eigen_matchers.h"
 
 namespace povscan::cloud {
@@ -47,6 +48,59 @@ TEST(PlyIoTest, HeaderIsStandardBinaryLittleEndian) {
             std::string::npos);
   // 3 vertices of 4+4+4+4+1+2+4+4 = 27 bytes.
   EXPECT_EQ(all.size() - end - 11, 3u * 27u);
+}
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Streaming the points in pieces writes the same bytes as writing them at once, and nothing
+// appears under the final name until Close().
+TEST(PlyWriterTest, StreamedFileIsByteIdenticalToWritePly) {
+  PointCloud c;
+  for (int i = 0; i < 257; ++i) {
+    CloudPoint q;
+    q.p_W = Eigen::Vector3d(0.1 * i, 2.0 - i, 7.5);
+    q.frame = i / 10;
+    q.camera = i % 2;
+    q.column = i;
+    q.row = 0.5f * i;
+    q.intensity = 0.001f * i;
+    c.push_back(q);
+  }
+  const auto dir = test::TempDir("ply");
+  WritePly(c, dir / "whole.ply");
+  PlyWriter w(dir / "streamed.ply");
+  for (size_t i = 0; i < c.size(); i += 50)
+    w.Append(PointCloud(c.begin() + i, c.begin() + std::min(c.size(), i + 50)));
+  w.Append({});
+  EXPECT_EQ(w.size(), c.size());
+  EXPECT_FALSE(std::filesystem::exists(dir / "streamed.ply"));
+  w.Close();
+  EXPECT_EQ(Slurp(dir / "streamed.ply"), Slurp(dir / "whole.ply"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 2);  // no temporaries
+}
+
+TEST(PlyWriterTest, AbandonedWriterLeavesNoFileAndKeepsTheOldOne) {
+  const auto dir = test::TempDir("ply");
+  WritePly(PointCloud(2), dir / "c.ply");
+  const std::string before = Slurp(dir / "c.ply");
+  {
+    PlyWriter w(dir / "c.ply");
+    w.Append(PointCloud(5));
+  }  // an error stopped the scan before Close()
+  EXPECT_EQ(Slurp(dir / "c.ply"), before);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+}
+
+TEST(PlyWriterTest, UnwritableFolderNamesTheFile) {
+  try {
+    PlyWriter w("/nonexistent/dir/c.ply");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/c.ply"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

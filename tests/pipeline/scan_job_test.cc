@@ -6,10 +6,13 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <functional>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cloud/ply_io.h"
 #include "core/error.h"
 #include "image_proc/sensor_model.h"
+#include "pipeline/image_stream.h"
 #include "tests/test_utilities/eigen_matchers.h"
 
 namespace povscan::pipeline {
@@ -28,8 +31,10 @@ class ScanJobTest : public ::testing::Test {
     fs::remove_all(*dir_);
     ScanOptions opt;
     opt.progress = false;
-    render_ = new RenderSummary(RenderScan(LoadSceneConfig(kConfig), *dir_, opt));
-    summary_ = new ReconstructSummary(ReconstructScan(*dir_, opt));
+    opt.observers.push_back(&recorder_);
+    const ScanSummary s = RunScan(LoadSceneConfig(kConfig), *dir_, opt);
+    render_ = new RenderSummary(s.render);
+    summary_ = new ReconstructSummary(s.reconstruct);
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -40,7 +45,29 @@ class ScanJobTest : public ::testing::Test {
   static fs::path* dir_;
   static RenderSummary* render_;
   static ReconstructSummary* summary_;
+  // Every event of the scan, in order: kind and image (or frame) index.
+  struct Recorder : ScanObserver {
+    std::vector<std::pair<char, int>> seen;
+    void OnScanStarted(const ScanStartedEvent&) override { seen.push_back({'S', -1}); }
+    void OnFramePlanned(const FramePlannedEvent& e) override {
+      seen.push_back({'F', e.frame.index});
+    }
+    void OnPassStarted(const PassStartedEvent& e) override { seen.push_back({'P', e.pass}); }
+    void OnImageRendered(const ImageRenderedEvent& e) override { seen.push_back({'R', e.image}); }
+    void OnProfileExtracted(const ProfileExtractedEvent& e) override {
+      seen.push_back({'E', e.image});
+    }
+    void OnPointsAdded(const PointsAddedEvent& e) override {
+      seen.push_back({'A', e.image});
+      points += e.points.size();
+      EXPECT_EQ(e.totals.points, points);
+    }
+    void OnDone(const DoneEvent&) override { seen.push_back({'D', -1}); }
+    size_t points{0};
+  };
+  static Recorder recorder_;
 };
+ScanJobTest::Recorder ScanJobTest::recorder_;
 fs::path* ScanJobTest::dir_ = nullptr;
 RenderSummary* ScanJobTest::render_ = nullptr;
 ReconstructSummary* ScanJobTest::summary_ = nullptr;
@@ -107,6 +134,115 @@ TEST_F(ScanJobTest, ReportHasTheFigures) {
                           "\"max_mm\"",
                           "\"outliers\""})
     EXPECT_NE(r.find(key), std::string::npos) << key;
+}
+
+// The events come in data-flow order: the start, every frame planned, then for each image in
+// index order its profile and its points (each image after it was rendered), passes announced
+// at their first frame, and the end.
+TEST_F(ScanJobTest, EventsFollowTheDataFlow) {
+  const auto& seen = recorder_.seen;
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front().first, 'S');
+  EXPECT_EQ(seen.back().first, 'D');
+  for (int f = 0; f < 6; ++f) EXPECT_EQ(seen[1 + f], std::make_pair('F', f));
+  std::vector<bool> rendered(12, false);
+  int next_image = 0;
+  std::vector<int> passes;
+  for (size_t k = 7; k + 1 < seen.size(); ++k) {
+    const auto [kind, i] = seen[k];
+    if (kind == 'R') rendered.at(i) = true;
+    if (kind == 'P') passes.push_back(i);
+    if (kind == 'E') {
+      EXPECT_EQ(i, next_image) << "profiles in image order";
+      EXPECT_TRUE(rendered.at(i)) << "image " << i << " extracted before it was rendered";
+      ASSERT_LT(k + 1, seen.size());
+      EXPECT_EQ(seen[k + 1], std::make_pair('A', i)) << "its points right after its profile";
+      ++next_image;
+    }
+  }
+  EXPECT_EQ(next_image, 12);
+  EXPECT_EQ(passes, (std::vector<int>{0, 1}));
+  EXPECT_EQ(recorder_.points, summary_->points);
+}
+
+// Reconstructing the folder the stream wrote gives the same cloud, byte for byte.
+TEST_F(ScanJobTest, ReconstructReproducesTheStreamedCloud) {
+  std::ifstream a(*dir_ / "cloud.ply", std::ios::binary);
+  const std::string streamed((std::istreambuf_iterator<char>(a)), {});
+  ScanOptions opt;
+  opt.progress = false;
+  const ReconstructSummary again = ReconstructScan(*dir_, opt);
+  std::ifstream b(*dir_ / "cloud.ply", std::ios::binary);
+  const std::string rebuilt((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(rebuilt, streamed);
+  EXPECT_EQ(again.points, summary_->points);
+  EXPECT_EQ(again.errors.rms_mm, summary_->errors.rms_mm);
+  ASSERT_TRUE(again.coverage);
+  EXPECT_EQ(again.coverage->covered, summary_->coverage->covered);
+}
+
+// A damaged folder is refused naming the image, and the cloud already there is kept: never a
+// silently smaller cloud.
+TEST_F(ScanJobTest, DamagedImagesAreNamed) {
+  const fs::path copy =
+      fs::temp_directory_path() / ("povscan_test_damaged_" + std::to_string(getpid())) / "scan";
+  auto check = [&](const std::string& what,
+                   const std::function<void(const fs::path&)>& damage,
+                   const std::string& message) {
+    fs::remove_all(copy);
+    fs::create_directories(copy.parent_path());
+    fs::copy(*dir_, copy, fs::copy_options::recursive);
+    // The session names its config by absolute path: the copy reads the same inputs.
+    const fs::path image = copy / "images" / "f000003_cam1.png";
+    damage(image);
+    std::ifstream before(copy / "cloud.ply", std::ios::binary);
+    const std::string cloud_before((std::istreambuf_iterator<char>(before)), {});
+    ScanOptions opt;
+    opt.progress = false;
+    try {
+      ReconstructScan(copy, opt);
+      ADD_FAILURE() << what << ": no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(image.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+    std::ifstream after(copy / "cloud.ply", std::ios::binary);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(after)), {}), cloud_before) << what;
+  };
+  check(
+      "missing", [](const fs::path& p) { fs::remove(p); }, "image missing");
+  check(
+      "truncated",
+      [](const fs::path& p) { fs::resize_file(p, fs::file_size(p) / 2); },
+      "unreadable");
+  check(
+      "wrong size",
+      [](const fs::path& p) { cv::imwrite(p.string(), cv::Mat(10, 20, CV_16UC1, 0.0)); },
+      "is 20 x 10 px but camera");
+  fs::remove_all(copy.parent_path());
+}
+
+// However the images arrive, their results are delivered in image order.
+TEST_F(ScanJobTest, ImagesPushedOutOfOrderAreDeliveredInOrder) {
+  const ScanSession s = ReadSession(*dir_);
+  const SceneConfig c = LoadSceneConfig(s.config);
+  const RayCaster truth(c.workpiece);
+  const ImageContext ctx = MakeImageContext(c, s, *dir_, &truth);
+  ScanEvents events;
+  Recorder r;
+  events.Subscribe(&r);
+  ScanTotals totals;
+  {
+    ImageStream stream(ctx, &events, &totals, 3);
+    for (int i = 11; i >= 0; --i) stream.Push(i);
+    stream.Finish();
+  }
+  std::vector<int> added;
+  for (const auto& [kind, i] : r.seen)
+    if (kind == 'A') added.push_back(i);
+  EXPECT_EQ(added, (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}));
+  EXPECT_EQ(totals.points, summary_->points);
+  EXPECT_EQ(totals.images_done, 12);
 }
 
 TEST_F(ScanJobTest, RerunReusesEveryImage) {

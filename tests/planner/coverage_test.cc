@@ -52,6 +52,49 @@ TEST(CoverageTest, FlatPlateIsAllScannableAndCoveredByItsOwnPoints) {
   EXPECT_DOUBLE_EQ(r.Fraction(), 0.5);
 }
 
+// Points added in batches, as a scan streams them, cover exactly the samples a point within the
+// tolerance covers: each sample is checked against the nearest point by brute force.
+TEST(CoverageTest, StreamedPointsCoverWhatTheWholeCloudCovers) {
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-30, -20, 0}, {30, 20, 10}});
+  w.parts.push_back(SphereSolid{{0, 0, 10}, 6});
+  const RayCaster truth(w);
+  CoverageParams p;
+  p.sample_step_mm = 0.7;
+  const auto samples =
+      SampleScannableSurface(truth, test::PaperProbe(), {-12, -8}, {12, 8}, 150, p);
+  // Scattered points near some samples: a deterministic pseudo-random pattern.
+  cloud::PointCloud cloud;
+  uint64_t x = 12345;
+  auto next = [&] { return (x = x * 6364136223846793005ull + 1442695040888963407ull) >> 11; };
+  for (size_t i = 0; i < samples.size(); i += 3) {
+    cloud::CloudPoint q;
+    q.p_W = samples[i].p + Vector3d(0.4 * ((next() % 1000) / 1000.0 - 0.5),
+                                    0.4 * ((next() % 1000) / 1000.0 - 0.5),
+                                    (next() % 1000) / 1000.0 - 0.5);
+    cloud.push_back(q);
+  }
+  CoverageAccumulator acc(samples, 0.3);
+  for (size_t i = 0; i < cloud.size(); i += 17)
+    acc.Add(cloud::PointCloud(cloud.begin() + i, cloud.begin() + std::min(cloud.size(), i + 17)));
+  size_t expected = 0, covered = 0;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    bool near = false;
+    for (const auto& q : cloud) near = near || (q.p_W - samples[k].p).norm() <= 0.3;
+    EXPECT_EQ(acc.samples()[k].covered, near) << k;
+    expected += near && samples[k].scannable;
+    covered += acc.samples()[k].covered && samples[k].scannable;
+  }
+  EXPECT_EQ(acc.Result().covered, expected);
+  EXPECT_EQ(covered, expected);
+  EXPECT_GT(expected, samples.size() / 10);  // the test covers something...
+  EXPECT_LT(expected, samples.size());       // ...but not everything
+  auto whole = samples;
+  const auto r = MeasureCoverage(cloud, 0.3, &whole);
+  EXPECT_EQ(r.covered, acc.Result().covered);
+  EXPECT_EQ(r.scannable, acc.Result().scannable);
+}
+
 TEST(CoverageTest, NarrowDeepSlotFloorIsNotScannable) {
   // A 4 mm wide, 60 mm deep slot along y. Its floor is scannable only with passes along y: the
   // laser comes straight down the slot and the cameras, 59 mm fore and aft along y_P, look down
