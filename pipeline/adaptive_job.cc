@@ -80,114 +80,144 @@ SensorWindow FitWindow(const SceneConfig& c,
   return w;
 }
 
+// The two stages in order, each pass scanned (for real or by prediction) before the next one is
+// placed: stage 1 by the next-pass rule, a supplementary pass per occlusion, then stage 2's cover.
+class StageRunner {
+ public:
+  StageRunner(const SceneConfig& c, const RayCaster& truth, PassScanner scan_pass, bool progress)
+      : c_(c), scan_pass_(std::move(scan_pass)), progress_(progress) {
+    // The planner's passes all run at table angle 0; other angles would be silently ignored.
+    POVSCAN_THROW_UNLESS(c.scan.table_angles.size() == 1 && c.scan.table_angles[0] == 0,
+                         Str(c.file.string(), " key 'scan.table_angles'"),
+                         "the adaptive strategy plans at table angle 0 only; remove table_angles "
+                         "or scan with pattern raster or spiral");
+    const auto heights = RegionHeights(c, truth);
+    z_top_ = heights[0];
+    z_low_ = heights[1];
+    ctx_ = planner::MakeContext(c.probe, c.scan, c.adaptive, z_top_, z_low_);
+    ctx1_ = planner::WithPassAxis(ctx_, planner::Stage1Axis(ctx_));
+    run_.notes = ScanNotes(c, z_top_, z_low_);
+    if (progress_)
+      for (const auto& note : run_.notes) std::cerr << "note: " << note << "\n";
+  }
+
+  AdaptiveRun Run() {
+    Stage1();
+    Supplementary();
+    Stage2();
+    return std::move(run_);
+  }
+
+ private:
+  // The reach, limit, singularity and collision checks of one pass on its own.
+  std::string Accept(const robot::PassSpec& p) const { return Vet(c_, PlanOf(c_, {p})); }
+
+  void Scan(const std::string& name, const robot::PassSpec& p, const SensorWindow& w) {
+    PassData d = scan_pass_(name, p, w);
+    if (name.rfind("stage1/", 0) == 0)
+      stage1_.insert(stage1_.end(), d.cloud.begin(), d.cloud.end());
+    PassRecord r;
+    r.name = name;
+    r.spec = p;
+    r.frames = d.frames;
+    r.points = d.cloud.size();
+    r.predicted_depth_min = w.depth_near_mm;
+    r.predicted_depth_max = w.depth_far_mm;
+    if (progress_)
+      std::cerr << "adaptive: " << name << ": " << r.frames << " frames, " << r.points
+                << " points\n";
+    run_.records.push_back(r);
+    run_.data.push_back(std::move(d));
+  }
+
+  // Stage 1: coarse passes by the next-pass rule, each placed from the previous one's data.
+  void Stage1() {
+    const double s1 = ctx_.params.stage1_standoff_mm;
+    const SensorWindow w1 = WindowForDepths(c_, s1 - 1, s1 + (z_top_ - z_low_) + 1);
+    std::optional<double> last;
+    double prev = 0;
+    for (int i = 0;; ++i) {
+      auto p = planner::Stage1Pass(ctx1_, i, last, prev);
+      if (!p) break;
+      const std::string why = Accept(*p);
+      POVSCAN_THROW_UNLESS(why.empty(), Str("stage-1 pass ", i), "refused: ", why);
+      Scan(Str("stage1/", PassName("pass", i)), *p, w1);
+      last.reset();
+      for (const auto& q : run_.data.back().cloud)
+        last = std::max(last.value_or(-1e300), q.p_W.dot(planner::AcrossUnit(ctx1_)));
+      prev = p->a[1 - planner::AlongAxis(ctx1_)];
+      ++run_.stage1;
+      POVSCAN_THROW_UNLESS(i < 200, "stage 1", "more than 200 passes; the region is too wide");
+    }
+  }
+
+  // Occlusions: unmeasured areas of the stage-1 height map, one supplementary pass each (merged
+  // where one serves two), flown in the order and directions with the least transit time.
+  void Supplementary() {
+    const planner::Grid g1 = planner::Stage1Grid(ctx1_);
+    const planner::HeightMap map = planner::BuildHeightMap(stage1_, g1);
+    auto holes = planner::FindHoles(map, c_.adaptive.min_hole_cells);
+    run_.holes = static_cast<int>(holes.size());
+    std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) {
+      return a.cells.size() > b.cells.size();
+    });
+    if (holes.size() > 12) holes.resize(12);  // the largest; stage 2 covers what remains
+    const RayCaster model(Workpiece{0.6, {map.ToMesh(FloorZ())}});
+    auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
+    std::vector<robot::PassSpec> supp =
+        planner::SupplementaryPasses(model, ctx1_, holes, g1, accept);
+    supp = planner::OrderPasses(supp,
+                                robot::LimitsOf(c_.scan, c_.table),
+                                c_.scan.turn_round,
+                                accept,
+                                robot::PassPose(run_.records.back().spec, true));
+    for (size_t k = 0; k < supp.size(); ++k) {
+      const SensorWindow w = FitWindow(c_, planner::PredictPass(model, ctx_, supp[k]), &supp[k]);
+      Scan(Str("stage1/", PassName("supp", static_cast<int>(k))), supp[k], w);
+    }
+    run_.supplementary = static_cast<int>(supp.size());
+    run_.stage1_map = planner::BuildHeightMap(stage1_, g1);
+  }
+
+  // Stage 2: the set cover on the approximate model; the whole motion, transits and table turns
+  // included, is checked once more before any stage-2 pass renders.
+  void Stage2() {
+    const RayCaster model(Workpiece{0.6, {run_.stage1_map.ToMesh(FloorZ())}});
+    auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
+    run_.stage2 =
+        planner::PlanStage2(model, ctx_, accept, robot::PassPose(run_.records.back().spec, true));
+    std::vector<robot::PassSpec> s2 = run_.stage2.passes;
+    std::vector<SensorWindow> w2;
+    for (auto& p : s2) w2.push_back(FitWindow(c_, planner::PredictPass(model, ctx_, p), &p));
+    std::vector<robot::PassSpec> all;
+    for (const auto& r : run_.records) all.push_back(r.spec);
+    all.insert(all.end(), s2.begin(), s2.end());
+    run_.combined = PlanOf(c_, all);
+    for (const auto& f : run_.combined.frames)
+      if (f.pass < static_cast<int>(run_.records.size()))
+        run_.stage1_end_s = std::max(run_.stage1_end_s, f.time_s);
+    const std::string why = Vet(c_, run_.combined);
+    POVSCAN_THROW_UNLESS(why.empty(), "adaptive plan", "the combined motion is refused: ", why);
+    for (size_t i = 0; i < s2.size(); ++i)
+      Scan(Str("stage2/", PassName("pass", static_cast<int>(i))), s2[i], w2[i]);
+  }
+
+  double FloorZ() const { return z_low_ - 20; }
+
+  const SceneConfig& c_;
+  PassScanner scan_pass_;
+  bool progress_;
+  double z_top_{0}, z_low_{0};
+  planner::PlanningContext ctx_, ctx1_;
+  cloud::PointCloud stage1_;  ///< Stage 1's points, supplementary passes included.
+  AdaptiveRun run_;
+};
+
 AdaptiveRun RunStages(const SceneConfig& c,
                       const RayCaster& truth,
                       const PassScanner& scan_pass,
                       bool progress) {
-  // The planner's passes all run at table angle 0; other angles would be silently ignored.
-  POVSCAN_THROW_UNLESS(c.scan.table_angles.size() == 1 && c.scan.table_angles[0] == 0,
-                       Str(c.file.string(), " key 'scan.table_angles'"),
-                       "the adaptive strategy plans at table angle 0 only; remove table_angles "
-                       "or scan with pattern raster or spiral");
-  const auto [z_top, z_low] = RegionHeights(c, truth);
-  const planner::PlanningContext ctx =
-      planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low);
-  AdaptiveRun run;
-  // The reach, limit, singularity and collision checks of one pass on its own.
-  auto accept = [&](const robot::PassSpec& p) { return Vet(c, PlanOf(c, {p})); };
-  run.notes = ScanNotes(c, z_top, z_low);
-  if (progress)
-    for (const auto& note : run.notes) std::cerr << "note: " << note << "\n";
-  auto record =
-      [&](const std::string& name, const robot::PassSpec& p, const SensorWindow& w, PassData d) {
-        PassRecord r;
-        r.name = name;
-        r.spec = p;
-        r.frames = d.frames;
-        r.points = d.cloud.size();
-        r.predicted_depth_min = w.depth_near_mm;
-        r.predicted_depth_max = w.depth_far_mm;
-        run.records.push_back(r);
-        run.data.push_back(std::move(d));
-        if (progress)
-          std::cerr << "adaptive: " << name << ": " << r.frames << " frames, " << r.points
-                    << " points\n";
-      };
-  // Stage 1: coarse passes by the next-pass rule, each placed from the previous one's data.
-  const planner::PlanningContext ctx1 = planner::WithPassAxis(ctx, planner::Stage1Axis(ctx));
-  const double s1 = ctx.params.stage1_standoff_mm;
-  const SensorWindow w1 = WindowForDepths(c, s1 - 1, s1 + (z_top - z_low) + 1);
-  std::optional<double> last;
-  double prev = 0;
-  cloud::PointCloud stage1;
-  for (int i = 0;; ++i) {
-    auto p = planner::Stage1Pass(ctx1, i, last, prev);
-    if (!p) break;
-    const std::string why = accept(*p);
-    POVSCAN_THROW_UNLESS(why.empty(), Str("stage-1 pass ", i), "refused: ", why);
-    PassData d = scan_pass(Str("stage1/", PassName("pass", i)), *p, w1);
-    last.reset();
-    for (const auto& q : d.cloud)
-      last = std::max(last.value_or(-1e300), q.p_W.dot(planner::AcrossUnit(ctx1)));
-    prev = p->a[1 - planner::AlongAxis(ctx1)];
-    stage1.insert(stage1.end(), d.cloud.begin(), d.cloud.end());
-    record(Str("stage1/", PassName("pass", i)), *p, w1, std::move(d));
-    ++run.stage1;
-    POVSCAN_THROW_UNLESS(i < 200, "stage 1", "more than 200 passes; the region is too wide");
-  }
-  // Occlusions: unmeasured areas of the stage-1 height map, one supplementary pass each.
-  const planner::Grid g1 = planner::Stage1Grid(ctx1);
-  planner::HeightMap map = planner::BuildHeightMap(stage1, g1);
-  const double floor_z = z_low - 20;
-  auto holes = planner::FindHoles(map, c.adaptive.min_hole_cells);
-  run.holes = static_cast<int>(holes.size());
-  std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) {
-    return a.cells.size() > b.cells.size();
-  });
-  if (holes.size() > 12) holes.resize(12);  // the largest; stage 2 covers what remains
-  {
-    const RayCaster model(Workpiece{0.6, {map.ToMesh(floor_z)}});
-    std::vector<robot::PassSpec> supp =
-        planner::SupplementaryPasses(model, ctx1, holes, g1, accept);
-    // Flown in the order (and directions) with the least transit time.
-    supp = planner::OrderPasses(supp,
-                                robot::LimitsOf(c.scan, c.table),
-                                c.scan.turn_round,
-                                accept,
-                                robot::PassPose(run.records.back().spec, true));
-    for (size_t k = 0; k < supp.size(); ++k) {
-      robot::PassSpec& p = supp[k];
-      const SensorWindow w = FitWindow(c, planner::PredictPass(model, ctx, p), &p);
-      const std::string name = Str("stage1/", PassName("supp", static_cast<int>(k)));
-      PassData d = scan_pass(name, p, w);
-      stage1.insert(stage1.end(), d.cloud.begin(), d.cloud.end());
-      record(name, p, w, std::move(d));
-    }
-    run.supplementary = static_cast<int>(supp.size());
-  }
-  run.stage1_map = planner::BuildHeightMap(stage1, g1);
-  // Stage 2: the set cover on the approximate model, every pass vetted before it renders.
-  const RayCaster model(Workpiece{0.6, {run.stage1_map.ToMesh(floor_z)}});
-  const auto& last_pass = run.records.back().spec;
-  run.stage2 = planner::PlanStage2(model, ctx, accept, robot::PassPose(last_pass, true));
-  std::vector<robot::PassSpec> s2 = run.stage2.passes;
-  std::vector<SensorWindow> w2;
-  for (auto& p : s2) w2.push_back(FitWindow(c, planner::PredictPass(model, ctx, p), &p));
-  // The whole motion, transits and table turns included, checked once more before stage 2.
-  std::vector<robot::PassSpec> all;
-  for (const auto& r : run.records) all.push_back(r.spec);
-  all.insert(all.end(), s2.begin(), s2.end());
-  run.combined = PlanOf(c, all);
-  for (const auto& f : run.combined.frames)
-    if (f.pass < static_cast<int>(run.records.size()))
-      run.stage1_end_s = std::max(run.stage1_end_s, f.time_s);
-  const std::string why = Vet(c, run.combined);
-  POVSCAN_THROW_UNLESS(why.empty(), "adaptive plan", "the combined motion is refused: ", why);
-  for (size_t i = 0; i < s2.size(); ++i) {
-    PassData d = scan_pass(Str("stage2/", PassName("pass", static_cast<int>(i))), s2[i], w2[i]);
-    record(Str("stage2/", PassName("pass", static_cast<int>(i))), s2[i], w2[i], std::move(d));
-  }
-  return run;
+  return StageRunner(c, truth, scan_pass, progress).Run();
 }
 
 Json PassJson(const PassRecord& r) {

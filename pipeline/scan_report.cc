@@ -150,6 +150,51 @@ void ReportWriter::OnDone(const DoneEvent& e) {
   WriteJson(Report(s), dir_ / "report.json");
 }
 
+namespace {
+
+Json ClearanceJson(const ScanSession& s) {
+  const auto& cl = s.clearance;
+  return {{"min_mm", cl.closest.distance_mm},
+          {"body", cl.closest.body},
+          {"obstacle", cl.closest.obstacle},
+          {"time_s", cl.time_s},
+          {"frame", cl.frame},
+          {"margin_mm", cl.margin_mm},
+          {"poses_checked", cl.poses_checked},
+          {"arm_checked", s.arm_checked}};
+}
+
+Json SyncJson(const SyncFigures& y) {
+  return {{"mode", sync::LatchModeName(y.mode)},
+          {"interpolate", y.interpolate},
+          {"triggers", y.triggers},
+          {"latched", y.latched},
+          {"overflows", y.overflows},
+          {"packets", y.packets},
+          {"gaps", y.gaps},
+          {"frames_flagged", y.frames_flagged},
+          {"fin", y.fin}};
+}
+
+// The plan's figures and the window of interest.
+Json PlanJson(const ScanSession& s) {
+  Json rows = Json::array();
+  for (const auto& w : s.window.rows) rows.push_back({w[0], w[1]});
+  return {{"frame_rate_hz", s.frame_rate_hz},
+          {"max_frame_rate_hz", s.window.max_frame_rate_hz},
+          {"passes", s.passes},
+          {"path_length_mm", s.path_length_mm},
+          {"scan_time_s", s.scan_time_s},
+          {"line_width_mm", s.line_width_mm},
+          {"rendered", s.render.rendered},
+          {"reused", s.render.reused},
+          {"render_processes", s.render.processes},
+          {"povray_cpu_utilisation", s.render.utilisation},
+          {"window_rows", rows}};
+}
+
+}  // namespace
+
 Json ReportWriter::Report(const ScanSession& s) const {
   const ReconstructSummary& r = summary_;
   Json report;
@@ -167,27 +212,8 @@ Json ReportWriter::Report(const ScanSession& s) const {
                        {"branch", s.robot->branch},
                        {"min_wrist_margin_deg", s.robot->min_wrist_margin_deg},
                        {"min_limit_margin_deg", s.robot->min_limit_margin_deg}};
-  const auto& cl = s.clearance;
-  report["clearance"] = {{"min_mm", cl.closest.distance_mm},
-                         {"body", cl.closest.body},
-                         {"obstacle", cl.closest.obstacle},
-                         {"time_s", cl.time_s},
-                         {"frame", cl.frame},
-                         {"margin_mm", cl.margin_mm},
-                         {"poses_checked", cl.poses_checked},
-                         {"arm_checked", s.arm_checked}};
-  if (s.sync && s.used.poses == PoseSource::kLatched) {
-    const SyncFigures& y = *s.sync;
-    report["sync"] = {{"mode", sync::LatchModeName(y.mode)},
-                      {"interpolate", y.interpolate},
-                      {"triggers", y.triggers},
-                      {"latched", y.latched},
-                      {"overflows", y.overflows},
-                      {"packets", y.packets},
-                      {"gaps", y.gaps},
-                      {"frames_flagged", y.frames_flagged},
-                      {"fin", y.fin}};
-  }
+  report["clearance"] = ClearanceJson(s);
+  if (s.sync && s.used.poses == PoseSource::kLatched) report["sync"] = SyncJson(*s.sync);
   report["render_seconds"] = r.render_seconds;
   report["reconstruct_seconds"] = r.reconstruct_seconds;
   report["wall_seconds"] = wall_seconds_;
@@ -198,19 +224,7 @@ Json ReportWriter::Report(const ScanSession& s) const {
                       {"reused", s.render.reused},
                       {"processes", s.render.processes},
                       {"povray_cpu_utilisation", s.render.utilisation}};
-  Json rows = Json::array();
-  for (const auto& w : s.window.rows) rows.push_back({w[0], w[1]});
-  report["scan"] = {{"frame_rate_hz", s.frame_rate_hz},
-                    {"max_frame_rate_hz", s.window.max_frame_rate_hz},
-                    {"passes", s.passes},
-                    {"path_length_mm", s.path_length_mm},
-                    {"scan_time_s", s.scan_time_s},
-                    {"line_width_mm", s.line_width_mm},
-                    {"rendered", s.render.rendered},
-                    {"reused", s.render.reused},
-                    {"render_processes", s.render.processes},
-                    {"povray_cpu_utilisation", s.render.utilisation},
-                    {"window_rows", rows}};
+  report["scan"] = PlanJson(s);
   report["notes"] = r.notes;
   if (s.used.ground_truth) {
     report["ground_truth"] = GroundTruthJson(r.errors);

@@ -45,6 +45,25 @@ void from_json(const nlohmann::json& j, ClearanceReport& c) {
 }
 }  // namespace robot
 
+namespace planner {
+void to_json(nlohmann::json& j, const SensorWindow& w) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : w.rows) rows.push_back({r[0], r[1]});
+  j = {{"depth_mm", {w.depth_near_mm, w.depth_far_mm}},
+       {"rows", rows},
+       {"max_rows", w.max_rows},
+       {"max_frame_rate_hz", w.max_frame_rate_hz}};
+}
+void from_json(const nlohmann::json& j, SensorWindow& w) {
+  j.at("depth_mm").at(0).get_to(w.depth_near_mm);
+  j.at("depth_mm").at(1).get_to(w.depth_far_mm);
+  for (const auto& r : j.at("rows")) w.rows.push_back({r.at(0).get<int>(), r.at(1).get<int>()});
+  j.at("max_rows").get_to(w.max_rows);
+  j.at("max_frame_rate_hz").get_to(w.max_frame_rate_hz);
+}
+
+}  // namespace planner
+
 namespace pipeline {
 
 using nlohmann::json;
@@ -71,6 +90,141 @@ E EnumFrom(const EnumNames<E>& names, const json& j) {
   return v;
 }
 
+}  // namespace
+
+// One conversion pair per struct, found by argument-dependent lookup.
+void to_json(json& j, const SettingUse& u) {
+  j = {{"key", u.key}, {"given", u.given}, {"used", u.used}, {"note", u.note}};
+}
+void from_json(const json& j, SettingUse& u) {
+  j.at("key").get_to(u.key);
+  j.at("given").get_to(u.given);
+  j.at("used").get_to(u.used);
+  j.at("note").get_to(u.note);
+}
+
+void to_json(json& j, const UsedSettings& u) {
+  j = {{"extractor", EnumJson(image_proc::MethodNames(), u.extractor)},
+       {"max_frames", u.max_frames},
+       {"poses", EnumJson(PoseSourceNames(), u.poses)},
+       {"full_frame", u.full_frame},
+       {"ground_truth", u.ground_truth},
+       {"coverage", u.coverage},
+       {"overview_every", u.overview_every}};
+}
+void from_json(const json& j, UsedSettings& u) {
+  u.extractor = EnumFrom(image_proc::MethodNames(), j.at("extractor"));
+  j.at("max_frames").get_to(u.max_frames);
+  u.poses = EnumFrom(PoseSourceNames(), j.at("poses"));
+  j.at("full_frame").get_to(u.full_frame);
+  j.at("ground_truth").get_to(u.ground_truth);
+  j.at("coverage").get_to(u.coverage);
+  j.at("overview_every").get_to(u.overview_every);
+}
+
+void to_json(json& j, const SessionFrame& f) {
+  j = {{"index", f.index},
+       {"time_s", f.time_s},
+       {"pass", f.pass},
+       {"table_deg", f.table_deg},
+       {"T", f.location_T},
+       {"W", f.location_W}};
+}
+void from_json(const json& j, SessionFrame& f) {
+  j.at("index").get_to(f.index);
+  j.at("time_s").get_to(f.time_s);
+  j.at("pass").get_to(f.pass);
+  j.at("table_deg").get_to(f.table_deg);
+  j.at("T").get_to(f.location_T);
+  j.at("W").get_to(f.location_W);
+}
+
+void to_json(json& j, const SessionImage& i) {
+  j = {{"frame", i.frame},
+       {"camera", i.camera},
+       {"file", i.file},
+       {"scene", i.scene},
+       {"rows", {i.first_row, i.last_row}}};
+}
+void from_json(const json& j, SessionImage& i) {
+  j.at("frame").get_to(i.frame);
+  j.at("camera").get_to(i.camera);
+  j.at("file").get_to(i.file);
+  j.at("scene").get_to(i.scene);
+  j.at("rows").at(0).get_to(i.first_row);
+  j.at("rows").at(1).get_to(i.last_row);
+}
+
+void to_json(json& j, const RenderFigures& r) {
+  j = {{"wall_s", r.wall_s},
+       {"rendered", r.rendered},
+       {"reused", r.reused},
+       {"processes", r.processes},
+       {"cpu_s", r.cpu_s},
+       {"utilisation", r.utilisation},
+       {"overview_images", r.overview_images}};
+}
+void from_json(const json& j, RenderFigures& r) {
+  j.at("wall_s").get_to(r.wall_s);
+  j.at("rendered").get_to(r.rendered);
+  j.at("reused").get_to(r.reused);
+  j.at("processes").get_to(r.processes);
+  j.at("cpu_s").get_to(r.cpu_s);
+  j.at("utilisation").get_to(r.utilisation);
+  j.at("overview_images").get_to(r.overview_images);
+}
+
+void to_json(json& j, const ArmFigures& a) {
+  j = {{"model", a.model},
+       {"branch", a.branch},
+       {"min_wrist_margin_deg", a.min_wrist_margin_deg},
+       {"min_limit_margin_deg", a.min_limit_margin_deg}};
+}
+void from_json(const json& j, ArmFigures& a) {
+  j.at("model").get_to(a.model);
+  j.at("branch").get_to(a.branch);
+  j.at("min_wrist_margin_deg").get_to(a.min_wrist_margin_deg);
+  j.at("min_limit_margin_deg").get_to(a.min_limit_margin_deg);
+}
+
+void to_json(json& j, const LatchedFrame& f) {
+  j = {{"ok", f.ok}, {"flag", f.flag}, {"T", f.location_T}};
+}
+void from_json(const json& j, LatchedFrame& f) {
+  j.at("ok").get_to(f.ok);
+  j.at("flag").get_to(f.flag);
+  j.at("T").get_to(f.location_T);
+}
+
+void to_json(json& j, const SyncFigures& y) {
+  j = {{"mode", EnumJson(sync::LatchModeNames(), y.mode)},
+       {"interpolate", y.interpolate},
+       {"triggers", y.triggers},
+       {"latched", y.latched},
+       {"overflows", y.overflows},
+       {"packets", y.packets},
+       {"gaps", y.gaps},
+       {"fin", y.fin},
+       {"frames_flagged", y.frames_flagged},
+       {"report", y.report},
+       {"frames", y.frames}};
+}
+void from_json(const json& j, SyncFigures& y) {
+  y.mode = EnumFrom(sync::LatchModeNames(), j.at("mode"));
+  j.at("interpolate").get_to(y.interpolate);
+  j.at("triggers").get_to(y.triggers);
+  j.at("latched").get_to(y.latched);
+  j.at("overflows").get_to(y.overflows);
+  j.at("packets").get_to(y.packets);
+  j.at("gaps").get_to(y.gaps);
+  j.at("fin").get_to(y.fin);
+  j.at("frames_flagged").get_to(y.frames_flagged);
+  j.at("report").get_to(y.report);
+  j.at("frames").get_to(y.frames);
+}
+
+namespace {
+
 json ToJson(const ScanSession& s) {
   json j;
   j["schema_version"] = ScanSession::kSchemaVersion;
@@ -80,78 +234,21 @@ json ToJson(const ScanSession& s) {
   for (const auto& [path, hash] : s.inputs)
     inputs.push_back({{"file", path.string()}, {"hash", hash}});
   j["inputs"] = inputs;
-  json settings = json::array();
-  for (const auto& u : s.settings)
-    settings.push_back({{"key", u.key}, {"given", u.given}, {"used", u.used}, {"note", u.note}});
-  j["settings"] = settings;
-  const UsedSettings& u = s.used;
-  j["used"] = {{"extractor", EnumJson(image_proc::MethodNames(), u.extractor)},
-               {"max_frames", u.max_frames},
-               {"poses", EnumJson(PoseSourceNames(), u.poses)},
-               {"full_frame", u.full_frame},
-               {"ground_truth", u.ground_truth},
-               {"coverage", u.coverage},
-               {"overview_every", u.overview_every}};
-  json rows = json::array();
-  for (const auto& r : s.window.rows) rows.push_back({r[0], r[1]});
-  j["window"] = {{"depth_mm", {s.window.depth_near_mm, s.window.depth_far_mm}},
-                 {"rows", rows},
-                 {"max_rows", s.window.max_rows},
-                 {"max_frame_rate_hz", s.window.max_frame_rate_hz}};
+  j["settings"] = s.settings;
+  j["used"] = s.used;
+  j["window"] = s.window;
   j["plan"] = {{"frame_rate_hz", s.frame_rate_hz},
                {"passes", s.passes},
                {"path_length_mm", s.path_length_mm},
                {"scan_time_s", s.scan_time_s},
                {"line_width_mm", s.line_width_mm}};
-  json frames = json::array();
-  for (const auto& f : s.frames)
-    frames.push_back({{"index", f.index},
-                      {"time_s", f.time_s},
-                      {"pass", f.pass},
-                      {"table_deg", f.table_deg},
-                      {"T", f.location_T},
-                      {"W", f.location_W}});
-  j["frames"] = frames;
-  json images = json::array();
-  for (const auto& i : s.images)
-    images.push_back({{"frame", i.frame},
-                      {"camera", i.camera},
-                      {"file", i.file},
-                      {"scene", i.scene},
-                      {"rows", {i.first_row, i.last_row}}});
-  j["images"] = images;
-  const RenderFigures& r = s.render;
-  j["render"] = {{"wall_s", r.wall_s},
-                 {"rendered", r.rendered},
-                 {"reused", r.reused},
-                 {"processes", r.processes},
-                 {"cpu_s", r.cpu_s},
-                 {"utilisation", r.utilisation},
-                 {"overview_images", r.overview_images}};
-  if (s.robot)
-    j["robot"] = {{"model", s.robot->model},
-                  {"branch", s.robot->branch},
-                  {"min_wrist_margin_deg", s.robot->min_wrist_margin_deg},
-                  {"min_limit_margin_deg", s.robot->min_limit_margin_deg}};
+  j["frames"] = s.frames;
+  j["images"] = s.images;
+  j["render"] = s.render;
+  if (s.robot) j["robot"] = *s.robot;
   j["clearance"] = s.clearance;
   j["clearance"]["arm_checked"] = s.arm_checked;
-  if (s.sync) {
-    const SyncFigures& y = *s.sync;
-    json poses = json::array();
-    for (const auto& f : y.frames)
-      poses.push_back({{"ok", f.ok}, {"flag", f.flag}, {"T", f.location_T}});
-    j["sync"] = {{"mode", EnumJson(sync::LatchModeNames(), y.mode)},
-                 {"interpolate", y.interpolate},
-                 {"triggers", y.triggers},
-                 {"latched", y.latched},
-                 {"overflows", y.overflows},
-                 {"packets", y.packets},
-                 {"gaps", y.gaps},
-                 {"fin", y.fin},
-                 {"frames_flagged", y.frames_flagged},
-                 {"report", y.report},
-                 {"frames", poses}};
-  }
+  if (s.sync) j["sync"] = *s.sync;
   j["notes"] = s.notes;
   return j;
 }
@@ -162,82 +259,22 @@ ScanSession FromJson(const json& j) {
   s.config = j.at("config").get<std::string>();
   for (const auto& i : j.at("inputs"))
     s.inputs.emplace_back(i.at("file").get<std::string>(), i.at("hash").get<std::string>());
-  for (const auto& u : j.at("settings"))
-    s.settings.push_back({u.at("key").get<std::string>(),
-                          u.at("given").get<std::string>(),
-                          u.at("used").get<std::string>(),
-                          u.at("note").get<std::string>()});
-  const json& u = j.at("used");
-  s.used.extractor = EnumFrom(image_proc::MethodNames(), u.at("extractor"));
-  u.at("max_frames").get_to(s.used.max_frames);
-  s.used.poses = EnumFrom(PoseSourceNames(), u.at("poses"));
-  u.at("full_frame").get_to(s.used.full_frame);
-  u.at("ground_truth").get_to(s.used.ground_truth);
-  u.at("coverage").get_to(s.used.coverage);
-  u.at("overview_every").get_to(s.used.overview_every);
-  const json& w = j.at("window");
-  s.window.depth_near_mm = w.at("depth_mm").at(0).get<double>();
-  s.window.depth_far_mm = w.at("depth_mm").at(1).get<double>();
-  for (const auto& r : w.at("rows"))
-    s.window.rows.push_back({r.at(0).get<int>(), r.at(1).get<int>()});
-  w.at("max_rows").get_to(s.window.max_rows);
-  w.at("max_frame_rate_hz").get_to(s.window.max_frame_rate_hz);
+  j.at("settings").get_to(s.settings);
+  j.at("used").get_to(s.used);
+  j.at("window").get_to(s.window);
   const json& p = j.at("plan");
   p.at("frame_rate_hz").get_to(s.frame_rate_hz);
   p.at("passes").get_to(s.passes);
   p.at("path_length_mm").get_to(s.path_length_mm);
   p.at("scan_time_s").get_to(s.scan_time_s);
   p.at("line_width_mm").get_to(s.line_width_mm);
-  for (const auto& f : j.at("frames"))
-    s.frames.push_back({f.at("index").get<int>(),
-                        f.at("time_s").get<double>(),
-                        f.at("pass").get<int>(),
-                        f.at("table_deg").get<double>(),
-                        f.at("T").get<VPlusLocation>(),
-                        f.at("W").get<VPlusLocation>()});
-  for (const auto& i : j.at("images"))
-    s.images.push_back({i.at("frame").get<int>(),
-                        i.at("camera").get<int>(),
-                        i.at("file").get<std::string>(),
-                        i.at("scene").get<std::string>(),
-                        i.at("rows").at(0).get<int>(),
-                        i.at("rows").at(1).get<int>()});
-  const json& r = j.at("render");
-  r.at("wall_s").get_to(s.render.wall_s);
-  r.at("rendered").get_to(s.render.rendered);
-  r.at("reused").get_to(s.render.reused);
-  r.at("processes").get_to(s.render.processes);
-  r.at("cpu_s").get_to(s.render.cpu_s);
-  r.at("utilisation").get_to(s.render.utilisation);
-  r.at("overview_images").get_to(s.render.overview_images);
-  if (j.contains("robot")) {
-    const json& a = j.at("robot");
-    s.robot = ArmFigures{a.at("model").get<std::string>(),
-                         a.at("branch").get<std::string>(),
-                         a.at("min_wrist_margin_deg").get<double>(),
-                         a.at("min_limit_margin_deg").get<double>()};
-  }
+  j.at("frames").get_to(s.frames);
+  j.at("images").get_to(s.images);
+  j.at("render").get_to(s.render);
+  if (j.contains("robot")) s.robot = j.at("robot").get<ArmFigures>();
   j.at("clearance").get_to(s.clearance);
   j.at("clearance").at("arm_checked").get_to(s.arm_checked);
-  if (j.contains("sync")) {
-    const json& y = j.at("sync");
-    SyncFigures f;
-    f.mode = EnumFrom(sync::LatchModeNames(), y.at("mode"));
-    y.at("interpolate").get_to(f.interpolate);
-    y.at("triggers").get_to(f.triggers);
-    y.at("latched").get_to(f.latched);
-    y.at("overflows").get_to(f.overflows);
-    y.at("packets").get_to(f.packets);
-    y.at("gaps").get_to(f.gaps);
-    y.at("fin").get_to(f.fin);
-    y.at("frames_flagged").get_to(f.frames_flagged);
-    y.at("report").get_to(f.report);
-    for (const auto& p2 : y.at("frames"))
-      f.frames.push_back({p2.at("ok").get<bool>(),
-                          p2.at("flag").get<std::string>(),
-                          p2.at("T").get<VPlusLocation>()});
-    s.sync = std::move(f);
-  }
+  if (j.contains("sync")) s.sync = j.at("sync").get<SyncFigures>();
   j.at("notes").get_to(s.notes);
   return s;
 }
