@@ -137,8 +137,8 @@ TEST_F(ScanJobTest, ReportHasTheFigures) {
 }
 
 // The events come in data-flow order: the start, every frame planned, then for each image in
-// index order its profile and its points (each image after it was rendered), passes announced
-// at their first frame, and the end.
+// index order its profile and then its points (each image after it was rendered; the render of
+// later images goes on meanwhile), passes announced at their first frame, and the end.
 TEST_F(ScanJobTest, EventsFollowTheDataFlow) {
   const auto& seen = recorder_.seen;
   ASSERT_FALSE(seen.empty());
@@ -155,8 +155,11 @@ TEST_F(ScanJobTest, EventsFollowTheDataFlow) {
     if (kind == 'E') {
       EXPECT_EQ(i, next_image) << "profiles in image order";
       EXPECT_TRUE(rendered.at(i)) << "image " << i << " extracted before it was rendered";
-      ASSERT_LT(k + 1, seen.size());
-      EXPECT_EQ(seen[k + 1], std::make_pair('A', i)) << "its points right after its profile";
+      // Its points come next (other images' render events may come in between).
+      size_t n = k + 1;
+      while (n < seen.size() && seen[n].first == 'R') ++n;
+      ASSERT_LT(n, seen.size());
+      EXPECT_EQ(seen[n], std::make_pair('A', i)) << "its points after its profile";
       ++next_image;
     }
   }
