@@ -297,6 +297,13 @@ ScanTotals StartTotals(const SceneConfig& c, const ScanSession& s, const RayCast
   t.images = static_cast<int>(s.images.size());
   t.points_per_camera.assign(c.probe.cameras.size(), 0);
   if (s.used.coverage) t.coverage.emplace(CoverageSamples(c, truth), c.coverage.tolerance_mm);
+  if (s.used.ground_truth) {
+    // At most one point per sensor column and image: reserved once, so that the errors never
+    // need twice their size while a growing vector moves.
+    size_t columns = 0;
+    for (const auto& im : s.images) columns += c.probe.cameras.at(im.camera).width;
+    t.errors.reserve(columns);
+  }
   return t;
 }
 

@@ -152,18 +152,6 @@ void ReportWriter::OnDone(const DoneEvent& e) {
 
 namespace {
 
-Json ClearanceJson(const ScanSession& s) {
-  const auto& cl = s.clearance;
-  return {{"min_mm", cl.closest.distance_mm},
-          {"body", cl.closest.body},
-          {"obstacle", cl.closest.obstacle},
-          {"time_s", cl.time_s},
-          {"frame", cl.frame},
-          {"margin_mm", cl.margin_mm},
-          {"poses_checked", cl.poses_checked},
-          {"arm_checked", s.arm_checked}};
-}
-
 Json SyncJson(const SyncFigures& y) {
   return {{"mode", sync::LatchModeName(y.mode)},
           {"interpolate", y.interpolate},
@@ -207,12 +195,9 @@ Json ReportWriter::Report(const ScanSession& s) const {
   report["sensor"] = image_proc::IsIdeal(config_.sensor) ? "ideal" : "model (see sensor/*.tif)";
   report["poses"] = NameOf(PoseSourceNames(), r.poses);
   report["settings"] = SettingsJson(s.settings);
-  if (s.robot)
-    report["robot"] = {{"model", s.robot->model},
-                       {"branch", s.robot->branch},
-                       {"min_wrist_margin_deg", s.robot->min_wrist_margin_deg},
-                       {"min_limit_margin_deg", s.robot->min_limit_margin_deg}};
-  report["clearance"] = ClearanceJson(s);
+  if (s.robot) report["robot"] = *s.robot;
+  report["clearance"] = s.clearance;
+  report["clearance"]["arm_checked"] = s.arm_checked;
   if (s.sync && s.used.poses == PoseSource::kLatched) report["sync"] = SyncJson(*s.sync);
   report["render_seconds"] = r.render_seconds;
   report["reconstruct_seconds"] = r.reconstruct_seconds;

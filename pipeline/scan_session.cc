@@ -10,12 +10,12 @@
 namespace povscan {
 
 // nlohmann-json conversions, found by argument-dependent lookup.
-void to_json(nlohmann::json& j, const VPlusLocation& l) {
+void to_json(nlohmann::ordered_json& j, const VPlusLocation& l) {
   j = {l.x, l.y, l.z, l.yaw, l.pitch, l.roll};
 }
-void from_json(const nlohmann::json& j, VPlusLocation& l) {
+void from_json(const nlohmann::ordered_json& j, VPlusLocation& l) {
   if (!j.is_array() || j.size() != 6)
-    throw nlohmann::json::other_error::create(501, "a V+ location is 6 numbers", &j);
+    throw nlohmann::ordered_json::other_error::create(501, "a V+ location is 6 numbers", &j);
   l = {j[0].get<double>(),
        j[1].get<double>(),
        j[2].get<double>(),
@@ -25,7 +25,7 @@ void from_json(const nlohmann::json& j, VPlusLocation& l) {
 }
 
 namespace robot {
-void to_json(nlohmann::json& j, const ClearanceReport& c) {
+void to_json(nlohmann::ordered_json& j, const ClearanceReport& c) {
   j = {{"min_mm", c.closest.distance_mm},
        {"body", c.closest.body},
        {"obstacle", c.closest.obstacle},
@@ -34,7 +34,7 @@ void to_json(nlohmann::json& j, const ClearanceReport& c) {
        {"margin_mm", c.margin_mm},
        {"poses_checked", c.poses_checked}};
 }
-void from_json(const nlohmann::json& j, ClearanceReport& c) {
+void from_json(const nlohmann::ordered_json& j, ClearanceReport& c) {
   j.at("min_mm").get_to(c.closest.distance_mm);
   j.at("body").get_to(c.closest.body);
   j.at("obstacle").get_to(c.closest.obstacle);
@@ -46,15 +46,15 @@ void from_json(const nlohmann::json& j, ClearanceReport& c) {
 }  // namespace robot
 
 namespace planner {
-void to_json(nlohmann::json& j, const SensorWindow& w) {
-  nlohmann::json rows = nlohmann::json::array();
+void to_json(nlohmann::ordered_json& j, const SensorWindow& w) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const auto& r : w.rows) rows.push_back({r[0], r[1]});
   j = {{"depth_mm", {w.depth_near_mm, w.depth_far_mm}},
        {"rows", rows},
        {"max_rows", w.max_rows},
        {"max_frame_rate_hz", w.max_frame_rate_hz}};
 }
-void from_json(const nlohmann::json& j, SensorWindow& w) {
+void from_json(const nlohmann::ordered_json& j, SensorWindow& w) {
   j.at("depth_mm").at(0).get_to(w.depth_near_mm);
   j.at("depth_mm").at(1).get_to(w.depth_far_mm);
   for (const auto& r : j.at("rows")) w.rows.push_back({r.at(0).get<int>(), r.at(1).get<int>()});
@@ -66,7 +66,7 @@ void from_json(const nlohmann::json& j, SensorWindow& w) {
 
 namespace pipeline {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 const EnumNames<PoseSource>& PoseSourceNames() {
   static const EnumNames<PoseSource> names = {{"planned", PoseSource::kPlanned},

@@ -11,6 +11,7 @@
 // figures and, with --sync tcp, the latched pose of every frame.
 
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,11 @@
 #include "planner/scan_setup.h"
 #include "robot/arm_plan.h"
 #include "sync/controller_sim.h"
+
+namespace povscan::robot {
+/// The JSON of a clearance report, as session.json and the reports write it.
+void to_json(nlohmann::ordered_json& j, const ClearanceReport& clearance);
+}  // namespace povscan::robot
 
 namespace povscan::pipeline {
 
@@ -141,6 +147,9 @@ struct ScanSession {
   /// False for a frame without a usable latched pose.
   bool Usable(int frame) const;
 };
+
+/// The JSON of the arm's figures, as session.json and the reports write them.
+void to_json(nlohmann::ordered_json& j, const ArmFigures& arm);
 
 /// The path of the session file in a scan folder.
 std::filesystem::path SessionFile(const std::filesystem::path& dir);
