@@ -45,6 +45,7 @@ add_subdirectory(scene_gen)
 add_subdirectory(cloud)
 add_subdirectory(sync)
 add_subdirectory(planner)
+add_subdirectory(machining)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
 

@@ -1,0 +1,289 @@
+#include "machining/depth_map.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+
+namespace povscan::machining {
+
+namespace fs = std::filesystem;
+
+double DepthMap::HoleArea() const {
+  const auto holes = std::count(count.begin(), count.end(), 0u);
+  return static_cast<double>(holes) * height.CellArea();
+}
+
+DepthMap BuildDepthMap(const cloud::PointCloud& cloud,
+                       const Eigen::AlignedBox2d& region,
+                       double cell,
+                       const std::string& source) {
+  POVSCAN_THROW_UNLESS(!cloud.empty(), source, "the scan has no points: nothing to machine");
+  DepthMap map;
+  map.height = HeightGrid::Over(region, cell, kNoHeight, source);
+  map.count.assign(map.height.Size(), 0);
+  size_t inside = 0;
+  for (const auto& pt : cloud) {
+    const Eigen::Vector3d& p = pt.p_W;
+    if (!p.allFinite()) continue;
+    const int i = map.height.ColumnOf(p.x()), j = map.height.RowOf(p.y());
+    if (!map.height.Contains(i, j) || !region.contains(p.head<2>())) continue;
+    const size_t k = map.height.Index(i, j);
+    float& z = map.height.z[k];
+    z = map.count[k]++ == 0 ? static_cast<float>(p.z()) : std::max(z, static_cast<float>(p.z()));
+    ++inside;
+  }
+  POVSCAN_THROW_UNLESS(inside > 0,
+                       source,
+                       "none of the scan's ",
+                       cloud.size(),
+                       " points lies in the region [",
+                       region.min().transpose(),
+                       "] - [",
+                       region.max().transpose(),
+                       "]");
+  return map;
+}
+
+namespace {
+
+cv::Mat AsMat(HeightGrid& g) { return cv::Mat(g.ny, g.nx, CV_32F, g.z.data()); }
+
+}  // namespace
+
+ToolSurface MakeToolSurface(const DepthMap& map, int guard_cells, const std::string& source) {
+  ToolSurface s;
+  s.z = map.height;
+  cv::Mat z = AsMat(s.z);
+  // Holes become -FLT_MAX so that the dilation takes the measured neighbours only.
+  cv::Mat measured(z.size(), CV_8U);
+  for (size_t k = 0; k < s.z.Size(); ++k) {
+    measured.data[k] = map.Measured(k) ? 1 : 0;
+    if (!map.Measured(k)) s.z.z[k] = -FLT_MAX;
+  }
+  POVSCAN_THROW_UNLESS(
+      cv::countNonZero(measured) > 0, source, "the depth map has no measured cell");
+  if (guard_cells > 0) {
+    const int w = 2 * guard_cells + 1;
+    cv::dilate(z,
+               z,
+               cv::getStructuringElement(cv::MORPH_RECT, {w, w}),
+               {-1, -1},
+               1,
+               cv::BORDER_CONSTANT,
+               cv::Scalar(-FLT_MAX));
+  }
+  cv::Mat hole(z.size(), CV_8U);
+  for (size_t k = 0; k < s.z.Size(); ++k) hole.data[k] = s.z.z[k] == -FLT_MAX ? 1 : 0;
+  cv::Mat labels;
+  const int n = cv::connectedComponents(hole, labels, 8, CV_32S);
+  s.hole_components = n - 1;
+  std::vector<float> border(n, -FLT_MAX);
+  const int nx = s.z.nx, ny = s.z.ny;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int l = labels.at<int>(j, i);
+      if (l == 0) continue;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (!s.z.Contains(i + di, j + dj) || labels.at<int>(j + dj, i + di) != 0) continue;
+          border[l] = std::max(border[l], s.z.At(i + di, j + dj));
+        }
+    }
+  s.hole.assign(s.z.Size(), 0);
+  for (size_t k = 0; k < s.z.Size(); ++k) {
+    const int l = reinterpret_cast<const int*>(labels.data)[k];
+    if (l == 0) continue;
+    s.hole[k] = 1;
+    s.z.z[k] = border[l];
+    s.hole_area_mm2 += s.z.CellArea();
+  }
+  return s;
+}
+
+TrueDepth CastTrueDepth(const RayCaster& truth,
+                        const HeightGrid& like,
+                        int samples,
+                        double floor_z) {
+  TrueDepth t;
+  t.max = like;
+  t.min = like;
+  const double top = 1e6;
+  const Eigen::Vector3d down(0, 0, -1);
+  ParallelRows(like.ny, 0, [&](int j) {
+    for (int i = 0; i < like.nx; ++i) {
+      double hi = -1e300, lo = 1e300;
+      for (int b = 0; b < samples; ++b)
+        for (int a = 0; a < samples; ++a) {
+          const double fx = samples == 1 ? 0.5 : static_cast<double>(a) / (samples - 1);
+          const double fy = samples == 1 ? 0.5 : static_cast<double>(b) / (samples - 1);
+          const Eigen::Vector2d p = like.origin + like.cell * Eigen::Vector2d(i + fx, j + fy);
+          const auto hit = truth.Cast({p.x(), p.y(), top}, down);
+          const double z = hit ? hit->p_W.z() : floor_z;
+          hi = std::max(hi, std::max(z, floor_z));
+          lo = std::min(lo, std::max(z, floor_z));
+        }
+      t.max.At(i, j) = static_cast<float>(hi);
+      t.min.At(i, j) = static_cast<float>(lo);
+    }
+  });
+  return t;
+}
+
+DepthComparison CompareDepth(const DepthMap& scan, const TrueDepth& truth, double step_mm) {
+  DepthComparison c;
+  c.step_mm = step_mm;
+  c.hole_area_mm2 = scan.HoleArea();
+  double sum = 0, sum2 = 0;
+  for (size_t k = 0; k < scan.height.Size(); ++k) {
+    if (!scan.Measured(k)) continue;
+    if (truth.max.z[k] - truth.min.z[k] > step_mm) {
+      ++c.step_cells;
+      continue;
+    }
+    const double d = scan.height.z[k] - truth.max.z[k];
+    sum += d;
+    sum2 += d * d;
+    c.max_abs_mm = std::max(c.max_abs_mm, std::abs(d));
+    ++c.cells_compared;
+  }
+  if (c.cells_compared > 0) {
+    c.mean_mm = sum / c.cells_compared;
+    c.rms_mm = std::sqrt(sum2 / c.cells_compared);
+  }
+  return c;
+}
+
+namespace {
+
+struct GreyScale {
+  double z_min{0}, z_max{1};
+};
+
+GreyScale ScaleOf(const HeightGrid& g) {
+  GreyScale s{1e300, -1e300};
+  for (float z : g.z)
+    if (std::isfinite(z))
+      s.z_min = std::min<double>(s.z_min, z), s.z_max = std::max<double>(s.z_max, z);
+  if (s.z_min > s.z_max) s = {0, 1};
+  if (s.z_max == s.z_min) s.z_max = s.z_min + 1;
+  return s;
+}
+
+void Describe(OIIO::ImageSpec* spec, const HeightGrid& g, const GreyScale& s) {
+  spec->attribute("povscan:origin_x", static_cast<float>(g.origin.x()));
+  spec->attribute("povscan:origin_y", static_cast<float>(g.origin.y()));
+  spec->attribute("povscan:cell_mm", static_cast<float>(g.cell));
+  spec->attribute("povscan:z_min_mm", static_cast<float>(s.z_min));
+  spec->attribute("povscan:z_max_mm", static_cast<float>(s.z_max));
+  spec->attribute("ImageDescription",
+                  Str("povscan depth map: origin_x=",
+                      g.origin.x(),
+                      " origin_y=",
+                      g.origin.y(),
+                      " cell_mm=",
+                      g.cell,
+                      " z_min_mm=",
+                      s.z_min,
+                      " z_max_mm=",
+                      s.z_max,
+                      " (row 0 is the highest y)"));
+}
+
+void WriteImage(const fs::path& file, const OIIO::ImageSpec& spec, const void* data) {
+  auto out = OIIO::ImageOutput::create(file.string());
+  POVSCAN_THROW_UNLESS(out != nullptr, file.string(), "no OpenImageIO writer for this file type");
+  POVSCAN_THROW_UNLESS(
+      out->open(file.string(), spec), file.string(), "cannot write: ", out->geterror());
+  POVSCAN_THROW_UNLESS(
+      out->write_image(spec.format, data), file.string(), "cannot write: ", out->geterror());
+  out->close();
+}
+
+}  // namespace
+
+void WriteDepthMap(const DepthMap& map, const fs::path& dir) {
+  fs::create_directories(dir);
+  const HeightGrid& g = map.height;
+  const GreyScale s = ScaleOf(g);
+  // Image row 0 is the highest y, so that the picture shows the part as seen from above.
+  std::vector<float> f(g.Size());
+  std::vector<uint16_t> grey(g.Size());
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const size_t k = g.Index(i, j), r = static_cast<size_t>(g.ny - 1 - j) * g.nx + i;
+      const float z = g.z[k];
+      f[r] = map.Measured(k) ? z : std::numeric_limits<float>::quiet_NaN();
+      grey[r] =
+          map.Measured(k)
+              ? static_cast<uint16_t>(1 + std::lround((z - s.z_min) / (s.z_max - s.z_min) * 65534))
+              : 0;
+    }
+  OIIO::ImageSpec fspec(g.nx, g.ny, 1, OIIO::TypeDesc::FLOAT);
+  Describe(&fspec, g, s);
+  WriteImage(dir / "depth.tif", fspec, f.data());
+  OIIO::ImageSpec gspec(g.nx, g.ny, 1, OIIO::TypeDesc::UINT16);
+  Describe(&gspec, g, s);
+  WriteImage(dir / "depth.png", gspec, grey.data());
+  std::ofstream y(dir / "depth.yaml");
+  y.precision(10);
+  y << "# povscan depth map: heights (mm, world frame, z up) of the scan's highest point per "
+       "cell.\n"
+    << "# depth.tif: float heights, NaN = no point measured. depth.png: 16-bit grey levels,\n"
+    << "# 0 = no point, g in 1..65535 -> z = z_min + (g - 1) / 65534 * (z_max - z_min).\n"
+    << "# Image row 0 is the highest y; cell (column i, row r) has its centre at\n"
+    << "# x = origin_x + (i + 0.5) * cell, y = origin_y + (rows - r - 0.5) * cell.\n"
+    << "origin_x: " << g.origin.x() << "\norigin_y: " << g.origin.y() << "\ncell_mm: " << g.cell
+    << "\ncolumns: " << g.nx << "\nrows: " << g.ny << "\nz_min_mm: " << s.z_min
+    << "\nz_max_mm: " << s.z_max
+    << "\nhole_cells: " << std::count(map.count.begin(), map.count.end(), 0u)
+    << "\nhole_area_mm2: " << map.HoleArea() << "\n";
+  POVSCAN_THROW_UNLESS(y.good(), (dir / "depth.yaml").string(), "cannot write");
+}
+
+namespace {
+
+// The value of `key=` in a depth map's ImageDescription (TIFF and PNG both keep it).
+double DescribedValue(const std::string& desc, const std::string& key, const fs::path& file) {
+  const size_t at = desc.find(key + "=");
+  double v = 0;
+  POVSCAN_THROW_UNLESS(
+      at != std::string::npos &&
+          ParseNumber(desc.substr(at + key.size() + 1, desc.find(' ', at) - at - key.size() - 1),
+                      &v),
+      file.string(),
+      "not a povscan depth map: its description has no ",
+      key);
+  return v;
+}
+
+}  // namespace
+
+HeightGrid ReadDepthTiff(const fs::path& file) {
+  auto in = OIIO::ImageInput::open(file.string());
+  POVSCAN_THROW_UNLESS(in != nullptr, file.string(), "cannot read image: ", OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  POVSCAN_THROW_UNLESS(spec.nchannels == 1, file.string(), "expected one channel");
+  const std::string desc = spec.get_string_attribute("ImageDescription");
+  HeightGrid g = HeightGrid::Make(
+      {DescribedValue(desc, "origin_x", file), DescribedValue(desc, "origin_y", file)},
+      DescribedValue(desc, "cell_mm", file),
+      spec.width,
+      spec.height,
+      kNoHeight,
+      file.string());
+  std::vector<float> f(g.Size());
+  POVSCAN_THROW_UNLESS(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, f.data()),
+                       file.string(),
+                       "cannot read image: ",
+                       in->geterror());
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) g.At(i, j) = f[static_cast<size_t>(g.ny - 1 - j) * g.nx + i];
+  return g;
+}
+
+}  // namespace povscan::machining
