@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/probe.h"
 #include "pipeline/adaptive_job.h"
+#include "pipeline/machine_job.h"
 #include "pipeline/scan_job.h"
 #include "pipeline/sync_run.h"
 #include "pipeline/sync_study.h"
@@ -157,6 +158,34 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("probe-info", "Print a probe's field of view and resolution");
   info->add_option("PROBE", probe_file, "Probe file (YAML)")->required();
 
+  // machine / depthmap: from a scan folder to programs and their check (pipeline/machine_job.h).
+  pipeline::MachineOptions machine_opt;
+  std::string tool_spec, roughing_spec, machine_params, machine_scan, machine_out;
+  double step_over = 0, step_down = 0, cell = 0.25, allowance = 0;
+  bool allow_unmachined = false, no_rs274 = false;
+  auto* machine = app.add_subcommand(
+      "machine", "Depth map, roughing and finishing programs (RS274/NGC) from a scan folder");
+  machine->add_option("DIR", machine_scan, "A folder written by povscan scan")->required();
+  machine->add_option("-o,--out", machine_out, "Output folder")->required();
+  machine->add_option("--tool", tool_spec, "Finishing tool TYPE:DIAMETER, e.g. ball:6 (mm)");
+  machine->add_option("--roughing-tool", roughing_spec, "Roughing tool, e.g. flat:6");
+  machine->add_option("--step-over", step_over, "Finishing step-over, mm (default 0.5)");
+  machine->add_option("--step-down", step_down, "Roughing step-down, mm (default 2)");
+  machine->add_option("--cell", cell, "Depth-map cell, mm (default 0.25)");
+  machine->add_option("--stock-allowance", allowance, "Left by roughing, mm (default 0.3)");
+  machine->add_option("--params", machine_params, "Machining parameters (YAML, CAM names)");
+  machine->add_flag("--no-truth", no_truth, "Skip machining the exact geometry for comparison");
+  machine->add_flag("--no-rs274", no_rs274, "Do not check the programs with LinuxCNC's rs274");
+  machine->add_flag("--allow-unmachined",
+                    allow_unmachined,
+                    "Exit 0 even when a pocket is too narrow for a tool (it is left unmachined)");
+  machine->add_flag("-q,--quiet", quiet, "No progress lines");
+  auto* depthmap =
+      app.add_subcommand("depthmap", "The depth map of a scan folder (16-bit and float images)");
+  depthmap->add_option("DIR", machine_scan, "A folder written by povscan scan")->required();
+  depthmap->add_option("-o,--out", machine_out, "Output folder")->required();
+  depthmap->add_option("--cell", cell, "Cell, mm (default 0.25)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -257,6 +286,43 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 12 && std::getline(md, line); ++i) std::cout << line << "\n";
       std::cout << "wrote " << dir << "/validation.{csv,md} and plots (" << rows.size()
                 << " rows)\n";
+      return 0;
+    }
+    if (machine->parsed()) {
+      machine_opt.scan_dir = machine_scan;
+      machine_opt.out_dir = machine_out;
+      if (!machine_params.empty()) machine_opt.params_file = machine_params;
+      if (!tool_spec.empty()) machine_opt.tool = machining::ParseToolSpec(tool_spec, "--tool");
+      if (!roughing_spec.empty())
+        machine_opt.roughing_tool = machining::ParseToolSpec(roughing_spec, "--roughing-tool");
+      if (machine->count("--step-over")) machine_opt.step_over = step_over;
+      if (machine->count("--step-down")) machine_opt.step_down = step_down;
+      if (machine->count("--cell")) machine_opt.cell = cell;
+      if (machine->count("--stock-allowance")) machine_opt.stock_allowance = allowance;
+      machine_opt.truth = !no_truth;
+      machine_opt.rs274 = !no_rs274;
+      machine_opt.progress = !quiet;
+      const auto m = pipeline::RunMachineJob(machine_opt);
+      std::cout << m.BriefReport() << "wrote " << machine_out << "/{roughing,finishing}.ngc, "
+                << machine_out << "/report.{json,md} and pictures\n";
+      for (const auto& g : m.programs)
+        if (g.checked && !g.interpreted_equal)
+          throw Error(g.file.string(), "rs274 does not interpret it as intended: " + g.difference);
+      if (!m.unmachined.empty() && !allow_unmachined)
+        throw Error("--tool",
+                    m.unmachined.front() +
+                        (m.unmachined.size() > 1 ? Str(" (and ", m.unmachined.size() - 1, " more)")
+                                                 : std::string()) +
+                        "; --allow-unmachined accepts this");
+      return 0;
+    }
+    if (depthmap->parsed()) {
+      if (!(cell > 0)) throw Error("--cell", Str("must be > 0, got ", cell));
+      const auto d = pipeline::RunDepthMapJob(machine_scan, machine_out, cell);
+      std::cout << std::fixed << std::setprecision(4) << "depth map against the truth: RMS "
+                << d.rms_mm << " mm, max " << d.max_abs_mm << " mm over " << d.cells_compared
+                << " cells; no point in " << d.hole_area_mm2 << " mm^2\nwrote " << machine_out
+                << "/depth.{tif,png,yaml}, depth_map.png, depth_report.json\n";
       return 0;
     }
     if (info->parsed()) {

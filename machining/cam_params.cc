@@ -48,7 +48,7 @@ void ReadRoughing(const YamlNode& node, RoughingParams* p) {
   m.Get("enabled", &p->enabled);
   ReadTool(m, &p->tool);
   m.Get("step_down", &p->step_down, Positive());
-  m.Get("step_over", &p->step_over, Positive());
+  m.Get("step_over", &p->step_over, NonNegative());
   m.Get("feed_rate", &p->feed_rate, Positive());
   m.Get("plunge_rate", &p->plunge_rate, Positive());
   m.Get("spindle_speed", &p->spindle_speed, Positive());
@@ -104,7 +104,10 @@ void CheckMachiningParams(const MachiningParams& p, const std::string& source) {
   positive(p.roughing.tool.diameter, "roughing.tool_diameter");
   positive(p.finishing.tool.diameter, "finishing.tool_diameter");
   positive(p.roughing.step_down, "roughing.step_down");
-  positive(p.roughing.step_over, "roughing.step_over");
+  POVSCAN_THROW_UNLESS(p.roughing.step_over >= 0,
+                       source,
+                       "roughing.step_over must be >= 0 (0: 40 % of the tool), got ",
+                       p.roughing.step_over);
   positive(p.finishing.step_over, "finishing.step_over");
   positive(p.depth_map.cell, "depth_map.cell");
   positive(p.simulation.cell, "simulation.cell");
@@ -115,13 +118,13 @@ void CheckMachiningParams(const MachiningParams& p, const std::string& source) {
                        source,
                        "finishing.sample_step must be >= 0, got ",
                        p.finishing.sample_step);
-  POVSCAN_THROW_UNLESS(p.roughing.step_over <= p.roughing.tool.diameter,
+  POVSCAN_THROW_UNLESS(p.roughing.UsedStepOver() <= p.roughing.tool.Radius() + 1e-9,
                        source,
                        "roughing.step_over ",
-                       p.roughing.step_over,
-                       " mm is wider than the ",
+                       p.roughing.UsedStepOver(),
+                       " mm is more than the radius of the ",
                        p.roughing.tool.Describe(),
-                       ": it would leave uncut ridges between rings");
+                       ": its rings would leave islands uncut");
   POVSCAN_THROW_UNLESS(p.finishing.step_over < p.finishing.tool.diameter,
                        source,
                        "finishing.step_over ",

@@ -9,7 +9,7 @@
 //     safe_height: 5              # retract plane above the stock's top
 //     depth_map: { cell: 0.25, guard_cells: 1 }
 //     roughing:  { tool_type: flat, tool_diameter: 6, tool_number: 1, step_down: 2,
-//                  step_over: 2.4, feed_rate: 1200, plunge_rate: 300, spindle_speed: 12000 }
+//                  step_over: 0, feed_rate: 1200, plunge_rate: 300, spindle_speed: 12000 }
 //     finishing: { tool_type: ball, tool_diameter: 6, tool_number: 2, step_over: 0.5,
 //                  sample_step: 0, feed_rate: 1000, plunge_rate: 300, spindle_speed: 12000 }
 //     simulation: { cell: 0.05, gouge_tolerance: 0.02 }
@@ -60,10 +60,14 @@ struct RoughingParams {
   bool enabled{true};                ///< `enabled`
   Tool tool{ToolType::kFlat, 6, 1};  ///< `tool_type`, `tool_diameter`, `tool_number`
   double step_down{2};               ///< `step_down`: mm between z-levels.
-  double step_over{2.4};             ///< `step_over`: mm between the rings of a level.
-  double feed_rate{1200};            ///< `feed_rate`, mm/min.
-  double plunge_rate{300};           ///< `plunge_rate`, mm/min.
-  double spindle_speed{12000};       ///< `spindle_speed`, rpm.
+  /// `step_over`: mm between the rings of a level, at most the tool's radius; 0: 40 % of the
+  /// tool's diameter.
+  double step_over{0};
+  /// The step-over used: `step_over`, or 0.4 x the tool diameter when it is 0.
+  double UsedStepOver() const { return step_over > 0 ? step_over : 0.4 * tool.diameter; }
+  double feed_rate{1200};       ///< `feed_rate`, mm/min.
+  double plunge_rate{300};      ///< `plunge_rate`, mm/min.
+  double spindle_speed{12000};  ///< `spindle_speed`, rpm.
 };
 
 /// Drop-cutter raster finishing (machining/finishing.h).

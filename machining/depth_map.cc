@@ -105,10 +105,8 @@ ToolSurface MakeToolSurface(const DepthMap& map, int guard_cells, const std::str
   return s;
 }
 
-TrueDepth CastTrueDepth(const RayCaster& truth,
-                        const HeightGrid& like,
-                        int samples,
-                        double floor_z) {
+TrueDepth CastTrueDepth(
+    const RayCaster& truth, const HeightGrid& like, int samples, double floor_z, double margin_mm) {
   TrueDepth t;
   t.max = like;
   t.min = like;
@@ -119,9 +117,14 @@ TrueDepth CastTrueDepth(const RayCaster& truth,
       double hi = -1e300, lo = 1e300;
       for (int b = 0; b < samples; ++b)
         for (int a = 0; a < samples; ++a) {
-          const double fx = samples == 1 ? 0.5 : static_cast<double>(a) / (samples - 1);
-          const double fy = samples == 1 ? 0.5 : static_cast<double>(b) / (samples - 1);
-          const Eigen::Vector2d p = like.origin + like.cell * Eigen::Vector2d(i + fx, j + fy);
+          // Without a margin: inside the cell, as the points of a scan fall in it; with one: edge
+          // to edge of the grown cell.
+          const bool edges = margin_mm > 0 && samples > 1;
+          const double fx = edges ? static_cast<double>(a) / (samples - 1) : (a + 0.5) / samples;
+          const double fy = edges ? static_cast<double>(b) / (samples - 1) : (b + 0.5) / samples;
+          const double span = like.cell + 2 * margin_mm;
+          const Eigen::Vector2d p = like.origin + like.cell * Eigen::Vector2d(i, j) +
+                                    Eigen::Vector2d(-margin_mm + fx * span, -margin_mm + fy * span);
           const auto hit = truth.Cast({p.x(), p.y(), top}, down);
           const double z = hit ? hit->p_W.z() : floor_z;
           hi = std::max(hi, std::max(z, floor_z));
@@ -134,18 +137,26 @@ TrueDepth CastTrueDepth(const RayCaster& truth,
   return t;
 }
 
-DepthComparison CompareDepth(const DepthMap& scan, const TrueDepth& truth, double step_mm) {
+DepthComparison CompareDepth(const DepthMap& scan,
+                             const RayCaster& truth,
+                             double floor_z,
+                             double step_mm,
+                             double margin_mm) {
   DepthComparison c;
   c.step_mm = step_mm;
+  c.margin_mm = margin_mm;
   c.hole_area_mm2 = scan.HoleArea();
+  const TrueDepth inside = CastTrueDepth(truth, scan.height, 3, floor_z);
+  const TrueDepth around = CastTrueDepth(truth, scan.height, 3, floor_z, margin_mm);
   double sum = 0, sum2 = 0;
   for (size_t k = 0; k < scan.height.Size(); ++k) {
     if (!scan.Measured(k)) continue;
-    if (truth.max.z[k] - truth.min.z[k] > step_mm) {
+    const double d = scan.height.z[k] - inside.max.z[k];
+    if (around.max.z[k] - around.min.z[k] > step_mm) {
       ++c.step_cells;
+      c.step_max_abs_mm = std::max(c.step_max_abs_mm, std::abs(d));
       continue;
     }
-    const double d = scan.height.z[k] - truth.max.z[k];
     sum += d;
     sum2 += d * d;
     c.max_abs_mm = std::max(c.max_abs_mm, std::abs(d));

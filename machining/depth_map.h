@@ -52,25 +52,36 @@ struct ToolSurface {
 ToolSurface MakeToolSurface(const DepthMap& map, int guard_cells, const std::string& source);
 
 /// The exact geometry's depth map on the same grid, by casting rays straight down: per cell the
-/// highest and lowest of samples x samples rays spread over the cell (its edges included when
-/// samples >= 2). A ray that meets nothing gives `floor_z` (the machine table).
+/// highest and lowest of samples x samples rays: at the centres of a samples x samples split of the
+/// cell, or with margin_mm > 0 spread edge to edge over the cell grown by the margin on every side
+/// (samples = 1: the cell's centre). A ray that meets nothing gives `floor_z` (the machine table).
 struct TrueDepth {
   HeightGrid max, min;  ///< Highest and lowest true height over each cell.
 };
 TrueDepth CastTrueDepth(const RayCaster& truth,
                         const HeightGrid& like,
                         int samples,
-                        double floor_z);
+                        double floor_z,
+                        double margin_mm = 0);
 
-/// The scan's depth map against the truth (scan minus truth, over measured cells).
+/// The scan's depth map against the truth: per measured cell, its height minus the true surface's
+/// highest point inside the cell (3 x 3 rays). A cell whose true height varies by more than step_mm
+/// within margin_mm of it (a step through it or along its edge, where a point a hair off binned
+/// across the edge puts a wall's height in a floor cell) is counted apart.
 struct DepthComparison {
   double rms_mm{0}, max_abs_mm{0}, mean_mm{0};  ///< Over measured cells on smooth surface.
-  int cells_compared{0};    ///< Measured cells whose true height varies < step_mm over the cell.
-  int step_cells{0};        ///< Measured cells straddling a step (not in the figures above).
-  double hole_area_mm2{0};  ///< Area of the cells nothing was measured in.
-  double step_mm{0.05};     ///< A cell whose true height varies more straddles a step.
+  int cells_compared{0};                        ///< Measured cells with no step at or through them.
+  int step_cells{0};          ///< Measured cells at a step (not in the figures above).
+  double step_max_abs_mm{0};  ///< The largest |scan - truth| among those.
+  double hole_area_mm2{0};    ///< Area of the cells nothing was measured in.
+  double step_mm{0.05};       ///< A cell whose true height varies more is at a step ...
+  double margin_mm{0.05};     ///< ... within this distance of the cell.
 };
-DepthComparison CompareDepth(const DepthMap& scan, const TrueDepth& truth, double step_mm = 0.05);
+DepthComparison CompareDepth(const DepthMap& scan,
+                             const RayCaster& truth,
+                             double floor_z,
+                             double step_mm = 0.05,
+                             double margin_mm = 0.05);
 
 /// Writes DIR/depth.tif (32-bit float heights in mm, NaN in holes), DIR/depth.png (the 16-bit
 /// grey-level image: 0 = hole, 1..65535 = z_min..z_max) and DIR/depth.yaml (the sidecar: origin,

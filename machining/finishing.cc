@@ -20,39 +20,68 @@ double ScallopMean(double radius, double step_over) {
 
 namespace {
 
-// Keeps the fewest points of (t, z) such that the polyline through them lies within [z, z + tol]
-// at every dropped point (a cone of admissible slopes from each kept point).
-std::vector<size_t> Thin(const std::vector<double>& t, const std::vector<double>& z, double tol) {
-  std::vector<size_t> keep{0};
-  size_t a = 0;
-  while (a + 1 < t.size()) {
-    double lo = -1e300, hi = 1e300;
-    size_t b = a + 1;
-    for (size_t m = a + 1; m < t.size(); ++m) {
-      const double dt = t[m] - t[a];
-      const double s = (z[m] - z[a]) / dt;
-      if (s < lo || s > hi) break;  // the straight move to m would pass outside some band
-      b = m;
-      lo = std::max(lo, (z[m] - z[a]) / dt);
-      hi = std::min(hi, (z[m] + tol - z[a]) / dt);
-    }
-    keep.push_back(b);
-    a = b;
-  }
-  return keep;
-}
-
-// Feeds along the dropped points p (XY) with tips z, thinned.
-void FeedAlong(const std::vector<Eigen::Vector2d>& p,
-               const std::vector<double>& z,
-               double feed,
-               Toolpath* path) {
-  std::vector<double> t(p.size());
-  for (size_t k = 1; k < p.size(); ++k) t[k] = t[k - 1] + (p[k] - p[k - 1]).norm();
-  for (size_t k : Thin(t, z, kNgcResolution)) path->Feed({p[k].x(), p[k].y(), z[k]}, feed);
+// The closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p,
+                                  const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
 }  // namespace
+
+ClDistance CompareCutterLocations(const FinishingResult& a,
+                                  const FinishingResult& b,
+                                  const std::vector<uint8_t>& use) {
+  ClDistance d;
+  const int n = a.points_per_line;
+  auto at = [&](const FinishingResult& r, int k, int m) {
+    return Eigen::Vector3d(std::min(r.x0 + m * r.sample_step, r.x1),
+                           r.y0 + k * r.step_over,
+                           r.cl_z[static_cast<size_t>(k) * n + m]);
+  };
+  double sum2 = 0;
+  for (int k = 0; k < a.lines; ++k)
+    for (int m = 0; m < n; ++m) {
+      const size_t idx = static_cast<size_t>(k) * n + m;
+      if (!use.empty() && !use[idx]) continue;
+      const Eigen::Vector3d p = at(a, k, m);
+      double best = std::abs(p.z() - b.cl_z[idx]);
+      d.vertical_max_mm = std::max(d.vertical_max_mm, best);
+      for (int kk = std::max(0, k - 1); kk < std::min(b.lines - 1, k + 1); ++kk)
+        for (int mm = std::max(0, m - 4); mm < std::min(n - 1, m + 4); ++mm) {
+          const Eigen::Vector3d q00 = at(b, kk, mm);
+          const Eigen::Vector3d q10 = at(b, kk, mm + 1);
+          const Eigen::Vector3d q01 = at(b, kk + 1, mm);
+          const Eigen::Vector3d q11 = at(b, kk + 1, mm + 1);
+          best = std::min(best, (ClosestOnTriangle(p, q00, q10, q11) - p).norm());
+          best = std::min(best, (ClosestOnTriangle(p, q00, q11, q01) - p).norm());
+        }
+      if (best > d.max_mm) d.max_at = p.head<2>();
+      d.max_mm = std::max(d.max_mm, best);
+      sum2 += best * best;
+      ++d.points;
+    }
+  if (d.points > 0) d.rms_mm = std::sqrt(sum2 / d.points);
+  return d;
+}
 
 FinishingResult PlanFinishing(const ToolSurface& surface,
                               const FinishingParams& params,
@@ -83,6 +112,7 @@ FinishingResult PlanFinishing(const ToolSurface& surface,
   r.points_per_line = static_cast<int>(points);
   r.x0 = region.min().x();
   r.y0 = region.min().y();
+  r.x1 = region.max().x();
   const DropCutter cutter(surface.z, params.tool);
   auto x_at = [&](int m) { return std::min(r.x0 + m * r.sample_step, region.max().x()); };
   r.cl_z.assign(static_cast<size_t>(r.lines) * r.points_per_line, 0);
@@ -132,9 +162,9 @@ FinishingResult PlanFinishing(const ToolSurface& surface,
         lz.push_back(n == 0 ? path.moves.back().p.z() : cutter.Drop(q.x(), q.y()));
       }
       lz.back() = z[0];
-      FeedAlong(lp, lz, params.feed_rate, &path);
+      path.FeedAlong(lp, lz, params.feed_rate);
     }
-    FeedAlong(p, z, params.feed_rate, &path);
+    path.FeedAlong(p, z, params.feed_rate);
   }
   path.Retract();
   return r;

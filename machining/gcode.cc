@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -170,14 +171,28 @@ Interpretation RunRs274(const fs::path& rs274,
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // LinuxCNC 2.9 shares its tool table through $HOME/.tool.mmap: two rs274 at once under one HOME
+  // read each other's tools. Each run gets a HOME of its own.
+  char home_template[] = "/tmp/povscan_rs274_XXXXXX";
+  const char* home = ::mkdtemp(home_template);
+  POVSCAN_THROW_UNLESS(
+      home != nullptr, "/tmp", "cannot make a folder for rs274: ", std::strerror(errno));
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "HOME=", 5) != 0) env_text.emplace_back(*e);
+  env_text.push_back(std::string("HOME=") + home);
+  std::vector<char*> env;
+  for (auto& e : env_text) env.push_back(e.data());
+  env.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, rs274.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, rs274.c_str(), &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) fs::remove_all(home);
   POVSCAN_THROW_UNLESS(rc == 0, rs274.string(), "cannot start rs274: ", std::strerror(rc));
   int status = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -191,6 +206,8 @@ Interpretation RunRs274(const fs::path& rs274,
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  std::error_code ignored;
+  fs::remove_all(home, ignored);
   Interpretation r = ParseCanonical(ReadAll(canon));
   r.exit_code = timed_out ? -1 : (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
   r.errors = ReadAll(err);

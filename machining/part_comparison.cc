@@ -68,6 +68,34 @@ std::vector<uint8_t> SeenMask(const HeightGrid& fine, const DepthMap& map) {
   return seen;
 }
 
+std::vector<uint8_t> ObservedFootprints(const DepthMap& map, int guard_cells, double radius_mm) {
+  const HeightGrid& g = map.height;
+  cv::Mat measured(g.ny, g.nx, CV_8U);
+  for (size_t k = 0; k < g.Size(); ++k) measured.data[k] = map.Measured(k) ? 1 : 0;
+  cv::Mat observed = measured;
+  if (guard_cells > 0) {
+    const int w = 2 * guard_cells + 1;
+    cv::morphologyEx(measured,
+                     observed,
+                     cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, {w, w}),
+                     {-1, -1},
+                     1,
+                     cv::BORDER_REPLICATE);
+  }
+  const int n = static_cast<int>(std::ceil(radius_mm / g.cell));
+  cv::Mat inside;
+  // Beyond the region nothing was observed.
+  cv::erode(observed,
+            inside,
+            cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * n + 1, 2 * n + 1}),
+            {-1, -1},
+            1,
+            cv::BORDER_CONSTANT,
+            cv::Scalar(0));
+  return std::vector<uint8_t>(inside.data, inside.data + g.Size());
+}
+
 std::vector<uint8_t> Both(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
   std::vector<uint8_t> c(a.size());
   for (size_t k = 0; k < a.size(); ++k) c[k] = a[k] && b[k];

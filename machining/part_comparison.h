@@ -40,6 +40,11 @@ std::vector<uint8_t> FlatAreas(const HeightGrid& truth, double radius_mm, double
 /// 1 where the depth-map cell holding the fine cell's centre was measured by the scan.
 std::vector<uint8_t> SeenMask(const HeightGrid& fine, const DepthMap& map);
 
+/// Per depth-map cell: 1 if every cell within `radius_mm` of it was observed, i.e. measured or in
+/// a gap between measured cells no wider than 2 guard_cells (the mask's morphological closing
+/// with the guard's square). Areas the scan missed (occlusions) and their surroundings are 0.
+std::vector<uint8_t> ObservedFootprints(const DepthMap& map, int guard_cells, double radius_mm);
+
 /// a AND b, cell by cell.
 std::vector<uint8_t> Both(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b);
 

@@ -88,7 +88,8 @@ std::vector<Ring> ClearingRings(const std::vector<uint8_t>& allowed,
   for (int k = 0; 1.0 + k * step_cells <= max_dist + 1e-9; ++k) {
     cv::Mat ring_mask = dist >= (1.0 + k * step_cells - 1e-6);
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(ring_mask, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
+    // Every boundary cell is kept: the level's height follows the envelope cell by cell.
+    cv::findContours(ring_mask, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
     for (const auto& c : contours) {
       Ring ring{k, {}};
       for (const cv::Point& p : c) ring.points.push_back(grid.Centre(p.x - 1, p.y - 1));
@@ -145,10 +146,26 @@ std::vector<Pocket> UnreachablePockets(const HeightGrid& surface,
   return pockets;
 }
 
+std::vector<Pocket> PocketsTooNarrowFor(const HeightGrid& surface,
+                                        const Tool& tool,
+                                        double allowance,
+                                        double stock_top,
+                                        double step_down,
+                                        int threads) {
+  const HeightGrid e = OffsetEnvelope(surface, tool, allowance, threads);
+  const auto [lo, hi] = std::minmax_element(surface.z.begin(), surface.z.end());
+  return UnreachablePockets(surface,
+                            e,
+                            allowance,
+                            RoughingLevels(*lo + allowance, *hi + allowance, stock_top, step_down));
+}
+
 namespace {
 
-// Cuts every ring of one level at height z; approach from `above` (the previous level + 1 mm).
+// Cuts every ring of one level at height z, riding up to the envelope where it lies higher;
+// approach from `above` (the previous level + 1 mm).
 void CutLevel(const std::vector<Ring>& rings,
+              const HeightGrid& envelope,
               double z,
               double above,
               const RoughingParams& params,
@@ -162,9 +179,12 @@ void CutLevel(const std::vector<Ring>& rings,
                          "roughing needs more than ",
                          max_moves,
                          " moves; use a larger step_down, step_over or depth-map cell");
-    path->Enter({ring[0].x(), ring[0].y(), z}, above, params.plunge_rate);
-    for (size_t k = 1; k < ring.size(); ++k)
-      path->Feed({ring[k].x(), ring[k].y(), z}, params.feed_rate);
+    std::vector<double> zs;
+    for (const Eigen::Vector2d& q : ring)
+      zs.push_back(
+          std::max<double>(z, envelope.At(envelope.ColumnOf(q.x()), envelope.RowOf(q.y()))));
+    path->Enter({ring[0].x(), ring[0].y(), zs[0]}, above, params.plunge_rate);
+    path->FeedAlong(ring, zs, params.feed_rate);
     path->Retract();
   }
 }
@@ -178,9 +198,10 @@ RoughingResult PlanRoughing(const ToolSurface& surface,
                             double safe_z,
                             int64_t max_moves,
                             int threads) {
-  POVSCAN_THROW_UNLESS(params.step_over <= params.tool.Radius() + 1e-9,
+  const double step_over = params.UsedStepOver();
+  POVSCAN_THROW_UNLESS(step_over <= params.tool.Radius() + 1e-9,
                        "roughing.step_over",
-                       params.step_over,
+                       step_over,
                        " mm is more than the ",
                        params.tool.Describe(),
                        "'s radius: the rings would leave islands uncut");
@@ -203,17 +224,20 @@ RoughingResult PlanRoughing(const ToolSurface& surface,
   r.path.Rapid({s.Centre(0, 0).x(), s.Centre(0, 0).y(), safe_z});
   double above = stock_top + 1;
   std::vector<uint8_t> allowed(s.Size());
+  // A level takes in the positions where the envelope lies up to half a step-down above it and
+  // rides over them at the envelope's height: a floor measured with noise is cleared whole.
+  const double follow = params.step_down / 2;
   for (double z : levels) {
     RoughingLevel level{z, 0, 0};
     for (size_t k = 0; k < s.Size(); ++k) {
-      allowed[k] = e.z[k] <= z ? 1 : 0;
+      allowed[k] = e.z[k] <= z + follow ? 1 : 0;
       level.allowed_mm2 += allowed[k] * s.CellArea();
     }
-    const auto rings = ClearingRings(allowed, s, params.step_over);
+    const auto rings = ClearingRings(allowed, s, step_over);
     level.rings = static_cast<int>(rings.size());
     for (const Ring& ring : rings)
       if (ring.k == 0) r.outlines.push_back(ring.points);
-    CutLevel(rings, z, above, params, max_moves, &r.path);
+    CutLevel(rings, e, z, above, params, max_moves, &r.path);
     r.levels.push_back(level);
     above = z + 1;
   }

@@ -8,8 +8,11 @@
 // least a from the part (exact for a ball, where it is the normal offset; for a flat end the
 // allowance is a horizontally on walls and vertically on floors). At a z-level z the tool centre
 // may go where E <= z: the iso-level contour E = z of that grey-level image is the part's contour
-// offset by R + a, found on the grid with OpenCV's contours. The level is cleared by contour-
-// parallel rings: the boundaries of {distance to the forbidden cells >= k * step_over}, k = 0, 1,
+// offset by R + a, found on the grid with OpenCV's contours. A level also takes in the positions
+// where E lies up to step_down / 2 above z and rides over them at E (never below it), so that a
+// floor the scan measured with noise is cleared whole rather than in patches. The level is cleared
+// by contour- parallel rings: the boundaries of {distance to the forbidden cells >= k * step_over},
+// k = 0, 1,
 // ...; every allowed cell then lies within step_over of a ring, so step_over <= R leaves no
 // island uncut. Levels go down by step_down from the stock's top, the last at the lowest E.
 //
@@ -87,6 +90,15 @@ std::vector<Pocket> UnreachablePockets(const HeightGrid& surface,
                                        const HeightGrid& envelope,
                                        double allowance,
                                        const std::vector<double>& levels);
+
+/// The pockets of `surface` that `tool`, keeping `allowance` from the part, cannot enter, looked
+/// for at levels `step_down` apart from `stock_top` down to the surface's lowest point.
+std::vector<Pocket> PocketsTooNarrowFor(const HeightGrid& surface,
+                                        const Tool& tool,
+                                        double allowance,
+                                        double stock_top,
+                                        double step_down,
+                                        int threads = 0);
 
 /// The z-levels from `stock_top` down by `step_down` to `lowest` (the envelope's lowest point), and
 /// first `highest` (the part's top plateau) when it lies within the first step.

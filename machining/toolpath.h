@@ -37,10 +37,20 @@ struct Toolpath {
   void Retract();
   /// Rapid to (x, y) at safe_z, rapid down to `approach_z`, then plunge at `plunge` to `p`.
   void Enter(const Eigen::Vector3d& p, double approach_z, double plunge);
+  /// Feeds through the points p (XY) at tip heights z, keeping the fewest of them such that the
+  /// straight moves pass within [z, z + 0.0001 mm] at every point left out (never below one).
+  void FeedAlong(const std::vector<Eigen::Vector2d>& p, const std::vector<double>& z, double feed);
   /// Length of the rapid / feed moves, mm (from the first move's position).
   double RapidLength() const;
   double FeedLength() const;
 };
+
+/// The indices of (t, z) to keep so that the polyline through them lies within [z, z + tol] at
+/// every point (t: distance along the path, increasing): a cone of admissible slopes from each
+/// kept point, O(n).
+std::vector<size_t> ThinAbove(const std::vector<double>& t,
+                              const std::vector<double>& z,
+                              double tol);
 
 /// Rounds v to kNgcResolution (up when `up`).
 double RoundNgc(double v, bool up = false);

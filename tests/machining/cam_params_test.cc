@@ -43,7 +43,7 @@ TEST(CamParamsTest, RefusesBadValuesWithTheirPlace) {
             std::string::npos);
   EXPECT_NE(Message("finishing: { stepover: 1 }\n").find("unknown key 'stepover'"),
             std::string::npos);
-  EXPECT_NE(Message("roughing: { step_over: 8 }\n").find("wider than the 6 mm flat"),
+  EXPECT_NE(Message("roughing: { step_over: 4 }\n").find("more than the radius of the 6 mm flat"),
             std::string::npos);
 }
 

@@ -102,18 +102,30 @@ TEST(DepthMapTest, ImagesCarryScaleAndOrigin) {
 }
 
 TEST(DepthMapTest, ComparisonWithTheTruthSeparatesSteps) {
+  // The part reaches past the region (a part's own edge is a step too).
   Workpiece w;
-  w.parts.push_back(BoxSolid{{0, 0, 0}, {2.1, 3, 5}});
-  w.parts.push_back(BoxSolid{{2.1, 0, 0}, {4, 3, 1}});
+  w.parts.push_back(BoxSolid{{-1, -1, 0}, {2.2, 4, 5}});
+  w.parts.push_back(BoxSolid{{2.2, -1, 0}, {5, 4, 1}});
   const RayCaster truth(w);
   cloud::PointCloud c;
   for (double x = 0.1; x < 4; x += 0.2)
-    for (double y = 0.1; y < 3; y += 0.2) c.push_back(Pt(x, y, (x < 2.1 ? 5 : 1) + 0.01));
+    for (double y = 0.1; y < 3; y += 0.2) c.push_back(Pt(x, y, (x < 2.2 ? 5 : 1) + 0.01));
   const DepthMap m = BuildDepthMap(c, kRegion, 0.5, "test");
-  const TrueDepth t = CastTrueDepth(truth, m.height, 3, 0);
-  const DepthComparison d = CompareDepth(m, t);
+  const DepthComparison d = CompareDepth(m, truth, 0);
   EXPECT_EQ(d.cells_compared + d.step_cells, 48);
   EXPECT_EQ(d.step_cells, 6);  // the column of cells [2, 2.5] that holds the step
+  EXPECT_NEAR(d.step_max_abs_mm, 0.01, 1e-5);
+  // The true depth: the highest of the rays inside each cell, the lowest too.
+  const TrueDepth t = CastTrueDepth(truth, m.height, 3, 0);
+  EXPECT_FLOAT_EQ(t.max.At(4, 0), 5);
+  EXPECT_FLOAT_EQ(t.min.At(4, 0), 1);
+  EXPECT_FLOAT_EQ(t.max.At(3, 0), 5);
+  EXPECT_FLOAT_EQ(t.min.At(3, 0), 5);
+  // A step on a cell's edge (x = 2.5) counts for the cells on both sides.
+  Workpiece edge;
+  edge.parts.push_back(BoxSolid{{-1, -1, 0}, {2.5, 4, 5}});
+  edge.parts.push_back(BoxSolid{{2.5, -1, 0}, {5, 4, 1}});
+  EXPECT_EQ(CompareDepth(m, RayCaster(edge), 0).step_cells, 12);
   EXPECT_NEAR(d.rms_mm, 0.01, 1e-5);
   EXPECT_NEAR(d.max_abs_mm, 0.01, 1e-5);
   EXPECT_DOUBLE_EQ(d.hole_area_mm2, 0);

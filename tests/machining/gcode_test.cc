@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <thread>
 
+#include "core/error.h"
 #include "machining/finishing.h"
 #include "machining/roughing.h"
 
@@ -128,6 +130,32 @@ TEST_F(GcodeTest, ABrokenProgramFailsInTheInterpreter) {
   const Interpretation run = RunRs274(rs274_, ngc, tbl, 60);
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.errors.find("tool"), std::string::npos) << run.errors;
+}
+
+TEST_F(GcodeTest, TwoInterpretersAtOnceKeepTheirOwnToolTables) {
+  // LinuxCNC shares a tool table through $HOME/.tool.mmap; RunRs274 gives each run its own HOME.
+  std::vector<Interpretation> runs(4);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k)
+    threads.emplace_back([&, k] {
+      const fs::path ngc = dir_ / Str("p", k, ".ngc"), tbl = dir_ / Str("p", k, ".tbl");
+      Toolpath path;
+      path.name = Str("p", k);
+      path.tool = {ToolType::kBall, 2.0 + k, 10 + k};
+      path.spindle_speed = 5000;
+      path.safe_z = 5;
+      path.Rapid({0, 0, 5});
+      path.Feed({1, 1, 1}, 100);
+      path.Retract();
+      std::ofstream(ngc) << WriteNgc(path);
+      std::ofstream(tbl) << ToolTable({path.tool});
+      runs[k] = RunRs274(rs274_, ngc, tbl, 60);
+    });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(runs[k].exit_code, 0) << runs[k].errors;
+    EXPECT_EQ(runs[k].tools, std::vector<int>{10 + k});
+  }
 }
 
 TEST(GcodeText, ProgramStatesUnitsModesToolSpindleAndEnd) {
