@@ -41,6 +41,23 @@ ResidualStats Residual(const HeightGrid& machined,
   return r;
 }
 
+ResidualStats CuspHeights(const HeightGrid& machined,
+                          const std::vector<uint8_t>& mask,
+                          double window_mm) {
+  cv::Mat z(machined.ny, machined.nx, CV_32F, const_cast<float*>(machined.z.data()));
+  const int n = static_cast<int>(std::ceil(window_mm / machined.cell));
+  cv::Mat low;
+  cv::erode(z,
+            low,
+            cv::getStructuringElement(cv::MORPH_RECT, {1, 2 * n + 1}),
+            {-1, -1},
+            1,
+            cv::BORDER_REPLICATE);
+  HeightGrid valley = machined;
+  std::copy_n(reinterpret_cast<const float*>(low.data), valley.Size(), valley.z.begin());
+  return Residual(machined, valley, mask);
+}
+
 std::vector<uint8_t> FlatAreas(const HeightGrid& truth, double radius_mm, double tolerance_mm) {
   cv::Mat z(truth.ny, truth.nx, CV_32F, const_cast<float*>(truth.z.data()));
   const int n = static_cast<int>(std::ceil(radius_mm / truth.cell));

@@ -33,6 +33,14 @@ ResidualStats Residual(const HeightGrid& machined,
                        const HeightGrid& truth,
                        const std::vector<uint8_t>& mask = {});
 
+/// Scallop (cusp) heights of a machined surface finished by raster lines along x: per cell where
+/// mask is 1, its height above the lowest machined height within `window_mm` along y (the bottoms
+/// of the grooves on both sides when window_mm is the step-over). Independent of any offset of
+/// the whole surface, such as a scan's bias.
+ResidualStats CuspHeights(const HeightGrid& machined,
+                          const std::vector<uint8_t>& mask,
+                          double window_mm);
+
 /// 1 where the true surface is flat (varies by at most `tolerance_mm`) over the square of
 /// half-side `radius_mm` around the cell: there the analytic scallop applies.
 std::vector<uint8_t> FlatAreas(const HeightGrid& truth, double radius_mm, double tolerance_mm);

@@ -225,7 +225,8 @@ MachinedFigures Figures(const Machined& m,
   f.gouge = Gouges(m.finished, truth, p.simulation.gouge_tolerance);
   f.seen = Residual(m.finished, truth, seen);
   f.seen_reachable = Residual(m.finished, truth, Both(seen, reachable));
-  f.scallop = Residual(m.finished, truth, Both(seen, flat));
+  f.scallop = CuspHeights(m.finished, Both(seen, flat), p.finishing.step_over);
+  f.flat_residual = Residual(m.finished, truth, Both(seen, flat));
   f.roughing_left_mm3 = VolumeAbove(m.roughed, truth);
   f.roughing_left_mean_mm = f.roughing_left_mm3 / (truth.Size() * truth.CellArea());
   f.rapid_cuts = m.rough_stats.rapid_cuts + m.finish_stats.rapid_cuts;
@@ -286,12 +287,19 @@ void WritePictures(const DepthMap& map,
   pic.title = "Toolpaths over the depth map";
   pic.colours = MapColours::kGrey;
   const Eigen::Vector3i finish_colour(40, 160, 40), rough_colour(30, 30, 220);
-  MapOverlay finish{{}, finish_colour, 1};
-  for (const Move& mv : plans.finish.path.moves)
-    if (!mv.rapid) finish.points.push_back(mv.p.head<2>());
-  pic.overlays.push_back(finish);
+  // Every raster line would fill the picture: draw lines at least 5 pixels apart.
+  const FinishingResult& f = plans.finish;
+  const double px_per_mm = static_cast<double>(pic.max_side_px) / (std::max(g.nx, g.ny) * g.cell);
+  const int stride = std::max(1, static_cast<int>(std::ceil(5 / (f.step_over * px_per_mm))));
+  for (int k = 0; k < f.lines; k += stride) {
+    const double y = f.y0 + k * f.step_over;
+    pic.overlays.push_back({{{f.x0, y}, {f.x1, y}}, finish_colour, 1});
+  }
   for (const auto& o : plans.rough.outlines) pic.overlays.push_back({o, rough_colour, 2});
-  pic.legend = {{"finishing raster", finish_colour}, {"roughing offset contours", rough_colour}};
+  pic.legend = {{stride == 1 ? std::string("finishing raster")
+                             : Str("finishing raster (1 line in ", stride, ")"),
+                 finish_colour},
+                {"roughing offset contours", rough_colour}};
   WriteMapPicture(pic, out / "toolpath.png");
   if (!residual) return;
 
@@ -334,6 +342,7 @@ OJson FiguresJson(const MachinedFigures& f, const MachineSummary& s) {
             {"cells", f.scallop.cells},
             {"analytic_mm", s.scallop_analytic_mm},
             {"analytic_mean_mm", s.scallop_mean_analytic_mm}}},
+          {"residual_flats", StatsJson(f.flat_residual)},
           {"roughing_left_mm3", f.roughing_left_mm3},
           {"roughing_left_mean_mm", f.roughing_left_mean_mm},
           {"rapid_cuts", f.rapid_cuts}};
@@ -503,10 +512,14 @@ std::string ReportMarkdown(const MachineOptions& o, const MachineSummary& s) {
        << "| deepest gouge (mm) | " << Num(a.gouge.max_mm) << " | " << Num(b.gouge.max_mm) << " |\n"
        << "| cells gouged beyond " << a.gouge.tolerance_mm << " mm | " << a.gouge.cells_over
        << " | " << b.gouge.cells_over << " |\n"
-       << "| largest scallop on flats (mm; analytic " << Num(s.scallop_analytic_mm) << ") | "
-       << Num(a.scallop.max_mm) << " | " << Num(b.scallop.max_mm) << " |\n"
-       << "| mean scallop on flats (mm; analytic " << Num(s.scallop_mean_analytic_mm) << ") | "
+       << "| largest scallop (cusp above its grooves) on flats (mm; analytic "
+       << Num(s.scallop_analytic_mm) << ") | " << Num(a.scallop.max_mm) << " | "
+       << Num(b.scallop.max_mm) << " |\n"
+       << "| mean cusp height on flats (mm; analytic " << Num(s.scallop_mean_analytic_mm) << ") | "
        << Num(a.scallop.mean_mm) << " | " << Num(b.scallop.mean_mm) << " |\n"
+       << "| machined - true on flats: mean, max (mm) | " << Num(a.flat_residual.mean_mm) << ", "
+       << Num(a.flat_residual.max_mm) << " | " << Num(b.flat_residual.mean_mm) << ", "
+       << Num(b.flat_residual.max_mm) << " |\n"
        << "| RMS machined - true, seen and finishable (mm) | " << Num(a.seen_reachable.rms_mm)
        << " | " << Num(b.seen_reachable.rms_mm) << " |\n"
        << "| RMS machined - true, everywhere seen (mm) | " << Num(a.seen.rms_mm) << " | "
@@ -518,8 +531,9 @@ std::string ReportMarkdown(const MachineOptions& o, const MachineSummary& s) {
        << "Scan-based against truth-based finishing: over the " << s.cl.points
        << " drop points whose footprint the scan observed, the cutter locations lie at most "
        << Num(s.cl.max_mm) << " mm (RMS " << Num(s.cl.rms_mm)
-       << " mm) from the truth-based ones (3D distance; vertically at most "
-       << Num(s.cl.vertical_max_mm) << " mm, at walls); the scan's largest point error is "
+       << " mm) from the truth-based ones (3D distance; the vertical difference at the same XY is "
+          "at most "
+       << Num(s.cl.vertical_max_mm) << " mm); the scan's largest point error is "
        << (s.point_error_max_mm ? Num(*s.point_error_max_mm) : std::string("unknown"))
        << " mm. The machined surfaces differ by RMS " << Num(s.scan_vs_truth_machined.rms_mm)
        << " mm where the scan saw the part.\n";

@@ -77,10 +77,11 @@ struct MachinedFigures {
   machining::GougeStats gouge;
   machining::ResidualStats seen;            ///< Where the scan saw the part.
   machining::ResidualStats seen_reachable;  ///< ... and the tool finishes it (see docs).
-  machining::ResidualStats scallop;         ///< On flats (the analytic scallop applies).
-  double roughing_left_mm3{0};              ///< Stock above the part after roughing.
-  double roughing_left_mean_mm{0};          ///< Its mean thickness over the region.
-  int64_t rapid_cuts{0};                    ///< Cells a rapid cut (a crash; should be 0).
+  machining::ResidualStats scallop;        ///< Cusp heights on flats (machining/part_comparison.h).
+  machining::ResidualStats flat_residual;  ///< Machined minus true on the same flats.
+  double roughing_left_mm3{0};             ///< Stock above the part after roughing.
+  double roughing_left_mean_mm{0};         ///< Its mean thickness over the region.
+  int64_t rapid_cuts{0};                   ///< Cells a rapid cut (a crash; should be 0).
 };
 
 /// What the job found.

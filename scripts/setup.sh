@@ -11,6 +11,9 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libembree-dev libopenimageio-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   libfcl-dev                              # collision and clearance checks (robot/)
+  nlohmann-json3-dev                      # JSON reading and writing (the machining report)
+  linuxcnc-uspace                         # LinuxCNC's standalone rs274 interpreter: every G-code
+                                          # program povscan writes is checked by it (machining/)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

@@ -81,4 +81,41 @@ for s in raster_y_o20 raster_y_o40 raster_y_o60 raster_x_o20 raster_x_o40 raster
   grep -q "^$s," "$TMP/cmp/strategies.csv" || fail "strategies.csv: no $s"
   [ -s "$TMP/cmp/coverage_$s.png" ] || fail "no coverage_$s.png"
 done
+# machine: bad flags, an empty scan, and a tool too large for the slot (exit 2, left unmachined).
+"$POVSCAN" machine "$TMP/none" -o "$TMP/m0" --step-over -0.5 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "negative step-over: exit $rc"
+grep -q -- "--step-over: finishing.step_over must be > 0, got -0.5" "$TMP/err" \
+  || fail "negative step-over message: $(cat "$TMP/err")"
+"$POVSCAN" machine "$TMP/none" -o "$TMP/m0" --tool drill:3 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "bad tool: exit $rc"
+grep -q "unknown tool type 'drill'; expected ball | flat" "$TMP/err" || fail "bad tool: $(cat "$TMP/err")"
+"$POVSCAN" machine "$TMP/none" -o "$TMP/m0" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "no scan folder: exit $rc"
+grep -q "no scan.yaml here" "$TMP/err" || fail "no scan folder: $(cat "$TMP/err")"
+mkdir -p "$TMP/empty"
+printf 'config: %s\n' "$SRC/tests/pipeline/data/small_pocket.yaml" > "$TMP/empty/scan.yaml"
+printf 'ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nproperty uint frame\nproperty uchar camera\nproperty ushort column\nproperty float row\nproperty float intensity\nend_header\n' \
+  > "$TMP/empty/cloud.ply"
+"$POVSCAN" machine "$TMP/empty" -o "$TMP/m0" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "empty scan: exit $rc"
+grep -q "the scan has no points" "$TMP/err" || fail "empty scan: $(cat "$TMP/err")"
+"$POVSCAN" scan "$SRC/tests/pipeline/data/small_pocket.yaml" -o "$TMP/pocket" -q >/dev/null \
+  || fail "scan of the slot failed"
+"$POVSCAN" machine "$TMP/pocket" -o "$TMP/m1" --tool ball:3 --step-over 0.5 --cell 0.5 --no-truth -q \
+  >"$TMP/m1.out" || fail "machine failed: $(cat "$TMP/m1.out")"
+grep -q "finishing: .* moves, rs274: exit 0, moves as intended" "$TMP/m1.out" || fail "machine: $(cat "$TMP/m1.out")"
+for f in roughing.ngc finishing.ngc report.json report.md depth_map.png toolpath.png depth/depth.tif; do
+  [ -s "$TMP/m1/$f" ] || fail "machine wrote no $f"
+done
+"$POVSCAN" machine "$TMP/pocket" -o "$TMP/m2" --tool flat:18 --roughing-tool flat:18 --cell 0.5 \
+  --no-truth -q >/dev/null 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "tool too large: exit $rc"
+grep -q "the 18 mm flat does not fit the pocket at x .*: left unmachined" "$TMP/err" \
+  || fail "tool too large: $(cat "$TMP/err")"
+[ -s "$TMP/m2/finishing.ngc" ] || fail "tool too large: no program written"
+"$POVSCAN" machine "$TMP/pocket" -o "$TMP/m2" --tool flat:18 --roughing-tool flat:18 --cell 0.5 \
+  --no-truth -q --allow-unmachined >/dev/null || fail "--allow-unmachined"
+"$POVSCAN" depthmap "$TMP/pocket" -o "$TMP/d" --cell 0.5 >"$TMP/d.out" || fail "depthmap failed"
+grep -q "depth map against the truth: RMS" "$TMP/d.out" || fail "depthmap: $(cat "$TMP/d.out")"
+[ -s "$TMP/d/depth.png" ] && [ -s "$TMP/d/depth_report.json" ] || fail "depthmap outputs"
 echo "cli_test: all checks passed"
