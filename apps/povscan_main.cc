@@ -307,7 +307,9 @@ int main(int argc, char** argv) {
                 << machine_out << "/report.{json,md} and pictures\n";
       for (const auto& g : m.programs)
         if (g.checked && !g.interpreted_equal)
-          throw Error(g.file.string(), "rs274 does not interpret it as intended: " + g.difference);
+          // povscan wrote a program LinuxCNC reads otherwise: a defect of povscan (exit 3).
+          throw std::runtime_error(g.file.string() +
+                                   ": rs274 does not interpret it as intended: " + g.difference);
       if (!m.unmachined.empty() && !allow_unmachined)
         throw Error("--tool",
                     m.unmachined.front() +

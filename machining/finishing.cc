@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "machining/drop_cutter.h"
@@ -118,19 +119,18 @@ FinishingResult PlanFinishing(const ToolSurface& surface,
   r.cl_z.assign(static_cast<size_t>(r.lines) * r.points_per_line, 0);
   r.over_hole.assign(r.cl_z.size(), 0);
   const HeightGrid& g = surface.z;
-  const double rad = params.tool.Radius();
+  // The cells whose drop the tool's footprint meets a hole at: the holes grown by the radius.
+  cv::Mat hole(g.ny, g.nx, CV_8U, const_cast<uint8_t*>(surface.hole.data())), near_hole;
+  const int n = static_cast<int>(std::ceil(params.tool.Radius() / g.cell)) + 1;
+  cv::dilate(hole, near_hole, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * n + 1, 2 * n + 1}));
   ParallelRows(r.lines, threads, [&](int k) {
     const double y = r.y0 + k * params.step_over;
     for (int m = 0; m < r.points_per_line; ++m) {
       const size_t idx = static_cast<size_t>(k) * r.points_per_line + m;
       const double x = x_at(m);
       r.cl_z[idx] = static_cast<float>(cutter.Drop(x, y));
-      for (int j = g.RowOf(y - rad); j <= g.RowOf(y + rad) && !r.over_hole[idx]; ++j)
-        for (int i = g.ColumnOf(x - rad); i <= g.ColumnOf(x + rad); ++i)
-          if (g.Contains(i, j) && surface.hole[g.Index(i, j)]) {
-            r.over_hole[idx] = 1;
-            break;
-          }
+      const int i = std::clamp(g.ColumnOf(x), 0, g.nx - 1), j = std::clamp(g.RowOf(y), 0, g.ny - 1);
+      r.over_hole[idx] = near_hole.at<uint8_t>(j, i);
     }
   });
   Toolpath& path = r.path;

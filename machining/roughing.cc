@@ -87,9 +87,12 @@ std::vector<Ring> ClearingRings(const std::vector<uint8_t>& allowed,
   const double step_cells = step_over / grid.cell;
   for (int k = 0; 1.0 + k * step_cells <= max_dist + 1e-9; ++k) {
     cv::Mat ring_mask = dist >= (1.0 + k * step_cells - 1e-6);
+    // Only the part of the image the ring can be in (it shrinks inwards), padded by one cell.
+    cv::Rect roi = cv::boundingRect(ring_mask);
+    roi = (roi + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, mask.cols, mask.rows);
     std::vector<std::vector<cv::Point>> contours;
     // Every boundary cell is kept: the level's height follows the envelope cell by cell.
-    cv::findContours(ring_mask, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+    cv::findContours(ring_mask(roi), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE, roi.tl());
     for (const auto& c : contours) {
       Ring ring{k, {}};
       for (const cv::Point& p : c) ring.points.push_back(grid.Centre(p.x - 1, p.y - 1));
@@ -223,7 +226,8 @@ RoughingResult PlanRoughing(const ToolSurface& surface,
       RoughingLevels(*s_lo + allowance, *s_hi + allowance, stock_top, params.step_down));
   r.path.Rapid({s.Centre(0, 0).x(), s.Centre(0, 0).y(), safe_z});
   double above = stock_top + 1;
-  std::vector<uint8_t> allowed(s.Size());
+  std::vector<uint8_t> allowed(s.Size()), last_allowed;
+  std::vector<Ring> rings;
   // A level takes in the positions where the envelope lies up to half a step-down above it and
   // rides over them at the envelope's height: a floor measured with noise is cleared whole.
   const double follow = params.step_down / 2;
@@ -233,7 +237,11 @@ RoughingResult PlanRoughing(const ToolSurface& surface,
       allowed[k] = e.z[k] <= z + follow ? 1 : 0;
       level.allowed_mm2 += allowed[k] * s.CellArea();
     }
-    const auto rings = ClearingRings(allowed, s, step_over);
+    // Walls that stand straight give the same allowed area level after level: its rings once.
+    if (allowed != last_allowed) {
+      rings = ClearingRings(allowed, s, step_over);
+      last_allowed = allowed;
+    }
     level.rings = static_cast<int>(rings.size());
     for (const Ring& ring : rings)
       if (ring.k == 0) r.outlines.push_back(ring.points);
