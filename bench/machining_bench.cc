@@ -2,11 +2,14 @@
 // under 5 s on 2 cores). The map is synthetic: a plate with a pocket, a boss, a dome and a ramp,
 // so that roughing has islands and finishing meets walls and slopes.
 //   build/bench/machining_bench [THREADS] [REPEATS]
+// Wall time is what the target is about; CPU time (all threads) is printed too, since a shared
+// machine's load inflates the wall time.
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 
 #include "machining/depth_map.h"
 #include "machining/finishing.h"
@@ -57,6 +60,7 @@ int main(int argc, char** argv) {
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     const ToolSurface s = MakeToolSurface(map, 1, "bench");
     const double t_surface = Seconds(t0);
     const auto t1 = std::chrono::steady_clock::now();
@@ -67,10 +71,11 @@ int main(int argc, char** argv) {
         PlanFinishing(s, finish, map.height.Extent(), 54, 50'000'000, threads);
     const double t_finish = Seconds(t2);
     const double total = Seconds(t0);
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     best = std::min(best, total);
     std::printf(
         "run %d: surface %.2f s, roughing %.2f s (%zu levels, %zu moves), finishing %.2f s "
-        "(%d lines x %d drop points, %zu moves), total %.2f s\n",
+        "(%d lines x %d drop points, %zu moves), total %.2f s wall, %.2f s CPU\n",
         r + 1,
         t_surface,
         t_rough,
@@ -80,7 +85,8 @@ int main(int argc, char** argv) {
         fr.lines,
         fr.points_per_line,
         fr.path.moves.size(),
-        total);
+        total,
+        cpu);
   }
   std::printf("best of %d: %.2f s (target: under 5 s on 2 cores)\n", repeats, best);
   return 0;

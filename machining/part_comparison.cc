@@ -73,14 +73,15 @@ std::vector<uint8_t> FlatAreas(const HeightGrid& truth, double radius_mm, double
   return flat;
 }
 
-std::vector<uint8_t> SeenMask(const HeightGrid& fine, const DepthMap& map) {
+std::vector<uint8_t> SeenMask(const HeightGrid& fine,
+                              const HeightGrid& coarse,
+                              const std::vector<uint8_t>& coarse_mask) {
   std::vector<uint8_t> seen(fine.Size(), 0);
   for (int j = 0; j < fine.ny; ++j)
     for (int i = 0; i < fine.nx; ++i) {
       const Eigen::Vector2d c = fine.Centre(i, j);
-      const int a = map.height.ColumnOf(c.x()), b = map.height.RowOf(c.y());
-      if (map.height.Contains(a, b) && map.Measured(map.height.Index(a, b)))
-        seen[fine.Index(i, j)] = 1;
+      const int a = coarse.ColumnOf(c.x()), b = coarse.RowOf(c.y());
+      if (coarse.Contains(a, b) && coarse_mask[coarse.Index(a, b)]) seen[fine.Index(i, j)] = 1;
     }
   return seen;
 }

@@ -45,8 +45,11 @@ ResidualStats CuspHeights(const HeightGrid& machined,
 /// half-side `radius_mm` around the cell: there the analytic scallop applies.
 std::vector<uint8_t> FlatAreas(const HeightGrid& truth, double radius_mm, double tolerance_mm);
 
-/// 1 where the depth-map cell holding the fine cell's centre was measured by the scan.
-std::vector<uint8_t> SeenMask(const HeightGrid& fine, const DepthMap& map);
+/// 1 where the cell of `coarse` holding the fine cell's centre has `coarse_mask` 1 (e.g. the depth
+/// map's observed cells, ObservedFootprints with radius 0).
+std::vector<uint8_t> SeenMask(const HeightGrid& fine,
+                              const HeightGrid& coarse,
+                              const std::vector<uint8_t>& coarse_mask);
 
 /// Per depth-map cell: 1 if every cell within `radius_mm` of it was observed, i.e. measured or in
 /// a gap between measured cells no wider than 2 guard_cells (the mask's morphological closing

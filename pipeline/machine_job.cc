@@ -577,7 +577,9 @@ void CompareWithTruth(const MachineOptions& o,
       truth_plans, {}, {}, SimulationGrid(RegionOf(scan.config), p, s->stock_top_mm), o.threads);
   Progress(o, "the exact geometry: the true part on the simulation grid");
   const HeightGrid truth = CastTrueDepth(caster, machined.finished, 1, floor_z).max;
-  const std::vector<uint8_t> seen = SeenMask(truth, map);
+  // Seen: what the scan covered, the gaps between its lines included (not only the cells a point
+  // fell in, which alternate with the raster's lines and would sample its cusps unevenly).
+  const std::vector<uint8_t> seen = SeenMask(truth, map.height, observed);
   // Finishable: where the same program computed from the exact geometry leaves at most the
   // analytic scallop and 0.01 mm more (what the tool can reach at all).
   const std::vector<uint8_t> reachable =

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "core/error.h"
 
 namespace povscan::machining {
@@ -45,6 +47,25 @@ TEST(CamParamsTest, RefusesBadValuesWithTheirPlace) {
             std::string::npos);
   EXPECT_NE(Message("roughing: { step_over: 4 }\n").find("more than the radius of the 6 mm flat"),
             std::string::npos);
+}
+
+TEST(CamParamsTest, TheExampleFileStatesTheDefaults) {
+  const MachiningParams f = LoadMachiningParams(
+      LoadYamlFile(std::filesystem::path(POVSCAN_SOURCE_DIR) / "examples/machining.yaml"));
+  const MachiningParams d;
+  EXPECT_EQ(f.stock_allowance, d.stock_allowance);
+  EXPECT_EQ(f.safe_height, d.safe_height);
+  EXPECT_EQ(f.max_path_points, d.max_path_points);
+  EXPECT_EQ(f.depth_map.cell, d.depth_map.cell);
+  EXPECT_EQ(f.roughing.tool.type, d.roughing.tool.type);
+  EXPECT_EQ(f.roughing.tool.diameter, d.roughing.tool.diameter);
+  EXPECT_EQ(f.roughing.step_over, d.roughing.step_over);
+  EXPECT_EQ(f.roughing.step_down, d.roughing.step_down);
+  EXPECT_EQ(f.finishing.tool.type, d.finishing.tool.type);
+  EXPECT_EQ(f.finishing.step_over, d.finishing.step_over);
+  EXPECT_EQ(f.finishing.spindle_speed, d.finishing.spindle_speed);
+  EXPECT_EQ(f.simulation.cell, d.simulation.cell);
+  EXPECT_EQ(f.simulation.gouge_tolerance, d.simulation.gouge_tolerance);
 }
 
 TEST(CamParamsTest, ToolSpecs) {
