@@ -16,6 +16,7 @@
 #include "machining/gcode.h"
 #include "machining/stock_sim.h"
 #include "pipeline/map_plot.h"
+#include "pipeline/scan_session.h"
 
 namespace povscan::pipeline {
 
@@ -24,15 +25,11 @@ using namespace machining;
 using OJson = nlohmann::ordered_json;
 
 ScanFolder ReadScanFolder(const fs::path& dir) {
-  // The folder's manifest names the scene file; the cloud sits beside it.
-  const fs::path manifest = dir / "scan.yaml";
-  POVSCAN_THROW_UNLESS(fs::exists(manifest),
-                       dir.string(),
-                       "no scan.yaml here; scan first: povscan scan CONFIG -o ",
-                       dir.string());
-  const YamlNode root = LoadYamlFile(manifest);
+  // The folder's typed session names the scene file; the truth must be the scene that was scanned.
+  const ScanSession session = ReadSession(dir);
+  CheckInputsUnchanged(session);
   ScanFolder f;
-  f.config = LoadSceneConfig(root.Child("config").AsString());
+  f.config = LoadSceneConfig(session.config);
   f.cloud = dir / "cloud.ply";
   POVSCAN_THROW_UNLESS(fs::exists(f.cloud),
                        dir.string(),

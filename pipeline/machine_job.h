@@ -35,8 +35,9 @@ struct ScanFolder {
   std::optional<double> point_error_rms_mm;  ///< report.json ground_truth.rms_mm, if written.
 };
 
-/// Reads the scene file a scan folder names (DIR/scan.yaml `config:`) and DIR/cloud.ply, the one
-/// place that knows the folder's layout. Throws Error if either is missing.
+/// Reads the scene file a scan folder's session names (DIR/session.json, which also checks that the
+/// scene has not changed since the scan) and DIR/cloud.ply; the one place of the machining job that
+/// knows the folder's layout. Throws Error if either is missing.
 ScanFolder ReadScanFolder(const std::filesystem::path& dir);
 
 /// What `povscan machine` is asked to do; unset optionals keep the parameter file's values.

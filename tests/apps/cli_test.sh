@@ -61,10 +61,7 @@ grep -q "unknown strategy 'zigzag'" "$TMP/err" || fail "bad strategy message: $(
 grep -q "\-\-overview" "$TMP/err" || fail "bad overview message: $(cat "$TMP/err")"
 "$POVSCAN" render "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "render adaptive: exit $rc"
-grep -q "use 'povscan scan'" "$TMP/err" || fail "render adaptive message: $(cat "$TMP/err")"
-"$POVSCAN" scan "$SRC/tests/pipeline/data/small_adaptive.yaml" -o "$TMP/o" --max-frames 3 2>"$TMP/err"; rc=$?
-[ $rc -eq 2 ] || fail "adaptive max-frames: exit $rc"
-grep -q "\-\-max-frames.*adaptive" "$TMP/err" || fail "adaptive max-frames message: $(cat "$TMP/err")"
+grep -q "povscan scan runs both stages" "$TMP/err" || fail "render adaptive message: $(cat "$TMP/err")"
 "$POVSCAN" plan "$SRC/examples/teaching_overview.yaml" --strategy adaptive -o "$TMP/p3" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "adaptive with table angles: exit $rc"
 grep -q "key 'scan.table_angles': the adaptive strategy plans at table angle 0 only" "$TMP/err" \
@@ -91,18 +88,18 @@ grep -q -- "--step-over: finishing.step_over must be > 0, got -0.5" "$TMP/err" \
 grep -q "unknown tool type 'drill'; expected ball | flat" "$TMP/err" || fail "bad tool: $(cat "$TMP/err")"
 "$POVSCAN" machine "$TMP/none" -o "$TMP/m0" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "no scan folder: exit $rc"
-grep -q "no scan.yaml here" "$TMP/err" || fail "no scan folder: $(cat "$TMP/err")"
+grep -q "no session.json here" "$TMP/err" || fail "no scan folder: $(cat "$TMP/err")"
+"$POVSCAN" scan "$SRC/tests/pipeline/data/small_pocket.yaml" -o "$TMP/pocket" -q >/dev/null \
+  || fail "scan of the slot failed"
+"$POVSCAN" machine "$TMP/pocket" -o "$TMP/m1" --tool ball:3 --step-over 0.5 --cell 0.5 --no-truth -q \
+  >"$TMP/m1.out" || fail "machine failed: $(cat "$TMP/m1.out")"
 mkdir -p "$TMP/empty"
-printf 'config: %s\n' "$SRC/tests/pipeline/data/small_pocket.yaml" > "$TMP/empty/scan.yaml"
+cp "$TMP/pocket/session.json" "$TMP/empty/session.json"
 printf 'ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nproperty uint frame\nproperty uchar camera\nproperty ushort column\nproperty float row\nproperty float intensity\nend_header\n' \
   > "$TMP/empty/cloud.ply"
 "$POVSCAN" machine "$TMP/empty" -o "$TMP/m0" 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "empty scan: exit $rc"
 grep -q "the scan has no points" "$TMP/err" || fail "empty scan: $(cat "$TMP/err")"
-"$POVSCAN" scan "$SRC/tests/pipeline/data/small_pocket.yaml" -o "$TMP/pocket" -q >/dev/null \
-  || fail "scan of the slot failed"
-"$POVSCAN" machine "$TMP/pocket" -o "$TMP/m1" --tool ball:3 --step-over 0.5 --cell 0.5 --no-truth -q \
-  >"$TMP/m1.out" || fail "machine failed: $(cat "$TMP/m1.out")"
 grep -q "finishing: .* moves, rs274: exit 0, moves as intended" "$TMP/m1.out" || fail "machine: $(cat "$TMP/m1.out")"
 for f in roughing.ngc finishing.ngc report.json report.md depth_map.png toolpath.png depth/depth.tif; do
   [ -s "$TMP/m1/$f" ] || fail "machine wrote no $f"

@@ -137,7 +137,7 @@ TEST_F(MachineJobTest, BadInputIsRefused) {
   // An empty scan.
   const fs::path empty = *dir_ / "empty";
   fs::create_directories(empty);
-  std::ofstream(empty / "scan.yaml") << "config: " << kConfig.string() << "\n";
+  fs::copy_file(*dir_ / "scan" / "session.json", empty / "session.json");
   cloud::WritePly({}, empty / "cloud.ply");
   MachineOptions o = Options(*dir_ / "o1");
   o.scan_dir = empty;
