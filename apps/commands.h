@@ -65,5 +65,7 @@ void AddRobotCommands(Commands& commands);
 void AddSyncCommands(Commands& commands);
 /// validate, plan, compare-strategies.
 void AddStudyCommands(Commands& commands);
+/// machine, depthmap.
+void AddMachineCommands(Commands& commands);
 
 }  // namespace povscan::apps
