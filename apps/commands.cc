@@ -40,8 +40,26 @@ void AddRenderFlags(CLI::App* sub, ScanFlags* f) {
                   "frames into DIR/overview; 0: none (default: the scene's overview.every)");
 }
 
+void AddLimitFlag(CLI::App* sub, std::vector<std::string>* limits) {
+  std::string kinds;
+  for (WorkKind k : AllWorkKinds())
+    kinds += (kinds.empty() ? "" : ", ") + std::string(WorkKindName(k));
+  sub->add_option(
+         "--limit",
+         *limits,
+         "Raise a work limit, KIND=N (" + kinds + "; defaults in docs/reliability.md); repeatable")
+      ->take_all();
+}
+
+WorkLimits ToWorkLimits(const std::vector<std::string>& limits) {
+  WorkLimits l;
+  for (const auto& text : limits) ParseWorkLimit(text, "--limit", &l);
+  return l;
+}
+
 pipeline::ScanOptions ToScanOptions(const ScanFlags& f, const CLI::App& sub) {
   pipeline::ScanOptions o;
+  o.limits = ToWorkLimits(f.limits);
   o.progress = !f.quiet;
   o.ground_truth = !f.no_truth;
   o.full_frame = f.full_frame;

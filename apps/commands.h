@@ -39,21 +39,26 @@ class Commands {
 
 /// Flags shared by the commands that scan or reconstruct, as given.
 struct ScanFlags {
-  std::string extractor;         ///< --extractor NAME ("" = the scene's).
-  bool no_truth{false};          ///< --no-truth
-  bool quiet{false};             ///< -q, --quiet
-  int processes{0};              ///< -j N (0 = default)
-  int max_frames{0};             ///< --max-frames N (0 = all)
-  bool full_frame{false};        ///< --full-frame
-  int overview{-1};              ///< --overview N (-1 = the scene's)
-  std::string sync, latch_mode;  ///< --sync planned|tcp, --latch-mode M
-  bool no_interpolation{false};  ///< --no-interpolation
+  std::string extractor;            ///< --extractor NAME ("" = the scene's).
+  bool no_truth{false};             ///< --no-truth
+  bool quiet{false};                ///< -q, --quiet
+  int processes{0};                 ///< -j N (0 = default)
+  int max_frames{0};                ///< --max-frames N (0 = all)
+  bool full_frame{false};           ///< --full-frame
+  int overview{-1};                 ///< --overview N (-1 = the scene's)
+  std::string sync, latch_mode;     ///< --sync planned|tcp, --latch-mode M
+  bool no_interpolation{false};     ///< --no-interpolation
+  std::vector<std::string> limits;  ///< --limit KIND=N, repeatable
 };
 
 /// Adds --extractor, --no-truth and -q to `sub`, stored in `flags`.
 void AddAnalysisFlags(CLI::App* sub, ScanFlags* flags);
 /// Adds -j, --max-frames, --full-frame and --overview to `sub`.
 void AddRenderFlags(CLI::App* sub, ScanFlags* flags);
+/// Adds --limit KIND=N (repeatable) to `sub`: raises one work limit (core/work_limits.h).
+void AddLimitFlag(CLI::App* sub, std::vector<std::string>* limits);
+/// The default work limits raised by `--limit` values; throws Error naming --limit.
+WorkLimits ToWorkLimits(const std::vector<std::string>& limits);
 /// The pipeline options `flags` ask for; throws Error naming a flag with a bad value.
 pipeline::ScanOptions ToScanOptions(const ScanFlags& flags, const CLI::App& sub);
 

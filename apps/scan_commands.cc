@@ -22,8 +22,9 @@ void AddScanCommands(Commands& commands) {
   auto a = std::make_shared<ScanArgs>();
   CLI::App* scan =
       commands.Add("scan", "Render every pose of CONFIG and reconstruct the cloud", [a] {
-        const auto outcome = pipeline::Scan(
-            pipeline::LoadSceneConfig(a->config), a->dir, ToScanOptions(a->flags, *a->sub));
+        const auto options = ToScanOptions(a->flags, *a->sub);
+        const auto outcome =
+            pipeline::Scan(pipeline::LoadSceneConfig(a->config, options.limits), a->dir, options);
         std::cout << outcome.BriefReport(a->dir);
         return 0;
       });
@@ -32,6 +33,7 @@ void AddScanCommands(Commands& commands) {
   scan->add_option("-o,--out", a->dir, "Output folder")->required();
   AddRenderFlags(scan, &a->flags);
   AddAnalysisFlags(scan, &a->flags);
+  AddLimitFlag(scan, &a->flags.limits);
   scan->add_option(
       "--sync",
       a->flags.sync,
@@ -42,8 +44,9 @@ void AddScanCommands(Commands& commands) {
 
   auto r = std::make_shared<ScanArgs>();
   CLI::App* render = commands.Add("render", "Render every pose of CONFIG into DIR", [r] {
-    const auto summary = pipeline::RenderScan(
-        pipeline::LoadSceneConfig(r->config), r->dir, ToScanOptions(r->flags, *r->sub));
+    const auto options = ToScanOptions(r->flags, *r->sub);
+    const auto summary =
+        pipeline::RenderScan(pipeline::LoadSceneConfig(r->config, options.limits), r->dir, options);
     std::cout << pipeline::RenderBrief(summary, r->dir);
     return 0;
   });
@@ -52,6 +55,7 @@ void AddScanCommands(Commands& commands) {
   render->add_option("-o,--out", r->dir, "Output folder")->required();
   AddRenderFlags(render, &r->flags);
   render->add_flag("-q,--quiet", r->flags.quiet, "No progress bar");
+  AddLimitFlag(render, &r->flags.limits);
 
   auto c = std::make_shared<ScanArgs>();
   CLI::App* recon = commands.Add("reconstruct", "Rebuild the cloud from the images in DIR", [c] {
@@ -63,6 +67,7 @@ void AddScanCommands(Commands& commands) {
   c->sub = recon;
   recon->add_option("DIR", c->dir, "A folder written by render or scan")->required();
   AddAnalysisFlags(recon, &c->flags);
+  AddLimitFlag(recon, &c->flags.limits);
 }
 
 }  // namespace povscan::apps

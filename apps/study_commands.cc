@@ -20,7 +20,8 @@ struct StudyArgs {
 };
 
 int RunValidate(const StudyArgs& a) {
-  const auto rows = pipeline::RunValidation(a.config, a.dir, !a.flags.quiet);
+  const auto rows =
+      pipeline::RunValidation(a.config, a.dir, !a.flags.quiet, ToWorkLimits(a.flags.limits));
   std::ifstream md(std::filesystem::path(a.dir) / "validation.md");
   std::string line;
   for (int i = 0; i < 12 && std::getline(md, line); ++i) std::cout << line << "\n";
@@ -36,13 +37,15 @@ int RunPlan(const StudyArgs& a) {
                     a.strategy,
                     "'; expected ",
                     ListNames(robot::ScanPatternNames())));
-  std::cout << pipeline::PlanOnly(pipeline::LoadSceneConfig(a.config), pattern, a.dir);
+  std::cout << pipeline::PlanOnly(
+      pipeline::LoadSceneConfig(a.config, ToWorkLimits(a.flags.limits)), pattern, a.dir);
   return 0;
 }
 
 int RunCompare(const StudyArgs& a) {
+  const auto options = ToScanOptions(a.flags, *a.sub);
   std::cout << pipeline::CompareStrategies(
-      pipeline::LoadSceneConfig(a.config), a.dir, ToScanOptions(a.flags, *a.sub));
+      pipeline::LoadSceneConfig(a.config, options.limits), a.dir, options);
   return 0;
 }
 
@@ -57,6 +60,7 @@ void AddStudyCommands(Commands& commands) {
       ->required();
   validate->add_option("-o,--out", v->dir, "Output folder")->required();
   validate->add_flag("-q,--quiet", v->flags.quiet, "No progress lines");
+  AddLimitFlag(validate, &v->flags.limits);
 
   auto p = std::make_shared<StudyArgs>();
   CLI::App* plan = commands.Add(
@@ -66,6 +70,7 @@ void AddStudyCommands(Commands& commands) {
   plan->add_option("CONFIG", p->config, "Scene file (YAML)")->required();
   plan->add_option("--strategy", p->strategy, ListNames(robot::ScanPatternNames()))->required();
   plan->add_option("-o,--out", p->dir, "Output folder (plan.yaml, plan_report.json)")->required();
+  AddLimitFlag(plan, &p->flags.limits);
 
   auto c = std::make_shared<StudyArgs>();
   CLI::App* compare = commands.Add("compare-strategies",
@@ -76,6 +81,7 @@ void AddStudyCommands(Commands& commands) {
   compare->add_option("-o,--out", c->dir, "Output folder")->required();
   compare->add_option("-j,--processes", c->flags.processes, "povray processes at once");
   compare->add_flag("-q,--quiet", c->flags.quiet, "No progress");
+  AddLimitFlag(compare, &c->flags.limits);
 }
 
 }  // namespace povscan::apps

@@ -35,10 +35,11 @@ struct SimArgs {
   std::string config, host{"127.0.0.1"}, latch_mode;
   int port{0};
   double time_scale{1};
+  std::vector<std::string> limits;
 };
 
 int RunSim(const SimArgs& a) {
-  const auto cfg = pipeline::LoadSceneConfig(a.config);
+  const auto cfg = pipeline::LoadSceneConfig(a.config, ToWorkLimits(a.limits));
   sync::ControllerParams cp = cfg.controller;
   if (!a.latch_mode.empty()) cp.mode = sync::ParseLatchMode(a.latch_mode, "--latch-mode");
   if (a.time_scale < 0) throw Error("--time-scale", Str("must be >= 0, got ", a.time_scale));
@@ -54,12 +55,14 @@ int RunSim(const SimArgs& a) {
 struct StudyArgs {
   std::string config, dir;
   bool quiet{false};
+  std::vector<std::string> limits;
 };
 
 int RunStudy(const StudyArgs& a) {
   pipeline::SyncStudyOptions so;
   so.progress = !a.quiet;
-  const auto rows = pipeline::RunSyncStudy(pipeline::LoadSceneConfig(a.config), a.dir, so);
+  const auto rows = pipeline::RunSyncStudy(
+      pipeline::LoadSceneConfig(a.config, ToWorkLimits(a.limits)), a.dir, so);
   std::ifstream md(std::filesystem::path(a.dir) / "sync_study.md");
   std::cout << md.rdbuf() << "wrote " << a.dir << "/sync_study.{csv,md,png}\n";
   return rows.empty() ? 2 : 0;
@@ -91,6 +94,7 @@ void AddSyncCommands(Commands& commands) {
   sim->add_option("--latch-mode", m->latch_mode, "interrupt | react | sig (default: the config's)");
   sim->add_option(
       "--time-scale", m->time_scale, "1 = real time (default), 10 = ten times faster, 0 = unpaced");
+  AddLimitFlag(sim, &m->limits);
 
   auto y = std::make_shared<StudyArgs>();
   CLI::App* study = commands.Add("sync-study",
@@ -99,6 +103,7 @@ void AddSyncCommands(Commands& commands) {
   study->add_option("CONFIG", y->config, "Scene file (YAML)")->required();
   study->add_option("-o,--out", y->dir, "Output folder")->required();
   study->add_flag("-q,--quiet", y->quiet, "No progress lines");
+  AddLimitFlag(study, &y->limits);
 }
 
 }  // namespace povscan::apps

@@ -6,6 +6,7 @@ add_library(povscan_core
   ray_caster.cc
   scene.cc
   stl_io.cc
+  work_limits.cc
   yaml_reader.cc
 )
 target_include_directories(povscan_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 // where the bad value came from (file:line, a YAML key, a command-line flag) and what was wrong.
 // Errors are caught only in main() and in tests.
 
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -39,16 +40,14 @@ std::string Str(const Args&... args) {
   return os.str();
 }
 
-/// Parses the whole of `text` as a number; false (and *out untouched) if any of it is not.
+/// Parses the whole of `text` as a number; false (and *out untouched) if any of it is not. A value
+/// too small for a double's normal range gives the denormal (or zero) strtod rounds it to; one
+/// too large gives infinity (callers refuse non-finite values by name).
 inline bool ParseNumber(const std::string& text, double* out) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  if (used != text.size() || text.empty()) return false;
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);  // ERANGE (underflow, overflow) is kept
+  if (end != text.c_str() + text.size()) return false;
   *out = v;
   return true;
 }

@@ -54,6 +54,16 @@ MeshSolid MakeBoxMesh(const Eigen::Vector3d& origin, const Eigen::Matrix3d& edge
   return m;
 }
 
+void CheckInWorld(const YamlNode& node, const Eigen::Vector3d& p) {
+  POVSCAN_THROW_UNLESS((p.array().abs() <= kWorldLimitMm).all(),
+                       node.Source(),
+                       "[",
+                       p.transpose(),
+                       "] lies outside the modelled world (coordinates within +-",
+                       kWorldLimitMm,
+                       " mm)");
+}
+
 RigidTransform ReadPose(const YamlNode& node) {
   YamlMap m(node);
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), ypr = Eigen::Vector3d::Zero();
@@ -77,6 +87,8 @@ Solid ReadSolid(const YamlNode& entry) {
     m.Require("min", &b.min);
     m.Require("max", &b.max);
     m.Finish();
+    CheckInWorld(body.Child("min"), b.min);
+    CheckInWorld(body.Child("max"), b.max);
     POVSCAN_THROW_UNLESS((b.max.array() > b.min.array()).all(),
                          body.Source(),
                          "box max must exceed min on every axis; got min [",
@@ -89,16 +101,19 @@ Solid ReadSolid(const YamlNode& entry) {
   if (kind == "sphere") {
     SphereSolid s;
     m.Require("center", &s.center);
-    m.Require("radius", &s.radius, Positive());
+    m.Require("radius", &s.radius, {0, kWorldLimitMm, false, true});
     m.Finish();
+    CheckInWorld(body.Child("center"), s.center);
     return s;
   }
   if (kind == "cylinder") {
     CylinderSolid c;
     m.Require("from", &c.from);
     m.Require("to", &c.to);
-    m.Require("radius", &c.radius, Positive());
+    m.Require("radius", &c.radius, {0, kWorldLimitMm, false, true});
     m.Finish();
+    CheckInWorld(body.Child("from"), c.from);
+    CheckInWorld(body.Child("to"), c.to);
     POVSCAN_THROW_UNLESS(
         (c.to - c.from).norm() > 1e-9, body.Source(), "cylinder 'from' and 'to' coincide");
     return c;
@@ -116,7 +131,10 @@ Solid ReadSolid(const YamlNode& entry) {
     } catch (const Error& e) {
       throw Error(body.Child("file").Source(), e.what());
     }
-    for (auto& v : mesh.vertices) v = X_WM * (scale * v);
+    for (auto& v : mesh.vertices) {
+      v = X_WM * (scale * v);
+      CheckInWorld(body, v);  // the pose and scale place it
+    }
     return mesh;
   }
   throw Error(entry.Source(),

@@ -47,6 +47,14 @@ struct Workpiece {
   Eigen::AlignedBox3d Bounds() const;
 };
 
+/// The world povscan models: every coordinate of the part (and the table) lies within +-1 km of
+/// the origin. Beyond it the ground truth's float ray casting has no millimetres left (at 1e6 mm
+/// a float's step is 0.06 mm) and larger values overflow it.
+constexpr double kWorldLimitMm = 1e6;
+
+/// Throws Error at `node` unless every coordinate of `p` is within +-kWorldLimitMm.
+void CheckInWorld(const YamlNode& node, const Eigen::Vector3d& p);
+
 /// A closed triangle mesh of the parallelepiped with one corner at `origin` and edge vectors the
 /// columns of `edges` (outward-facing triangles when the edges are right-handed).
 MeshSolid MakeBoxMesh(const Eigen::Vector3d& origin, const Eigen::Matrix3d& edges);

@@ -1,5 +1,7 @@
 #include "core/yaml_reader.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -254,12 +256,21 @@ void YamlMap::Finish() const {
   }
 }
 
+namespace {
+// yaml-cpp refuses nesting past its depth guard with the message "bad file"; say what it is.
+std::string DeepMessage(const YAML::DeepRecursion& e) {
+  return Str("YAML syntax error: nested more than ", e.depth(), " levels deep");
+}
+}  // namespace
+
 YamlNode LoadYamlFile(const std::filesystem::path& file) {
   POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file),
                        file.string(),
                        "no such file (or not a regular file)");
   try {
     return YamlNode(YAML::LoadFile(file.string()), file, "");
+  } catch (const YAML::DeepRecursion& e) {
+    throw Error(Str(file.string(), ":", e.mark.line + 1), DeepMessage(e));
   } catch (const YAML::Exception& e) {
     throw Error(Str(file.string(), ":", e.mark.line + 1), Str("YAML syntax error: ", e.msg));
   }
@@ -268,6 +279,8 @@ YamlNode LoadYamlFile(const std::filesystem::path& file) {
 YamlNode LoadYamlString(const std::string& text, const std::string& name) {
   try {
     return YamlNode(YAML::Load(text), name, "");
+  } catch (const YAML::DeepRecursion& e) {
+    throw Error(Str(name, ":", e.mark.line + 1), DeepMessage(e));
   } catch (const YAML::Exception& e) {
     throw Error(Str(name, ":", e.mark.line + 1), Str("YAML syntax error: ", e.msg));
   }

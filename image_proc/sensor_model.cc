@@ -64,13 +64,15 @@ SensorParams LoadSensorParams(const YamlNode& node) {
   YamlMap m(node);
   SensorParams p;
   if (auto n = m.Maybe("preset")) p = SensorPreset(n->AsString(), n->Source());
-  m.Get("psf_sigma_px", &p.psf_sigma_px, NonNegative());
+  // Blur kernels are about 8 sigma wide and cost that much per pixel: a sigma past 50 px is no
+  // sensor and would make one image's work unbounded.
+  m.Get("psf_sigma_px", &p.psf_sigma_px, Between(0, kMaxBlurSigmaPx));
   m.Get("ambient", &p.ambient, Between(0, 1));
   m.Get("full_well_e", &p.full_well_e, NonNegative());
   m.Get("read_noise_e", &p.read_noise_e, NonNegative());
   m.Get("dark_offset_dn", &p.dark_offset_dn, NonNegative());
   m.Get("speckle_contrast", &p.speckle_contrast, Between(0, 1));
-  m.Get("speckle_grain_px", &p.speckle_grain_px, Positive());
+  m.Get("speckle_grain_px", &p.speckle_grain_px, {0, kMaxBlurSigmaPx, false, true});
   if (auto n = m.Maybe("bit_depth")) {
     const long long b = n->AsInt();
     POVSCAN_THROW_UNLESS(b == 8 || b == 10 || b == 12 || b == 16,

@@ -20,9 +20,12 @@
 
 namespace povscan::image_proc {
 
+/// The widest blur the model accepts (psf_sigma_px, speckle_grain_px), px.
+constexpr double kMaxBlurSigmaPx = 50;
+
 /// Sensor parameters; the defaults are an ideal sensor (no blur, no noise, 16-bit).
 struct SensorParams {
-  double psf_sigma_px{0};      ///< Optical blur, px (0 = none).
+  double psf_sigma_px{0};      ///< Optical blur, px (0 = none; at most kMaxBlurSigmaPx).
   double ambient{0};           ///< Ambient light, fraction of full scale.
   double full_well_e{0};       ///< Electrons at full scale (0 = no shot noise).
   double read_noise_e{0};      ///< Read noise, electrons RMS (needs full_well_e > 0).

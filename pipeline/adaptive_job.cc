@@ -13,6 +13,8 @@
 #include "core/error.h"
 #include "pipeline/files.h"
 #include "pipeline/scan_report.h"
+#include "pipeline/work_checks.h"
+#include "planner/adaptive_size.h"
 #include "planner/coverage.h"
 #include "planner/height_map.h"
 
@@ -30,7 +32,7 @@ std::string PassName(const char* stage, int i) {
 }
 
 robot::ScanPlan PlanOf(const SceneConfig& c, const std::vector<robot::PassSpec>& passes) {
-  return robot::PlanPasses(passes, robot::LimitsOf(c.scan, c.table), c.table);
+  return robot::PlanPasses(passes, robot::LimitsOf(c.scan, c.table), c.table, c.scan.budget);
 }
 
 // The reach, joint-limit, singularity and collision checks of a plan: "" or why it is refused.
@@ -95,6 +97,7 @@ class StageRunner {
     z_top_ = heights[0];
     z_low_ = heights[1];
     ctx_ = planner::MakeContext(c.probe, c.scan, c.adaptive, z_top_, z_low_);
+    planner::CheckAdaptiveSize(ctx_);  // both stages' grids, passes, candidates, before stage 1
     ctx1_ = planner::WithPassAxis(ctx_, planner::Stage1Axis(ctx_));
     run_.notes = ScanNotes(c, z_top_, z_low_);
     if (progress_)
@@ -192,6 +195,7 @@ class StageRunner {
     std::vector<robot::PassSpec> all;
     for (const auto& r : run_.records) all.push_back(r.spec);
     all.insert(all.end(), s2.begin(), s2.end());
+    planner::CheckPassesSize(ctx_, all, c_.table);
     run_.combined = PlanOf(c_, all);
     for (const auto& f : run_.combined.frames)
       if (f.pass < static_cast<int>(run_.records.size()))
@@ -263,8 +267,11 @@ void WriteHeightMapPng(const planner::HeightMap& m, const fs::path& png) {
       lo = std::min(lo, z);
       hi = std::max(hi, z);
     }
-  const int sx = std::max(1, static_cast<int>(std::round(4 * m.grid.cell.x())));
-  const int sy = std::max(1, static_cast<int>(std::round(4 * m.grid.cell.y())));
+  // 4 px per mm, within 4096 px a side (a grid's cell count is bounded, not its cells' size).
+  const double fit = 4096.0 / std::max(m.grid.nx * m.grid.cell.x(), m.grid.ny * m.grid.cell.y());
+  const double px_mm = std::min(4.0, fit);
+  const int sx = std::max(1, static_cast<int>(std::round(px_mm * m.grid.cell.x())));
+  const int sy = std::max(1, static_cast<int>(std::round(px_mm * m.grid.cell.y())));
   cv::Mat img(m.grid.ny * sy, m.grid.nx * sx, CV_8UC3);
   for (int k = 0; k < m.grid.Size(); ++k) {
     const int i = k % m.grid.nx, j = m.grid.ny - 1 - k / m.grid.nx;
@@ -419,6 +426,7 @@ Json AdaptiveReport(const SceneConfig& c,
 }  // namespace
 
 AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
+  if (opt.ground_truth) CheckCoverageWork(c);  // measured after both stages
   fs::create_directories(dir);
   const RayCaster truth(c.workpiece);
   AdaptiveSummary s;
@@ -639,24 +647,40 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
   o.max_frames.reset();
   // Rasters along the scene's pass direction and across it: the adaptive planner may choose
   // either, so the cheapest raster is taken over both.
+  struct Strategy {
+    std::string name;
+    robot::ScanPattern pattern;
+    double overlap;
+    robot::PassAxis axis;
+  };
+  std::vector<Strategy> strategies;
   for (const robot::PassAxis axis :
        {c.scan.pass_direction, robot::OtherAxis(c.scan.pass_direction)})
-    for (double overlap : {0.2, 0.4, 0.6}) {
-      const std::string name = Str("raster_",
-                                   NameOf(robot::PassAxisNames(), axis),
-                                   "_o",
-                                   static_cast<int>(std::round(overlap * 100)));
-      rows.push_back(ScanStrategy(c, name, robot::ScanPattern::kRaster, overlap, axis, dir, o));
-      if (opt.progress) std::cerr << "compare: " << name << " done\n";
+    for (double overlap : {0.2, 0.4, 0.6})
+      strategies.push_back({Str("raster_",
+                                NameOf(robot::PassAxisNames(), axis),
+                                "_o",
+                                static_cast<int>(std::round(overlap * 100))),
+                            robot::ScanPattern::kRaster,
+                            overlap,
+                            axis});
+  strategies.push_back(
+      {"spiral", robot::ScanPattern::kSpiral, c.scan.pass_overlap, c.scan.pass_direction});
+  {
+    // Every strategy's size (the adaptive one's too) before the first one renders.
+    std::vector<robot::ScanParams> scans;
+    for (const Strategy& s : strategies) {
+      scans.push_back(c.scan);
+      scans.back().pattern = s.pattern;
+      scans.back().pass_overlap = s.overlap;
+      scans.back().pass_direction = s.axis;
     }
-  rows.push_back(ScanStrategy(c,
-                              "spiral",
-                              robot::ScanPattern::kSpiral,
-                              c.scan.pass_overlap,
-                              c.scan.pass_direction,
-                              dir,
-                              o));
-  if (opt.progress) std::cerr << "compare: spiral done\n";
+    CheckCompareSize(c, scans);
+  }
+  for (const Strategy& s : strategies) {
+    rows.push_back(ScanStrategy(c, s.name, s.pattern, s.overlap, s.axis, dir, o));
+    if (opt.progress) std::cerr << "compare: " << s.name << " done\n";
+  }
   const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", o);
   rows.push_back({"adaptive",
                   static_cast<int>(a.passes.size()),

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <thread>
@@ -12,6 +13,7 @@
 #include "pipeline/render_stage.h"
 #include "pipeline/scan_report.h"
 #include "pipeline/sync_run.h"
+#include "pipeline/work_checks.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -21,7 +23,8 @@ std::array<double, 2> RegionHeights(const SceneConfig& c, const RayCaster& truth
                                 c.workpiece.Bounds(),
                                 c.scan.region_min,
                                 c.scan.region_max,
-                                Str(c.file.string(), " key 'scan.region'"));
+                                Str(c.file.string(), " key 'scan.region'"),
+                                c.scan.budget);
 }
 
 std::vector<std::string> ScanNotes(const SceneConfig& c, double z_top, double z_low) {
@@ -186,6 +189,11 @@ PlannedScan Plan(const SceneConfig& c,
   PlannedScan p;
   p.plan = std::move(plan);
   POVSCAN_THROW_UNLESS(!p.plan.frames.empty(), c.file.string(), "the scan has no frames");
+  {
+    const double frames = static_cast<double>(p.plan.frames.size());
+    const int every = o.overview_every.value_or(c.overview.every);
+    CheckRenderSize(c, frames, every > 0 ? std::ceil(frames / every) : 0);  // before any job
+  }
   p.session = SessionOf(c, p.plan, window, o);
   const ScanSession& s = p.session;
   POVSCAN_THROW_UNLESS(s.frame_rate_hz <= window.max_frame_rate_hz + 1e-9,
@@ -410,7 +418,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   ScanSession s = ReadSession(dir);
   CheckInputsUnchanged(s);
-  const SceneConfig c = LoadSceneConfig(s.config);
+  const SceneConfig c = LoadSceneConfig(s.config, o.limits);
   if (o.extractor) {
     s.used.extractor = *o.extractor;
     for (auto& u : s.settings)
@@ -445,8 +453,13 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
 }
 
 std::vector<planner::SurfaceSample> CoverageSamples(const SceneConfig& c, const RayCaster& truth) {
-  return planner::SampleScannableSurface(
-      truth, c.probe, c.scan.region_min, c.scan.region_max, c.scan.standoff_mm, c.coverage);
+  return planner::SampleScannableSurface(truth,
+                                         c.probe,
+                                         c.scan.region_min,
+                                         c.scan.region_max,
+                                         c.scan.standoff_mm,
+                                         c.coverage,
+                                         c.scan.budget);
 }
 
 planner::CoverageResult MeasureScanCoverage(const SceneConfig& c,

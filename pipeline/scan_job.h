@@ -46,6 +46,9 @@ struct ScanOptions {
   std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
   bool coverage{true};  ///< With ground_truth: coverage of the scannable surface (coverage.png).
   std::vector<ScanObserver*> observers;  ///< More observers of the scan's events (not owned).
+  /// The work limits for a configuration the job loads itself (reconstruct reloads the session's
+  /// scene); a scene loaded by the caller carries its own (LoadSceneConfig's, in scan.budget).
+  WorkLimits limits;
 };
 
 /// Highest and lowest surface seen from above inside the scan region of `config`.

@@ -4,10 +4,11 @@
 
 namespace povscan::pipeline {
 
-SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
+namespace {
+
+SceneConfig LoadScene(const YamlNode& root, const WorkLimits& limits) {
   SceneConfig c;
-  c.file = std::filesystem::absolute(file).lexically_normal();
-  const YamlNode root = LoadYamlFile(c.file);
+  c.file = root.file();
   YamlMap m(root);
   c.inputs.push_back(c.file);
   c.workpiece = LoadWorkpiece(m.Need("workpiece"));
@@ -60,7 +61,22 @@ SceneConfig LoadSceneConfig(const std::filesystem::path& file) {
   POVSCAN_THROW_UNLESS(c.table || (c.scan.table_angles.size() == 1 && c.scan.table_angles[0] == 0),
                        root.Child("scan").Child("table_angles").Source(),
                        "table angles are set but the scene has no `table:`");
+  c.scan.budget.limits = limits;
+  c.scan.budget.sources = KeySources(root);  // every key of the file, for size refusals
   return c;
+}
+
+}  // namespace
+
+SceneConfig LoadSceneConfig(const std::filesystem::path& file, const WorkLimits& limits) {
+  return LoadScene(LoadYamlFile(std::filesystem::absolute(file).lexically_normal()), limits);
+}
+
+SceneConfig LoadSceneConfigText(const std::string& text,
+                                const std::filesystem::path& name,
+                                const WorkLimits& limits) {
+  return LoadScene(
+      LoadYamlString(text, std::filesystem::absolute(name).lexically_normal().string()), limits);
 }
 
 }  // namespace povscan::pipeline

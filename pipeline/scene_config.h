@@ -3,9 +3,11 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include "core/probe.h"
 #include "core/scene.h"
+#include "core/work_limits.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "planner/adaptive.h"
@@ -38,7 +40,14 @@ struct SceneConfig {
   sync::InterpolationParams interpolation;     ///< `sync.interpolation:` (optional)
 };
 
-/// Loads and checks a scene file. Relative paths resolve against the file's folder.
-SceneConfig LoadSceneConfig(const std::filesystem::path& file);
+/// Loads and checks a scene file. Relative paths resolve against the file's folder. The plans
+/// made from it are checked against `limits` (scan.budget; the CLI's --limit raises them).
+SceneConfig LoadSceneConfig(const std::filesystem::path& file, const WorkLimits& limits = {});
+
+/// As LoadSceneConfig, from YAML text; `name` stands for the file in messages and relative paths
+/// resolve against its folder (the fuzz target's entry point).
+SceneConfig LoadSceneConfigText(const std::string& text,
+                                const std::filesystem::path& name,
+                                const WorkLimits& limits = {});
 
 }  // namespace povscan::pipeline

@@ -14,6 +14,7 @@
 #include "cloud/stripe_score.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
+#include "core/work_limits.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/files.h"
@@ -45,6 +46,7 @@ struct Spec {
   std::vector<image_proc::ExtractorMethod> extractors = image_proc::AllMethods();
   int first_column{40}, last_column{439};
   int repeats{2};
+  KeySources sources;  // for size refusals
 };
 
 const std::vector<std::string> kAxes = {
@@ -140,7 +142,46 @@ Spec LoadSpec(const fs::path& file) {
   }
   m.Get("repeats", &s.repeats, Between(1, 100));
   m.Finish();
+  s.sources = KeySources(root);
   return s;
+}
+
+// What a sweep's size depends on: the values per swept axis, the grid, extractors, repeats.
+struct SweepSize {
+  std::map<std::string, double> values;  // per swept axis
+  std::string grid_a, grid_b;            // empty: no grid
+  double extractors{0}, repeats{1};
+  double Extractions() const {
+    double conditions = 1;
+    for (const auto& [axis, n] : values) conditions += n;
+    if (!grid_a.empty()) conditions += values.at(grid_a) * values.at(grid_b);
+    return conditions * extractors * repeats;
+  }
+};
+
+// Refuses a sweep whose stripe extractions (conditions x extractors x repeats) exceed the limit
+// before its conditions are listed, naming the grid, a sweep, the extractors or the repeats.
+void CheckSweepSize(const Spec& s, const WorkLimits& limits) {
+  SweepSize z;
+  for (const auto& [axis, v] : s.sweeps) z.values[axis] = static_cast<double>(v.size());
+  if (s.grid.size() == 2) z.grid_a = s.grid[0], z.grid_b = s.grid[1];
+  z.extractors = static_cast<double>(s.extractors.size());
+  z.repeats = s.repeats;
+  if (WithinLimit(limits, WorkKind::kExtractions, z.Extractions())) return;
+  std::vector<SizeDriver<SweepSize>> drivers = {
+      {"validate.grid", [](SweepSize* x) { x->grid_a.clear(); }}};
+  for (const auto& [axis, n] : z.values) {
+    const std::string a = axis;
+    drivers.push_back({"validate.sweeps." + a, [a](SweepSize* x) { x->values[a] = 1; }});
+  }
+  drivers.push_back({"validate.extractors", [](SweepSize* x) { x->extractors = 7; }});
+  drivers.push_back({"validate.repeats", [](SweepSize* x) { x->repeats = 2; }});
+  const std::string key = DrivingKey(
+      z,
+      drivers,
+      [](const SweepSize& x) { return x.Extractions(); },
+      limits.Of(WorkKind::kExtractions));
+  CheckWork({limits, s.sources}, WorkKind::kExtractions, z.Extractions(), key);
 }
 
 ValidateCondition With(ValidateCondition c, const std::string& axis, const std::string& value) {
@@ -470,8 +511,12 @@ void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::pat
 
 }  // namespace
 
-std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& dir, bool progress) {
+std::vector<ValidateRow> RunValidation(const fs::path& config,
+                                       const fs::path& dir,
+                                       bool progress,
+                                       const WorkLimits& limits) {
   const Spec s = LoadSpec(config);
+  CheckSweepSize(s, limits);
   fs::create_directories(dir / "renders");
   const std::vector<ValidateCondition> conds = Conditions(s);
   // One render per geometry.

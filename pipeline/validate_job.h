@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/work_limits.h"
 #include "core/yaml_reader.h"
 
 namespace povscan::pipeline {
@@ -33,8 +34,10 @@ struct ValidateRow {
 };
 
 /// Runs the sweep in the `validate:` file; writes DIR/validation.csv, validation.md and plots.
+/// A sweep of more stripe extractions than `limits` allows is refused before anything renders.
 std::vector<ValidateRow> RunValidation(const std::filesystem::path& config,
                                        const std::filesystem::path& dir,
-                                       bool progress);
+                                       bool progress,
+                                       const WorkLimits& limits = {});
 
 }  // namespace povscan::pipeline

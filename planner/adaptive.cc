@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "planner/adaptive_size.h"
 
 namespace povscan::planner {
 
@@ -128,6 +129,7 @@ PlanningContext MakeContext(const Probe& probe,
                          ", ",
                          c.fov.far_mm,
                          "]");
+  CheckGridSize(scan, params.cell_mm, "adaptive.cell_mm");
   c.grid = Grid::Over(scan.region_min, scan.region_max, {params.cell_mm, params.cell_mm});
   c.z_top = z_top;
   c.z_low = z_low;
@@ -281,6 +283,7 @@ int CountIn(const std::vector<int>& cells, const std::vector<char>& mask) {
   return n;
 }
 
+// (Callers check the count first: CheckAdaptiveSize, CheckSupplementarySize, CheckStage2Size.)
 std::vector<double> Leans(const AdaptiveParams& p) {
   std::vector<double> out{0};
   for (double t = p.tilt_step_deg; t <= p.max_tilt_deg + 1e-9; t += p.tilt_step_deg) {
@@ -370,6 +373,7 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
                                                  const PlanningContext& ctx,
                                                  const Hole& hole,
                                                  const Grid& hole_grid) {
+  CheckSupplementarySize(ctx);
   const std::vector<char> mask = HoleMask(ctx, hole, hole_grid);
   std::vector<robot::PassSpec> cands;
   for (int along : CandidateAxes(ctx)) {
@@ -827,14 +831,19 @@ CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
                      const Accept& accept,
                      const std::optional<RigidTransform>& start) {
+  CheckStage2Size(ctx);
   std::vector<robot::PassSpec> cands;
   for (int along : CandidateAxes(ctx)) {
     const PlanningContext c = WithPassAxis(ctx, along);
     const int across = 1 - along;
     const double lo = ctx.scan.region_min[across], hi = ctx.scan.region_max[across];
+    // As many offsets as CheckStage2Size counted, also where lo is too large for the step to
+    // change it.
+    const double aims = std::floor((hi - lo + 1e-9) / ctx.params.offset_step_mm) + 1;
     for (double standoff : ctx.params.standoffs)
       for (double lean : Leans(ctx.params))
-        for (double aim = lo; aim <= hi + 1e-9; aim += ctx.params.offset_step_mm)
+        for (double aim = lo, i = 0; aim <= hi + 1e-9 && i <= aims;
+             aim += ctx.params.offset_step_mm, ++i)
           cands.push_back(AimedPass(c,
                                     aim,
                                     standoff,

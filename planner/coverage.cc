@@ -18,7 +18,8 @@ CoverageParams LoadCoverageParams(const YamlNode& node) {
   CoverageParams p;
   YamlMap m(node);
   m.Get("sample_step_mm", &p.sample_step_mm, Positive());
-  m.Get("tolerance_mm", &p.tolerance_mm, Positive());
+  // Larger, and every point is compared with most samples (and coverage means little).
+  m.Get("tolerance_mm", &p.tolerance_mm, {0, 10, false, true});
   m.Get("max_tilt_deg", &p.max_tilt_deg, Between(0, 80));
   m.Get("tilt_step_deg", &p.tilt_step_deg, Positive());
   m.Get("max_incidence_deg", &p.max_incidence_deg, Between(0, 90));
@@ -39,10 +40,14 @@ struct CellHash {
            static_cast<size_t>(k.z * 83492791);
   }
 };
+// Saturated: a cell far too small for the coordinates (or a non-finite point) still gives a key.
+int64_t CellIndex(double v, double cell) {
+  const double i = std::floor(v / cell);
+  constexpr double kMax = 4e18;  // within int64_t
+  return i != i ? 0 : static_cast<int64_t>(std::clamp(i, -kMax, kMax));
+}
 CellKey KeyOf(const Vector3d& p, double cell) {
-  return {static_cast<int64_t>(std::floor(p.x() / cell)),
-          static_cast<int64_t>(std::floor(p.y() / cell)),
-          static_cast<int64_t>(std::floor(p.z() / cell))};
+  return {CellIndex(p.x(), cell), CellIndex(p.y(), cell), CellIndex(p.z(), cell)};
 }
 
 bool Scannable(const RayCaster& truth,
@@ -77,19 +82,87 @@ bool Scannable(const RayCaster& truth,
   return false;
 }
 
+// Samples per axis over [lo, hi): centres lo + (i + 1/2) step below hi.
+Eigen::Array2d SampleCounts(const Vector2d& lo, const Vector2d& hi, double step) {
+  return ((hi - lo).array() / step - 0.5).ceil().max(0.0);
+}
+
 }  // namespace
+
+namespace {
+struct CoverageInputs {
+  Vector2d lo, hi;
+  CoverageParams params;
+  int cameras{2};
+};
+}  // namespace
+
+void CheckCoverageSize(const Vector2d& lo,
+                       const Vector2d& hi,
+                       const CoverageParams& prm,
+                       int cameras,
+                       const WorkBudget& budget) {
+  static const CoverageParams d;
+  static const std::vector<SizeDriver<CoverageInputs>> kDrivers = {
+      {"coverage.sample_step_mm",
+       [](CoverageInputs* in) { in->params.sample_step_mm = d.sample_step_mm; }},
+      {"coverage.tilt_step_deg",
+       [](CoverageInputs* in) { in->params.tilt_step_deg = d.tilt_step_deg; }},
+      {"coverage.max_tilt_deg",
+       [](CoverageInputs* in) { in->params.max_tilt_deg = d.max_tilt_deg; }},
+      {"scan.region",
+       [](CoverageInputs* in) {
+         in->lo = Vector2d(-50, -50);
+         in->hi = Vector2d(50, 50);
+       }},
+  };
+  const CoverageSize size = PredictCoverageSize(lo, hi, prm, cameras);
+  for (auto [kind, value] : {std::pair{WorkKind::kGridCells, size.samples},
+                             std::pair{WorkKind::kRayCasts, size.ray_casts}}) {
+    if (WithinLimit(budget.limits, kind, value)) continue;
+    const bool cells = kind == WorkKind::kGridCells;
+    const std::string key = DrivingKey(
+        CoverageInputs{lo, hi, prm, cameras},
+        kDrivers,
+        [&](const CoverageInputs& x) {
+          const CoverageSize z = PredictCoverageSize(x.lo, x.hi, x.params, x.cameras);
+          return cells ? z.samples : z.ray_casts;
+        },
+        budget.limits.Of(kind));
+    CheckWork(budget, kind, value, key);
+  }
+}
+
+CoverageSize PredictCoverageSize(const Vector2d& lo,
+                                 const Vector2d& hi,
+                                 const CoverageParams& prm,
+                                 int cameras) {
+  CoverageSize s;
+  const Eigen::Array2d n = SampleCounts(lo, hi, prm.sample_step_mm);
+  s.samples = n.x() * n.y();
+  // Per sample: the ray down, then per pass direction and tilt the laser's segment and a segment
+  // to each camera.
+  const double tilts = 2 * std::floor(prm.max_tilt_deg / prm.tilt_step_deg + 1e-9) + 1;
+  s.ray_casts = s.samples * (1 + 2 * tilts * (1 + cameras));
+  return s;
+}
 
 std::vector<SurfaceSample> SampleScannableSurface(const RayCaster& truth,
                                                   const Probe& probe,
                                                   const Vector2d& lo,
                                                   const Vector2d& hi,
                                                   double standoff,
-                                                  const CoverageParams& prm) {
+                                                  const CoverageParams& prm,
+                                                  const WorkBudget& budget) {
+  CheckCoverageSize(lo, hi, prm, static_cast<int>(probe.cameras.size()), budget);
   std::vector<SurfaceSample> out;
   const double step = prm.sample_step_mm;
-  // Sample centres of a regular grid; rays start well above any part.
-  for (double x = lo.x() + 0.5 * step; x < hi.x(); x += step)
-    for (double y = lo.y() + 0.5 * step; y < hi.y(); y += step) {
+  // Sample centres of a regular grid (by index: a step too small to change a large coordinate
+  // cannot stall the loop); rays start well above any part.
+  const Eigen::Array2d n = SampleCounts(lo, hi, step);
+  for (double i = 0; i < n.x(); ++i)
+    for (double j = 0; j < n.y(); ++j) {
+      const double x = lo.x() + (i + 0.5) * step, y = lo.y() + (j + 0.5) * step;
       const auto hit = truth.Cast(Vector3d(x, y, 1e5), Vector3d(0, 0, -1));
       if (!hit) continue;
       SurfaceSample s;
@@ -158,17 +231,24 @@ void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
   POVSCAN_THROW_UNLESS(!samples.empty(), png.string(), "no surface samples to draw");
   Eigen::AlignedBox2d box;
   for (const auto& s : samples) box.extend(Vector2d(s.p.x(), s.p.y()));
-  const int scale = std::max(1, static_cast<int>(std::round(2 / step)));  // ~2 px per mm
-  const int w = static_cast<int>(std::round(box.sizes().x() / step)) + 1;
-  const int h = static_cast<int>(std::round(box.sizes().y() / step)) + 1;
-  cv::Mat img(h * scale, w * scale, CV_8UC3, cv::Scalar(255, 255, 255));
+  // The samples are a grid, w x h of them; ~2 px per mm, but at most 4096 px on the longer side
+  // (then several samples share a pixel).
+  constexpr double kMaxSide = 4096;
+  const double w = std::round(box.sizes().x() / step) + 1,
+               h = std::round(box.sizes().y() / step) + 1;
+  const double px = std::min(std::max(1.0, std::round(2 / step)), kMaxSide / std::max(w, h));
+  const int side = std::max(1, static_cast<int>(std::floor(px)));
+  const int rows = static_cast<int>(std::ceil(h * px)), cols = static_cast<int>(std::ceil(w * px));
+  cv::Mat img(std::max(rows, side), std::max(cols, side), CV_8UC3, cv::Scalar(255, 255, 255));
   for (const auto& s : samples) {
-    const int i = static_cast<int>(std::round((s.p.x() - box.min().x()) / step));
-    const int j = h - 1 - static_cast<int>(std::round((s.p.y() - box.min().y()) / step));
+    const double i = std::round((s.p.x() - box.min().x()) / step);
+    const double j = h - 1 - std::round((s.p.y() - box.min().y()) / step);
     const cv::Scalar c = !s.scannable ? cv::Scalar(150, 150, 150)
                          : s.covered  ? cv::Scalar(60, 170, 60)
                                       : cv::Scalar(40, 40, 220);
-    img(cv::Rect(i * scale, j * scale, scale, scale)).setTo(c);
+    const int x = std::min(static_cast<int>(i * px), img.cols - side);
+    const int y = std::min(static_cast<int>(j * px), img.rows - side);
+    img(cv::Rect(x, y, side, side)).setTo(c);
   }
   POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write image");
 }

@@ -20,6 +20,7 @@
 #include "cloud/point_cloud.h"
 #include "core/probe.h"
 #include "core/ray_caster.h"
+#include "core/work_limits.h"
 #include "core/yaml_reader.h"
 
 namespace povscan::planner {
@@ -27,7 +28,7 @@ namespace povscan::planner {
 /// How coverage is measured (`coverage:` in a scene file).
 struct CoverageParams {
   double sample_step_mm{0.5};    ///< XY spacing of the surface samples.
-  double tolerance_mm{0.3};      ///< A sample is covered by a point this close.
+  double tolerance_mm{0.3};      ///< A sample is covered by a point this close (at most 10).
   double max_tilt_deg{30};       ///< Admissible probe tilt about the pass direction.
   double tilt_step_deg{5};       ///< Tilts tried when deciding scannability.
   double max_incidence_deg{80};  ///< Steeper laser incidence is not measurable.
@@ -45,12 +46,32 @@ struct SurfaceSample {
 };
 
 /// The samples over [region_min, region_max], scannability decided for `probe` at `standoff_mm`.
+/// The sample count and the rays the scannability tests cast are checked against `budget` first
+/// (keys coverage.sample_step_mm, coverage.tilt_step_deg, coverage.max_tilt_deg, scan.region).
 std::vector<SurfaceSample> SampleScannableSurface(const RayCaster& truth,
                                                   const Probe& probe,
                                                   const Eigen::Vector2d& region_min,
                                                   const Eigen::Vector2d& region_max,
                                                   double standoff_mm,
-                                                  const CoverageParams& params);
+                                                  const CoverageParams& params,
+                                                  const WorkBudget& budget = {});
+
+/// The size of SampleScannableSurface: its samples and (at most) the rays it casts.
+struct CoverageSize {
+  double samples{0}, ray_casts{0};
+};
+/// Throws Error (CheckWork) if SampleScannableSurface's predicted samples or rays exceed `budget`.
+void CheckCoverageSize(const Eigen::Vector2d& region_min,
+                       const Eigen::Vector2d& region_max,
+                       const CoverageParams& params,
+                       int cameras,
+                       const WorkBudget& budget);
+
+/// Predicts SampleScannableSurface's size for a probe of `cameras` cameras.
+CoverageSize PredictCoverageSize(const Eigen::Vector2d& region_min,
+                                 const Eigen::Vector2d& region_max,
+                                 const CoverageParams& params,
+                                 int cameras);
 
 /// Coverage figures.
 struct CoverageResult {
@@ -85,7 +106,8 @@ CoverageResult MeasureCoverage(const cloud::PointCloud& cloud,
                                double tolerance_mm,
                                std::vector<SurfaceSample>* samples);
 
-/// A top view of the samples as PNG: covered green, scannable but missed red, unscannable grey.
+/// A top view of the samples as PNG: covered green, scannable but missed red, unscannable grey;
+/// about 2 px per mm, at most 4096 px on the longer side.
 void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
                       double step_mm,
                       const std::filesystem::path& png);

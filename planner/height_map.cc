@@ -15,11 +15,23 @@ using Eigen::Vector3d;
 Grid Grid::Over(const Vector2d& lo, const Vector2d& hi, const Vector2d& cell) {
   POVSCAN_THROW_UNLESS(
       cell.minCoeff() > 0, "grid", "cell size must be positive, got ", cell.transpose());
+  // Callers check the cell count against the work limits first (planner/adaptive_size.h); this
+  // only keeps the indices within int.
+  const double nx = std::max(1.0, std::ceil((hi.x() - lo.x()) / cell.x() - 1e-9));
+  const double ny = std::max(1.0, std::ceil((hi.y() - lo.y()) / cell.y() - 1e-9));
+  POVSCAN_THROW_UNLESS(nx * ny <= std::numeric_limits<int>::max(),
+                       "grid",
+                       nx,
+                       " x ",
+                       ny,
+                       " cells of ",
+                       cell.transpose(),
+                       " mm do not fit one grid");
   Grid g;
   g.origin = lo;
   g.cell = cell;
-  g.nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / cell.x() - 1e-9)));
-  g.ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell.y() - 1e-9)));
+  g.nx = static_cast<int>(nx);
+  g.ny = static_cast<int>(ny);
   return g;
 }
 

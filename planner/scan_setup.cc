@@ -34,12 +34,18 @@ std::array<double, 2> RegionHeights(const RayCaster& truth,
                                     const Eigen::AlignedBox3d& bounds,
                                     const Vector2d& region_min,
                                     const Vector2d& region_max,
-                                    const std::string& source) {
+                                    const std::string& source,
+                                    const WorkBudget& budget) {
   const Vector2d ext = region_max - region_min;
   const double step = std::min(1.0, std::min(ext.x(), ext.y()) / 100);
+  const double nx = std::floor((ext.x() + 1e-9) / step) + 1;
+  const double ny = std::floor((ext.y() + 1e-9) / step) + 1;
+  CheckWork(budget, WorkKind::kGridCells, nx * ny, "scan.region");
   double top = -1e300, low = 1e300;
-  for (double x = region_min.x(); x <= region_max.x() + 1e-9; x += step) {
-    for (double y = region_min.y(); y <= region_max.y() + 1e-9; y += step) {
+  // Counted too (one spare): a step too small to change a large coordinate cannot stall it.
+  double i = 0, j = 0;
+  for (double x = region_min.x(); x <= region_max.x() + 1e-9 && i <= nx; x += step, ++i, j = 0) {
+    for (double y = region_min.y(); y <= region_max.y() + 1e-9 && j <= ny; y += step, ++j) {
       const auto hit = truth.Cast(Vector3d(x, y, bounds.max().z() + 10), Vector3d(0, 0, -1));
       if (!hit) continue;
       top = std::max(top, hit->p_W.z());

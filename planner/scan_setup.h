@@ -10,6 +10,7 @@
 
 #include "core/probe.h"
 #include "core/ray_caster.h"
+#include "core/work_limits.h"
 #include "planner/adaptive.h"
 #include "planner/coverage.h"
 #include "robot/scan_path.h"
@@ -34,12 +35,14 @@ SensorWindow WindowForDepths(const Probe& probe, double depth_near_mm, double de
 SensorWindow WindowForHeights(const Probe& probe, double standoff_mm, double z_top, double z_low);
 
 /// Highest and lowest surface seen from above inside the region (a grid of vertical rays at most
-/// 1 mm apart). Throws Error(source, ...) if the region holds no part.
+/// 1 mm apart). Throws Error(source, ...) if the region holds no part, and (key scan.region)
+/// before casting a ray if the grid has more rays than `budget` allows grid cells.
 std::array<double, 2> RegionHeights(const RayCaster& truth,
                                     const Eigen::AlignedBox3d& part_bounds,
                                     const Eigen::Vector2d& region_min,
                                     const Eigen::Vector2d& region_max,
-                                    const std::string& source);
+                                    const std::string& source,
+                                    const WorkBudget& budget = {});
 
 /// What a scan over surface heights [z_low, z_top] cannot deliver as configured, one sentence
 /// each (empty: nothing): surface beyond the probe's far range at the standoff, or profiles and

@@ -179,8 +179,10 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
            captures)
       timeline.push_back({plan.frames[next_frame].time_s, static_cast<int>(next_frame++)});
     if (captures) continue;
-    for (double t = m.t0; t < m.t1 + 0.5 * step_s; t += step_s)
-      timeline.push_back({std::min(t, m.t1), -1});
+    // By index: on a long plan's clock a step may be too small to change t (the count is
+    // predicted and bounded by robot/scan_size.h).
+    const double n = std::ceil((m.t1 - m.t0) / step_s + 0.5);
+    for (double i = 0; i < n; ++i) timeline.push_back({std::min(m.t0 + i * step_s, m.t1), -1});
   }
   std::stable_sort(
       timeline.begin(), timeline.end(), [](const Pose& a, const Pose& b) { return a.t < b.t; });

@@ -23,12 +23,14 @@ RotaryTable LoadRotaryTable(const YamlNode& node) {
   RotaryTable t;
   YamlMap m(node);
   m.Get("center", &t.center);
-  m.Get("top", &t.top_z_mm);
-  m.Get("radius", &t.radius_mm, Positive());
-  m.Get("thickness", &t.thickness_mm, Positive());
+  const NumberRange world{-kWorldLimitMm, kWorldLimitMm};
+  m.Get("top", &t.top_z_mm, world);
+  m.Get("radius", &t.radius_mm, {0, kWorldLimitMm, false, true});
+  m.Get("thickness", &t.thickness_mm, {0, kWorldLimitMm, false, true});
   m.Get("speed", &t.speed_deg_s, Positive());
   m.Get("acceleration", &t.acceleration_deg_s2, NonNegative());
   m.Finish();
+  if (auto c = node.Child("center"); c.Defined()) CheckInWorld(c, {t.center.x(), t.center.y(), 0});
   return t;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "robot/scan_size.h"
 
 namespace povscan::robot {
 
@@ -56,6 +57,7 @@ ScanParams LoadScanParams(const YamlNode& node) {
   }
   m.Get("max_frames", &p.max_frames, NonNegative());
   m.Finish();
+  p.budget.sources = KeySources(node);
   return p;
 }
 
@@ -170,7 +172,14 @@ RigidTransform PoseOnMove(const Move& m, double t) {
 // Appends moves to a plan, keeping the probe's pose, the table angle and the clock.
 class Builder {
  public:
-  Builder(ScanPlan* plan, const MotionLimits& limits) : plan_(plan), lim_(limits) {}
+  // Stops triggering (and Full() turns true) at `max_frames` frames when that is > 0.
+  Builder(ScanPlan* plan, const MotionLimits& limits, int max_frames = 0)
+      : plan_(plan), lim_(limits), max_frames_(max_frames) {}
+
+  // True once max_frames frames are planned: the caller plans no further moves.
+  bool Full() const {
+    return max_frames_ > 0 && static_cast<int>(plan_->frames.size()) >= max_frames_;
+  }
 
   // A capturing polyline (its first waypoint is reached by a transit move first).
   void Polyline(const std::vector<RigidTransform>& wp,
@@ -243,7 +252,7 @@ class Builder {
   void Trigger(const Move& m) {
     const RigidTransform X_TW =
         plan_->table ? plan_->table->X_WT(m.table_deg0).inverse() : RigidTransform::Identity();
-    for (int k = 0;; ++k) {
+    for (int k = 0; !Full(); ++k) {
       const double t = m.t0 + k / m.frame_rate_hz;
       if (t > m.t1 + 1e-9) break;
       const size_t seg = SegmentAt(m, t);
@@ -265,6 +274,7 @@ class Builder {
  private:
   ScanPlan* plan_;
   MotionLimits lim_;
+  int max_frames_{0};
   RigidTransform current_{RigidTransform::Identity()};
   double table_deg_{0};
   double clock_{0};
@@ -328,12 +338,15 @@ std::vector<PassSpec> RasterPasses(const ScanParams& p, double z, double line_wi
 
 ScanPlan PlanPasses(const std::vector<PassSpec>& passes,
                     const MotionLimits& limits,
-                    const std::optional<RotaryTable>& table) {
+                    const std::optional<RotaryTable>& table,
+                    const WorkBudget& budget,
+                    int max_frames) {
+  CheckPassesSize(passes, limits, table, budget);
   ScanPlan plan;
   plan.table = table;
   plan.pass_specs = passes;
-  Builder b(&plan, limits);
-  for (size_t i = 0; i < passes.size(); ++i) {
+  Builder b(&plan, limits, max_frames);
+  for (size_t i = 0; i < passes.size() && !b.Full(); ++i) {
     POVSCAN_THROW_UNLESS((passes[i].b - passes[i].a).norm() > 0,
                          Str("pass ", i),
                          "start and end coincide at [",
@@ -359,12 +372,13 @@ ScanPlan PlanScan(const ScanParams& p,
   POVSCAN_THROW_UNLESS(table || (p.table_angles.size() == 1 && p.table_angles[0] == 0),
                        "scan.table_angles",
                        "table angles are set but the scene has no `table:`");
+  CheckScanSize(p, line_width_mm, table);
   const double spacing = (1 - p.pass_overlap) * line_width_mm;
   const double z = z_top + p.standoff_mm;
   ScanPlan plan;
   if (p.pattern == ScanPattern::kSpiral) {
     plan.table = table;
-    Builder b(&plan, LimitsOf(p, table));
+    Builder b(&plan, LimitsOf(p, table), p.max_frames);
     // Archimedean spiral r = spacing * phi / (2 pi) about the region's centre, out to the corner,
     // one continuous move per table angle.
     const Vector2d c = 0.5 * (p.region_min + p.region_max);
@@ -374,8 +388,9 @@ ScanPlan PlanScan(const ScanParams& p,
     // From the centre outwards until the line's inner end has passed the region's corner: the
     // turns' annuli (one line wide, `spacing` apart) then cover every point of the region.
     const double phi0 = 1e-3;
-    int turn_base = 0;
+    int turn_base = 0, turns = 0;
     for (double angle : p.table_angles) {
+      if (b.Full()) break;  // max_frames reached: the other angles are not planned
       double phi = phi0;
       Vector2d prev = c + k * phi * Vector2d(std::cos(phi), std::sin(phi));
       std::vector<Vector2d> pts{prev};
@@ -400,25 +415,33 @@ ScanPlan PlanScan(const ScanParams& p,
       }
       b.Polyline(wp, cap, pass, p.speed_mm_s, p.frame_rate_hz, angle, 0);
       turn_base = pass.back() + 1;
+      turns = pass.back() + 1 - pass.front();
     }
-    plan.passes = turn_base;
+    plan.passes = turns * static_cast<int>(p.table_angles.size());  // every angle's spiral
     Finish(b, &plan);
   } else {
-    plan = PlanPasses(RasterPasses(p, z, line_width_mm), LimitsOf(p, table), table);
+    plan = PlanPasses(
+        RasterPasses(p, z, line_width_mm), LimitsOf(p, table), table, p.budget, p.max_frames);
   }
   plan.line_width_mm = line_width_mm;
   plan.pass_spacing_mm = spacing;
   plan.probe_z_mm = z;
-  TruncatePlan(p.max_frames, &plan);
   return plan;
 }
 
 void TruncatePlan(int max_frames, ScanPlan* plan) {
   if (max_frames <= 0 || static_cast<int>(plan->frames.size()) <= max_frames) return;
   plan->frames.resize(max_frames);
-  const double t_last = plan->frames.back().time_s;
-  while (plan->moves.size() > 1 && plan->moves[plan->moves.size() - 2].t1 >= t_last)
-    plan->moves.pop_back();
+  const ScanFrame& last = plan->frames.back();
+  // Up to the move that triggered the last frame: the last capturing move over its pass that
+  // starts by then (a frame at a pass's very start or end belongs to that pass, not the transit).
+  size_t keep = 1;
+  for (size_t i = 0; i < plan->moves.size() && plan->moves[i].t0 <= last.time_s + 1e-9; ++i) {
+    const Move& m = plan->moves[i];
+    for (size_t k = 0; k < m.capture.size(); ++k)
+      if (m.capture[k] && m.pass[k] == last.pass) keep = i + 1;
+  }
+  plan->moves.resize(keep);
   plan->path_length_mm = 0;
   for (const Move& m : plan->moves) plan->path_length_mm += m.length_mm;
   plan->scan_time_s = plan->moves.back().t1;

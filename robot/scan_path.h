@@ -18,6 +18,7 @@
 
 #include "core/pose.h"
 #include "core/probe.h"
+#include "core/work_limits.h"
 #include "core/yaml_reader.h"
 #include "robot/rotary_table.h"
 
@@ -59,7 +60,10 @@ struct ScanParams {
   /// cameras mirror each other about the laser sheet); true: the probe turns round to face it.
   bool turn_round{false};
   std::vector<double> table_angles{0};  ///< With a table: the pattern is repeated at each angle.
-  int max_frames{0};  ///< If > 0, keep only the first max_frames frames (quick runs).
+  int max_frames{0};  ///< If > 0, plan only the first max_frames frames (quick runs).
+  /// Not from the `scan:` block: the work limits the plan is checked against (a command-line
+  /// flag raises them) and where the scene file's keys came from, for the refusal's message.
+  WorkBudget budget;
 };
 
 /// Loads `scan:` (unknown keys are errors).
@@ -155,7 +159,9 @@ struct ScanPlan {
 };
 
 /// The raster or spiral of `params`. `z_top` is the highest surface point in the region;
-/// `line_width_mm` the line's width at the standoff (from the probe's field of view).
+/// `line_width_mm` the line's width at the standoff (from the probe's field of view). Its size is
+/// predicted and checked against `params.budget` first (robot/scan_size.h); with max_frames the
+/// plan stops at that many frames (the moves after the last of them are not planned).
 ScanPlan PlanScan(const ScanParams& params,
                   double z_top,
                   double line_width_mm,
@@ -163,9 +169,12 @@ ScanPlan PlanScan(const ScanParams& params,
 
 /// A plan through straight passes in the given order, joined by transit moves (the probe turns
 /// to the next pass's orientation while it moves there; the table turns while the arm waits).
+/// Its size is checked against `budget` first; with max_frames > 0 it stops at that many frames.
 ScanPlan PlanPasses(const std::vector<PassSpec>& passes,
                     const MotionLimits& limits,
-                    const std::optional<RotaryTable>& table = std::nullopt);
+                    const std::optional<RotaryTable>& table = std::nullopt,
+                    const WorkBudget& budget = {},
+                    int max_frames = 0);
 
 /// The raster passes of `params` at laser height z, one list per table angle in order.
 std::vector<PassSpec> RasterPasses(const ScanParams& params, double z, double line_width_mm);
@@ -187,7 +196,8 @@ RigidTransform ProbePoseAlong(const Eigen::Vector2d& p,
 /// The probe's pose at the start (a) or the end (b) of a straight pass, facing its Heading.
 RigidTransform PassPose(const PassSpec& pass, bool at_end);
 
-/// Keeps the first `max_frames` frames (and the moves up to the last of them); 0 keeps all.
+/// Keeps the first `max_frames` frames (and the moves up to the last of them); 0 keeps all. (The
+/// planners stop at max_frames themselves; this cuts a plan that was built whole.)
 void TruncatePlan(int max_frames, ScanPlan* plan);
 
 }  // namespace povscan::robot

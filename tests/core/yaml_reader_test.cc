@@ -79,6 +79,20 @@ TEST(YamlReaderTest, WrongTypes) {
   EXPECT_THAT(ErrorOf([] { Load("speed: .nan"); }), HasSubstr("not finite"));
 }
 
+TEST(YamlReaderTest, DenormalsAreNumbersAndHugeValuesAreNotFinite) {
+  // 5e-324 used to be "not a number" (strtod's underflow); the planners refuse it by size.
+  EXPECT_EQ(Load("speed: 5e-324").speed, 5e-324);
+  EXPECT_EQ(Load("speed: 0x1p-1074").speed, 5e-324);
+  EXPECT_THAT(ErrorOf([] { Load("speed: 1e400"); }), HasSubstr("'1e400' is not finite"));
+  EXPECT_THAT(ErrorOf([] { Load("speed: '3 '"); }), HasSubstr("not a number"));
+}
+
+TEST(YamlReaderTest, DeepNestingIsASyntaxErrorWithItsDepth) {
+  const std::string deep = "a: " + std::string(3000, '[') + std::string(3000, ']');
+  EXPECT_THAT(ErrorOf([&] { LoadYamlString(deep, "deep.yaml"); }),
+              AllOf(HasSubstr("deep.yaml:1"), HasSubstr("nested more than")));
+}
+
 TEST(YamlReaderTest, SyntaxErrorNamesLine) {
   EXPECT_THAT(ErrorOf([] { Load("speed: 1\n  - x: [\n"); }), HasSubstr("test.yaml:"));
 }
@@ -95,6 +109,15 @@ TEST(YamlReaderTest, WorkpieceErrors) {
               HasSubstr("parts[0].sphere.radius"));
   EXPECT_THAT(ErrorOf([&] { load("parts: [ { mesh: { file: nowhere.stl } } ]"); }),
               AllOf(HasSubstr("parts[0].mesh.file"), HasSubstr("nowhere.stl")));
+  // Outside the modelled world (+-1 km): the ground truth's float ray casts would overflow.
+  EXPECT_THAT(ErrorOf([&] { load("parts: [ { box: { min: [0,0,0], max: [1,1,1e300] } } ]"); }),
+              AllOf(HasSubstr("parts[0].box.max"), HasSubstr("outside the modelled world")));
+  EXPECT_THAT(ErrorOf([&] { load("parts: [ { sphere: { center: [0,0,0], radius: 2e6 } } ]"); }),
+              HasSubstr("parts[0].sphere.radius"));
+  EXPECT_THAT(ErrorOf([&] {
+                load("parts: [ { cylinder: { from: [0,0,0], to: [0,0,-1e7], radius: 1 } } ]");
+              }),
+              HasSubstr("parts[0].cylinder.to"));
 }
 
 TEST(YamlReaderTest, PoseIsZyzDegrees) {

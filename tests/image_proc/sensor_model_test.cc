@@ -123,6 +123,10 @@ TEST(SensorModelTest, YamlPresetsAndOverrides) {
   EXPECT_THROW(LoadSensorParams(LoadYamlString("bit_depth: 9")), Error);
   EXPECT_THROW(LoadSensorParams(LoadYamlString("read_noise_e: 3")), Error);  // no full well
   EXPECT_THROW(LoadSensorParams(LoadYamlString("gain: 3")), Error);
+  // A blur wider than 50 px is no sensor, and its kernel would make one image's work unbounded.
+  EXPECT_THROW(LoadSensorParams(LoadYamlString("psf_sigma_px: 1e6")), Error);
+  EXPECT_THROW(LoadSensorParams(LoadYamlString("speckle_grain_px: 1e300")), Error);
+  EXPECT_EQ(LoadSensorParams(LoadYamlString("psf_sigma_px: 50")).psf_sigma_px, 50);
 }
 
 }  // namespace

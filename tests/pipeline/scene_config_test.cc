@@ -40,6 +40,33 @@ std::string Good() {
   return s;
 }
 
+TEST(SceneConfigTest, TextLoadsLikeAFileAndCarriesTheBudget) {
+  // Relative paths resolve against the name's folder, as for a file.
+  std::string text = Good();
+  text.replace(text.find("probe: ") + 7,
+               (test::SourceDir() / "examples/probes/paper_probe.yaml").string().size(),
+               "probes/paper_probe.yaml");
+  WorkLimits limits;
+  limits.frames = 123;
+  const SceneConfig c =
+      LoadSceneConfigText(text, test::SourceDir() / "examples" / "text.yaml", limits);
+  EXPECT_EQ(c.probe.cameras.size(), 2u);
+  EXPECT_EQ(c.scan.budget.limits.frames, 123);
+  const std::string where = (test::SourceDir() / "examples" / "text.yaml").string();
+  EXPECT_EQ(c.scan.budget.sources.Of("scan.standoff"), where + ":7 key 'scan.standoff'");
+  EXPECT_EQ(c.scan.budget.sources.Of("scan.speed"), where + " key 'scan.speed' (default)");
+  EXPECT_THAT(
+      [&] {
+        try {
+          LoadSceneConfigText("workpiece: [", "/tmp/bad.yaml");
+        } catch (const Error& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }(),
+      HasSubstr("/tmp/bad.yaml:"));
+}
+
 TEST(SceneConfigTest, ExamplesLoad) {
   for (const char* f : {"step_block.yaml", "pocket_mould.yaml", "sphere_on_plate.yaml"}) {
     const SceneConfig c = LoadSceneConfig(test::SourceDir() / "examples" / f);

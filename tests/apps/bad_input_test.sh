@@ -1,0 +1,254 @@
+#!/usr/bin/env bash
+# Hostile and mistyped inputs against the povscan program (issue #19): every value that would
+# make the work huge, every non-number, non-finite, denormal or extreme value of a key that
+# drives the size of a plan, and files that are not what they claim. Each must end in exit 2 with
+# ONE line on stderr that names the key, within a generous 5 s (the measured times are printed;
+# speed belongs in docs/reliability.md, not in this bound). A second list of extreme but valid
+# values must plan, quickly, with exit 0.
+# Usage: bad_input_test.sh POVSCAN SOURCE_DIR
+set -uo pipefail
+POVSCAN=$1
+SRC=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+FAILED=0
+fail() { echo "FAIL: $*"; FAILED=1; }
+
+# The step block (examples/step_block.yaml) with every size-driving key written out, one per line.
+base() {
+  cat <<EOF
+workpiece:
+  albedo: 0.6
+  parts:
+    - box: { min: [-60, -40, 0], max: [60, 40, 10] }
+    - box: { min: [-20, -40, 10], max: [60, 40, 50] }
+probe: $SRC/examples/probes/paper_probe.yaml
+scan:
+  pattern: raster
+  region: { min: [-30, -40], max: [60, 40] }
+  standoff: 150
+  speed: 50
+  transit_speed: 150
+  acceleration: 1000
+  frame_rate: 100
+  pass_overlap: 0.2
+EOF
+}
+TABLE='table: { center: [0, 0], top: 0, radius: 150, thickness: 20, speed: 45, acceleration: 90 }'
+
+# scene NAME SED [EXTRA_YAML...]: the base scene changed by SED, with EXTRA blocks appended.
+scene() {
+  local name=$1 expr=$2
+  shift 2
+  { base | sed "$expr"; for extra in "$@"; do echo "$extra"; done; } >"$TMP/$name.yaml"
+  echo "$TMP/$name.yaml"
+}
+
+# refused LABEL KEY COMMAND...: exit 2, one line, the key named, under 5 s.
+refused() {
+  local label=$1 key=$2
+  shift 2
+  local t0 t1 rc lines ms
+  t0=$(date +%s%N)
+  "$@" >"$TMP/out" 2>"$TMP/err"
+  rc=$?
+  t1=$(date +%s%N)
+  ms=$(((t1 - t0) / 1000000))
+  lines=$(wc -l <"$TMP/err")
+  printf '%6d ms  %-34s %s\n' "$ms" "$label" "$(head -c 300 "$TMP/err")"
+  [ $rc -eq 2 ] || fail "$label: exit $rc (expected 2): $(head -c 400 "$TMP/err")"
+  [ "$lines" -eq 1 ] || fail "$label: $lines lines on stderr (expected 1)"
+  grep -qF -- "$key" "$TMP/err" || fail "$label: the message does not name $key"
+  [ $ms -lt 5000 ] || fail "$label: took $ms ms"
+}
+
+# planned LABEL FILE STRATEGY [FLAGS...]: an extreme but valid value plans (exit 0) within 5 s.
+planned() {
+  local label=$1 file=$2 strategy=$3 t0 t1 rc ms
+  shift 3
+  t0=$(date +%s%N)
+  "$POVSCAN" plan "$file" --strategy "$strategy" -o "$TMP/plan" "$@" >"$TMP/out" 2>"$TMP/err"
+  rc=$?
+  t1=$(date +%s%N)
+  ms=$(((t1 - t0) / 1000000))
+  printf '%6d ms  %-34s plans (exit %d)\n' "$ms" "$label" $rc
+  [ $rc -eq 0 ] || fail "$label: exit $rc: $(head -c 400 "$TMP/err")"
+  [ $ms -lt 5000 ] || fail "$label: took $ms ms"
+}
+
+scan_q() { "$POVSCAN" scan "$1" -o "$TMP/o" --max-frames 2 -q; }
+plan_q() { "$POVSCAN" plan "$1" --strategy "$2" -o "$TMP/p"; }
+set_key() { echo "s|^  $1: .*|  $1: $2|"; }
+REGION='s|^  region: .*|  region: { min: [-1e7, -1e7], max: [1e7, 1e7] }|'
+
+echo "== the issue's four cases (povscan scan FILE -o DIR --max-frames 2)"
+refused "frame_rate: 1e9" "key 'scan.frame_rate'" scan_q "$(scene fr "$(set_key frame_rate 1e9)")"
+refused "speed: 1e-9" "key 'scan.speed'" scan_q "$(scene sp "$(set_key speed 1e-9)")"
+refused "pass_overlap: 0.999999" "key 'scan.pass_overlap'" \
+  scan_q "$(scene po "$(set_key pass_overlap 0.999999)")"
+refused "region +-1e7" "key 'scan.region'" scan_q "$(scene rg "$REGION")"
+refused "region +-1e7 (plan raster)" "key 'scan.region'" plan_q "$TMP/rg.yaml" raster
+refused "region +-1e7 (plan adaptive)" "key 'scan.region'" plan_q "$TMP/rg.yaml" adaptive
+
+echo "== every value type of a size-driving scan key"
+for v in 1e-9 5e-324 0x1p-1074 1e-300; do
+  refused "speed: $v" "key 'scan.speed'" scan_q "$(scene s "$(set_key speed "$v")")"
+done
+for v in 1e9 1e308 1.7976931348623157e308; do
+  refused "frame_rate: $v" "key 'scan.frame_rate'" scan_q "$(scene s "$(set_key frame_rate "$v")")"
+done
+for v in .nan .inf -.inf nan inf 1e400 -0 -1 abc "[1, 2]"; do
+  refused "speed: $v" "key 'scan.speed'" scan_q "$(scene s "$(set_key speed "$v")")"
+done
+for v in 0.9999999999999999 1 1.5 -0.1 .nan; do
+  refused "pass_overlap: $v" "key 'scan.pass_overlap'" \
+    scan_q "$(scene s "$(set_key pass_overlap "$v")")"
+done
+for v in 1e-12 5e-324 -1 .inf; do
+  refused "acceleration: $v" "key 'scan.acceleration'" \
+    scan_q "$(scene s "$(set_key acceleration "$v")")"
+done
+for v in 1e-9 5e-324 0 -0; do
+  refused "transit_speed: $v" "key 'scan.transit_speed'" \
+    scan_q "$(scene s "$(set_key transit_speed "$v")")"
+done
+refused "region +-1e308" "key 'scan.region'" \
+  scan_q "$(scene s 's|^  region: .*|  region: { min: [-1e308, -1e308], max: [1e308, 1e308] }|')"
+refused "region 1e-300 wide" "key 'scan.region'" \
+  scan_q "$(scene s 's|^  region: .*|  region: { min: [0, -40], max: [1e-300, 40] }|')"
+refused "region 2 km long" "key 'scan.region'" \
+  scan_q "$(scene s 's|^  region: .*|  region: { min: [-1e6, -40], max: [1e6, 40] }|')"
+for p in spiral; do
+  refused "$p, pass_overlap 0.999999" "key 'scan.pass_overlap'" \
+    scan_q "$(scene s "$(set_key pattern $p); $(set_key pass_overlap 0.999999)")"
+  refused "$p, speed 1e-9" "key 'scan.speed'" \
+    scan_q "$(scene s "$(set_key pattern $p); $(set_key speed 1e-9)")"
+  refused "$p, frame_rate 1e9" "key 'scan.frame_rate'" \
+    scan_q "$(scene s "$(set_key pattern $p); $(set_key frame_rate 1e9)")"
+  refused "$p, region +-1e7" "key 'scan.region'" \
+    scan_q "$(scene s "$(set_key pattern $p); $REGION")"
+done
+
+echo "== the table and its angles"
+ANGLES_20000="  table_angles: [$(printf '0,%.0s' $(seq 19999))0]"
+refused "table_angles: [0, 1e300]" "key 'scan.table_angles'" \
+  scan_q "$(scene s '/^  pass_overlap/a\  table_angles: [0, 1e300]' "$TABLE")"
+refused "table_angles: 20000 angles" "key 'scan.table_angles'" \
+  scan_q "$(scene s "/^  pass_overlap/a\\$ANGLES_20000" "$TABLE")"
+refused "table speed 1e-9" "key 'table.speed'" \
+  scan_q "$(scene s '/^  pass_overlap/a\  table_angles: [0, 90]' \
+    'table: { center: [0, 0], top: 0, radius: 150, thickness: 20, speed: 1e-9 }')"
+refused "table acceleration 1e-12" "key 'table.acceleration'" \
+  scan_q "$(scene s '/^  pass_overlap/a\  table_angles: [0, 90]' \
+    'table: { center: [0, 0], top: 0, radius: 150, thickness: 20, acceleration: 1e-12 }')"
+refused "table center 1e300" "key 'table.center'" \
+  scan_q "$(scene s '' 'table: { center: [1e300, 0], top: 0, radius: 150 }')"
+refused "table angles without a table" "key 'scan.table_angles'" \
+  scan_q "$(scene s '/^  pass_overlap/a\  table_angles: [0, 90]')"
+
+echo "== the adaptive strategy (povscan plan --strategy adaptive)"
+adaptive() { scene "$1" "$(set_key pattern adaptive)" "adaptive: { $2 }"; }
+refused "adaptive.tilt_step_deg 1e-9" "key 'adaptive.tilt_step_deg'" \
+  plan_q "$(adaptive a 'tilt_step_deg: 1e-9')" adaptive
+refused "adaptive.tilt_step_deg 5e-324" "key 'adaptive.tilt_step_deg'" \
+  plan_q "$(adaptive a 'tilt_step_deg: 5e-324')" adaptive
+refused "adaptive.offset_step_mm 1e-7" "key 'adaptive.offset_step_mm'" \
+  plan_q "$(adaptive a 'offset_step_mm: 1e-7')" adaptive
+refused "adaptive.cell_mm 1e-4" "key 'adaptive.cell_mm'" \
+  plan_q "$(adaptive a 'cell_mm: 1e-4')" adaptive
+refused "adaptive.cell_mm 0.05" "key 'adaptive.cell_mm'" \
+  plan_q "$(adaptive a 'cell_mm: 0.05')" adaptive
+refused "adaptive.stage1_speed 1e-9" "key 'adaptive.stage1_speed'" \
+  plan_q "$(adaptive a 'stage1_speed: 1e-9')" adaptive
+refused "adaptive.stage1_frame_rate 1e9" "key 'adaptive.stage1_frame_rate'" \
+  plan_q "$(adaptive a 'stage1_frame_rate: 1e9')" adaptive
+refused "adaptive.stage2_speed 1e-9" "key 'adaptive.stage2_speed'" \
+  plan_q "$(adaptive a 'stage2_speed: 1e-9')" adaptive
+refused "adaptive.stage2_frame_rate 1e9" "key 'adaptive.stage2_frame_rate'" \
+  plan_q "$(adaptive a 'stage2_frame_rate: 1e9')" adaptive
+refused "adaptive, scan.speed 1e-9" "key 'scan.speed'" \
+  plan_q "$(scene a "$(set_key pattern adaptive); $(set_key speed 1e-9)")" adaptive
+STANDOFFS="standoffs: [$(printf '150,%.0s' $(seq 29999))150]"
+refused "adaptive.standoffs x 30000" "key 'adaptive.standoffs'" \
+  plan_q "$(adaptive a "$STANDOFFS")" adaptive
+refused "adaptive scan, tilt_step 1e-9" "key 'adaptive.tilt_step_deg'" \
+  "$POVSCAN" scan "$(adaptive as 'tilt_step_deg: 1e-9')" -o "$TMP/o" -q
+
+echo "== the coverage measure and the sensor model"
+refused "coverage.sample_step_mm 1e-5" "key 'coverage.sample_step_mm'" \
+  scan_q "$(scene s '' 'coverage: { sample_step_mm: 1e-5 }')"
+refused "coverage.tilt_step_deg 1e-9" "key 'coverage.tilt_step_deg'" \
+  scan_q "$(scene s '' 'coverage: { tilt_step_deg: 1e-9 }')"
+refused "coverage.tolerance_mm 1e300" "key 'coverage.tolerance_mm'" \
+  scan_q "$(scene s '' 'coverage: { tolerance_mm: 1e300 }')"
+refused "sensor.psf_sigma_px 1e6" "key 'sensor.psf_sigma_px'" \
+  scan_q "$(scene s '' 'sensor: { psf_sigma_px: 1e6 }')"
+refused "sensor.speckle_grain_px 1e300" "key 'sensor.speckle_grain_px'" \
+  scan_q "$(scene s '' 'sensor: { speckle_contrast: 0.5, speckle_grain_px: 1e300 }')"
+# 400 002 frames: 800 004 images fit the render limit, one overview picture per frame does not.
+refused "overview.every 1 (400 002 frames)" "key 'overview.every'" \
+  "$POVSCAN" scan "$(scene s "$(set_key speed 0.04)" 'overview: { every: 1 }')" -o "$TMP/o" -q
+
+echo "== the part and its files"
+cp "$SRC/tests/fuzz/corpus/stl/tetra_binary.stl" "$TMP/tetra.stl"
+refused "box at 1e300" "key 'workpiece.parts[2].box.max'" \
+  scan_q "$(scene s '/^    - box: { min: \[-20/a\    - box: { min: [0, 0, 0], max: [1, 1, 1e300] }')"
+refused "sphere radius 1e300" "key 'workpiece.parts[2].sphere.radius'" \
+  scan_q "$(scene s '/^    - box: { min: \[-20/a\    - sphere: { center: [0, 0, 0], radius: 1e300 }')"
+refused "mesh file /dev/zero" "key 'workpiece.parts[2].mesh.file'" \
+  scan_q "$(scene s '/^    - box: { min: \[-20/a\    - mesh: { file: /dev/zero }')"
+refused "mesh scaled to 1e300" "key 'workpiece.parts[2].mesh'" \
+  scan_q "$(scene s "/^    - box: { min: \\[-20/a\\    - mesh: { file: $TMP/tetra.stl, scale: 1e300 }")"
+refused "probe file /dev/zero" "key 'probe'" scan_q "$(scene s 's|^probe: .*|probe: /dev/zero|')"
+python_free_deep() { printf 'a: '; printf '[%.0s' $(seq 3000); printf ']%.0s' $(seq 3000); echo; }
+python_free_deep >"$TMP/deep.yaml"
+refused "YAML nested 3000 deep" "nested more than" scan_q "$TMP/deep.yaml"
+
+echo "== validate sweeps"
+# sweep A B [GRID]: a validation file sweeping skew_deg over A values and albedo over B.
+sweep() {
+  echo "validate:"
+  echo "  probe: $SRC/examples/probes/paper_probe.yaml"
+  echo "  sweeps:"
+  echo "    skew_deg: [$(seq -s, 0 "$1" 40)]"
+  echo "    albedo: [$(seq -s, 0.1 "$2" 1)]"
+  [ -n "${3:-}" ] && echo "  grid: [skew_deg, albedo]"
+}
+sweep 0.1 0.01 grid >"$TMP/v.yaml"   # 401 x 91: the grid makes it large, the sweeps alone fit
+refused "validate grid 401 x 91" "key 'validate.grid'" "$POVSCAN" validate "$TMP/v.yaml" -o "$TMP/vo" -q
+sweep 0.01 0.001 grid >"$TMP/v.yaml"  # 4001 x 901: the sweep alone is too long
+refused "validate sweep of 4001 values" "key 'validate.sweeps.skew_deg'" \
+  "$POVSCAN" validate "$TMP/v.yaml" -o "$TMP/vo" -q
+{
+  echo "validate:"
+  echo "  probe: $SRC/examples/probes/paper_probe.yaml"
+  echo "  sweeps: { albedo: [0.5] }"
+  echo "  repeats: 100"
+  echo "  extractors: [$(printf 'cog,%.0s' $(seq 999))cog]"
+} >"$TMP/v2.yaml"
+refused "validate 1000 extractors" "key 'validate.extractors'" \
+  "$POVSCAN" validate "$TMP/v2.yaml" -o "$TMP/vo" -q
+
+echo "== --limit itself"
+refused "--limit frame=5" "--limit" "$POVSCAN" plan "$TMP/sp.yaml" --strategy raster -o "$TMP/p" \
+  --limit frame=5
+refused "--limit frames=-1" "--limit" "$POVSCAN" plan "$TMP/sp.yaml" --strategy raster -o "$TMP/p" \
+  --limit frames=-1
+refused "--limit frames=300 (step block)" "key 'scan." \
+  "$POVSCAN" plan "$SRC/examples/step_block.yaml" --strategy raster -o "$TMP/p" --limit frames=300
+
+echo "== extreme but valid values plan quickly"
+planned "speed 1e308" "$(scene e "$(set_key speed 1e308)")" raster
+planned "frame_rate 1e-300" "$(scene e "$(set_key frame_rate 1e-300)")" raster
+planned "acceleration 1e308" "$(scene e "$(set_key acceleration 1e308)")" raster
+planned "acceleration -0 (none)" "$(scene e "$(set_key acceleration -0)")" raster
+planned "pass_overlap -0" "$(scene e "$(set_key pass_overlap -0)")" raster
+# 81 frames a pass, 8e16 s apart: the clearance check's transit samples on that clock.
+planned "speed, rate 1e-15: a long clock" \
+  "$(scene e "$(set_key speed 1e-15); $(set_key frame_rate 1e-15)")" raster
+planned "spiral, acceleration 1e-3" "$(scene e "$(set_key pattern spiral); $(set_key acceleration 1e-3)")" \
+  spiral
+planned "--limit frames=332 (step block)" "$SRC/examples/step_block.yaml" raster --limit frames=332
+
+[ $FAILED -eq 0 ] || exit 1
+echo "bad_input_test: all checks passed"
