@@ -2,8 +2,11 @@
 
 #include <bit>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -114,58 +117,187 @@ void PlyWriter::Close() {
   std::filesystem::remove(body_);
 }
 
-PointCloud ReadPly(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot open PLY file");
-  std::string line;
-  std::getline(in, line);
-  POVSCAN_THROW_UNLESS(line == "ply", file.string(), "not a PLY file");
-  size_t n = 0;
-  bool binary = false;
-  std::vector<std::string> props;
-  while (std::getline(in, line) && line != "end_header") {
+namespace {
+
+constexpr size_t kVertexBytes = 27;  // float x3, uint, uchar, ushort, float, float
+
+// The properties WritePly writes, each with the type names PLY allows for it.
+struct Property {
+  const char* name;
+  const char* type;
+  const char* alias;
+};
+constexpr Property kProperties[] = {{"x", "float", "float32"},
+                                    {"y", "float", "float32"},
+                                    {"z", "float", "float32"},
+                                    {"frame", "uint", "uint32"},
+                                    {"camera", "uchar", "uint8"},
+                                    {"column", "ushort", "uint16"},
+                                    {"row", "float", "float32"},
+                                    {"intensity", "float", "float32"}};
+constexpr size_t kPropertyCount = sizeof(kProperties) / sizeof(kProperties[0]);
+
+struct PlyHeader {
+  bool binary{false};
+  size_t vertices{0};
+  size_t body{0};  // offset of the first vertex
+};
+
+// Reads the header: "ply", one format, one `vertex` element with exactly kProperties.
+PlyHeader ParseHeader(const std::string& data, const std::string& name) {
+  PlyHeader h;
+  size_t pos = 0, line_no = 0, props = 0;
+  bool format = false, element = false;
+  for (;;) {
+    const size_t end = data.find('\n', pos);
+    POVSCAN_THROW_UNLESS(end != std::string::npos, name, "PLY header has no end_header");
+    const std::string line = data.substr(pos, end - pos);
+    pos = end + 1;
+    const std::string where = Str(name, ":", ++line_no);
+    if (line_no == 1) {
+      POVSCAN_THROW_UNLESS(line == "ply", name, "not a PLY file");
+      continue;
+    }
+    if (line == "end_header") break;
     std::istringstream ls(line);
-    std::string w;
+    std::string w, a, b, extra;
     ls >> w;
+    if (w == "comment" || w == "obj_info") continue;
+    ls >> a >> b;
+    POVSCAN_THROW_UNLESS(!(ls >> extra), where, "unexpected PLY header line '", line, "'");
     if (w == "format") {
-      std::string f;
-      ls >> f;
-      binary = f == "binary_little_endian";
-      POVSCAN_THROW_UNLESS(binary || f == "ascii", file.string(), "unsupported PLY format ", f);
+      POVSCAN_THROW_UNLESS(!format && (a == "binary_little_endian" || a == "ascii") && b == "1.0",
+                           where,
+                           "unsupported PLY format '",
+                           line,
+                           "'; expected ascii or binary_little_endian 1.0");
+      format = true;
+      h.binary = a == "binary_little_endian";
     } else if (w == "element") {
-      std::string name;
-      ls >> name >> n;
+      POVSCAN_THROW_UNLESS(!element && a == "vertex",
+                           where,
+                           "unexpected PLY element '",
+                           line,
+                           "'; a povscan cloud has one element, vertex");
+      element = true;
+      const auto r = std::from_chars(b.data(), b.data() + b.size(), h.vertices);
+      POVSCAN_THROW_UNLESS(r.ec == std::errc() && r.ptr == b.data() + b.size(),
+                           where,
+                           "vertex count '",
+                           b,
+                           "' is not a whole number");
     } else if (w == "property") {
-      std::string type, name;
-      ls >> type >> name;
-      props.push_back(name);
+      POVSCAN_THROW_UNLESS(element && props < kPropertyCount && b == kProperties[props].name &&
+                               (a == kProperties[props].type || a == kProperties[props].alias),
+                           where,
+                           "unexpected PLY vertex property '",
+                           line,
+                           "'");
+      ++props;
+    } else {
+      throw Error(where, Str("unexpected PLY header line '", line, "'"));
     }
   }
-  const std::vector<std::string> expected = {
-      "x", "y", "z", "frame", "camera", "column", "row", "intensity"};
-  POVSCAN_THROW_UNLESS(props == expected, file.string(), "unexpected PLY vertex properties");
-  PointCloud cloud(n);
-  for (size_t i = 0; i < n; ++i) {
+  POVSCAN_THROW_UNLESS(format && element && props == kPropertyCount,
+                       name,
+                       "unexpected PLY vertex properties (or no format or vertex element)");
+  h.body = pos;
+  return h;
+}
+
+bool Finite(const CloudPoint& q) {
+  return q.p_W.allFinite() && std::isfinite(q.row) && std::isfinite(q.intensity);
+}
+
+PointCloud ParseBinary(const std::string& data, const PlyHeader& h, const std::string& name) {
+  const size_t bytes = data.size() - h.body;
+  POVSCAN_THROW_UNLESS(bytes / kVertexBytes >= h.vertices,
+                       name,
+                       "PLY file ends after ",
+                       bytes / kVertexBytes,
+                       " of ",
+                       h.vertices,
+                       " vertices");
+  POVSCAN_THROW_UNLESS(bytes == h.vertices * kVertexBytes,
+                       name,
+                       "PLY file has ",
+                       bytes - h.vertices * kVertexBytes,
+                       " bytes after its ",
+                       h.vertices,
+                       " vertices");
+  PointCloud cloud(h.vertices);
+  const char* p = data.data() + h.body;
+  for (size_t i = 0; i < h.vertices; ++i, p += kVertexBytes) {
     CloudPoint& q = cloud[i];
-    if (binary) {
-      float xyz[3];
-      in.read(reinterpret_cast<char*>(xyz), sizeof(xyz));
-      in.read(reinterpret_cast<char*>(&q.frame), 4);
-      in.read(reinterpret_cast<char*>(&q.camera), 1);
-      in.read(reinterpret_cast<char*>(&q.column), 2);
-      in.read(reinterpret_cast<char*>(&q.row), 4);
-      in.read(reinterpret_cast<char*>(&q.intensity), 4);
-      q.p_W = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
-    } else {
-      unsigned cam = 0;
-      in >> q.p_W.x() >> q.p_W.y() >> q.p_W.z() >> q.frame >> cam >> q.column >> q.row >>
-          q.intensity;
-      q.camera = static_cast<uint8_t>(cam);
-    }
-    POVSCAN_THROW_UNLESS(
-        in.good(), file.string(), "PLY file ends after ", i, " of ", n, " vertices");
+    float xyz[3];
+    std::memcpy(xyz, p, sizeof(xyz));
+    std::memcpy(&q.frame, p + 12, 4);
+    std::memcpy(&q.camera, p + 16, 1);
+    std::memcpy(&q.column, p + 17, 2);
+    std::memcpy(&q.row, p + 19, 4);
+    std::memcpy(&q.intensity, p + 23, 4);
+    q.p_W = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+    POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
   }
   return cloud;
+}
+
+PointCloud ParseAscii(const std::string& data, const PlyHeader& h, const std::string& name) {
+  // Eight numbers and their separators: at least 16 bytes a vertex (this bounds the allocation).
+  POVSCAN_THROW_UNLESS(h.vertices <= (data.size() - h.body) / 16,
+                       name,
+                       "PLY file is too short for ",
+                       h.vertices,
+                       " vertices");
+  std::istringstream in(data.substr(h.body));
+  PointCloud cloud(h.vertices);
+  for (size_t i = 0; i < h.vertices; ++i) {
+    CloudPoint& q = cloud[i];
+    double x, y, z, row, intensity;
+    unsigned long frame, cam, column;
+    in >> x >> y >> z >> frame >> cam >> column >> row >> intensity;
+    POVSCAN_THROW_UNLESS(!in.fail(),
+                         name,
+                         "PLY file ends after ",
+                         i,
+                         " of ",
+                         h.vertices,
+                         " vertices (or a value is not a number)");
+    constexpr double kFloat = std::numeric_limits<float>::max();
+    POVSCAN_THROW_UNLESS(frame <= std::numeric_limits<uint32_t>::max() && cam <= 255 &&
+                             column <= 65535 && std::abs(row) <= kFloat &&
+                             std::abs(intensity) <= kFloat,
+                         name,
+                         "PLY vertex ",
+                         i,
+                         " has a value out of its property's range");
+    q.p_W = Eigen::Vector3d(x, y, z);
+    q.frame = static_cast<uint32_t>(frame);
+    q.camera = static_cast<uint8_t>(cam);
+    q.column = static_cast<uint16_t>(column);
+    q.row = static_cast<float>(row);
+    q.intensity = static_cast<float>(intensity);
+    POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
+  }
+  return cloud;
+}
+
+}  // namespace
+
+PointCloud ParsePly(const std::string& data, const std::string& name) {
+  const PlyHeader h = ParseHeader(data, name);
+  return h.binary ? ParseBinary(data, h, name) : ParseAscii(data, h, name);
+}
+
+PointCloud ReadPly(const std::filesystem::path& file) {
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
+                       file.string(),
+                       "no such PLY file (or not a regular file)");
+  std::ifstream in(file, std::ios::binary);
+  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot open PLY file");
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParsePly(data, file.string());
 }
 
 }  // namespace povscan::cloud

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "cloud/point_cloud.h"
 
@@ -37,7 +38,12 @@ class PlyWriter {
   size_t count_{0};
 };
 
-/// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties).
+/// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties). Throws
+/// Error for anything else: another element or property, a count the file cannot hold, trailing
+/// bytes, a value out of its property's range, a non-finite value.
 PointCloud ReadPly(const std::filesystem::path& file);
+
+/// As ReadPly, from the file's bytes; `name` stands for the file in messages.
+PointCloud ParsePly(const std::string& data, const std::string& name);
 
 }  // namespace povscan::cloud

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -72,6 +73,10 @@ MeshSolid ReadAscii(const std::string& data, const std::string& name) {
       double x, y, z;
       POVSCAN_THROW_UNLESS(
           static_cast<bool>(ls >> x >> y >> z), where, "expected 'vertex x y z', got '", line, "'");
+      // STL stores floats: a coordinate beyond float's range is refused, not converted (UB).
+      constexpr double kMax = std::numeric_limits<float>::max();
+      for (double v : {x, y, z})
+        POVSCAN_THROW_UNLESS(std::abs(v) <= kMax, where, "coordinate ", v, " does not fit a float");
       facet.push_back(w.Add(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
     } else if (word == "endfacet") {
       POVSCAN_THROW_UNLESS(
@@ -91,14 +96,22 @@ MeshSolid ReadAscii(const std::string& data, const std::string& name) {
 
 }  // namespace
 
+MeshSolid ParseStl(const std::string& data, const std::string& name) {
+  MeshSolid mesh = LooksBinary(data) ? ReadBinary(data, name) : ReadAscii(data, name);
+  POVSCAN_THROW_UNLESS(!mesh.triangles.empty(), name, "STL has no triangles");
+  return mesh;
+}
+
 MeshSolid ReadStl(const std::filesystem::path& file) {
+  // Only a regular file: a device or a FIFO (/dev/zero, say) would be read for ever.
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
+                       file.string(),
+                       "no such STL file (or not a regular file)");
   std::ifstream in(file, std::ios::binary);
   POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot open STL file");
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  MeshSolid mesh =
-      LooksBinary(data) ? ReadBinary(data, file.string()) : ReadAscii(data, file.string());
-  POVSCAN_THROW_UNLESS(!mesh.triangles.empty(), file.string(), "STL has no triangles");
-  return mesh;
+  return ParseStl(data, file.string());
 }
 
 void WriteBinaryStl(const MeshSolid& mesh, const std::filesystem::path& file) {

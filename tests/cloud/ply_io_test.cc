@@ -1,6 +1,8 @@
 #include "cloud/ply_io.h"
 
+#include <cstring>
 #include <fstream>
+#include <limits>
 
 #include "core/error.h"
 #include "tests/test_utilities/eigen_matchers.h"
@@ -92,6 +94,66 @@ TEST(PlyWriterTest, AbandonedWriterLeavesNoFileAndKeepsTheOldOne) {
   }  // an error stopped the scan before Close()
   EXPECT_EQ(Slurp(dir / "c.ply"), before);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+}
+
+std::string Header(const std::string& format, const std::string& element = "element vertex 1") {
+  return "ply\nformat " + format + " 1.0\n" + element +
+         "\nproperty float x\nproperty float y\nproperty float z\nproperty uint frame\n"
+         "property uchar camera\nproperty ushort column\nproperty float row\n"
+         "property float intensity\nend_header\n";
+}
+
+std::string ErrorOf(const std::string& bytes) {
+  try {
+    ParsePly(bytes, "c.ply");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for: " << bytes.substr(0, 200);
+  return "";
+}
+
+TEST(PlyIoTest, ACountTheFileCannotHoldIsRefusedBeforeAnythingIsAllocated) {
+  // 1e15 vertices would have been allocated (48 PB) before the first read.
+  EXPECT_NE(ErrorOf(Header("binary_little_endian", "element vertex 1000000000000000"))
+                .find("ends after 0 of 1000000000000000"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Header("ascii", "element vertex 1000000000000000")).find("too short"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Header("ascii", "element vertex -1")).find("not a whole number"),
+            std::string::npos);
+}
+
+TEST(PlyIoTest, AnythingButWritePlysLayoutIsRefused) {
+  const std::string v = std::string(27, '\0');  // one vertex of zeros
+  // Another element (its count used to replace the vertex count), or a second vertex element.
+  EXPECT_NE(ErrorOf(Header("binary_little_endian", "element face 0") + v).find("element"),
+            std::string::npos);
+  // A property of another type (a double read as a float).
+  std::string h = Header("binary_little_endian");
+  h.replace(h.find("float x"), 7, "double x");
+  EXPECT_NE(ErrorOf(h + v).find("property"), std::string::npos);
+  // Bytes after the vertices, a format other than 1.0, big-endian.
+  EXPECT_NE(ErrorOf(Header("binary_little_endian") + v + "x").find("1 bytes after"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Header("binary_big_endian") + v).find("unsupported"), std::string::npos);
+  // Values out of their property's range, and non-finite ones.
+  EXPECT_NE(ErrorOf(Header("ascii") + "1 2 3 4 300 5 6 7\n").find("out of its property"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Header("ascii") + "1 2 3 4 1 70000 6 7\n").find("out of its property"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Header("ascii") + "1 nan 3 4 1 5 6 7\n").find("ends after 0"),
+            std::string::npos);
+  std::string nan_vertex = v;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan_vertex.data() + 4, &nan, 4);
+  EXPECT_NE(ErrorOf(Header("binary_little_endian") + nan_vertex).find("not finite"),
+            std::string::npos);
+  // The ascii form WritePly's readers accept still reads.
+  const PointCloud c = ParsePly(Header("ascii") + "1.5 2 3 4 1 5 6.25 0.5\n", "c.ply");
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].column, 5);
+  EXPECT_EQ(c[0].row, 6.25f);
 }
 
 TEST(PlyWriterTest, UnwritableFolderNamesTheFile) {

@@ -61,5 +61,31 @@ TEST(StlIoTest, MalformedAsciiNamesTheLine) {
   }
 }
 
+TEST(StlIoTest, OnlyARegularFileIsRead) {
+  // /dev/zero would be read for ever; a folder is no STL either.
+  for (const char* path : {"/dev/zero", "/tmp", "/nonexistent.stl"}) {
+    try {
+      ReadStl(path);
+      FAIL() << path;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(StlIoTest, AsciiCoordinatesBeyondAFloatAreRefused) {
+  // STL stores floats: 1e39 would have been converted to one (undefined behaviour).
+  const std::string text =
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e39 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid\n";
+  try {
+    ParseStl(text, "big.stl");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.stl:5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not fit a float"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace povscan
