@@ -17,6 +17,22 @@ endif()
 
 option(POVSCAN_BUILD_TESTS "Build the unit tests" ON)
 option(POVSCAN_BUILD_BENCH "Build the benchmarks" ON)
+# scripts/sanitizers.sh: AddressSanitizer and UndefinedBehaviorSanitizer on every target (a UB
+# report aborts), and with POVSCAN_FUZZ (clang) the libFuzzer targets of tests/fuzz/.
+option(POVSCAN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(POVSCAN_FUZZ "Build the libFuzzer targets (clang; implies POVSCAN_SANITIZE)" OFF)
+if(POVSCAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "POVSCAN_FUZZ needs clang (libFuzzer): CXX=clang++")
+  endif()
+  set(POVSCAN_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(POVSCAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

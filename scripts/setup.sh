@@ -15,6 +15,7 @@ PACKAGES=(
   linuxcnc-uspace                         # LinuxCNC's standalone rs274 interpreter: every G-code
                                           # program povscan writes is checked by it (machining/)
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev llvm-14        # the sanitizer build and libFuzzer (docs/reliability.md)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

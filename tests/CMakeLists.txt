@@ -7,12 +7,25 @@ target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest
 target_compile_definitions(povscan_test_utilities INTERFACE
   POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# povscan_test(<module> <name> <libs...>): tests/<module>/<name>_test.cc -> one gtest binary.
+# povscan_test(<module> <name> <libs...> [RENDERS <gtest filter>]): tests/<module>/<name>_test.cc
+# -> one gtest binary. The cases that render with povray (RENDERS, "*" for all) carry the
+# label `renders` instead of the module (ctest takes one label through gtest_discover_tests), which
+# the sanitizer run leaves out (scripts/sanitizers.sh).
 function(povscan_test module name)
+  cmake_parse_arguments(ARG "" "RENDERS" "" ${ARGN})
   set(target ${module}_${name}_test)
   add_executable(${target} ${module}/${name}_test.cc)
-  target_link_libraries(${target} PRIVATE povscan_test_utilities ${ARGN})
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+  target_link_libraries(${target} PRIVATE povscan_test_utilities ${ARG_UNPARSED_ARGUMENTS})
+  if(ARG_RENDERS STREQUAL "*")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS renders)
+  elseif(ARG_RENDERS)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${ARG_RENDERS}"
+                         PROPERTIES LABELS renders)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${ARG_RENDERS}"
+                         PROPERTIES LABELS ${module})
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+  endif()
 endfunction()
 
 povscan_test(core pose povscan::core)
@@ -24,10 +37,12 @@ povscan_test(core probe povscan::core povscan::opencv)
 povscan_test(core work_limits povscan::core)
 povscan_test(image_proc stripe_extractor povscan::image_proc)
 povscan_test(image_proc sensor_model povscan::image_proc)
-povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan::opencv)
-povscan_test(scene_gen povray_runner povscan::scene_gen povscan::opencv)
-povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv)
-povscan_test(scene_gen overview povscan::scene_gen povscan::opencv)
+povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan::opencv
+  RENDERS "*")
+povscan_test(scene_gen povray_runner povscan::scene_gen povscan::opencv RENDERS "*")
+povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv
+  RENDERS "PovWriterTest.MeshRendersLikeTheSameBox")
+povscan_test(scene_gen overview povscan::scene_gen povscan::opencv RENDERS "OverviewSceneTest.*")
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
 povscan_test(cloud ground_truth povscan::cloud)
@@ -38,28 +53,54 @@ povscan_test(robot collision povscan::robot)
 povscan_test(robot scan_size povscan::robot)
 povscan_test(pipeline scene_config povscan::pipeline)
 povscan_test(pipeline scan_session povscan::pipeline)
-povscan_test(pipeline scan_job povscan::pipeline povscan::opencv)
-povscan_test(pipeline adaptive_job povscan::pipeline)
+povscan_test(pipeline scan_job povscan::pipeline povscan::opencv
+  RENDERS "ScanJobTest.*:ScanJobSensorTest.*:ScanJobTableTest.*")
+povscan_test(pipeline adaptive_job povscan::pipeline
+  RENDERS "AdaptiveJobTest.BothStagesCoverWhatTheRasterCannot")
 povscan_test(sync loc_packet povscan::sync)
 povscan_test(sync latching_server povscan::sync)
 povscan_test(sync controller_sim povscan::sync)
 povscan_test(sync pose_interpolation povscan::sync)
-povscan_test(pipeline sync_study povscan::pipeline)
+povscan_test(pipeline sync_study povscan::pipeline RENDERS "SyncRunTest.ScanWithLatchedPoses")
 
-# The fuzz target's corpus, replayed with the regular compiler (tests/fuzz/run.sh fuzzes with clang).
-add_executable(stream_decoder_replay fuzz/replay_main.cc fuzz/stream_decoder_fuzz.cc)
-target_link_libraries(stream_decoder_replay PRIVATE povscan::sync)
-target_include_directories(stream_decoder_replay PRIVATE ${PROJECT_SOURCE_DIR})
-add_test(NAME fuzz_corpus_replay COMMAND stream_decoder_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
-set_tests_properties(fuzz_corpus_replay PROPERTIES LABELS sync)
+# Fuzz targets, tests/fuzz/<name>_fuzz.cc: each corpus (tests/fuzz/corpus/<name>/) replayed as a
+# test with any compiler; with POVSCAN_FUZZ (clang) also the libFuzzer binary <name>_fuzz, which
+# tests/fuzz/run.sh and scripts/fuzz_long.sh run.
+function(povscan_fuzz name)
+  foreach(kind replay fuzz)
+    if(kind STREQUAL "fuzz" AND NOT POVSCAN_FUZZ)
+      continue()
+    endif()
+    set(target ${name}_${kind})
+    if(kind STREQUAL "replay")
+      add_executable(${target} fuzz/replay_main.cc fuzz/${name}_fuzz.cc)
+    else()
+      add_executable(${target} fuzz/${name}_fuzz.cc)
+      target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    endif()
+    target_link_libraries(${target} PRIVATE ${ARGN})
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(${target} PRIVATE
+      POVSCAN_FUZZ_BASE="${PROJECT_SOURCE_DIR}/examples")
+  endforeach()
+  add_test(NAME fuzz_${name}_replay
+           COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+  set_tests_properties(fuzz_${name}_replay PROPERTIES LABELS fuzz)
+endfunction()
+povscan_fuzz(stream_decoder povscan::sync)
+povscan_fuzz(stl povscan::core)
+povscan_fuzz(ply povscan::cloud)
+povscan_fuzz(probe povscan::planner)
+povscan_fuzz(scene povscan::pipeline)
 
 # The povscan program end to end: exit codes, messages, latch-server + controller-sim.
 add_test(NAME cli_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_end_to_end PROPERTIES LABELS apps)
+set_tests_properties(cli_end_to_end PROPERTIES LABELS renders)
 # Hostile inputs (#19): every size-driving key refused in one line, extreme valid values planned.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES LABELS apps)
-povscan_test(pipeline validate_job povscan::pipeline)
+povscan_test(pipeline validate_job povscan::pipeline
+  RENDERS "ValidateJobTest.SmallSweep*:ValidateJobTest.ReportNames*")
 povscan_test(planner transform_t povscan::planner)
 povscan_test(planner fov_model povscan::planner)
 povscan_test(planner coverage povscan::planner)

@@ -1,19 +1,28 @@
 #!/usr/bin/env bash
-# Builds the LOC/FIN decoder fuzz target with clang's libFuzzer (+ AddressSanitizer and UBSan) and
-# runs it for a short time. Usage: tests/fuzz/run.sh [SECONDS]   (default 20)
+# Runs every libFuzzer target of tests/fuzz/ for a short time, each from a copy of its corpus
+# (tests/fuzz/corpus/<target>/), with AddressSanitizer and UndefinedBehaviorSanitizer.
+# Usage: tests/fuzz/run.sh BUILD_DIR [SECONDS_PER_TARGET]   (default 8)
+# BUILD_DIR is a POVSCAN_FUZZ build (scripts/sanitizers.sh makes one). A crash, a sanitizer
+# report, an input slower than 10 s or a process above 2 GB fails the run; libFuzzer leaves the
+# input as BUILD_DIR/fuzz/<target>/crash-* (replay it: BUILD_DIR/tests/<target>_fuzz FILE).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-SECONDS_TO_RUN=${1:-20}
-if ! command -v clang++ >/dev/null; then
-  echo "fuzz: clang++ not found; skipping (the corpus replay test still runs under ctest)"
-  exit 0
-fi
-OUT=build/fuzz
-mkdir -p "$OUT/corpus"
-cp tests/fuzz/corpus/* "$OUT/corpus/"
-clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I. -I/usr/include/eigen3 \
-  tests/fuzz/stream_decoder_fuzz.cc sync/stream_decoder.cc sync/loc_packet.cc core/pose.cc \
-  -o "$OUT/stream_decoder_fuzz"
-"$OUT/stream_decoder_fuzz" -max_total_time="$SECONDS_TO_RUN" -max_len=4096 "$OUT/corpus" 2>&1 | tail -3
-echo "fuzz: stream decoder ran ${SECONDS_TO_RUN} s without a crash"
+BUILD=${1:?usage: tests/fuzz/run.sh BUILD_DIR [SECONDS]}
+SECONDS_PER_TARGET=${2:-8}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+[ -x /usr/lib/llvm-14/bin/llvm-symbolizer ] && export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
+for target in stream_decoder stl ply probe scene; do
+  bin="$BUILD/tests/${target}_fuzz"
+  [ -x "$bin" ] || { echo "fuzz: $bin missing (configure with -DPOVSCAN_FUZZ=ON)"; exit 1; }
+  work="$BUILD/fuzz/$target"
+  mkdir -p "$work/corpus"
+  cp tests/fuzz/corpus/$target/* "$work/corpus/"
+  (cd "$work" && "$OLDPWD/$bin" -max_total_time="$SECONDS_PER_TARGET" -timeout=10 \
+      -rss_limit_mb=2048 -max_len=8192 corpus >log 2>&1) || {
+    tail -40 "$work/log"
+    echo "fuzz: $target FAILED (input in $work)"
+    exit 1
+  }
+  echo "fuzz: $target: $(grep -o 'Done [0-9]* runs' "$work/log" | tail -1) in ${SECONDS_PER_TARGET} s, no crash"
+done

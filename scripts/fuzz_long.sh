@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The long fuzz runs of docs/reliability.md: every target (or those named) for at least RUNS
+# executions (default 10 million), niced, each from a copy of its corpus, with ASan and UBSan.
+# Logs go to BUILD_DIR/fuzz_long/<target>/log; the execution counts are printed at the end. A
+# crash, a sanitizer report, an input slower than 10 s or more than 2 GB stops that target and
+# fails the script, leaving the input beside the log.
+# Usage: scripts/fuzz_long.sh [BUILD_DIR] [RUNS] [TARGET...]   (default build-asan 10000000, all)
+set -uo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build-asan}
+RUNS=${2:-10000000}
+shift $(($# < 2 ? $# : 2))
+TARGETS=("$@")
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(stream_decoder stl ply probe scene)
+[ -x "$BUILD/tests/scene_fuzz" ] || scripts/build_sanitized.sh "$BUILD" || exit 1
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+[ -x /usr/lib/llvm-14/bin/llvm-symbolizer ] && export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
+status=0
+for target in "${TARGETS[@]}"; do
+  work="$BUILD/fuzz_long/$target"
+  mkdir -p "$work/corpus"
+  cp tests/fuzz/corpus/$target/* "$work/corpus/"
+  bin=$(realpath "$BUILD/tests/${target}_fuzz")
+  start=$(date +%s)
+  (cd "$work" && nice -n 19 "$bin" -runs="$RUNS" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+      -print_final_stats=1 corpus >log 2>&1)
+  rc=$?
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log" | tail -1)
+  echo "fuzz_long: $target: ${runs:-?} executions in $(($(date +%s) - start)) s, exit $rc" \
+    | tee -a "$BUILD/fuzz_long/summary.txt"
+  [ $rc -eq 0 ] || { tail -30 "$work/log"; status=1; }
+done
+exit $status

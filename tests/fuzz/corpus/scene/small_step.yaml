@@ -1,0 +1,14 @@
+workpiece:
+  albedo: 0.6
+  parts:
+    - box: { min: [-60, -40, 0], max: [60, 40, 10] }
+    - box: { min: [-20, -40, 10], max: [60, 40, 50] }
+probe: probes/paper_probe.yaml
+scan:
+  pattern: raster
+  region: { min: [-30, -2], max: [60, 2] }
+  standoff: 150
+  speed: 50
+  frame_rate: 25
+  acceleration: 0
+  pass_overlap: 0.2
