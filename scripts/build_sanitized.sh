@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Configures and builds povscan with clang, AddressSanitizer, UndefinedBehaviorSanitizer (any UB
-# aborts) and libFuzzer's instrumentation (POVSCAN_FUZZ: the tests/fuzz/ targets), at -O1 -g, the
+# aborts) and libFuzzer's instrumentation (POVSCAN_FUZZ: the tests/fuzz/ targets), at -O1 with line tables
+# (enough for symbolized reports), the
 # benchmarks left out. Usage: scripts/build_sanitized.sh [BUILD_DIR]   (default build-asan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,5 +13,5 @@ fi
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None \
-  -DCMAKE_CXX_FLAGS="-O1 -g" -DPOVSCAN_FUZZ=ON -DPOVSCAN_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
+  -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DPOVSCAN_FUZZ=ON -DPOVSCAN_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"

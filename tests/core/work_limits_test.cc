@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "tests/test_utilities/error_of.h"
 
 namespace povscan {
 namespace {
@@ -14,16 +15,7 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no povscan::Error thrown";
-  return "";
-}
+using test::ErrorOf;
 
 TEST(WorkLimitsTest, FlagRaisesOneLimit) {
   WorkLimits l;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 
 #include "core/error.h"
+#include "tests/test_utilities/error_of.h"
 #include "core/scene.h"
 #include "tests/test_utilities/eigen_matchers.h"
 
@@ -12,17 +13,7 @@ namespace {
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-// Runs `f` and returns the Error's message; fails the test if nothing is thrown.
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no povscan::Error thrown";
-  return "";
-}
+using test::ErrorOf;
 
 struct Params {
   double speed{50};

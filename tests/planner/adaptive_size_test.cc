@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
+#include "tests/test_utilities/error_of.h"
 #include "planner/coverage.h"
 #include "tests/test_utilities/eigen_matchers.h"
 #include "tests/test_utilities/paper_probe.h"
@@ -19,16 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no povscan::Error thrown";
-  return "";
-}
+using test::ErrorOf;
 
 Workpiece StepBlock() {
   Workpiece w;

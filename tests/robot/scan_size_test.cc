@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "tests/test_utilities/error_of.h"
 #include "robot/scan_path.h"
 
 namespace povscan::robot {
@@ -14,16 +15,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no povscan::Error thrown";
-  return "";
-}
+using test::ErrorOf;
 
 ScanParams Scan() {
   ScanParams p;
