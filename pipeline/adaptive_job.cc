@@ -6,7 +6,6 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cloud/ply_io.h"
@@ -226,29 +225,6 @@ void WritePlanYaml(robot::ScanPattern strategy,
   WriteText(file, os.str());
 }
 
-void WriteHeightMapPng(const planner::HeightMap& m, const fs::path& png) {
-  double lo = 1e300, hi = -1e300;
-  for (double z : m.z)
-    if (!std::isnan(z)) {
-      lo = std::min(lo, z);
-      hi = std::max(hi, z);
-    }
-  const int sx = std::max(1, static_cast<int>(std::round(4 * m.grid.cell.x())));
-  const int sy = std::max(1, static_cast<int>(std::round(4 * m.grid.cell.y())));
-  cv::Mat img(m.grid.ny * sy, m.grid.nx * sx, CV_8UC3);
-  for (int k = 0; k < m.grid.Size(); ++k) {
-    const int i = k % m.grid.nx, j = m.grid.ny - 1 - k / m.grid.nx;
-    cv::Scalar col(40, 40, 220);
-    if (!std::isnan(m.z[k])) {
-      const double v = hi > lo ? (m.z[k] - lo) / (hi - lo) : 0.5;
-      const int g = static_cast<int>(60 + 180 * v);
-      col = cv::Scalar(g, g, g);
-    }
-    img(cv::Rect(i * sx, j * sy, sx, sy)).setTo(col);
-  }
-  POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write image");
-}
-
 // Scans each pass for real: its own folder, streamed through RunPlannedScan, its cloud kept in
 // memory for the planner.
 PassScanner RealPasses(const SceneConfig& c,
@@ -417,7 +393,13 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   s.path_length_mm = run.combined.path_length_mm;
   s.scan_time_s = run.combined.scan_time_s;
   WritePlanYaml(robot::ScanPattern::kAdaptive, run.records, run.combined, dir / "plan.yaml");
-  WriteHeightMapPng(run.stage1_map, dir / "height_map.png");
+  planner::WriteHeightMapPlot(run.stage1_map,
+                              Str("Stage-1 height map (top view, highest point per ",
+                                  run.stage1_map.grid.cell.x(),
+                                  " x ",
+                                  run.stage1_map.grid.cell.y(),
+                                  " mm cell)"),
+                              dir / "height_map.png");
   WriteJson(AdaptiveReport(c, s, run, settings, opt.ground_truth), dir / "report.json");
   return s;
 }

@@ -9,7 +9,6 @@
 #include "core/error.h"
 #include "image_proc/sensor_model.h"
 #include "pipeline/files.h"
-#include "pipeline/plot.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;

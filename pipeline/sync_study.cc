@@ -10,9 +10,9 @@
 #include "cloud/ground_truth.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
-#include "pipeline/plot.h"
 #include "pipeline/scan_job.h"
 #include "pipeline/sync_run.h"
+#include "plot/line_plot.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -128,10 +128,10 @@ std::vector<SyncStudyRow> RunSyncStudy(const SceneConfig& c,
   }
   std::ofstream(dir / "sync_study.csv") << csv.str();
   std::ofstream(dir / "sync_study.md") << md.str();
-  std::vector<PlotSeries> series;
+  std::vector<plot::PlotSeries> series;
   for (auto mode : opt.modes)
     for (int variant = 0; variant < 3; ++variant) {
-      PlotSeries s;
+      plot::PlotSeries s;
       const bool interp = variant > 0;
       s.label = sync::LatchModeName(mode) + (variant == 0   ? " raw"
                                              : variant == 1 ? " interp."
@@ -144,12 +144,12 @@ std::vector<SyncStudyRow> RunSyncStudy(const SceneConfig& c,
         }
       series.push_back(s);
     }
-  PlotSpec spec;
+  plot::PlotSpec spec;
   spec.title = "Registration error from synchronisation";
   spec.x_label = "scan speed (mm/s)";
   spec.y_label = "RMS error (mm, log)";
   spec.log_y = true;
-  WriteLinePlot(series, spec, dir / "sync_study.png");
+  plot::WriteLinePlot(series, spec, dir / "sync_study.png");
   return rows;
 }
 

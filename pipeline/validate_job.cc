@@ -17,7 +17,7 @@
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/files.h"
-#include "pipeline/plot.h"
+#include "plot/line_plot.h"
 #include "scene_gen/frame_job.h"
 #include "scene_gen/povray_runner.h"
 
@@ -411,7 +411,7 @@ void PlotAxis(const Spec& s,
               const std::string& axis,
               const fs::path& file,
               const std::string& xlabel) {
-  std::vector<PlotSeries> series;
+  std::vector<plot::PlotSeries> series;
   for (auto m : s.extractors) {
     std::vector<std::pair<double, double>> pts;
     for (const auto& r : rows) {
@@ -427,25 +427,25 @@ void PlotAxis(const Spec& s,
     }
     std::stable_sort(
         pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    PlotSeries ps{image_proc::MethodName(m), {}, {}};
+    plot::PlotSeries ps{image_proc::MethodName(m), {}, {}};
     for (const auto& [x, y] : pts) ps.x.push_back(x), ps.y.push_back(y);
     series.push_back(ps);
   }
-  PlotSpec spec;
+  plot::PlotSpec spec;
   spec.title = "Stripe error against " + axis;
   spec.x_label = xlabel;
   spec.y_label = "RMS stripe error (px, log)";
   spec.log_y = true;
-  WriteLinePlot(series, spec, file);
+  plot::WriteLinePlot(series, spec, file);
 }
 
 // O'Gorman's grid: per extractor, the error against the second grid axis, a curve per value of
 // the first.
 void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::path& dir) {
   for (auto m : s.extractors) {
-    std::vector<PlotSeries> series;
+    std::vector<plot::PlotSeries> series;
     for (const auto& v1 : s.sweeps.at(s.grid[0])) {
-      PlotSeries ps;
+      plot::PlotSeries ps;
       ps.label = s.grid[0] + " " + v1;
       const ValidateCondition c1 = With(s.base, s.grid[0], v1);
       for (const auto& v2 : s.sweeps.at(s.grid[1])) {
@@ -459,12 +459,12 @@ void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::pat
       }
       series.push_back(ps);
     }
-    PlotSpec spec;
+    plot::PlotSpec spec;
     spec.title = image_proc::MethodName(m) + ": RMS error against " + s.grid[1];
     spec.x_label = s.grid[1];
     spec.y_label = "RMS stripe error (px, log)";
     spec.log_y = true;
-    WriteLinePlot(series, spec, dir / ("grid_" + image_proc::MethodName(m) + ".png"));
+    plot::WriteLinePlot(series, spec, dir / ("grid_" + image_proc::MethodName(m) + ".png"));
   }
 }
 

@@ -4,10 +4,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
+#include <cstdio>
+#include <fstream>
+#include <limits>
 #include <unordered_map>
 
 #include "core/error.h"
+#include "plot/map_plot.h"
 
 namespace povscan::planner {
 
@@ -152,25 +155,52 @@ CoverageResult MeasureCoverage(const cloud::PointCloud& cloud,
   return acc.Result();
 }
 
+std::vector<uint8_t> CoverageMapPng(const std::vector<SurfaceSample>& samples, double step) {
+  POVSCAN_THROW_UNLESS(!samples.empty(), "coverage map", "no surface samples to draw");
+  POVSCAN_THROW_UNLESS(step > 0, "coverage map", "sample step must be positive, got ", step);
+  Eigen::AlignedBox2d box;
+  for (const auto& s : samples) box.extend(Vector2d(s.p.x(), s.p.y()));
+  // One cell per sample, centred on it.
+  plot::GridMap m;
+  m.cell_x = m.cell_y = step;
+  m.x_min = box.min().x() - step / 2;
+  m.y_min = box.min().y() - step / 2;
+  m.nx = static_cast<int>(std::round(box.sizes().x() / step)) + 1;
+  m.ny = static_cast<int>(std::round(box.sizes().y() / step)) + 1;
+  m.values.assign(static_cast<size_t>(m.nx) * m.ny, std::numeric_limits<float>::quiet_NaN());
+  size_t scannable = 0, covered = 0;
+  for (const auto& s : samples) {
+    const int i = static_cast<int>(std::round((s.p.x() - box.min().x()) / step));
+    const int j = static_cast<int>(std::round((s.p.y() - box.min().y()) / step));
+    m.at(i, j) = !s.scannable ? 2.f : s.covered ? 0.f : 1.f;
+    scannable += s.scannable;
+    covered += s.scannable && s.covered;
+  }
+  plot::MapSpec spec;
+  char title[160];
+  std::snprintf(title,
+                sizeof(title),
+                "Coverage (top view): %.2f %% of %zu scannable samples, %g mm apart",
+                scannable ? 100.0 * covered / scannable : 0.0,
+                scannable,
+                step);
+  spec.title = title;
+  spec.categories = {{"covered", {60, 170, 60}},
+                     {"scannable, missed", {220, 40, 40}},
+                     {"unscannable", {150, 150, 150}}};
+  return plot::EncodeMapPlot(m, spec);
+}
+
 void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
                       double step,
                       const std::filesystem::path& png) {
   POVSCAN_THROW_UNLESS(!samples.empty(), png.string(), "no surface samples to draw");
-  Eigen::AlignedBox2d box;
-  for (const auto& s : samples) box.extend(Vector2d(s.p.x(), s.p.y()));
-  const int scale = std::max(1, static_cast<int>(std::round(2 / step)));  // ~2 px per mm
-  const int w = static_cast<int>(std::round(box.sizes().x() / step)) + 1;
-  const int h = static_cast<int>(std::round(box.sizes().y() / step)) + 1;
-  cv::Mat img(h * scale, w * scale, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (const auto& s : samples) {
-    const int i = static_cast<int>(std::round((s.p.x() - box.min().x()) / step));
-    const int j = h - 1 - static_cast<int>(std::round((s.p.y() - box.min().y()) / step));
-    const cv::Scalar c = !s.scannable ? cv::Scalar(150, 150, 150)
-                         : s.covered  ? cv::Scalar(60, 170, 60)
-                                      : cv::Scalar(40, 40, 220);
-    img(cv::Rect(i * scale, j * scale, scale, scale)).setTo(c);
-  }
-  POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write image");
+  const std::vector<uint8_t> bytes = CoverageMapPng(samples, step);
+  std::ofstream out(png, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  POVSCAN_THROW_UNLESS(out.good(), png.string(), "cannot write image");
 }
 
 size_t RemoveRedundant(double cell,

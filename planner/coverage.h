@@ -13,6 +13,7 @@
 // `tolerance_mm` (default 0.3 mm).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -85,7 +86,11 @@ CoverageResult MeasureCoverage(const cloud::PointCloud& cloud,
                                double tolerance_mm,
                                std::vector<SurfaceSample>* samples);
 
-/// A top view of the samples as PNG: covered green, scannable but missed red, unscannable grey.
+/// A top view of the samples as PNG bytes (plot/map_plot.h): covered green, scannable but missed
+/// red, unscannable grey; axes in mm, a legend with the counts, the coverage in the title.
+std::vector<uint8_t> CoverageMapPng(const std::vector<SurfaceSample>& samples, double step_mm);
+
+/// CoverageMapPng written to `png`. Throws Error for no samples or a file it cannot write.
 void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
                       double step_mm,
                       const std::filesystem::path& png);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "plot/map_plot.h"
 
 namespace povscan::planner {
 
@@ -179,6 +180,25 @@ std::vector<Hole> FindHoles(const HeightMap& map, int min_cells) {
     out.push_back(std::move(h));
   }
   return out;
+}
+
+void WriteHeightMapPlot(const HeightMap& hm,
+                        const std::string& title,
+                        const std::filesystem::path& png) {
+  plot::GridMap m;
+  m.x_min = hm.grid.origin.x();
+  m.y_min = hm.grid.origin.y();
+  m.cell_x = hm.grid.cell.x();
+  m.cell_y = hm.grid.cell.y();
+  m.nx = hm.grid.nx;
+  m.ny = hm.grid.ny;
+  m.values.resize(hm.z.size());
+  for (size_t k = 0; k < hm.z.size(); ++k) m.values[k] = static_cast<float>(hm.z[k]);
+  plot::MapSpec spec;
+  spec.title = title;
+  spec.scale_label = "z (mm)";
+  spec.empty = plot::MapCategory{"unmeasured", {220, 40, 40}};
+  plot::WriteMapPlot(m, spec, png);
 }
 
 }  // namespace povscan::planner

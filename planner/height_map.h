@@ -4,6 +4,8 @@
 // planner ray-casts to predict what a pass would measure.
 
 #include <Eigen/Core>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "cloud/point_cloud.h"
@@ -44,6 +46,12 @@ struct HeightMap {
   /// hides it, on the lower level); a skirt closes the border down to `floor_z`.
   MeshSolid ToMesh(double floor_z) const;
 };
+
+/// Writes `map` as a PNG figure (plot/map_plot.h): the height of each measured cell on a colour
+/// bar in mm, unmeasured cells red, axes in mm, `title` above. Throws Error if it cannot write.
+void WriteHeightMapPlot(const HeightMap& map,
+                        const std::string& title,
+                        const std::filesystem::path& png);
 
 /// Bins `cloud` (XY of each point) into `grid`; confidence = min(1, count / full_count).
 HeightMap BuildHeightMap(const cloud::PointCloud& cloud, const Grid& grid, int full_count = 2);

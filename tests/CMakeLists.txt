@@ -58,3 +58,6 @@ povscan_test(planner transform_t povscan::planner)
 povscan_test(planner fov_model povscan::planner)
 povscan_test(planner coverage povscan::planner)
 povscan_test(planner adaptive povscan::planner)
+
+# The plots.
+povscan_test(plot map_plot povscan::plot povscan::opencv)

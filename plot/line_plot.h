@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace povscan::pipeline {
+namespace povscan::plot {
 
 /// One curve.
 struct PlotSeries {
@@ -26,4 +26,4 @@ void WriteLinePlot(const std::vector<PlotSeries>& series,
                    const PlotSpec& spec,
                    const std::filesystem::path& png);
 
-}  // namespace povscan::pipeline
+}  // namespace povscan::plot

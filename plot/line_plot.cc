@@ -1,4 +1,4 @@
-#include "pipeline/plot.h"
+#include "plot/line_plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 
-namespace povscan::pipeline {
+namespace povscan::plot {
 
 namespace {
 const cv::Scalar kColours[] = {{180, 119, 31},
@@ -104,4 +104,4 @@ void WriteLinePlot(const std::vector<PlotSeries>& series,
   POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write plot");
 }
 
-}  // namespace povscan::pipeline
+}  // namespace povscan::plot
