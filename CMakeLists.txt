@@ -47,6 +47,8 @@ add_subdirectory(scene_gen)
 add_subdirectory(cloud)
 add_subdirectory(sync)
 add_subdirectory(planner)
+add_subdirectory(web)
+add_subdirectory(report)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
 

@@ -9,8 +9,10 @@
 #include <sstream>
 
 #include "cloud/ply_io.h"
+#include "cloud/scan_files.h"
 #include "core/error.h"
 #include "pipeline/files.h"
+#include "pipeline/html_report.h"
 #include "pipeline/scan_report.h"
 #include "planner/coverage.h"
 #include "planner/height_map.h"
@@ -238,6 +240,7 @@ PassScanner RealPasses(const SceneConfig& c,
         po.coverage = false;
         po.max_frames.reset();
         po.sync_tcp = false;
+        po.html_report = false;  // the adaptive scan's own report covers its passes
         CloudCollector collector;
         po.observers.push_back(&collector);
         const ScanSummary r = RunPlannedScan(c, PlanOf(c, {p}), w, dir / name, po, name);
@@ -275,6 +278,23 @@ MergedPasses Merge(const std::vector<PassData>& passes) {
     }
   }
   return m;
+}
+
+// The laser origin of every frame of the merged cloud, with its pass's index.
+std::vector<std::array<float, 4>> MergedPath(const AdaptiveRun& run) {
+  std::vector<std::array<float, 4>> path;
+  for (size_t k = 0; k < run.data.size(); ++k)
+    for (const auto& X : run.data[k].poses_T) {
+      const Vector3d p = X.translation();
+      path.push_back({float(p.x()), float(p.y()), float(p.z()), float(k)});
+    }
+  return path;
+}
+
+std::vector<std::string> PassNames(const std::vector<PassRecord>& records) {
+  std::vector<std::string> names;
+  for (const auto& r : records) names.push_back(r.name);
+  return names;
 }
 
 // The given-against-used record of an adaptive scan: the frame cap and the latching chain apply
@@ -381,7 +401,9 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   s.frames = static_cast<int>(m.poses.size());
   cloud::WritePly(m.cloud, dir / "cloud.ply");
   if (opt.ground_truth) {
-    s.errors = cloud::SummarizeErrors(cloud::PointErrors(m.cloud, c.probe, m.poses, truth));
+    const std::vector<double> errors = cloud::PointErrors(m.cloud, c.probe, m.poses, truth);
+    s.errors = cloud::SummarizeErrors(errors);
+    cloud::WritePointErrors(errors, dir / "point_errors.f32");
     s.coverage = MeasureScanCoverage(c, truth, m.cloud, dir / "coverage.png");
   }
   s.passes = run.records;
@@ -401,6 +423,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
                                   " mm cell)"),
                               dir / "height_map.png");
   WriteJson(AdaptiveReport(c, s, run, settings, opt.ground_truth), dir / "report.json");
+  if (opt.html_report) WriteAdaptiveHtml(c, dir, MergedPath(run), PassNames(run.records));
   return s;
 }
 
@@ -624,6 +647,14 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
   const StrategyTables t = TabulateStrategies(rows, c.scan.pass_direction);
   WriteText(dir / "strategies.csv", t.csv);
   WriteText(dir / "strategies.md", t.markdown);
+  if (opt.html_report) {
+    std::vector<std::string> names, verdicts;
+    for (const auto& r : rows) names.push_back(r.name);
+    std::istringstream md(t.markdown);
+    for (std::string line; std::getline(md, line);)
+      if (line.rfind("Rasters", 0) == 0) verdicts.push_back(line);
+    WriteCompareHtml(c, dir, names, verdicts);
+  }
   return t.markdown;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "pipeline/files.h"
+#include "pipeline/html_report.h"
 #include "pipeline/image_stream.h"
 #include "pipeline/render_stage.h"
 #include "pipeline/scan_report.h"
@@ -279,14 +280,22 @@ void RecordRender(const scene_gen::RenderStats& stats,
 // The standard outputs of a scan folder, and the caller's observers.
 struct Outputs {
   Outputs(const SceneConfig& c, const fs::path& dir, const ScanOptions& o)
-      : cloud(dir / "cloud.ply"), report(c, dir), progress("scan") {
+      : cloud(dir / "cloud.ply"),
+        profiles(dir / "profiles.csv"),
+        errors(dir / "point_errors.f32"),
+        report(c, dir),
+        progress("scan") {
     events.Subscribe(&cloud);
+    events.Subscribe(&profiles);
+    events.Subscribe(&errors);
     events.Subscribe(&report);
     if (o.progress) events.Subscribe(&progress);
     for (auto* obs : o.observers) events.Subscribe(obs);
   }
   ScanEvents events;
   CloudWriter cloud;
+  ProfileWriter profiles;
+  PointErrorFile errors;
   ReportWriter report;
   ProgressBar progress;
 };
@@ -383,6 +392,7 @@ ScanSummary RunPlannedScan(const SceneConfig& c,
   out.events.Emit([&](ScanObserver& ob) {
     ob.OnDone({p.session, totals, tail, SecondsSince(t0)});
   });
+  if (o.html_report) WriteScanHtml(c, p.session, dir);
   ScanSummary s;
   s.reconstruct = out.report.summary();
   s.render = SummaryOf(std::move(p), stats);
@@ -434,6 +444,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
   }
   const double seconds = SecondsSince(t0);
   out.events.Emit([&](ScanObserver& ob) { ob.OnDone({s, totals, seconds, seconds}); });
+  if (o.html_report) WriteScanHtml(c, s, dir);
   return out.report.summary();
 }
 

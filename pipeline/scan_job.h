@@ -17,6 +17,9 @@
 //   DIR/cloud.ply        the cloud
 //   DIR/report.json      figures and ground-truth errors
 //   DIR/outliers.csv     every point further than 0.5 mm from the truth
+//   DIR/profiles.csv     every column of every image: extracted row and the truth
+//   (cloud/scan_files.h) DIR/point_errors.f32 with the truth: each point's error, float32 in cloud
+//   order DIR/report.html      everything above in one page that opens from file:// (report/)
 //   DIR/coverage.png     covered / missed / unscannable surface, top view, axes in mm
 //   DIR/sensor/*.tif     with a sensor model: the digital images the extractor saw
 
@@ -46,6 +49,7 @@ struct ScanOptions {
   std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
   bool coverage{true};  ///< With ground_truth: coverage of the scannable surface (coverage.png).
   std::vector<ScanObserver*> observers;  ///< More observers of the scan's events (not owned).
+  bool html_report{true};  ///< Write DIR/report.html at the end (pipeline/html_report.h).
 };
 
 /// Highest and lowest surface seen from above inside the scan region of `config`.

@@ -76,6 +76,40 @@ void CloudWriter::OnDone(const DoneEvent&) {
   ply_.reset();
 }
 
+ProfileWriter::ProfileWriter(fs::path file) : file_(std::move(file)) {}
+
+void ProfileWriter::OnProfileExtracted(const ProfileExtractedEvent& e) {
+  if (!csv_) csv_ = std::make_unique<cloud::ProfileCsvWriter>(file_);
+  csv_->Append(e.info.frame, e.info.camera, e.profile, e.truth);
+}
+
+void ProfileWriter::OnDone(const DoneEvent&) {
+  if (!csv_) csv_ = std::make_unique<cloud::ProfileCsvWriter>(file_);
+  csv_->Close();
+  csv_.reset();
+}
+
+PointErrorFile::PointErrorFile(fs::path file) : file_(std::move(file)) {}
+
+void PointErrorFile::OnScanStarted(const ScanStartedEvent& e) {
+  out_.reset();
+  if (e.session.used.ground_truth) {
+    out_ = std::make_unique<cloud::PointErrorWriter>(file_);
+  } else {
+    std::error_code ec;
+    fs::remove(file_, ec);  // a stale file from an earlier run would not match the cloud
+  }
+}
+
+void PointErrorFile::OnPointsAdded(const PointsAddedEvent& e) {
+  if (out_) out_->Append(e.errors);
+}
+
+void PointErrorFile::OnDone(const DoneEvent&) {
+  if (out_) out_->Close();
+  out_.reset();
+}
+
 void CloudCollector::OnScanStarted(const ScanStartedEvent& e) {
   cloud_.clear();
   poses_.clear();

@@ -1,8 +1,9 @@
 #pragma once
-// The observers every scan folder gets: the cloud writer (DIR/cloud.ply, streamed), the report
-// writer (DIR/outliers.csv streamed, DIR/report.json and DIR/coverage.png at the end), the
-// in-memory collector the adaptive planner reads its passes from, and the progress bar; plus the
-// JSON blocks the reports share.
+// The observers every scan folder gets: the cloud writer (DIR/cloud.ply, streamed), the profile
+// and point-error writers (DIR/profiles.csv, DIR/point_errors.f32, streamed), the report writer
+// (DIR/outliers.csv streamed, DIR/report.json and DIR/coverage.png at the end), the in-memory
+// collector the adaptive planner reads its passes from, and the progress bar; plus the JSON blocks
+// the reports share.
 
 #include <chrono>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "cloud/ply_io.h"
+#include "cloud/scan_files.h"
 #include "pipeline/scan_events.h"
 #include "pipeline/scan_job.h"
 
@@ -44,6 +46,35 @@ class CloudWriter : public ScanObserver {
  private:
   std::filesystem::path file_;
   std::unique_ptr<cloud::PlyWriter> ply_;
+};
+
+/// Writes DIR/profiles.csv (cloud/scan_files.h) as profiles are extracted: every column of every
+/// image, with its truth.
+class ProfileWriter : public ScanObserver {
+ public:
+  /// The profiles go to `file`.
+  explicit ProfileWriter(std::filesystem::path file);
+  void OnProfileExtracted(const ProfileExtractedEvent& e) override;
+  void OnDone(const DoneEvent& e) override;
+
+ private:
+  std::filesystem::path file_;
+  std::unique_ptr<cloud::ProfileCsvWriter> csv_;
+};
+
+/// Writes DIR/point_errors.f32 (cloud/scan_files.h) as points arrive, when the scan compares
+/// with the truth: one float per point of cloud.ply, in its order.
+class PointErrorFile : public ScanObserver {
+ public:
+  /// The errors go to `file`.
+  explicit PointErrorFile(std::filesystem::path file);
+  void OnScanStarted(const ScanStartedEvent& e) override;
+  void OnPointsAdded(const PointsAddedEvent& e) override;
+  void OnDone(const DoneEvent& e) override;
+
+ private:
+  std::filesystem::path file_;
+  std::unique_ptr<cloud::PointErrorWriter> out_;
 };
 
 /// Keeps the scan's points (and each frame's true pose) in memory.

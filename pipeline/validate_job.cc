@@ -18,6 +18,7 @@
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/files.h"
 #include "plot/line_plot.h"
+#include "report/html_report.h"
 #include "scene_gen/frame_job.h"
 #include "scene_gen/povray_runner.h"
 
@@ -468,6 +469,43 @@ void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::pat
   }
 }
 
+// DIR/report.html: the table, the plots, and the first few targets' renders with the Gaussian
+// extractor's stripe and the truth.
+void WriteValidationHtml(const Spec& s,
+                         const std::map<std::string, Geometry>& geoms,
+                         const fs::path& dir) {
+  report::ReportInput in;
+  in.dir = dir;
+  in.title = "povscan validate: " + s.file.stem().string();
+  in.summary = Str("Validation file ",
+                   s.file.string(),
+                   ": ",
+                   s.extractors.size(),
+                   " extractors against the exact truth, ",
+                   geoms.size(),
+                   " renders.");
+  in.tables = {"validation.csv"};
+  in.plots = {"error_vs_noise.png", "error_vs_skew.png"};
+  for (auto m : s.extractors) in.plots.push_back("grid_" + image_proc::MethodName(m) + ".png");
+  for (const auto& [key, g] : geoms) {
+    if (in.samples.size() >= 3) break;
+    const cv::Mat ideal =
+        image_proc::ToFloatImage(cv::imread(g.image.string(), cv::IMREAD_UNCHANGED));
+    if (ideal.empty()) continue;
+    image_proc::ExtractorParams ep;
+    ep.method = image_proc::ExtractorMethod::kGaussian3;
+    const auto profile = image_proc::ExtractStripe(ideal, ep, g.first_row, g.last_row);
+    report::SampleImage sample;
+    sample.label = "target " + key + " (gaussian extractor)";
+    sample.image = g.image;
+    sample.profile = web::ProfileOf(profile, g.truth);
+    sample.profile.first_row = g.first_row;
+    sample.profile.last_row = g.last_row;
+    in.samples.push_back(std::move(sample));
+  }
+  report::WriteHtmlReport(in);
+}
+
 }  // namespace
 
 std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& dir, bool progress) {
@@ -503,6 +541,7 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
   if (s.sweeps.count("skew_deg"))
     PlotAxis(s, rows, "skew_deg", dir / "error_vs_skew.png", "skew of the stripe (deg)");
   if (s.grid.size() == 2) PlotGrid(s, rows, dir);
+  WriteValidationHtml(s, geoms, dir);
   return rows;
 }
 

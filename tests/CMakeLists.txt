@@ -59,5 +59,8 @@ povscan_test(planner fov_model povscan::planner)
 povscan_test(planner coverage povscan::planner)
 povscan_test(planner adaptive povscan::planner)
 
-# The plots.
+# The plots, the files beside the cloud, the page's data and the HTML report.
 povscan_test(plot map_plot povscan::plot povscan::opencv)
+povscan_test(cloud scan_files povscan::cloud)
+povscan_test(web page_data povscan::web povscan::opencv)
+povscan_test(report html_report povscan::report povscan::opencv)
