@@ -50,6 +50,7 @@ add_subdirectory(planner)
 add_subdirectory(web)
 add_subdirectory(report)
 add_subdirectory(pipeline)
+add_subdirectory(live)
 add_subdirectory(apps)
 
 if(POVSCAN_BUILD_TESTS)

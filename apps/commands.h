@@ -6,10 +6,12 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "live/live_job.h"
 #include "pipeline/scan_job.h"
 
 namespace povscan::apps {
@@ -50,12 +52,24 @@ struct ScanFlags {
   bool no_interpolation{false};  ///< --no-interpolation
 };
 
+/// The live view's flags, as given.
+struct LiveFlags {
+  std::string port;                  ///< --live [PORT] ("" = the default port).
+  std::string address{"127.0.0.1"};  ///< --live-address ADDR
+  double linger{-1};                 ///< --live-linger S (-1: until Ctrl-C)
+};
+
 /// Adds --extractor, --no-truth and -q to `sub`, stored in `flags`.
 void AddAnalysisFlags(CLI::App* sub, ScanFlags* flags);
 /// Adds -j, --max-frames, --full-frame and --overview to `sub`.
 void AddRenderFlags(CLI::App* sub, ScanFlags* flags);
 /// The pipeline options `flags` ask for; throws Error naming a flag with a bad value.
 pipeline::ScanOptions ToScanOptions(const ScanFlags& flags, const CLI::App& sub);
+
+/// Adds --live [PORT], --live-address and --live-linger to `sub`.
+void AddLiveFlags(CLI::App* sub, LiveFlags* flags);
+/// The live view's options if --live was given; throws Error naming a flag with a bad value.
+std::optional<live::LiveOptions> ToLiveOptions(const LiveFlags& flags, const CLI::App& sub);
 
 /// scan, render, reconstruct.
 void AddScanCommands(Commands& commands);
@@ -65,5 +79,7 @@ void AddRobotCommands(Commands& commands);
 void AddSyncCommands(Commands& commands);
 /// validate, plan, compare-strategies.
 void AddStudyCommands(Commands& commands);
+/// view.
+void AddLiveCommands(Commands& commands);
 
 }  // namespace povscan::apps

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   apps::AddStudyCommands(commands);
   apps::AddSyncCommands(commands);
   apps::AddRobotCommands(commands);
+  apps::AddLiveCommands(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

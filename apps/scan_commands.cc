@@ -13,6 +13,7 @@ namespace {
 struct ScanArgs {
   std::string config, dir;
   ScanFlags flags;
+  LiveFlags live;
   CLI::App* sub{nullptr};  ///< The subcommand the flags belong to.
 };
 
@@ -22,9 +23,14 @@ void AddScanCommands(Commands& commands) {
   auto a = std::make_shared<ScanArgs>();
   CLI::App* scan =
       commands.Add("scan", "Render every pose of CONFIG and reconstruct the cloud", [a] {
-        const auto outcome = pipeline::Scan(
-            pipeline::LoadSceneConfig(a->config), a->dir, ToScanOptions(a->flags, *a->sub));
-        std::cout << outcome.BriefReport(a->dir);
+        const auto options = ToScanOptions(a->flags, *a->sub);
+        const auto live = ToLiveOptions(a->live, *a->sub);
+        const auto config = pipeline::LoadSceneConfig(a->config);
+        if (live) {
+          live::LiveScan(config, a->dir, options, *live, std::cout, std::cerr);
+        } else {
+          std::cout << pipeline::Scan(config, a->dir, options).BriefReport(a->dir);
+        }
         return 0;
       });
   a->sub = scan;
@@ -39,6 +45,7 @@ void AddScanCommands(Commands& commands) {
   scan->add_option("--latch-mode", a->flags.latch_mode, "With --sync tcp: interrupt | react | sig");
   scan->add_flag(
       "--no-interpolation", a->flags.no_interpolation, "With --sync tcp: no pose interpolation");
+  AddLiveFlags(scan, &a->live);
 
   auto r = std::make_shared<ScanArgs>();
   CLI::App* render = commands.Add("render", "Render every pose of CONFIG into DIR", [r] {

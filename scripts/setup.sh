@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages povscan needs (only those missing), then configures and builds.
-# Usage: scripts/setup.sh [build-dir]      (default: build)
+# Usage: scripts/setup.sh [--with-test-tools] [build-dir]      (default: build)
+#   --with-test-tools   also the browser the tests drive (scripts/test.sh passes it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+TEST_TOOLS=0
+if [ "${1:-}" = "--with-test-tools" ]; then TEST_TOOLS=1; shift; fi
 BUILD_DIR=${1:-build}
 
 PACKAGES=(
@@ -12,8 +15,12 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   libfcl-dev                              # collision and clearance checks (robot/)
   nlohmann-json3-dev                      # session.json and the reports (a real JSON library)
+  libcpp-httplib-dev                      # the live view's HTTP server and Server-Sent Events (live/)
+  libjs-three                             # three.js r111 + OrbitControls, embedded in the binary (web/)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/).
+if [ $TEST_TOOLS -eq 1 ]; then PACKAGES+=(chromium chromium-driver python3-selenium); fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -59,8 +59,17 @@ povscan_test(planner fov_model povscan::planner)
 povscan_test(planner coverage povscan::planner)
 povscan_test(planner adaptive povscan::planner)
 
-# The plots, the files beside the cloud, the page's data and the HTML report.
+# The plots, the files beside the cloud, the page's data, the HTML report and the live server.
 povscan_test(plot map_plot povscan::plot povscan::opencv)
 povscan_test(cloud scan_files povscan::cloud)
 povscan_test(web page_data povscan::web povscan::opencv)
 povscan_test(report html_report povscan::report povscan::opencv)
+povscan_test(live live_server povscan::live)
+povscan_test(live live_scan povscan::live povscan::opencv)
+# The pages in a real browser (headless Chromium with SwiftShader WebGL, Selenium): the live view
+# of a small scan, `povscan view`, report.html from file://. Screenshots in build/web_artifacts.
+add_test(NAME browser_pages COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py
+  $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/web_artifacts)
+set_tests_properties(browser_pages PROPERTIES LABELS web TIMEOUT 600)
+add_test(NAME live_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/live_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(live_cli PROPERTIES LABELS apps)
