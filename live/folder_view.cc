@@ -6,6 +6,7 @@
 #include "cloud/scan_files.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "live/live_observer.h"
 #include "pipeline/html_report.h"
 #include "pipeline/scan_session.h"
 
@@ -70,33 +71,12 @@ nlohmann::json ReadReport(const fs::path& file) {
   }
 }
 
-}  // namespace
-
-FolderSummary LoadFolder(const fs::path& dir, LiveState* state) {
-  RequireSession(dir);
-  const pipeline::ScanSession s = pipeline::ReadSession(dir);
-  FolderSummary out;
-  nlohmann::json info = InfoOf(s);
-  info["mode"] = "view";
-  info["title"] = fs::absolute(dir).lexically_normal().filename().string();
-  info["dir"] = fs::absolute(dir).string();
-  state->SetInfo(info);
+// The frames with their joints, and the images.
+void LoadPath(const pipeline::ScanSession& s, const fs::path& dir, LiveState* state) {
   const auto joints = ReadJoints(dir / "joints.csv", s.frames.size());
   std::vector<PathFrame> frames;
-  for (size_t i = 0; i < s.frames.size(); ++i) {
-    const auto& f = s.frames[i];
-    const RigidTransform X = f.X_TP();
-    PathFrame p;
-    for (int k = 0; k < 3; ++k) p.p[k] = static_cast<float>(X.translation()[k]);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) p.R[3 * r + c] = static_cast<float>(X.linear()(r, c));
-    p.pass = f.pass;
-    p.time_s = f.time_s;
-    p.index = f.index;
-    p.scan = "view";
-    if (!joints.empty()) p.joints = joints[i];
-    frames.push_back(p);
-  }
+  for (size_t i = 0; i < s.frames.size(); ++i)
+    frames.push_back(PathFrameOf(s.frames[i], "view", joints.empty() ? nullptr : &joints[i]));
   state->AddFrames(frames);
   std::vector<ImageRef> images;
   for (const auto& im : s.images)
@@ -104,24 +84,36 @@ FolderSummary LoadFolder(const fs::path& dir, LiveState* state) {
         {pipeline::ExtractorImage(dir, im), im.frame, im.camera, im.first_row, im.last_row});
   state->AddImages(images);
   state->SetImagesDone(static_cast<int>(images.size()));
-  out.frames = static_cast<int>(frames.size());
-  out.images = static_cast<int>(images.size());
+}
+
+// cloud.ply with its errors; counts each frame's points.
+void LoadCloud(const fs::path& dir,
+               LiveState* state,
+               std::vector<int>* frame_points,
+               FolderSummary* out) {
   std::error_code ec;
-  std::vector<int> frame_points(s.frames.size(), 0);
-  if (fs::exists(dir / "cloud.ply", ec)) {
-    const cloud::PointCloud cloud = cloud::ReadPly(dir / "cloud.ply");
-    std::vector<float> errors = cloud::ReadPointErrors(dir / "point_errors.f32");
-    out.errors = errors.size() == cloud.size() && !cloud.empty();
-    std::vector<double> e(errors.begin(), errors.end());
-    if (!out.errors) e.clear();
-    std::vector<web::PointRecord> records;
-    web::AppendRecords(cloud, e, 0, &records);
-    state->AddPoints(records, -1);
-    for (const auto& q : cloud)
-      if (q.frame < frame_points.size()) ++frame_points[q.frame];
-    out.points = cloud.size();
-  }
+  if (!fs::exists(dir / "cloud.ply", ec)) return;
+  const cloud::PointCloud cloud = cloud::ReadPly(dir / "cloud.ply");
+  const std::vector<float> errors = cloud::ReadPointErrors(dir / "point_errors.f32");
+  out->errors = errors.size() == cloud.size() && !cloud.empty();
+  std::vector<double> e;
+  if (out->errors) e.assign(errors.begin(), errors.end());
+  std::vector<web::PointRecord> records;
+  web::AppendRecords(cloud, e, 0, &records);
+  state->AddPoints(records, -1);
+  for (const auto& q : cloud)
+    if (q.frame < frame_points->size()) ++(*frame_points)[q.frame];
+  out->points = cloud.size();
+}
+
+// Every image's profile from profiles.csv.
+void LoadProfiles(const pipeline::ScanSession& s,
+                  const fs::path& dir,
+                  LiveState* state,
+                  std::vector<int> frame_points,
+                  FolderSummary* out) {
   std::vector<web::ImageProfile> profiles;
+  std::error_code ec;
   if (fs::exists(dir / "profiles.csv", ec)) {
     const int cameras = static_cast<int>(s.window.rows.size());
     for (const auto& stored : cloud::ReadProfiles(dir / "profiles.csv")) {
@@ -134,20 +126,45 @@ FolderSummary LoadFolder(const fs::path& dir, LiveState* state) {
       profiles.push_back(std::move(p));
     }
   }
-  out.profiles = static_cast<int>(profiles.size());
+  out->profiles = static_cast<int>(profiles.size());
   state->SetProfiles(std::move(profiles), std::move(frame_points));
+}
+
+// coverage.png with its share, report.json, and the notes of both the session and the report.
+void LoadReport(const pipeline::ScanSession& s, const fs::path& dir, LiveState* state) {
   const nlohmann::json report = ReadReport(dir / "report.json");
+  const bool have = report.is_object();
+  std::error_code ec;
   if (fs::exists(dir / "coverage.png", ec)) {
     double fraction = 0;
-    if (report.is_object() && report.contains("coverage"))
-      fraction = report["coverage"].value("fraction", 0.0);
+    if (have && report.contains("coverage")) fraction = report["coverage"].value("fraction", 0.0);
     state->SetCoverageFile(dir / "coverage.png", fraction);
   }
-  if (report.is_object()) state->SetReportFile(dir / "report.json");
+  if (have) state->SetReportFile(dir / "report.json");
   for (const auto& n : s.notes) state->AddNote(n);
-  if (report.is_object() && report.contains("notes") && report["notes"].is_array())
+  if (have && report.contains("notes") && report["notes"].is_array())
     for (const auto& n : report["notes"])
       if (n.is_string()) state->AddNote(n.get<std::string>());
+}
+
+}  // namespace
+
+FolderSummary LoadFolder(const fs::path& dir, LiveState* state) {
+  RequireSession(dir);
+  const pipeline::ScanSession s = pipeline::ReadSession(dir);
+  nlohmann::json info = InfoOf(s);
+  info["mode"] = "view";
+  info["title"] = fs::absolute(dir).lexically_normal().filename().string();
+  info["dir"] = fs::absolute(dir).string();
+  state->SetInfo(info);
+  LoadPath(s, dir, state);
+  FolderSummary out;
+  out.frames = static_cast<int>(s.frames.size());
+  out.images = static_cast<int>(s.images.size());
+  std::vector<int> frame_points(s.frames.size(), 0);
+  LoadCloud(dir, state, &frame_points, &out);
+  LoadProfiles(s, dir, state, std::move(frame_points), &out);
+  LoadReport(s, dir, state);
   state->SetStatus("done", "view");
   return out;
 }

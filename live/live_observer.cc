@@ -27,18 +27,24 @@ void LiveObserver::OnScanStarted(const pipeline::ScanStartedEvent& e) {
   state_->SetStatus("running", scan_);
 }
 
-void LiveObserver::OnFramePlanned(const pipeline::FramePlannedEvent& e) {
-  const RigidTransform X = e.frame.X_TP();
+PathFrame PathFrameOf(const pipeline::SessionFrame& frame,
+                      const std::string& scan,
+                      const std::array<double, 6>* joints) {
+  const RigidTransform X = frame.X_TP();
   PathFrame f;
   for (int i = 0; i < 3; ++i) f.p[i] = static_cast<float>(X.translation()[i]);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) f.R[3 * r + c] = static_cast<float>(X.linear()(r, c));
-  f.pass = e.frame.pass;
-  f.time_s = e.frame.time_s;
-  f.index = e.frame.index;
-  f.scan = scan_;
-  if (e.joints) f.joints = *e.joints;
-  pending_frames_.push_back(std::move(f));
+  f.pass = frame.pass;
+  f.time_s = frame.time_s;
+  f.index = frame.index;
+  f.scan = scan;
+  if (joints) f.joints = *joints;
+  return f;
+}
+
+void LiveObserver::OnFramePlanned(const pipeline::FramePlannedEvent& e) {
+  pending_frames_.push_back(PathFrameOf(e.frame, scan_, e.joints));
 }
 
 void LiveObserver::FlushFrames() {

@@ -10,6 +10,12 @@
 
 namespace povscan::live {
 
+/// The path entry of `frame` (its pose relative to the part), in scan `scan`, with the arm's
+/// joints if given.
+PathFrame PathFrameOf(const pipeline::SessionFrame& frame,
+                      const std::string& scan,
+                      const std::array<double, 6>* joints);
+
 /// Feeds `state` from a scan's events.
 class LiveObserver : public pipeline::ScanObserver {
  public:

@@ -121,6 +121,14 @@ void LiveServer::Stop() {
 }
 
 void LiveServer::Route() {
+  RoutePage();
+  RouteScan();
+  RouteImages();
+  RouteFiles();
+  RouteEvents();
+}
+
+void LiveServer::RoutePage() {
   httplib::Server& s = *server_;
   auto asset = [](const std::string& name, Response& res) {
     const web::Asset* a = web::FindAsset(name);
@@ -132,6 +140,10 @@ void LiveServer::Route() {
   s.Get("/favicon.ico", [](const Request&, Response& res) { res.status = 204; });
   s.Get(R"(/([A-Za-z.]+\.(html|css|js)))",
         [asset](const Request& req, Response& res) { asset(req.matches[1], res); });
+}
+
+void LiveServer::RouteScan() {
+  httplib::Server& s = *server_;
   s.Get("/api/info", [this](const Request&, Response& res) { SendJson(res, state_->Info()); });
   s.Get("/api/state",
         [this](const Request&, Response& res) { SendJson(res, state_->StateJson()); });
@@ -151,6 +163,10 @@ void LiveServer::Route() {
                                 points.size() * sizeof(web::PointRecord)),
                     "application/octet-stream");
   });
+}
+
+void LiveServer::RouteImages() {
+  httplib::Server& s = *server_;
   s.Get("/api/latest", [this](const Request& req, Response& res) {
     const auto camera = IntParam(req, "camera");
     const auto p = camera ? state_->Latest(static_cast<int>(*camera)) : std::nullopt;
@@ -175,6 +191,10 @@ void LiveServer::Route() {
       Refuse(res, 404, e.what());
     }
   });
+}
+
+void LiveServer::RouteFiles() {
+  httplib::Server& s = *server_;
   s.Get("/api/frame", [this](const Request& req, Response& res) {
     const auto index = IntParam(req, "index");
     const auto f = index ? state_->FrameJson(static_cast<int>(*index)) : std::nullopt;
@@ -199,6 +219,10 @@ void LiveServer::Route() {
     if (!fs::is_regular_file(*file, ec)) return Refuse(res, 404, "not found");
     SendFile(res, *file);
   });
+}
+
+void LiveServer::RouteEvents() {
+  httplib::Server& s = *server_;
   s.Get("/api/events", [this](const Request&, Response& res) {
     if (streams_ >= options_.max_event_streams)
       return Refuse(res, 503, "too many pages open on this scan");

@@ -69,7 +69,12 @@ class LiveServer {
   void Stop();
 
  private:
-  void Route();
+  void Route();        // all of the below
+  void RoutePage();    // the page and its scripts
+  void RouteScan();    // info, state, path, points
+  void RouteImages();  // profiles and images
+  void RouteFiles();   // frames, coverage, report, the folder's files
+  void RouteEvents();  // the Server-Sent Events stream
 
   LiveState* state_;
   std::filesystem::path root_;

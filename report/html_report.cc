@@ -280,6 +280,22 @@ std::string CsvTableHtml(const fs::path& csv) {
   return h;
 }
 
+// The figures file as tables, its notes into `notes`.
+std::string FiguresSection(const ReportInput& in, std::vector<std::string>* notes) {
+  const fs::path file = In(in.dir, in.figures);
+  if (in.figures.empty() || !Exists(file)) return "";
+  Json j;
+  try {
+    j = Json::parse(ReadFile(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(file.string(), Str("not JSON: ", e.what()));
+  }
+  if (j.contains("notes") && j["notes"].is_array())
+    for (const auto& n : j["notes"])
+      if (n.is_string()) notes->push_back(n.get<std::string>());
+  return "<h2>Figures (" + HtmlEscape(in.figures.filename().string()) + ")</h2>\n" + FiguresHtml(j);
+}
+
 fs::path WriteHtmlReport(const ReportInput& in) {
   Json data;
   data["info"] = in.info;
@@ -287,21 +303,7 @@ fs::path WriteHtmlReport(const ReportInput& in) {
   for (const auto& p : in.path) path.push_back({p[0], p[1], p[2], p[3]});
   data["path"] = path;
   std::vector<std::string> notes;
-  std::string figures;
-  const fs::path fig_file = In(in.dir, in.figures);
-  if (!in.figures.empty() && Exists(fig_file)) {
-    Json j;
-    try {
-      j = Json::parse(ReadFile(fig_file));
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(fig_file.string(), Str("not JSON: ", e.what()));
-    }
-    if (j.contains("notes") && j["notes"].is_array())
-      for (const auto& n : j["notes"])
-        if (n.is_string()) notes.push_back(n.get<std::string>());
-    figures =
-        "<h2>Figures (" + HtmlEscape(in.figures.filename().string()) + ")</h2>\n" + FiguresHtml(j);
-  }
+  const std::string figures = FiguresSection(in, &notes);
   notes.insert(notes.end(), in.notes.begin(), in.notes.end());
   std::string body =
       "<h1>" + HtmlEscape(in.title) + "</h1>\n<p>" + HtmlEscape(in.summary) + "</p>\n";

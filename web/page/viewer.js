@@ -92,11 +92,23 @@
       this.lastRecolour = 0;
       window.addEventListener('resize', () => this.resize());
       this.resize();
+      // Drawn only when something changed: at once when the user turns the view, at most five
+      // times a second for new data (points, the pose), so that a page left open beside a running
+      // scan takes little CPU from it (headless or GPU-less browsers draw in software).
+      this.dirty = true;
+      this.moved = false;
+      this.lastDraw = 0;
+      this.controls.addEventListener('change', () => { this.moved = true; });
       const loop = () => {
         this.controls.update();
-        this.renderer.render(this.scene, this.camera);
-        this.frameCount++;
-        stats.framesDrawn++;
+        const now = performance.now();
+        if (this.moved || (this.dirty && now - this.lastDraw >= 200)) {
+          this.dirty = this.moved = false;
+          this.lastDraw = now;
+          this.renderer.render(this.scene, this.camera);
+          this.frameCount++;
+          stats.framesDrawn++;
+        }
         requestAnimationFrame(loop);
       };
       requestAnimationFrame(loop);
@@ -108,6 +120,7 @@
       this.renderer.setSize(w, h, false);
       this.camera.aspect = w / h;
       this.camera.updateProjectionMatrix();
+      this.dirty = true;
     }
 
     // The probe: its frame's axes, the laser fan and the measuring trapezoid (near to far range).
@@ -130,7 +143,8 @@
       trapezoid.setAttribute('position', new THREE.Float32BufferAttribute([
         -wn, 0, near, wn, 0, near, wn, 0, near, wf, 0, far, wf, 0, far, -wf, 0, far,
         -wf, 0, far, -wn, 0, near], 3));
-      g.add(new THREE.LineSegments(trapezoid, new THREE.LineBasicMaterial({color: 0xffd54f})));
+      g.add(new THREE.LineSegments(trapezoid, new THREE.LineBasicMaterial({color: 0xffd54f,
+        transparent: true, opacity: 0.7})));
       return g;
     }
 
@@ -141,6 +155,7 @@
       this.probe.matrix.copy(m);
       this.probe.matrixWorldNeedsUpdate = true;
       this.probe.visible = true;
+      this.dirty = true;
     }
 
     // frames: [[x, y, z, pass], ...] laser origins of every planned frame.
@@ -156,7 +171,12 @@
       this.path.frustumCulled = false;
       this.scene.add(this.path);
       this.pathDone = -1;
-      if (!this.fitted && frames.length) this.fit();
+      this.dirty = true;
+      // Framed once on the path when it first arrives (the live view and `view`).
+      if (frames.length && (!this.fitted || (this.info.fitPath && !this.pathFitted))) {
+        this.pathFitted = true;
+        this.fit();
+      }
     }
 
     // Frames up to `frame` are done: drawn orange, the rest grey.
@@ -169,6 +189,7 @@
       }
       col.needsUpdate = true;
       this.pathDone = frame;
+      this.dirty = true;
     }
 
     grow(need) {
@@ -194,6 +215,7 @@
       this.n = 0;
       this.zMin = Infinity; this.zMax = -Infinity;
       this.geometry.setDrawRange(0, 0);
+      this.dirty = true;
       stats.pointsReceived = 0;
       this.setHighlight(-1);
     }
@@ -227,6 +249,7 @@
       ca.updateRange.offset = 3 * start; ca.updateRange.count = 3 * count;
       pa.needsUpdate = true; ca.needsUpdate = true;
       this.geometry.setDrawRange(0, this.n);
+      this.dirty = true;
       if (!this.fitted) this.fit();
       if (this.highlightFrame >= 0) this.setHighlight(this.highlightFrame);
       return count;
@@ -245,6 +268,7 @@
         const ca = this.geometry.attributes.color;
         ca.updateRange.offset = 0; ca.updateRange.count = 3 * this.n;
         ca.needsUpdate = true;
+        this.dirty = true;
         this.updateLegend();
       }, wait);
     }
@@ -307,6 +331,7 @@
       this.hlGeometry.dispose();
       this.hlGeometry.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
       stats.highlighted = pts.length / 3;
+      this.dirty = true;
       return stats.highlighted;
     }
 
@@ -315,13 +340,24 @@
       const box = new THREE.Box3();
       for (let j = 0; j < this.n; j += Math.max(1, Math.floor(this.n / 5000)))
         box.expandByPoint(new THREE.Vector3(this.pos[3 * j], this.pos[3 * j + 1], this.pos[3 * j + 2]));
-      if (this.pathFrames && (this.info.fitPath || !this.n)) this.pathFrames.forEach((f) => box.expandByPoint(new THREE.Vector3(f[0], f[1], f[2])));
+      const withPath = this.pathFrames && this.pathFrames.length && (this.info.fitPath || !this.n);
+      if (withPath) {
+        this.pathFrames.forEach((f) => box.expandByPoint(new THREE.Vector3(f[0], f[1], f[2])));
+        // The part lies about the middle of the measuring range below the laser origins.
+        const lz = this.info.laser || {};
+        box.expandByPoint(box.min.clone().setZ(box.min.z - ((lz.near_mm || 71) + (lz.far_mm || 242)) / 2));
+      }
       if (box.isEmpty()) return;
-      if (!this.n) box.expandByPoint(box.min.clone().setZ(box.min.z - 150));
-      this.fitted = this.n > 200;
+      // Framed for good once the path is known (a live scan) or enough points are (a report).
+      this.fitted = withPath || this.n > 200;
+      // From the front (-y), a little from the left and above, far enough for the box's bounding
+      // sphere to fit the narrower of the two fields of view.
       const c = box.getCenter(new THREE.Vector3()), size = Math.max(40, box.getSize(new THREE.Vector3()).length());
+      const half = Math.min(this.camera.fov / 2, (Math.atan(Math.tan((this.camera.fov * Math.PI) / 360) * this.camera.aspect) * 180) / Math.PI);
+      const distance = (0.5 * size) / Math.sin((half * Math.PI) / 180);
+      const dir = new THREE.Vector3(-0.3, -1, 0.5).normalize();
       this.controls.target.copy(c);
-      this.camera.position.set(c.x - 0.35 * size, c.y - 1.1 * size, c.z + 0.8 * size);
+      this.camera.position.copy(c).addScaledVector(dir, distance);
       this.camera.far = 20 * size;
       this.camera.updateProjectionMatrix();
       this.controls.update();
