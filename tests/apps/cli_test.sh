@@ -77,5 +77,10 @@ grep -q '^Rasters in either direction: ' "$TMP/cmp/strategies.md" || fail "strat
 for s in raster_y_o20 raster_y_o40 raster_y_o60 raster_x_o20 raster_x_o40 raster_x_o60 spiral adaptive; do
   grep -q "^$s," "$TMP/cmp/strategies.csv" || fail "strategies.csv: no $s"
   [ -s "$TMP/cmp/coverage_$s.png" ] || fail "no coverage_$s.png"
+  # Every strategy's own report.html, linked from the comparison's.
+  [ -s "$TMP/cmp/$s/report.html" ] || fail "no $s/report.html"
+  grep -q "href=\"$s/report.html\"" "$TMP/cmp/report.html" || fail "report.html: no link to $s"
 done
+grep -q "<th>strategy</th>" "$TMP/cmp/report.html" || fail "report.html: no strategies table"
+grep -q "Rasters in either direction" "$TMP/cmp/report.html" || fail "report.html: no verdicts"
 echo "cli_test: all checks passed"

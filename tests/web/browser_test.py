@@ -9,7 +9,8 @@ Checks, on a small live scan (tests/web/data/live_step.yaml):
     report.json's `points` at the end; each camera's image panel shows the stripe (red marks
     drawn over the image); a reloaded page (a reconnect) catches up to the same count;
   - `povscan view`: stepping to a frame highlights exactly that frame's points of cloud.ply;
-  - report.html opens from file:// with no server: cloud drawn, stripes drawn, no script error.
+  - report.html opens from file:// with no server: cloud drawn, stripes drawn, no script error;
+    so do an adaptive scan's (tests/pipeline/data/small_adaptive.yaml) and a validation's.
 Screenshots go to ARTIFACT_DIR. With --fps POINTS it only measures the page's frame rate with
 that many synthetic points on FOLDER's report page (a small scan's if none); with --fps-view
 FOLDER, `povscan view FOLDER`'s with the folder's whole cloud. Headless Chromium renders WebGL in
@@ -234,6 +235,39 @@ def report_page(folder, art, tmp):
         driver.quit()
 
 
+def other_reports(povscan, src, art, tmp):
+    """report.html of an adaptive scan and of a validation open from file:// as well."""
+    jobs = {
+        "adaptive": ([povscan, "scan", os.path.join(src, "tests/pipeline/data/small_adaptive.yaml")], True),
+        "validate": ([povscan, "validate", os.path.join(src, "tests/pipeline/data/validate_small.yaml")], False),
+    }
+    driver = browser(tmp)
+    try:
+        for name, (args, cloud) in jobs.items():
+            out = os.path.join(tmp, name)
+            subprocess.run(args + ["-o", out, "-q"], check=True, stdout=subprocess.DEVNULL)
+            driver.get("file://" + os.path.abspath(os.path.join(out, "report.html")))
+            wait_for(driver, "return window.povscan && povscan.stats.done", 60, name + " report")
+            time.sleep(1.0)
+            if stats(driver)["errors"]:
+                fail("%s report: script errors %s" % (name, stats(driver)["errors"]))
+            if cloud:
+                check_canvas(driver, name + " report")
+            samples = driver.execute_script("return povscan.panels.length")
+            if samples < 1:
+                fail("%s report: no sample image" % name)
+            check_panels(driver, samples, name + " report")
+            plots = driver.execute_script("return document.querySelectorAll('.plots img').length")
+            tables = driver.execute_script("return document.querySelectorAll('table.figures').length")
+            if plots < 1 or tables < 1:
+                fail("%s report: %d plots, %d tables" % (name, plots, tables))
+            print("%s report: %d plots, %d tables, %d sample images" % (name, plots, tables, samples))
+            driver.save_screenshot(os.path.join(art, "report_%s.png" % name))
+            console_errors(driver, name + " report")
+    finally:
+        driver.quit()
+
+
 def measure_fps(points, art, tmp, folder):
     driver = browser(tmp)
     try:
@@ -263,8 +297,9 @@ def measure_view_fps(povscan, folder, art, tmp):
         n = stats(driver)["pointsReceived"]
         driver.execute_script("povscan.cloud.fit()")
         fps = driver.execute_async_script("povscan.measureFps(10).then(arguments[0])")
+        size = driver.execute_script("return [povscan.cloud.renderer.domElement.width, povscan.cloud.renderer.domElement.height]")
         driver.save_screenshot(os.path.join(art, "fps_view.png"))
-        print("fps: %.1f frames/s in povscan view with its %d points" % (fps, n))
+        print("fps: %.1f frames/s in povscan view with its %d points, canvas %dx%d" % (fps, n, size[0], size[1]))
         server.stop()
     finally:
         driver.quit()
@@ -290,6 +325,7 @@ def main():
         folder = live_page(povscan, src, art, tmp)
         view_page(povscan, folder, art, tmp)
         report_page(folder, art, tmp)
+        other_reports(povscan, src, art, tmp)
     print("browser tests passed; screenshots in %s" % art)
 
 
