@@ -2,6 +2,7 @@
 #   build/bench/render_bench [CONFIG] [FRAMES]
 #   build/bench/extractor_bench
 #   build/bench/plan_bench [CONFIG] [REPEATS]
+#   build/bench/live_bench DIR [REPEATS]
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE povscan::pipeline)
 target_compile_definitions(render_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -13,3 +14,6 @@ target_link_libraries(extractor_bench PRIVATE povscan::image_proc benchmark::ben
 add_executable(plan_bench plan_bench.cc)
 target_link_libraries(plan_bench PRIVATE povscan::pipeline)
 target_compile_definitions(plan_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(live_bench live_bench.cc)
+target_link_libraries(live_bench PRIVATE povscan::live)

@@ -39,11 +39,15 @@ def run(povscan, config, out, mode, tmp, screenshot):
             driver.get(server.url)
             shot = False
             while server.proc.poll() is None:
-                s = driver.execute_script("return window.povscan && povscan.state")
-                if s and not shot and screenshot and s["images_total"] and s["images_done"] >= s["images_total"] // 2:
-                    time.sleep(1.0)
-                    driver.save_screenshot(screenshot)
-                    shot = True
+                s = driver.execute_script("return window.povscan && povscan.state && [povscan.state, povscan.stats.pointsReceived]")
+                if s and not shot and screenshot:
+                    state, received = s
+                    half = state["images_total"] and state["images_done"] >= state["images_total"] // 2
+                    caught_up = received >= 0.9 * state["points"]
+                    shot = half and caught_up
+                    if shot:
+                        time.sleep(1.0)
+                        driver.save_screenshot(screenshot)
                 time.sleep(0.5)
             if server.proc.returncode != 0:
                 bt.fail("scan with a page failed: %s" % "".join(server.err[-5:]))
