@@ -302,6 +302,9 @@ int main(int argc, char** argv) {
       std::cout << s.BriefReport() << "wrote " << dir << "/cloud.ply and " << dir
                 << "/report.json\n";
     }
+  } catch (const povscan::Interrupted& e) {  // SIGINT/SIGTERM: 130/143, the run resumes
+    std::cerr << "povscan: " << e.what() << "\n";
+    return e.ExitStatus();
   } catch (const povscan::Error& e) {
     std::cerr << "povscan: error: " << e.what() << "\n";
     return 2;

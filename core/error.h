@@ -30,6 +30,21 @@ class Error : public std::runtime_error {
   std::string message_;
 };
 
+/// A run stopped by SIGINT or SIGTERM. Everything finished before it stays valid, so the same
+/// command resumes. main() exits with 128 + signal() (130 for Ctrl-C, 143 for SIGTERM).
+class Interrupted : public Error {
+ public:
+  /// `signal` is the signal number that stopped the run.
+  Interrupted(int signal, const std::string& message) : Error("", message), signal_(signal) {}
+  /// The signal that stopped the run.
+  int signal() const { return signal_; }
+  /// The exit status that says so: 128 + signal.
+  int ExitStatus() const { return 128 + signal_; }
+
+ private:
+  int signal_;
+};
+
 /// Formats any streamable values into one string: Str("x = ", 3) -> "x = 3".
 template <typename... Args>
 std::string Str(const Args&... args) {

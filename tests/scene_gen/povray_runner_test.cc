@@ -6,7 +6,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
+#include "scene_gen/pov_writer.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::scene_gen {
 namespace {
@@ -30,6 +32,11 @@ RenderJob Job(const fs::path& dir, const std::string& name, double brightness) {
   j.width = 16;
   j.height = 12;
   return j;
+}
+
+std::string ReadFileForTest(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 int LeftoverTemporaries(const fs::path& dir) {
@@ -115,6 +122,107 @@ TEST(PovrayRunnerTest, MissingBinaryIsAClearError) {
   RenderParams p;
   p.povray = "/nonexistent/povray";
   EXPECT_THROW(RenderAll({Job(dir, "a", 0.5)}, p), Error);
+}
+
+// The way povscan rendered before batching: one povray process per image, the scene as the input
+// file, the same settings.
+void RenderAlone(const RenderJob& j, const fs::path& out) {
+  const std::string cmd = Str("povray +I",
+                              j.scene_file,
+                              " +O",
+                              out,
+                              " +W",
+                              j.width,
+                              " +H",
+                              j.height,
+                              " +FN16 Grayscale_Output=on File_Gamma=1.0 -D -V -P +SR",
+                              j.first_row + 1,
+                              " +ER",
+                              j.last_row + 1,
+                              " +L",
+                              TemplateDir(),
+                              " +L",
+                              j.scene_file.parent_path(),
+                              " +WT1 -A >/dev/null 2>&1");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+TEST(PovrayRunnerTest, BatchedFramesMatchOneProcessPerImage) {
+  // Frames of the step block seen by both cameras of the paper probe along a pass across the wall,
+  // rendered as animations of several frames per povray process, are pixel for pixel the images
+  // of one process per image.
+  const Probe probe = test::PaperProbe();
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-60, -40, 0}, {60, 40, 10}});
+  w.parts.push_back(BoxSolid{{-20, -40, 10}, {60, 40, 50}});
+  const auto dir = test::TempDir("batch");
+  fs::create_directories(dir / "scenes");
+  std::ofstream(dir / "scenes/workpiece.inc") << WorkpieceInclude(w);
+  std::vector<RenderJob> jobs;
+  for (int f = 0; f < 5; ++f)
+    for (int cam = 0; cam < 2; ++cam) {
+      RigidTransform X_WP = RigidTransform::Identity();
+      X_WP.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+      X_WP.translation() = Eigen::Vector3d(-28 + 4 * f, 0, 200);
+      RenderJob j;
+      const std::string name = Str("f", f, "_cam", cam);
+      j.scene_file = dir / "scenes" / (name + ".pov");
+      j.scene_text = FrameScene(probe, cam, X_WP, 0.6, "workpiece.inc");
+      j.image_file = dir / "images" / (name + ".png");
+      j.width = 480;
+      j.height = 640;
+      j.first_row = 420 + 5 * cam;  // batches render the union of their jobs' rows
+      j.last_row = 500 - 3 * f;
+      jobs.push_back(j);
+    }
+  RenderParams p;
+  p.processes = 2;
+  p.frames_per_process = 4;
+  const RenderStats stats = RenderAll(jobs, p);
+  EXPECT_EQ(stats.rendered, 10);
+  EXPECT_EQ(stats.processes, 3);
+  EXPECT_GT(stats.povray_trace_s, 0);
+  EXPECT_GE(stats.masked, 1);  // these rows cut the stripe: a batch lit rows beyond an image's own
+  for (const RenderJob& j : jobs) {
+    const fs::path alone = dir / ("alone_" + j.image_file.filename().string());
+    RenderAlone(j, alone);
+    const cv::Mat a = cv::imread(alone.string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat b = cv::imread(j.image_file.string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_EQ(a.type(), b.type());
+    double peak = 0;
+    cv::minMaxLoc(a, nullptr, &peak);
+    EXPECT_GT(peak, 1000) << j.image_file;  // the stripe is in the image
+    EXPECT_EQ(cv::countNonZero(a != b), 0) << j.image_file;
+  }
+  EXPECT_EQ(LeftoverTemporaries(dir / "images"), 0);
+}
+
+TEST(PovrayRunnerTest, ProvenanceNamesVersionTemplatesAndSettings) {
+  const auto dir = test::TempDir("r");
+  const RenderJob j = Job(dir, "a", 0.5);
+  RenderAll({j}, RenderParams{});
+  const std::string key = ReadFileForTest(j.image_file.string() + ".key");
+  EXPECT_THAT(key, ::testing::StartsWith(CacheKey(j, RenderParams{}) + "\npovray: POV-Ray 3.7"));
+  EXPECT_THAT(key, ::testing::HasSubstr("\ntemplates: " + TemplatesKey() + "\n"));
+  EXPECT_THAT(key, ::testing::HasSubstr("\nsettings: +W16 +H12 +FN16"));
+  EXPECT_EQ(key, Provenance(j, RenderParams{}));
+  // The paths are not part of it: a moved folder keeps its cache.
+  RenderJob moved = j;
+  moved.scene_file = "/elsewhere/a.pov";
+  EXPECT_EQ(CacheKey(moved, RenderParams{}), CacheKey(j, RenderParams{}));
+}
+
+TEST(PovrayRunnerTest, OnImageNamesEveryJobOnce) {
+  const auto dir = test::TempDir("r");
+  const std::vector<RenderJob> jobs = {Job(dir, "a", 0.2), Job(dir, "b", 0.4), Job(dir, "c", 0.6)};
+  RenderAll({jobs[1]}, RenderParams{});  // b is reused below
+  std::vector<int> seen(3, 0);
+  RenderAll(jobs, RenderParams{}, {}, [&](size_t i) {
+    ++seen.at(i);
+    EXPECT_TRUE(fs::exists(jobs[i].image_file));
+  });
+  EXPECT_THAT(seen, ::testing::ElementsAre(1, 1, 1));
 }
 
 TEST(PovrayRunnerTest, HashIsStableAndSensitive) {
