@@ -74,9 +74,10 @@ std::string ReadFile(const fs::path& p) {
 }
 
 // Bytes free for an unprivileged writer on the file system holding `p`.
-double FreeBytes(const fs::path& p) {
+double FreeBytes(fs::path p) {
+  while (!p.empty() && !fs::exists(p) && p != p.parent_path()) p = p.parent_path();
   struct statvfs s {};
-  if (statvfs(p.c_str(), &s) != 0) return -1;
+  if (statvfs(p.empty() ? "." : p.c_str(), &s) != 0) return -1;
   return static_cast<double>(s.f_bavail) * static_cast<double>(s.f_frsize);
 }
 
@@ -274,6 +275,16 @@ double SumStatistic(const std::string& log, const std::string& label) {
   return sum;
 }
 
+// A PNG file ends with an empty IEND chunk; a file cut short does not.
+bool EndsWithPngTrailer(const fs::path& p) {
+  static const char kIend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', '\xae', '\x42', '\x60', '\x82'};
+  std::ifstream in(p, std::ios::binary | std::ios::ate);
+  if (!in || in.tellg() < 60) return false;
+  char tail[12];
+  in.seekg(-12, std::ios::end);
+  return in.read(tail, 12) && std::equal(tail, tail + 12, kIend);
+}
+
 // One povray process rendering `jobs` as frames 1..n of an animation.
 struct Batch {
   std::vector<size_t> jobs;
@@ -397,8 +408,17 @@ void Renderer::Launch(std::vector<size_t> jobs) {
   driver << "}\n#include Povscan_Frame_Scenes[max(frame_number, 1) - 1]\n";
   b.dir = j0.image_file.parent_path() / Str(".tmp-batch-", getpid(), "-", serial_++);
   fs::remove_all(b.dir);
-  fs::create_directories(b.dir);
-  WriteFileAtomically(b.dir / "driver.pov", driver.str());
+  try {
+    fs::create_directories(b.dir);
+    WriteFileAtomically(b.dir / "driver.pov", driver.str());
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove_all(b.dir, ec);
+    const std::string disk = DiskFullNote(b.dir);
+    if (disk.empty()) throw;
+    StopAll();
+    throw Error(j0.image_file.string(), Str("cannot write the image", disk));
+  }
 
   std::vector<std::string> args = {program_,
                                    "+I" + (b.dir / "driver.pov").string(),
@@ -425,6 +445,7 @@ bool Renderer::Take(Batch& b, size_t k) {
   const RenderJob& j = jobs_[ji];
   const fs::path tmp = b.Frame(k, ".png");
   const int s = j.display ? 1 : p_.supersample;
+  if (!EndsWithPngTrailer(tmp)) return false;  // missing or cut short (decoding it would warn)
   cv::Mat img = cv::imread(tmp.string(), cv::IMREAD_UNCHANGED);
   if (img.empty() || img.cols != s * j.width || img.rows != s * j.height ||
       img.type() != (j.display ? CV_8UC3 : CV_16UC1))

@@ -58,3 +58,8 @@ povscan_test(planner transform_t povscan::planner)
 povscan_test(planner fov_model povscan::planner)
 povscan_test(planner coverage povscan::planner)
 povscan_test(planner adaptive povscan::planner)
+
+# Faults during a scan (issue #19 s.4): signals, a crashing / hanging / broken-image povray stand-in,
+# a full disk; every rerun resumes to a byte-identical cloud.
+add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults_end_to_end PROPERTIES LABELS apps)
