@@ -4,8 +4,16 @@
 find_path(OIIO_INCLUDE_DIR OpenImageIO/imageio.h REQUIRED)
 find_library(OIIO_LIB OpenImageIO REQUIRED)
 find_library(OIIO_UTIL_LIB OpenImageIO_Util REQUIRED)
-add_library(povscan_image_proc sensor_model.cc stripe_extractor.cc)
-target_include_directories(povscan_image_proc SYSTEM PRIVATE ${OIIO_INCLUDE_DIR})
-target_link_libraries(povscan_image_proc PUBLIC povscan::core povscan::opencv
-  PRIVATE ${OIIO_LIB} ${OIIO_UTIL_LIB})
+# The codecs are a plug-in loaded on first use (image_file.h): OpenImageIO and imgcodecs pull in
+# about 230 shared libraries that commands touching no image should not load.
+add_library(povscan_image_codecs MODULE image_codecs_plugin.cc)
+target_include_directories(povscan_image_codecs SYSTEM PRIVATE ${OIIO_INCLUDE_DIR})
+target_include_directories(povscan_image_codecs PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(povscan_image_codecs PRIVATE povscan::opencv povscan::opencv_imgcodecs
+  ${OIIO_LIB} ${OIIO_UTIL_LIB})
+add_library(povscan_image_proc image_file.cc sensor_model.cc stripe_extractor.cc)
+target_link_libraries(povscan_image_proc PUBLIC povscan::core povscan::opencv PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(povscan_image_proc
+  PRIVATE POVSCAN_IMAGE_CODECS_MODULE="$<TARGET_FILE:povscan_image_codecs>")
+add_dependencies(povscan_image_proc povscan_image_codecs)
 add_library(povscan::image_proc ALIAS povscan_image_proc)

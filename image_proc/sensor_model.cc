@@ -1,12 +1,11 @@
 #include "image_proc/sensor_model.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "core/error.h"
+#include "image_proc/image_codecs_internal.h"
 
 namespace povscan::image_proc {
 
@@ -148,44 +147,16 @@ void WriteDigitalImage(const cv::Mat& dn, int bit_depth, const std::filesystem::
   POVSCAN_THROW_UNLESS(dn.type() == CV_16UC1 && dn.isContinuous(),
                        file.string(),
                        "expected a continuous CV_16UC1 image");
-  auto out = OIIO::ImageOutput::create(file.string());
-  POVSCAN_THROW_UNLESS(out != nullptr, file.string(), "no OpenImageIO writer for this file type");
-  OIIO::ImageSpec spec(dn.cols, dn.rows, 1, OIIO::TypeDesc::UINT16);
-  spec.attribute("oiio:BitsPerSample", bit_depth);
-  // PNG has no 10- or 12-bit samples: the depth is also recorded in the description, which
-  // both PNG and TIFF keep.
-  spec.attribute("ImageDescription", Str("povscan bit_depth=", bit_depth));
+  std::string error;
   POVSCAN_THROW_UNLESS(
-      out->open(file.string(), spec), file.string(), "cannot write: ", out->geterror());
-  // OpenImageIO scales to the file's bit depth: give it values in the full 16-bit range.
-  cv::Mat full;
-  dn.convertTo(full, CV_16U, 65535.0 / (std::pow(2.0, bit_depth) - 1));
-  POVSCAN_THROW_UNLESS(out->write_image(OIIO::TypeDesc::UINT16, full.data),
-                       file.string(),
-                       "cannot write: ",
-                       out->geterror());
-  out->close();
+      internal::Codecs().write_digital(file.c_str(), dn, bit_depth, &error), file.string(), error);
 }
 
 cv::Mat ReadDigitalImage(const std::filesystem::path& file, int* bit_depth) {
-  auto in = OIIO::ImageInput::open(file.string());
-  POVSCAN_THROW_UNLESS(in != nullptr, file.string(), "cannot read image: ", OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  POVSCAN_THROW_UNLESS(
-      spec.nchannels == 1, file.string(), "expected one channel, got ", spec.nchannels);
-  int bits = spec.get_int_attribute("oiio:BitsPerSample", 16);
-  const std::string desc = spec.get_string_attribute("ImageDescription");
-  if (const auto at = desc.find("povscan bit_depth="); at != std::string::npos)
-    bits = std::stoi(desc.substr(at + 18));
-  cv::Mat full(spec.height, spec.width, CV_16UC1);
-  POVSCAN_THROW_UNLESS(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT16, full.data),
-                       file.string(),
-                       "cannot read image: ",
-                       in->geterror());
-  in->close();
   cv::Mat dn;
-  full.convertTo(dn, CV_16U, (std::pow(2.0, bits) - 1) / 65535.0);
-  *bit_depth = bits;
+  std::string error;
+  POVSCAN_THROW_UNLESS(
+      internal::Codecs().read_digital(file.c_str(), &dn, bit_depth, &error), file.string(), error);
   return dn;
 }
 

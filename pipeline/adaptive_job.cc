@@ -6,11 +6,11 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cloud/ply_io.h"
 #include "core/error.h"
+#include "image_proc/image_file.h"
 #include "planner/coverage.h"
 #include "planner/height_map.h"
 
@@ -253,7 +253,7 @@ void WriteHeightMapPng(const planner::HeightMap& m, const fs::path& png) {
     }
     img(cv::Rect(i * sx, j * sy, sx, sy)).setTo(col);
   }
-  POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write image");
+  image_proc::WriteImageFile(png, img);
 }
 
 }  // namespace

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "image_proc/image_file.h"
 
 namespace povscan::pipeline {
 
@@ -101,7 +101,7 @@ void WriteLinePlot(const std::vector<PlotSeries>& series,
               1,
               cv::LINE_AA);
   cv::putText(img, spec.y_label, {8, top - 8}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write plot");
+  image_proc::WriteImageFile(png, img);
 }
 
 }  // namespace povscan::pipeline

@@ -11,7 +11,6 @@
 #include <iomanip>
 #include <iostream>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <thread>
 
@@ -20,8 +19,10 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
+#include "image_proc/image_file.h"
 #include "pipeline/json.h"
 #include "pipeline/sync_run.h"
+#include "scene_gen/light_band.h"
 #include "scene_gen/pov_writer.h"
 
 namespace povscan::pipeline {
@@ -319,6 +320,14 @@ RenderSummary RenderPlan(const SceneConfig& c,
   }
   const std::string dep_key = scene_gen::HashText(workpiece_inc + scene_gen::TemplatesKey());
 
+  scene_gen::RenderParams rp = c.render;
+  if (opt.processes) rp.processes = *opt.processes;
+  if (opt.threads) rp.threads = *opt.threads;
+  // Each image is rendered over the rows its light can reach (scene_gen/light_band.h); POV-Ray's
+  // antialiasing looks across pixels, so it keeps the whole window.
+  std::optional<RayCaster> band_truth;
+  if (rp.row_band && rp.antialias == "none" && !opt.full_frame) band_truth.emplace(c.workpiece);
+
   std::vector<scene_gen::RenderJob> jobs;
   std::ostringstream frames_csv;
   // The probe relative to the part (table frame T, = W without a table), then the robot's X_WP.
@@ -343,15 +352,19 @@ RenderSummary RenderPlan(const SceneConfig& c,
       j.first_row = opt.full_frame ? 0 : out.window.rows[k][0];
       j.last_row = opt.full_frame ? j.height - 1 : out.window.rows[k][1];
       j.dependency_key = dep_key;
+      if (band_truth) {
+        const auto band =
+            scene_gen::LitRowBand(c.probe, cam, f.X_TP, *band_truth, c.workpiece.albedo);
+        const int lo = j.first_row, hi = j.last_row;  // no light: one (black) row is rendered
+        j.first_row = band ? std::clamp((*band)[0], lo, hi) : lo;
+        j.last_row = band ? std::clamp((*band)[1], j.first_row, hi) : lo;
+      }
       jobs.push_back(std::move(j));
     }
   }
   WriteText(dir / "frames.csv", frames_csv.str());
   out.overview_images = AddOverviewJobs(c, out, dir, dep_key, opt, &jobs);
 
-  scene_gen::RenderParams rp = c.render;
-  if (opt.processes) rp.processes = *opt.processes;
-  if (opt.threads) rp.threads = *opt.threads;
   ProgressBar bar("render", opt.progress);
   out.stats = scene_gen::RenderAll(jobs, rp, [&](int d, int t) { bar.Update(d, t); });
   out.frames = static_cast<int>(out.plan.frames.size());
@@ -526,7 +539,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
       for (int i = next++; i < s.images; i = next++) {
         const int frame = i / n_cam, cam = i % n_cam;
         const fs::path img = dir / "images" / (FrameName(frame, cam) + ".png");
-        const cv::Mat raw = cv::imread(img.string(), cv::IMREAD_UNCHANGED);
+        const cv::Mat raw = image_proc::ReadImageFile(img);
         POVSCAN_THROW_UNLESS(
             !raw.empty(), img.string(), "missing or unreadable image; rerun render");
         cv::Mat f = image_proc::ToFloatImage(raw);

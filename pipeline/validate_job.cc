@@ -6,7 +6,6 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 
@@ -14,6 +13,7 @@
 #include "cloud/triangulation.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
+#include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/plot.h"
@@ -285,8 +285,7 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
   std::vector<ValidateRow> rows;
   for (const auto& c : conds) {
     const Geometry& g = geoms.at(GeometryKey(c));
-    const cv::Mat ideal =
-        image_proc::ToFloatImage(cv::imread(g.image.string(), cv::IMREAD_UNCHANGED));
+    const cv::Mat ideal = image_proc::ToFloatImage(image_proc::ReadImageFile(g.image));
     for (auto m : s.extractors) {
       ValidateRow r;
       r.extractor = image_proc::MethodName(m);

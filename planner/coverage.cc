@@ -4,10 +4,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <unordered_map>
 
 #include "core/error.h"
+#include "image_proc/image_file.h"
 
 namespace povscan::planner {
 
@@ -146,7 +146,7 @@ void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
                                       : cv::Scalar(40, 40, 220);
     img(cv::Rect(i * scale, j * scale, scale, scale)).setTo(c);
   }
-  POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write image");
+  image_proc::WriteImageFile(png, img);
 }
 
 size_t RemoveRedundant(double cell,

@@ -28,6 +28,12 @@ struct PovCamera {
 /// parallel to the OpenCV ray through pixel (u, v).
 PovCamera MakePovCamera(const CameraModel& camera, const RigidTransform& X_WC);
 
+/// The distance from O below which the sheet pigment's 1/r fall-off is capped at 1, mm.
+double LaserPigmentRMin(const Probe& probe);
+/// The laser light's colour (its power): the pigment times this is the irradiance on a surface
+/// facing O, peak_irradiance at reference_distance_mm.
+double LaserSourcePower(const Probe& probe);
+
 /// The text of one frame's .pov: camera `cam` of `probe` with the probe at X_WP, including
 /// `povscan.inc` (templates) and `workpiece_include` (relative to the .pov's folder).
 std::string FrameScene(const Probe& probe,

@@ -14,13 +14,13 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
 #include <sstream>
 #include <thread>
 
 #include "core/error.h"
+#include "image_proc/image_file.h"
 #include "scene_gen/povray_process_internal.h"
 
 namespace povscan::scene_gen {
@@ -446,7 +446,7 @@ bool Renderer::Take(Batch& b, size_t k) {
   const fs::path tmp = b.Frame(k, ".png");
   const int s = j.display ? 1 : p_.supersample;
   if (!EndsWithPngTrailer(tmp)) return false;  // missing or cut short (decoding it would warn)
-  cv::Mat img = cv::imread(tmp.string(), cv::IMREAD_UNCHANGED);
+  cv::Mat img = image_proc::ReadImageFile(tmp);
   if (img.empty() || img.cols != s * j.width || img.rows != s * j.height ||
       img.type() != (j.display ? CV_8UC3 : CV_16UC1))
     return false;
@@ -471,11 +471,11 @@ bool Renderer::Take(Batch& b, size_t k) {
     lo.convertTo(img, CV_16U);
     changed = true;
   }
-  if (changed)
-    POVSCAN_THROW_UNLESS(cv::imwrite(tmp.string(), img),
-                         j.image_file.string(),
-                         "cannot write image",
-                         DiskFullNote(b.dir));
+  if (changed) try {
+      image_proc::WriteImageFile(tmp, img);
+    } catch (const Error&) {
+      throw Error(j.image_file.string(), Str("cannot write image", DiskFullNote(b.dir)));
+    }
   fs::rename(tmp, j.image_file);
   WriteFileAtomically(j.image_file.string() + ".key", provenance_[ji]);
   ++stats_.rendered;

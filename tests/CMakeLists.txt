@@ -3,7 +3,8 @@ include(GoogleTest)
 
 add_library(povscan_test_utilities INTERFACE)
 target_include_directories(povscan_test_utilities INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
+target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen
+  povscan::opencv_imgcodecs)  # tests read and write images with cv::imread / cv::imwrite directly
 target_compile_definitions(povscan_test_utilities INTERFACE
   POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -1,0 +1,25 @@
+#pragma once
+// Image files. The codecs (OpenCV's imgcodecs for PNG, OpenImageIO for bit-depth TIFF/PNG) live in
+// a plug-in, libpovscan_image_codecs.so, that is loaded on the first image read or written:
+// together they pull in about 230 shared libraries (GDAL, FFmpeg, OpenVDB, GStreamer, ...), whose
+// loading and relocation cost every povscan run about half a second, so commands that touch no
+// image (robot fk, plan, probe-info) never load them.
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+
+namespace povscan::image_proc {
+
+/// Reads an image as stored (cv::IMREAD_UNCHANGED: 16-bit stays 16-bit); empty if the file is
+/// missing or not a readable image.
+cv::Mat ReadImageFile(const std::filesystem::path& file);
+
+/// Writes `image` in the format the extension names (.png: 8- or 16-bit). Throws Error naming
+/// the file if it cannot be written.
+void WriteImageFile(const std::filesystem::path& file, const cv::Mat& image);
+
+/// Loads the codec plug-in now (it loads itself on first use otherwise); throws Error if it cannot
+/// be loaded. Its path: env POVSCAN_IMAGE_CODECS, else the one built with this program.
+void LoadImageCodecs();
+
+}  // namespace povscan::image_proc
