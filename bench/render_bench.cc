@@ -4,7 +4,9 @@
 //          povscan's method before animation batches;
 //   new:   povscan's default (animation batches, the light band, kProcessesPerCore a core).
 // The floor is POV-Ray's own parse + trace time (its statistics output) over the cores: what no
-// process layout can beat. Prints images/s and the ratios new/naive and new/floor.
+// process layout can beat; it is measured on every NAIVE_EVERY-th image with one process a core,
+// since under contention POV-Ray's timers count the waiting too. Prints images/s and the ratios
+// new/naive and new/floor, and the load (the machine may be shared).
 //
 // Usage: render_bench [CONFIG] [FRAMES] [NAIVE_EVERY] [--sweep]
 //   CONFIG       default examples/step_block.yaml
@@ -142,6 +144,19 @@ int main(int argc, char** argv) {
     naive.threads = 0;
     const auto nv = scene_gen::RenderAll(JobsLike(naive_jobs, root / "naive"), naive);
 
+    // The floor: POV-Ray's own parse + trace times, measured without contention (one process a
+    // core, so that its timers count its own work only) on the same subset of images, over the
+    // window of interest and over the light band.
+    auto floor_s = [&](const std::vector<scene_gen::RenderJob>& all, const std::string& name) {
+      std::vector<scene_gen::RenderJob> subset;
+      for (size_t i = 0; i < all.size(); i += naive_every) subset.push_back(all[i]);
+      scene_gen::RenderParams p = cfg.render;
+      p.processes = cores;
+      const auto st = scene_gen::RenderAll(JobsLike(subset, root / name), p);
+      return (st.povray_parse_s + st.povray_trace_s) / subset.size() * n / cores;
+    };
+    const double floor_window = floor_s(window_jobs, "floor_window");
+    const double floor_new = floor_s(band_jobs, "floor_band");
     const double new_rate = n / s.stats.wall_s;
     const double naive_rate = naive_jobs.size() / nv.wall_s;
     std::cout << "images: " << n << " (" << s.frames << " frames x " << cfg.probe.cameras.size()
@@ -159,15 +174,22 @@ int main(int argc, char** argv) {
               " processes)",
           n,
           s.stats);
-    const double floor_window = t.FloorS(cores), floor_new = s.stats.FloorS(cores);
-    std::cout << "floor, window of interest (POV-Ray parse+trace / " << cores
-              << " cores): " << floor_window << " s, " << n / floor_window << " images/s\n"
-              << "floor, light band: " << floor_new << " s, " << n / floor_new << " images/s\n"
+    std::cout << "floor, window of interest (POV-Ray's parse+trace CPU-seconds / " << cores
+              << " cores, today's run): " << t.FloorS(cores) << " s, " << n / t.FloorS(cores)
+              << " images/s\n"
+              << "floor, light band (the new run): " << s.stats.FloorS(cores) << " s, "
+              << n / s.stats.FloorS(cores) << " images/s\n"
+              << "  cross-check, POV-Ray's parse+trace wall times without contention (one process "
+                 "a core, every "
+              << naive_every << "th image): window " << floor_window << " s, band " << floor_new
+              << " s\n"
               << "new/naive: " << new_rate / naive_rate << " x the images/s\n"
               << "new/today: " << new_rate / (n / t.wall_s) << " x the images/s\n"
-              << "new/floor: " << s.stats.wall_s / floor_new
-              << " x the light band's floor time (window's floor: " << s.stats.wall_s / floor_window
-              << ")\n"
+              << "new/floor: " << s.stats.wall_s / s.stats.FloorS(cores)
+              << " x the light band's floor time (the window's floor: "
+              << s.stats.wall_s / t.FloorS(cores) << ")\n"
+              << "new, CPU-bound (povray CPU / cores): " << n / (s.stats.child_cpu_s / cores)
+              << " images/s; today: " << n / (t.child_cpu_s / cores) << " images/s\n"
               << "images masked (light outside an image's band): " << s.stats.masked << "\n";
     if (sweep) {
       for (int per_core : {8, 16, 24, 32})

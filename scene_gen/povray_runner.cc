@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -262,15 +263,25 @@ std::string Tail(const std::string& text, size_t max_lines) {
   return out;
 }
 
-// The sum of the "(N seconds)" figures on povray's lines starting with `label`.
-double SumStatistic(const std::string& log, const std::string& label) {
-  double sum = 0;
+// The sums of the "(N seconds)" figures on povray's statistics lines starting with `label`, and
+// of the "N CPU-seconds" on the line after each.
+std::array<double, 2> SumStatistic(const std::string& log, const std::string& label) {
+  std::array<double, 2> sum{0, 0};
   std::istringstream in(log);
+  bool after = false;
   for (std::string l; std::getline(in, l);) {
+    if (after) {
+      if (const size_t cpu = l.find(" CPU-seconds"); cpu != std::string::npos) {
+        const size_t start = l.rfind(' ', cpu - 1);
+        sum[1] += std::atof(l.c_str() + (start == std::string::npos ? 0 : start + 1));
+      }
+      after = false;
+    }
     const size_t at = l.find(label);
     const size_t open = l.rfind('(');
     if (at == std::string::npos || open == std::string::npos || open < at) continue;
-    sum += std::atof(l.c_str() + open + 1);
+    sum[0] += std::atof(l.c_str() + open + 1);
+    after = true;
   }
   return sum;
 }
@@ -524,8 +535,11 @@ void Renderer::Finish(Batch& b, int status, bool timed_out) {
   stats_.child_wall_s += std::chrono::duration<double>(Clock::now() - batch.start).count();
   const fs::path log_file = batch.dir / "log.txt";
   const std::string log = fs::exists(log_file) ? ReadFile(log_file) : "";
-  stats_.povray_parse_s += SumStatistic(log, "Parse Time:");
-  stats_.povray_trace_s += SumStatistic(log, "Trace Time:");
+  const auto parse = SumStatistic(log, "Parse Time:"), trace = SumStatistic(log, "Trace Time:");
+  stats_.povray_parse_s += parse[0];
+  stats_.povray_trace_s += trace[0];
+  stats_.povray_parse_cpu_s += parse[1];
+  stats_.povray_trace_cpu_s += trace[1];
   while (batch.taken < batch.jobs.size() && Take(batch, batch.taken)) ++batch.taken;
   std::error_code ec;
   if (batch.taken == batch.jobs.size()) {

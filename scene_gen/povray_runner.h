@@ -71,13 +71,19 @@ struct RenderStats {
   double wall_s{0};        ///< Wall time of the whole call.
   double child_cpu_s{0};   ///< CPU time (user + sys) of all povray processes.
   double child_wall_s{0};  ///< Sum of the povray processes' wall times.
-  /// POV-Ray's own parse and trace times summed over the images (its statistics output): the
-  /// work no process layout can avoid. Divided by the cores it is the floor of the wall time.
+  /// POV-Ray's own parse and trace times summed over the images (its statistics output), as it
+  /// reports them: wall times, which count the waiting for a CPU when processes share the cores.
   double povray_parse_s{0}, povray_trace_s{0};
+  /// The CPU-seconds POV-Ray reports beside them: the parse and trace work itself, which no
+  /// process layout can avoid.
+  double povray_parse_cpu_s{0}, povray_trace_cpu_s{0};
   /// Fraction of a povray process's wall time it spent on a CPU: child_cpu_s / child_wall_s.
   double Utilisation() const { return child_wall_s > 0 ? child_cpu_s / child_wall_s : 0; }
-  /// (povray_parse_s + povray_trace_s) / cores: the wall time at POV-Ray's floor.
-  double FloorS(int cores) const { return (povray_parse_s + povray_trace_s) / std::max(1, cores); }
+  /// POV-Ray's floor: (povray_parse_cpu_s + povray_trace_cpu_s) / cores, the wall time if every
+  /// core did nothing but parse and trace.
+  double FloorS(int cores) const {
+    return (povray_parse_cpu_s + povray_trace_cpu_s) / std::max(1, cores);
+  }
 };
 
 /// Called after each finished image with (done, total).

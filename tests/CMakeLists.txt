@@ -64,3 +64,4 @@ povscan_test(planner adaptive povscan::planner)
 # a full disk; every rerun resumes to a byte-identical cloud.
 add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults_end_to_end PROPERTIES LABELS apps)
+povscan_test(pipeline light_band povscan::pipeline povscan::opencv)

@@ -182,6 +182,8 @@ TEST(PovrayRunnerTest, BatchedFramesMatchOneProcessPerImage) {
   EXPECT_EQ(stats.rendered, 10);
   EXPECT_EQ(stats.processes, 3);
   EXPECT_GT(stats.povray_trace_s, 0);
+  EXPECT_GT(stats.povray_trace_cpu_s, 0);
+  EXPECT_LE(stats.povray_trace_cpu_s, stats.child_cpu_s);
   EXPECT_GE(stats.masked, 1);  // these rows cut the stripe: a batch lit rows beyond an image's own
   for (const RenderJob& j : jobs) {
     const fs::path alone = dir / ("alone_" + j.image_file.filename().string());
