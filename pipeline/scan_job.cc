@@ -388,6 +388,11 @@ RenderSummary RenderPlan(const SceneConfig& c,
            << "\nreused: " << out.stats.reused << "\nrender_processes: "
            << (rp.processes > 0 ? rp.processes : scene_gen::DefaultProcesses())
            << "\npovray_cpu_utilisation: " << out.stats.Utilisation() << "\n";
+  // This run's rendering against POV-Ray's floor (scene_gen::RenderStats), for report.json.
+  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  manifest << "render:\n  cpu_s: " << out.stats.child_cpu_s
+           << "\n  floor_s: " << out.stats.FloorS(cores) << "\n  images_per_s: "
+           << (out.stats.rendered > 0 ? out.stats.rendered / out.stats.wall_s : 0) << "\n";
   if (opt.sync_tcp) {
     sync::ControllerParams cp = c.controller;
     if (opt.latch_mode) cp.mode = *opt.latch_mode;
@@ -642,6 +647,11 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
       sy.Set(k, n[k].as<double>());
     sy.Set("fin", n["fin"].as<bool>());
     report.Set("sync", sy);
+  }
+  if (const YAML::Node r = man.raw["render"]) {  // the render run that wrote the manifest
+    Json rj = Json::Object();
+    for (const char* k : {"cpu_s", "floor_s", "images_per_s"}) rj.Set(k, r[k].as<double>());
+    report.Set("render", rj);
   }
   report.Set("render_seconds", s.render_seconds);
   report.Set("reconstruct_seconds", s.reconstruct_seconds);

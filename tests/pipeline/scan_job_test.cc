@@ -109,6 +109,23 @@ TEST_F(ScanJobTest, ReportHasTheFigures) {
     EXPECT_NE(r.find(key), std::string::npos) << key;
 }
 
+// The number after "key": in the report.
+double ReportNumber(const std::string& report, const std::string& key) {
+  const size_t at = report.find("\"" + key + "\":");
+  EXPECT_NE(at, std::string::npos) << key;
+  return at == std::string::npos ? -1 : std::atof(report.c_str() + at + key.size() + 3);
+}
+
+TEST_F(ScanJobTest, ReportSetsRenderingAgainstPovRaysFloor) {
+  std::ifstream in(*dir_ / "report.json");
+  const std::string r((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(r.find("\"render\": {"), std::string::npos);
+  const double cpu = ReportNumber(r, "cpu_s"), floor = ReportNumber(r, "floor_s");
+  EXPECT_GT(floor, 0);
+  EXPECT_LT(floor, cpu);  // parse + trace over the cores is less than all of povray's CPU
+  EXPECT_GT(ReportNumber(r, "images_per_s"), 0);
+}
+
 TEST_F(ScanJobTest, RerunReusesEveryImage) {
   ScanOptions opt;
   opt.progress = false;
