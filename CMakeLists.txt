@@ -37,6 +37,7 @@ target_link_libraries(povscan_opencv_imgcodecs INTERFACE ${OPENCV_imgcodecs_LIB}
 add_library(povscan::opencv_imgcodecs ALIAS povscan_opencv_imgcodecs)
 find_package(embree 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Where the POV-Ray templates live when running from the build tree.

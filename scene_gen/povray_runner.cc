@@ -325,12 +325,12 @@ class Renderer {
   Renderer(const std::vector<RenderJob>& jobs,
            const RenderParams& params,
            const ProgressFn& progress,
-           const ImageFn& on_image)
+           const ImageReadyFn& on_image)
       : jobs_(jobs), p_(params), progress_(progress), on_image_(on_image) {
     attempts_.assign(jobs.size(), 0);
     provenance_.resize(jobs.size());
   }
-  ~Renderer() { StopAll(); }
+  ~Renderer() { StopAll(false); }  // unwinding: no callbacks, the finished frames are redone
 
   RenderStats Run();
 
@@ -342,13 +342,13 @@ class Renderer {
   bool Take(Batch& b, size_t k);
   void Finish(Batch& b, int status, bool timed_out);
   void Fail(const Failure& f);
-  void StopAll();
+  void StopAll(bool keep_finished = true);
   void Done(size_t job);
 
   const std::vector<RenderJob>& jobs_;
   const RenderParams& p_;
   const ProgressFn& progress_;
-  const ImageFn& on_image_;
+  const ImageReadyFn& on_image_;
   std::string program_;
   std::vector<int> attempts_;
   std::vector<std::string> provenance_;
@@ -498,7 +498,7 @@ bool Renderer::Take(Batch& b, size_t k) {
 void Renderer::Done(size_t job) {
   ++done_;
   if (progress_) progress_(done_, static_cast<int>(jobs_.size()));
-  if (on_image_) on_image_(job);
+  if (on_image_) on_image_(job, false);
 }
 
 // Takes the frames povray has finished: frame k is complete once frame k + 1 has begun.
@@ -593,13 +593,13 @@ void Renderer::Fail(const Failure& f) {
                   " images rendered so far are kept: rerun to resume)"));
 }
 
-// Stops every povray process, keeping the frames each finished.
-void Renderer::StopAll() {
+// Stops every povray process, keeping the frames each finished if `keep_finished`.
+void Renderer::StopAll(bool keep_finished) {
   for (auto& [pid, b] : running_) {
     internal::KillAndReap(pid);
     try {
-      while (b.taken < b.jobs.size() && Take(b, b.taken)) ++b.taken;
-    } catch (const std::exception&) {  // a full disk: the frame stays unrendered
+      while (keep_finished && b.taken < b.jobs.size() && Take(b, b.taken)) ++b.taken;
+    } catch (const std::exception&) {  // a full disk, a failing callback: the frame is redone
     }
     std::error_code ec;
     fs::remove_all(b.dir, ec);
@@ -619,7 +619,7 @@ RenderStats Renderer::Run() {
         ++t;
         continue;
       }
-      on_image_(i);
+      on_image_(i, true);
     }
   Plan(todo);
   const int max_procs = p_.processes > 0 ? p_.processes : DefaultProcesses();
@@ -656,7 +656,7 @@ RenderStats Renderer::Run() {
 RenderStats RenderAll(const std::vector<RenderJob>& jobs,
                       const RenderParams& params,
                       const ProgressFn& progress,
-                      const ImageFn& on_image) {
+                      const ImageReadyFn& on_image) {
   if (jobs.empty()) return {};
   Renderer r(jobs, params, progress, on_image);
   return r.Run();

@@ -88,9 +88,11 @@ struct RenderStats {
 
 /// Called after each finished image with (done, total).
 using ProgressFn = std::function<void(int done, int total)>;
-/// Called with a job's index once its image is in place (rendered, or reused from the cache),
-/// from the thread that called RenderAll.
-using ImageFn = std::function<void(size_t job)>;
+/// Called with a job's index as soon as its image is there to read: reused from the cache (before
+/// any render starts; `reused` true) or rendered, checked and renamed into place; from the thread
+/// that called RenderAll. An exception thrown from it stops RenderAll, which ends its povray
+/// processes and rethrows.
+using ImageReadyFn = std::function<void(size_t job, bool reused)>;
 
 /// The cache key of a job: a hash of its scene text, its dependencies, the POV-Ray version and
 /// the render settings (not the paths: a moved folder keeps its cache).
@@ -123,6 +125,6 @@ std::string TemplatesKey();
 RenderStats RenderAll(const std::vector<RenderJob>& jobs,
                       const RenderParams& params,
                       const ProgressFn& progress = {},
-                      const ImageFn& on_image = {});
+                      const ImageReadyFn& on_image = {});
 
 }  // namespace povscan::scene_gen

@@ -220,8 +220,9 @@ TEST(PovrayRunnerTest, OnImageNamesEveryJobOnce) {
   const std::vector<RenderJob> jobs = {Job(dir, "a", 0.2), Job(dir, "b", 0.4), Job(dir, "c", 0.6)};
   RenderAll({jobs[1]}, RenderParams{});  // b is reused below
   std::vector<int> seen(3, 0);
-  RenderAll(jobs, RenderParams{}, {}, [&](size_t i) {
+  RenderAll(jobs, RenderParams{}, {}, [&](size_t i, bool reused) {
     ++seen.at(i);
+    EXPECT_EQ(reused, i == 1);
     EXPECT_TRUE(fs::exists(jobs[i].image_file));
   });
   EXPECT_THAT(seen, ::testing::ElementsAre(1, 1, 1));
