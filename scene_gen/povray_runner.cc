@@ -647,6 +647,14 @@ RenderStats Renderer::Run() {
     for (pid_t pid : pids)
       if (auto it = running_.find(pid); it != running_.end()) Poll(it->second);
   }
+  // A signal during the last poll is honoured too: the caller asked to stop.
+  if (const int sig = internal::StopSignals::Received())
+    throw Interrupted(sig,
+                      Str("interrupted by ",
+                          sig == SIGINT ? "SIGINT" : "SIGTERM",
+                          " after all ",
+                          jobs_.size(),
+                          " images; rerun the same command to go on"));
   stats_.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return stats_;
 }

@@ -49,7 +49,8 @@ total=$(ls "$TMP/ref/images/"*.png | wc -l)
 set -m  # background jobs in their own process group, SIGINT not ignored (as in a terminal)
 for sig in INT TERM; do
   dir=$TMP/sig$sig
-  "$POVSCAN" render "$CFG" -o "$dir" -q >/dev/null 2>"$TMP/sig.err" &
+  # Two processes of 42 images each: the signal comes mid-batch, with images still to render.
+  "$POVSCAN" render "$CFG" -o "$dir" -q -j 2 >/dev/null 2>"$TMP/sig.err" &
   pid=$!
   for _ in $(seq 600); do
     [ "$(ls "$dir/images/"*.png 2>/dev/null | wc -l)" -ge 4 ] && break
