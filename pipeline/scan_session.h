@@ -82,7 +82,7 @@ struct RenderFigures {
   int processes{0};        ///< povray processes at once.
   double cpu_s{0};         ///< CPU time of all povray processes.
   double utilisation{0};   ///< Fraction of a povray process's wall time spent on a CPU.
-  double floor_s{0};  ///< POV-Ray's parse + trace CPU-seconds over the cores (its floor).
+  double floor_s{0};       ///< POV-Ray's parse + trace CPU-seconds over the cores (its floor).
   int overview_images{0};  ///< Pictures written to DIR/overview.
 };
 

@@ -21,9 +21,9 @@ namespace povscan::scene_gen {
 
 /// How densely the light's reach is sampled.
 struct LightBandParams {
-  int rays_per_column{4};     ///< Rays across the fan per sensor column.
-  int thickness_rays{9};      ///< Rays across the sheet's lit thickness (odd: one in the plane).
-  double margin_rows{3};      ///< Rows added on both sides for what falls between the rays.
+  int rays_per_column{4};  ///< Rays across the fan per sensor column.
+  int thickness_rays{9};   ///< Rays across the sheet's lit thickness (odd: one in the plane).
+  double margin_rows{3};   ///< Rows added on both sides for what falls between the rays.
 };
 
 /// Half the thickness of the sheet outside which its light is below half a 16-bit count on a
