@@ -1,13 +1,12 @@
 #include "machining/depth_map.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cfloat>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "image_proc/image_file.h"
 
 namespace povscan::machining {
 
@@ -185,34 +184,19 @@ GreyScale ScaleOf(const HeightGrid& g) {
   return s;
 }
 
-void Describe(OIIO::ImageSpec* spec, const HeightGrid& g, const GreyScale& s) {
-  spec->attribute("povscan:origin_x", static_cast<float>(g.origin.x()));
-  spec->attribute("povscan:origin_y", static_cast<float>(g.origin.y()));
-  spec->attribute("povscan:cell_mm", static_cast<float>(g.cell));
-  spec->attribute("povscan:z_min_mm", static_cast<float>(s.z_min));
-  spec->attribute("povscan:z_max_mm", static_cast<float>(s.z_max));
-  spec->attribute("ImageDescription",
-                  Str("povscan depth map: origin_x=",
-                      g.origin.x(),
-                      " origin_y=",
-                      g.origin.y(),
-                      " cell_mm=",
-                      g.cell,
-                      " z_min_mm=",
-                      s.z_min,
-                      " z_max_mm=",
-                      s.z_max,
-                      " (row 0 is the highest y)"));
-}
-
-void WriteImage(const fs::path& file, const OIIO::ImageSpec& spec, const void* data) {
-  auto out = OIIO::ImageOutput::create(file.string());
-  POVSCAN_THROW_UNLESS(out != nullptr, file.string(), "no OpenImageIO writer for this file type");
-  POVSCAN_THROW_UNLESS(
-      out->open(file.string(), spec), file.string(), "cannot write: ", out->geterror());
-  POVSCAN_THROW_UNLESS(
-      out->write_image(spec.format, data), file.string(), "cannot write: ", out->geterror());
-  out->close();
+// The map's scale and origin, kept in the image's description (TIFF and PNG both keep it).
+std::string Description(const HeightGrid& g, const GreyScale& s) {
+  return Str("povscan depth map: origin_x=",
+             g.origin.x(),
+             " origin_y=",
+             g.origin.y(),
+             " cell_mm=",
+             g.cell,
+             " z_min_mm=",
+             s.z_min,
+             " z_max_mm=",
+             s.z_max,
+             " (row 0 is the highest y)");
 }
 
 }  // namespace
@@ -222,24 +206,20 @@ void WriteDepthMap(const DepthMap& map, const fs::path& dir) {
   const HeightGrid& g = map.height;
   const GreyScale s = ScaleOf(g);
   // Image row 0 is the highest y, so that the picture shows the part as seen from above.
-  std::vector<float> f(g.Size());
-  std::vector<uint16_t> grey(g.Size());
+  cv::Mat f(g.ny, g.nx, CV_32FC1), grey(g.ny, g.nx, CV_16UC1);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
-      const size_t k = g.Index(i, j), r = static_cast<size_t>(g.ny - 1 - j) * g.nx + i;
+      const size_t k = g.Index(i, j);
+      const int r = g.ny - 1 - j;
       const float z = g.z[k];
-      f[r] = map.Measured(k) ? z : std::numeric_limits<float>::quiet_NaN();
-      grey[r] =
+      f.at<float>(r, i) = map.Measured(k) ? z : std::numeric_limits<float>::quiet_NaN();
+      grey.at<uint16_t>(r, i) =
           map.Measured(k)
               ? static_cast<uint16_t>(1 + std::lround((z - s.z_min) / (s.z_max - s.z_min) * 65534))
               : 0;
     }
-  OIIO::ImageSpec fspec(g.nx, g.ny, 1, OIIO::TypeDesc::FLOAT);
-  Describe(&fspec, g, s);
-  WriteImage(dir / "depth.tif", fspec, f.data());
-  OIIO::ImageSpec gspec(g.nx, g.ny, 1, OIIO::TypeDesc::UINT16);
-  Describe(&gspec, g, s);
-  WriteImage(dir / "depth.png", gspec, grey.data());
+  image_proc::WriteDescribedImage(dir / "depth.tif", f, Description(g, s));
+  image_proc::WriteDescribedImage(dir / "depth.png", grey, Description(g, s));
   std::ofstream y(dir / "depth.yaml");
   y.precision(10);
   y << "# povscan depth map: heights (mm, world frame, z up) of the scan's highest point per "
@@ -275,25 +255,17 @@ double DescribedValue(const std::string& desc, const std::string& key, const fs:
 }  // namespace
 
 HeightGrid ReadDepthTiff(const fs::path& file) {
-  auto in = OIIO::ImageInput::open(file.string());
-  POVSCAN_THROW_UNLESS(in != nullptr, file.string(), "cannot read image: ", OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  POVSCAN_THROW_UNLESS(spec.nchannels == 1, file.string(), "expected one channel");
-  const std::string desc = spec.get_string_attribute("ImageDescription");
+  std::string desc;
+  const cv::Mat f = image_proc::ReadDescribedImage(file, &desc);
   HeightGrid g = HeightGrid::Make(
       {DescribedValue(desc, "origin_x", file), DescribedValue(desc, "origin_y", file)},
       DescribedValue(desc, "cell_mm", file),
-      spec.width,
-      spec.height,
+      f.cols,
+      f.rows,
       kNoHeight,
       file.string());
-  std::vector<float> f(g.Size());
-  POVSCAN_THROW_UNLESS(in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, f.data()),
-                       file.string(),
-                       "cannot read image: ",
-                       in->geterror());
   for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) g.At(i, j) = f[static_cast<size_t>(g.ny - 1 - j) * g.nx + i];
+    for (int i = 0; i < g.nx; ++i) g.At(i, j) = f.at<float>(g.ny - 1 - j, i);
   return g;
 }
 

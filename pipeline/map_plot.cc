@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "image_proc/image_file.h"
 
 namespace povscan::pipeline {
 
@@ -130,7 +130,7 @@ void WriteMapPicture(const MapPicture& pic, const std::filesystem::path& png) {
     }
     cv::putText(img, text, {tx, ly}, font, 0.4, black, 1, cv::LINE_AA);
   }
-  POVSCAN_THROW_UNLESS(cv::imwrite(png.string(), img), png.string(), "cannot write picture");
+  image_proc::WriteImageFile(png, img);
 }
 
 }  // namespace povscan::pipeline

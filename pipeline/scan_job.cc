@@ -272,6 +272,7 @@ void RecordRender(const scene_gen::RenderStats& stats,
   s->render.processes = rp.processes > 0 ? rp.processes : scene_gen::DefaultProcesses();
   s->render.cpu_s = stats.child_cpu_s;
   s->render.utilisation = stats.Utilisation();
+  s->render.floor_s = stats.FloorS(std::max(1u, std::thread::hardware_concurrency()));
   s->render.overview_images = overview_images;
   s->status = "rendered";
 }

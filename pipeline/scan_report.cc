@@ -203,12 +203,15 @@ Json ReportWriter::Report(const ScanSession& s) const {
   report["reconstruct_seconds"] = r.reconstruct_seconds;
   report["wall_seconds"] = wall_seconds_;
   report["frames_per_second"] = r.frames / std::max(1e-9, wall_seconds_);
-  report["render"] = {{"wall_s", s.render.wall_s},
-                      {"cpu_s", s.render.cpu_s},
-                      {"rendered", s.render.rendered},
-                      {"reused", s.render.reused},
-                      {"processes", s.render.processes},
-                      {"povray_cpu_utilisation", s.render.utilisation}};
+  report["render"] = {
+      {"wall_s", s.render.wall_s},
+      {"cpu_s", s.render.cpu_s},
+      {"floor_s", s.render.floor_s},
+      {"images_per_s", s.render.rendered > 0 ? s.render.rendered / s.render.wall_s : 0.0},
+      {"rendered", s.render.rendered},
+      {"reused", s.render.reused},
+      {"processes", s.render.processes},
+      {"povray_cpu_utilisation", s.render.utilisation}};
   report["scan"] = PlanJson(s);
   report["notes"] = r.notes;
   if (s.used.ground_truth) {

@@ -162,6 +162,7 @@ void to_json(json& j, const RenderFigures& r) {
        {"processes", r.processes},
        {"cpu_s", r.cpu_s},
        {"utilisation", r.utilisation},
+       {"floor_s", r.floor_s},
        {"overview_images", r.overview_images}};
 }
 void from_json(const json& j, RenderFigures& r) {
@@ -171,6 +172,7 @@ void from_json(const json& j, RenderFigures& r) {
   j.at("processes").get_to(r.processes);
   j.at("cpu_s").get_to(r.cpu_s);
   j.at("utilisation").get_to(r.utilisation);
+  j.at("floor_s").get_to(r.floor_s);
   j.at("overview_images").get_to(r.overview_images);
 }
 

@@ -6,7 +6,6 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 
@@ -14,6 +13,7 @@
 #include "cloud/stripe_score.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
+#include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/files.h"
@@ -487,8 +487,7 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
   std::vector<ValidateRow> rows;
   for (const auto& c : conds) {
     const Geometry& g = geoms.at(GeometryKey(c));
-    const cv::Mat ideal =
-        image_proc::ToFloatImage(cv::imread(g.image.string(), cv::IMREAD_UNCHANGED));
+    const cv::Mat ideal = image_proc::ToFloatImage(image_proc::ReadImageFile(g.image));
     POVSCAN_THROW_UNLESS(!ideal.empty(), g.image.string(), "render missing or unreadable");
     for (auto m : s.extractors) rows.push_back(ScoreCondition(s, g, c, m, ideal));
   }

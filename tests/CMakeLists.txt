@@ -3,7 +3,8 @@ include(GoogleTest)
 
 add_library(povscan_test_utilities INTERFACE)
 target_include_directories(povscan_test_utilities INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
+target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen
+  povscan::opencv_imgcodecs)  # tests read and write images with cv::imread / cv::imwrite directly
 target_compile_definitions(povscan_test_utilities INTERFACE
   POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -24,7 +25,7 @@ povscan_test(core probe povscan::core povscan::opencv)
 povscan_test(image_proc stripe_extractor povscan::image_proc)
 povscan_test(image_proc sensor_model povscan::image_proc)
 povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan::opencv)
-povscan_test(scene_gen povray_runner povscan::scene_gen povscan::opencv)
+povscan_test(scene_gen povray_runner povscan::scene_gen povscan::core povscan::opencv)
 povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv)
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv)
 povscan_test(cloud triangulation povscan::cloud)
@@ -69,3 +70,9 @@ povscan_test(machining cam_params povscan::machining)
 povscan_test(machining toolpath povscan::machining)
 find_package(nlohmann_json 3 REQUIRED)
 povscan_test(pipeline machine_job povscan::pipeline povscan::opencv nlohmann_json::nlohmann_json)
+
+# Faults during a scan (issue #19 s.4): signals, a crashing / hanging / broken-image povray stand-in,
+# a full disk; every rerun resumes to a byte-identical cloud.
+add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults_end_to_end PROPERTIES LABELS apps)
+povscan_test(pipeline light_band povscan::pipeline povscan::opencv)
