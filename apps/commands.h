@@ -79,6 +79,8 @@ void AddRobotCommands(Commands& commands);
 void AddSyncCommands(Commands& commands);
 /// validate, plan, compare-strategies.
 void AddStudyCommands(Commands& commands);
+/// machine, depthmap.
+void AddMachineCommands(Commands& commands);
 /// view.
 void AddLiveCommands(Commands& commands);
 

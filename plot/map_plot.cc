@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 
 #include "core/error.h"
+#include "image_proc/image_file.h"
 
 namespace povscan::plot {
 
@@ -56,7 +57,7 @@ void DrawCells(
         if (k < 0 || k >= static_cast<int>(spec.categories.size())) continue;
         c = Bgr(spec.categories[k].colour);
       } else {
-        c = Bgr(Viridis(hi > lo ? (v - lo) / (hi - lo) : 0.5));
+        c = Bgr(ScaleColour(spec.colours, hi > lo ? (v - lo) / (hi - lo) : 0.5));
       }
       const double x0 = m.x_min + i * m.cell_x, y0 = m.y_min + j * m.cell_y;
       const cv::Point a(f.X(x0), f.Y(y0 + m.cell_y));
@@ -115,7 +116,10 @@ void DrawColourBar(
     cv::Mat& img, int x, int y, int height, double lo, double hi, const MapSpec& spec) {
   Text(img, spec.scale_label, {x, y - 10}, 0.5);
   for (int p = 0; p < height; ++p)
-    cv::line(img, {x, y + p}, {x + 18, y + p}, Bgr(Viridis(1.0 - double(p) / (height - 1))));
+    cv::line(img,
+             {x, y + p},
+             {x + 18, y + p},
+             Bgr(ScaleColour(spec.colours, 1.0 - double(p) / (height - 1))));
   cv::rectangle(img, cv::Rect(x, y, 19, height), kGrey, 1);
   const double span = hi > lo ? hi - lo : 1;
   for (double t : NiceTicks(lo, hi, 5)) {
@@ -126,7 +130,41 @@ void DrawColourBar(
   }
 }
 
+void DrawOverlays(cv::Mat& img, const Frame& f, const MapSpec& spec) {
+  cv::Mat area = img(f.area);
+  for (const MapOverlay& o : spec.overlays) {
+    std::vector<cv::Point> pts;
+    for (const auto& [x, y] : o.points) pts.emplace_back(f.X(x) - f.area.x, f.Y(y) - f.area.y);
+    cv::polylines(area, pts, false, Bgr(o.colour), o.thickness, cv::LINE_AA);
+  }
+}
+
+void DrawNotes(cv::Mat& img, int x, int y, const MapSpec& spec) {
+  for (const MapNote& n : spec.notes) {
+    int tx = x;
+    if (n.colour) {
+      cv::line(img, {x, y - 4}, {x + 16, y - 4}, Bgr(*n.colour), 2);
+      tx += 24;
+    }
+    Text(img, n.text, {tx, y});
+    y += 22;
+  }
+}
+
 }  // namespace
+
+Rgb ScaleColour(MapColours colours, double t) {
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
+  if (colours == MapColours::kGrey) {
+    const auto g = static_cast<uint8_t>(std::lround(255 * t));
+    return {g, g, g};
+  }
+  if (colours == MapColours::kDiverging) {
+    const auto fade = static_cast<uint8_t>(std::lround(255 * (1 - std::abs(2 * t - 1))));
+    return t < 0.5 ? Rgb{fade, fade, 255} : Rgb{255, fade, fade};
+  }
+  return Viridis(t);
+}
 
 std::vector<double> NiceTicks(double lo, double hi, int target) {
   if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return {lo};
@@ -187,6 +225,7 @@ std::vector<uint8_t> EncodeMapPlot(const GridMap& m, const MapSpec& spec) {
   for (float v : m.values)
     if (std::isfinite(v)) lo = std::min<double>(lo, v), hi = std::max<double>(hi, v);
   if (lo > hi) lo = 0, hi = 1;
+  if (spec.range) std::tie(lo, hi) = *spec.range;
   const double w_mm = m.nx * m.cell_x, h_mm = m.ny * m.cell_y;
   Frame f;
   f.ppm = std::min(spec.max_width / w_mm, spec.max_height / h_mm);
@@ -197,15 +236,19 @@ std::vector<uint8_t> EncodeMapPlot(const GridMap& m, const MapSpec& spec) {
   const int h = std::max(1, static_cast<int>(std::round(h_mm * f.ppm)));
   f.area = cv::Rect(left, top, w, h);
   const int n_items = static_cast<int>(spec.categories.size()) + (spec.empty ? 1 : 0);
-  const int legend_h = spec.categories.empty() ? 240 + 24 * n_items : 24 * n_items;
+  const int n_notes = static_cast<int>(spec.notes.size());
+  const int legend_h = (spec.categories.empty() ? 240 + 24 * n_items : 24 * n_items) + 22 * n_notes;
   const int width = std::max(left + w + 30 + legend_w, TextWidth(spec.title, 0.6) + 20);
   const int height = std::max(top + h + bottom, top + legend_h + 30);
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   DrawCells(img, f, m, spec, lo, hi);
+  DrawOverlays(img, f, spec);
   DrawAxes(img, f, m, spec);
   const int lx = left + w + 30;
+  int notes_y = top + 12 + 24 * n_items;
   if (spec.categories.empty()) {
     DrawColourBar(img, lx, top + 20, 200, lo, hi, spec);
+    notes_y = top + 270 + 24 * (spec.empty ? 1 : 0);
     if (spec.empty) {
       MapSpec only_empty;
       only_empty.empty = spec.empty;
@@ -214,9 +257,8 @@ std::vector<uint8_t> EncodeMapPlot(const GridMap& m, const MapSpec& spec) {
   } else {
     DrawLegend(img, lx, top + 12, m, spec);
   }
-  std::vector<uint8_t> png;
-  POVSCAN_THROW_UNLESS(cv::imencode(".png", img, png), spec.title, "cannot encode the plot");
-  return png;
+  DrawNotes(img, lx, notes_y, spec);
+  return image_proc::EncodeImage(".png", img, spec.title);
 }
 
 void WriteMapPlot(const GridMap& map, const MapSpec& spec, const std::filesystem::path& png) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace povscan::plot {
@@ -34,6 +35,26 @@ struct MapCategory {
   Rgb colour;         ///< Its swatch.
 };
 
+/// The colour scale of a continuous map.
+enum class MapColours {
+  kViridis,    ///< Low to high (heights, errors).
+  kDiverging,  ///< Blue (low) - white (middle) - red (high), for signed differences.
+  kGrey,       ///< Black to white: the paper's grey-level depth image.
+};
+
+/// A polyline drawn over the map (toolpaths, contours), in mm.
+struct MapOverlay {
+  std::vector<std::pair<double, double>> points;  ///< (x, y) mm.
+  Rgb colour;                                     ///< Its colour.
+  int thickness{1};                               ///< Line width, px.
+};
+
+/// A line of text in the legend, with a short line in `colour` before it when set.
+struct MapNote {
+  std::string text;           ///< The text.
+  std::optional<Rgb> colour;  ///< The overlay it explains, if any.
+};
+
 /// How a map is drawn.
 struct MapSpec {
   std::string title;  ///< Above the map.
@@ -41,8 +62,14 @@ struct MapSpec {
   /// Categorical map: each value is an index into these; the legend gives each one's count and
   /// share of the non-empty cells. Empty: a continuous map with a colour bar.
   std::vector<MapCategory> categories;
-  std::string scale_label;              ///< Continuous maps: the colour bar's label ("z (mm)").
-  std::optional<MapCategory> empty;     ///< Cells without a value; in the legend when set.
+  std::string scale_label;           ///< Continuous maps: the colour bar's label ("z (mm)").
+  std::optional<MapCategory> empty;  ///< Cells without a value; in the legend when set.
+  MapColours colours{MapColours::kViridis};  ///< Continuous maps: the colour scale.
+  /// Continuous maps: the colour scale's ends (values beyond are clipped); unset: the values'
+  /// range.
+  std::optional<std::pair<double, double>> range;
+  std::vector<MapOverlay> overlays;     ///< Drawn over the cells, clipped to the map.
+  std::vector<MapNote> notes;           ///< Legend lines after the colour bar or the categories.
   int max_width{760}, max_height{600};  ///< Size of the map area at most, px.
 };
 
@@ -58,5 +85,8 @@ std::vector<double> NiceTicks(double lo, double hi, int target = 6);
 
 /// The viridis colour map at t in [0, 1] (clamped).
 Rgb Viridis(double t);
+
+/// The colour of `colours` at t in [0, 1] (clamped).
+Rgb ScaleColour(MapColours colours, double t);
 
 }  // namespace povscan::plot

@@ -3,7 +3,8 @@ include(GoogleTest)
 
 add_library(povscan_test_utilities INTERFACE)
 target_include_directories(povscan_test_utilities INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
+target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen
+  povscan::opencv_imgcodecs)  # tests read and write images with cv::imread / cv::imwrite directly
 target_compile_definitions(povscan_test_utilities INTERFACE
   POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -24,7 +25,7 @@ povscan_test(core probe povscan::core povscan::opencv)
 povscan_test(image_proc stripe_extractor povscan::image_proc)
 povscan_test(image_proc sensor_model povscan::image_proc)
 povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan::opencv)
-povscan_test(scene_gen povray_runner povscan::scene_gen povscan::opencv)
+povscan_test(scene_gen povray_runner povscan::scene_gen povscan::core povscan::opencv)
 povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv)
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv)
 povscan_test(cloud triangulation povscan::cloud)
@@ -35,6 +36,7 @@ povscan_test(robot kinematics povscan::robot)
 povscan_test(robot arm_plan povscan::robot)
 povscan_test(robot collision povscan::robot)
 povscan_test(pipeline scene_config povscan::pipeline)
+povscan_test(pipeline scan_session povscan::pipeline)
 povscan_test(pipeline scan_job povscan::pipeline povscan::opencv)
 povscan_test(pipeline adaptive_job povscan::pipeline)
 povscan_test(sync loc_packet povscan::sync)
@@ -58,6 +60,22 @@ povscan_test(planner transform_t povscan::planner)
 povscan_test(planner fov_model povscan::planner)
 povscan_test(planner coverage povscan::planner)
 povscan_test(planner adaptive povscan::planner)
+povscan_test(machining drop_cutter povscan::machining)
+povscan_test(machining roughing povscan::machining)
+povscan_test(machining gcode povscan::machining)
+povscan_test(machining stock_sim povscan::machining)
+povscan_test(machining depth_map povscan::machining ${OIIO_LIB} ${OIIO_UTIL_LIB})
+target_include_directories(machining_depth_map_test SYSTEM PRIVATE ${OIIO_INCLUDE_DIR})
+povscan_test(machining cam_params povscan::machining)
+povscan_test(machining toolpath povscan::machining)
+find_package(nlohmann_json 3 REQUIRED)
+povscan_test(pipeline machine_job povscan::pipeline povscan::opencv nlohmann_json::nlohmann_json)
+
+# Faults during a scan (issue #19 s.4): signals, a crashing / hanging / broken-image povray stand-in,
+# a full disk; every rerun resumes to a byte-identical cloud.
+add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults_end_to_end PROPERTIES LABELS apps)
+povscan_test(pipeline light_band povscan::pipeline povscan::opencv)
 
 # The plots, the files beside the cloud, the page's data, the HTML report and the live server.
 povscan_test(plot map_plot povscan::plot povscan::opencv)

@@ -20,5 +20,5 @@ add_custom_command(OUTPUT ${WEB_ASSETS_CC}
   VERBATIM)
 add_library(povscan_web assets.cc page_data.cc ${WEB_ASSETS_CC})
 target_link_libraries(povscan_web PUBLIC povscan::core povscan::cloud nlohmann_json::nlohmann_json
-  PRIVATE povscan::opencv)
+  PRIVATE povscan::image_proc povscan::opencv)
 add_library(povscan::web ALIAS povscan_web)

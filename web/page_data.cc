@@ -4,10 +4,10 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "image_proc/image_file.h"
 
 namespace povscan::web {
 
@@ -88,7 +88,7 @@ ImageProfile ProfileOf(const cloud::StoredProfile& s) {
 }
 
 std::vector<uint8_t> DisplayPng(const std::filesystem::path& file, int first_row, int last_row) {
-  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH);
+  const cv::Mat raw = image_proc::ReadImageFile(file);
   POVSCAN_THROW_UNLESS(!raw.empty(), file.string(), "image missing or unreadable");
   POVSCAN_THROW_UNLESS(raw.channels() == 1, file.string(), "not a single-channel image");
   const int r0 = std::clamp(first_row, 0, raw.rows - 1);
@@ -101,9 +101,7 @@ std::vector<uint8_t> DisplayPng(const std::filesystem::path& file, int first_row
   cv::sqrt(cv::max(f, 0.0), f);
   cv::Mat out;
   f.convertTo(out, CV_8U, 255.0);
-  std::vector<uint8_t> png;
-  POVSCAN_THROW_UNLESS(cv::imencode(".png", out, png), file.string(), "cannot encode for display");
-  return png;
+  return image_proc::EncodeImage(".png", out, file.string());
 }
 
 std::string Base64(std::string_view in) {
