@@ -15,8 +15,8 @@
 #include "machining/finishing.h"
 #include "machining/gcode.h"
 #include "machining/stock_sim.h"
-#include "pipeline/map_plot.h"
 #include "pipeline/scan_session.h"
+#include "plot/map_plot.h"
 
 namespace povscan::pipeline {
 
@@ -260,59 +260,62 @@ void CompareFinishing(const FinishingResult& scan,
   s->cl = CompareCutterLocations(scan, truth, use);
 }
 
+// A height grid as a map to draw (no data: NaN, drawn in the legend's grey).
+plot::GridMap MapOf(const HeightGrid& g) {
+  plot::GridMap m;
+  m.x_min = g.origin.x();
+  m.y_min = g.origin.y();
+  m.cell_x = m.cell_y = g.cell;
+  m.nx = g.nx;
+  m.ny = g.ny;
+  m.values = g.z;
+  return m;
+}
+
 // The pictures: the depth map, the toolpath over it, and machined minus true.
 void WritePictures(const DepthMap& map,
                    const Plans& plans,
                    const HeightGrid* residual,
                    const fs::path& out) {
-  const HeightGrid& g = map.height;
-  double lo = 1e300, hi = -1e300;
-  for (float z : g.z)
-    if (std::isfinite(z)) lo = std::min<double>(lo, z), hi = std::max<double>(hi, z);
-  MapPicture pic;
-  pic.title = "Depth map of the scan (highest point per cell)";
-  pic.value_label = "z (mm)";
-  pic.origin = g.origin;
-  pic.cell = g.cell;
-  pic.nx = g.nx;
-  pic.ny = g.ny;
-  pic.values = g.z.data();
-  pic.v_min = lo;
-  pic.v_max = hi;
-  WriteMapPicture(pic, out / "depth_map.png");
+  const plot::GridMap depth = MapOf(map.height);
+  plot::MapSpec spec;
+  spec.title = "Depth map of the scan (highest point per cell)";
+  spec.scale_label = "z (mm)";
+  spec.empty = plot::MapCategory{"no data", {150, 150, 150}};
+  plot::WriteMapPlot(depth, spec, out / "depth_map.png");
 
-  pic.title = "Toolpaths over the depth map";
-  pic.colours = MapColours::kGrey;
-  const Eigen::Vector3i finish_colour(40, 160, 40), rough_colour(30, 30, 220);
+  spec.title = "Toolpaths over the depth map";
+  spec.colours = plot::MapColours::kGrey;
+  const plot::Rgb finish_colour{40, 160, 40}, rough_colour{220, 30, 30};
   // Every raster line would fill the picture: draw lines at least 5 pixels apart.
   const FinishingResult& f = plans.finish;
-  const double px_per_mm = static_cast<double>(pic.max_side_px) / (std::max(g.nx, g.ny) * g.cell);
+  const double w_mm = depth.nx * depth.cell_x, h_mm = depth.ny * depth.cell_y;
+  const double px_per_mm = std::min(spec.max_width / w_mm, spec.max_height / h_mm);
   const int stride = std::max(1, static_cast<int>(std::ceil(5 / (f.step_over * px_per_mm))));
   for (int k = 0; k < f.lines; k += stride) {
     const double y = f.y0 + k * f.step_over;
-    pic.overlays.push_back({{{f.x0, y}, {f.x1, y}}, finish_colour, 1});
+    spec.overlays.push_back({{{f.x0, y}, {f.x1, y}}, finish_colour, 1});
   }
-  for (const auto& o : plans.rough.outlines) pic.overlays.push_back({o, rough_colour, 2});
-  pic.legend = {{stride == 1 ? std::string("finishing raster")
+  for (const auto& o : plans.rough.outlines) {
+    plot::MapOverlay line{{}, rough_colour, 2};
+    for (const Eigen::Vector2d& p : o) line.points.emplace_back(p.x(), p.y());
+    spec.overlays.push_back(std::move(line));
+  }
+  spec.notes = {{stride == 1 ? std::string("finishing raster")
                              : Str("finishing raster (1 line in ", stride, ")"),
                  finish_colour},
                 {"roughing offset contours", rough_colour}};
-  WriteMapPicture(pic, out / "toolpath.png");
+  plot::WriteMapPlot(depth, spec, out / "toolpath.png");
   if (!residual) return;
 
-  MapPicture r;
+  plot::MapSpec r;
   r.title = "Machined minus true part (from the scan)";
-  r.value_label = "mm, clipped at +-0.05";
-  r.origin = residual->origin;
-  r.cell = residual->cell;
-  r.nx = residual->nx;
-  r.ny = residual->ny;
-  r.values = residual->z.data();
-  r.v_min = -0.05;
-  r.v_max = 0.05;
-  r.colours = MapColours::kDiverging;
-  r.legend = {{"red: material left", std::nullopt}, {"blue: cut into the part", std::nullopt}};
-  WriteMapPicture(r, out / "machined_minus_true.png");
+  r.scale_label = "mm, clipped at +-0.05";
+  r.empty = spec.empty;
+  r.colours = plot::MapColours::kDiverging;
+  r.range = std::pair(-0.05, 0.05);
+  r.notes = {{"red: material left", std::nullopt}, {"blue: cut into the part", std::nullopt}};
+  plot::WriteMapPlot(MapOf(*residual), r, out / "machined_minus_true.png");
 }
 
 OJson StatsJson(const ResidualStats& r) {
