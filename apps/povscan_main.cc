@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   apps::AddSyncCommands(commands);
   apps::AddRobotCommands(commands);
   apps::AddMachineCommands(commands);
+  apps::AddLiveCommands(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
   }
   try {
     return commands.RunParsed();
+  } catch (const Interrupted& e) {  // SIGINT/SIGTERM: 130/143; what was finished is kept
+    std::cerr << "povscan: " << e.what() << "\n";
+    return e.ExitStatus();
   } catch (const Error& e) {
     std::cerr << "povscan: error: " << e.what() << "\n";
     return 2;

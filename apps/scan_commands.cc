@@ -13,6 +13,7 @@ namespace {
 struct ScanArgs {
   std::string config, dir;
   ScanFlags flags;
+  LiveFlags live;
   CLI::App* sub{nullptr};  ///< The subcommand the flags belong to.
 };
 
@@ -23,9 +24,13 @@ void AddScanCommands(Commands& commands) {
   CLI::App* scan =
       commands.Add("scan", "Render every pose of CONFIG and reconstruct the cloud", [a] {
         const auto options = ToScanOptions(a->flags, *a->sub);
-        const auto outcome =
-            pipeline::Scan(pipeline::LoadSceneConfig(a->config, options.limits), a->dir, options);
-        std::cout << outcome.BriefReport(a->dir);
+        const auto live = ToLiveOptions(a->live, *a->sub);
+        const auto config = pipeline::LoadSceneConfig(a->config, options.limits);
+        if (live) {
+          live::LiveScan(config, a->dir, options, *live, std::cout, std::cerr);
+        } else {
+          std::cout << pipeline::Scan(config, a->dir, options).BriefReport(a->dir);
+        }
         return 0;
       });
   a->sub = scan;
@@ -41,6 +46,7 @@ void AddScanCommands(Commands& commands) {
   scan->add_option("--latch-mode", a->flags.latch_mode, "With --sync tcp: interrupt | react | sig");
   scan->add_flag(
       "--no-interpolation", a->flags.no_interpolation, "With --sync tcp: no pose interpolation");
+  AddLiveFlags(scan, &a->live);
 
   auto r = std::make_shared<ScanArgs>();
   CLI::App* render = commands.Add("render", "Render every pose of CONFIG into DIR", [r] {

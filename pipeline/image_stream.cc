@@ -1,9 +1,8 @@
 #include "pipeline/image_stream.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "cloud/triangulation.h"
 #include "core/error.h"
+#include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
 
 namespace povscan::pipeline {
@@ -22,7 +21,7 @@ namespace {
 // The render of `info`, checked against the sensor it claims to come from.
 cv::Mat ReadRender(const fs::path& file, const CameraModel& cam) {
   POVSCAN_THROW_UNLESS(fs::exists(file), file.string(), "image missing; rerun render");
-  const cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = image_proc::ReadImageFile(file);
   POVSCAN_THROW_UNLESS(
       !raw.empty(), file.string(), "image unreadable (truncated or not a PNG); rerun render");
   POVSCAN_THROW_UNLESS(raw.cols == cam.width && raw.rows == cam.height,

@@ -9,7 +9,6 @@
 #include "core/error.h"
 #include "image_proc/sensor_model.h"
 #include "pipeline/files.h"
-#include "pipeline/plot.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -75,6 +74,40 @@ void CloudWriter::OnDone(const DoneEvent&) {
   if (!ply_) ply_ = std::make_unique<cloud::PlyWriter>(file_);  // a scan without any image
   ply_->Close();
   ply_.reset();
+}
+
+ProfileWriter::ProfileWriter(fs::path file) : file_(std::move(file)) {}
+
+void ProfileWriter::OnProfileExtracted(const ProfileExtractedEvent& e) {
+  if (!csv_) csv_ = std::make_unique<cloud::ProfileCsvWriter>(file_);
+  csv_->Append(e.info.frame, e.info.camera, e.profile, e.truth);
+}
+
+void ProfileWriter::OnDone(const DoneEvent&) {
+  if (!csv_) csv_ = std::make_unique<cloud::ProfileCsvWriter>(file_);
+  csv_->Close();
+  csv_.reset();
+}
+
+PointErrorFile::PointErrorFile(fs::path file) : file_(std::move(file)) {}
+
+void PointErrorFile::OnScanStarted(const ScanStartedEvent& e) {
+  out_.reset();
+  if (e.session.used.ground_truth) {
+    out_ = std::make_unique<cloud::PointErrorWriter>(file_);
+  } else {
+    std::error_code ec;
+    fs::remove(file_, ec);  // a stale file from an earlier run would not match the cloud
+  }
+}
+
+void PointErrorFile::OnPointsAdded(const PointsAddedEvent& e) {
+  if (out_) out_->Append(e.errors);
+}
+
+void PointErrorFile::OnDone(const DoneEvent&) {
+  if (out_) out_->Close();
+  out_.reset();
 }
 
 void CloudCollector::OnScanStarted(const ScanStartedEvent& e) {
@@ -203,12 +236,15 @@ Json ReportWriter::Report(const ScanSession& s) const {
   report["reconstruct_seconds"] = r.reconstruct_seconds;
   report["wall_seconds"] = wall_seconds_;
   report["frames_per_second"] = r.frames / std::max(1e-9, wall_seconds_);
-  report["render"] = {{"wall_s", s.render.wall_s},
-                      {"cpu_s", s.render.cpu_s},
-                      {"rendered", s.render.rendered},
-                      {"reused", s.render.reused},
-                      {"processes", s.render.processes},
-                      {"povray_cpu_utilisation", s.render.utilisation}};
+  report["render"] = {
+      {"wall_s", s.render.wall_s},
+      {"cpu_s", s.render.cpu_s},
+      {"floor_s", s.render.floor_s},
+      {"images_per_s", s.render.rendered > 0 ? s.render.rendered / s.render.wall_s : 0.0},
+      {"rendered", s.render.rendered},
+      {"reused", s.render.reused},
+      {"processes", s.render.processes},
+      {"povray_cpu_utilisation", s.render.utilisation}};
   report["scan"] = PlanJson(s);
   report["notes"] = r.notes;
   if (s.used.ground_truth) {

@@ -3,7 +3,8 @@ include(GoogleTest)
 
 add_library(povscan_test_utilities INTERFACE)
 target_include_directories(povscan_test_utilities INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
+target_link_libraries(povscan_test_utilities INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen
+  povscan::opencv_imgcodecs)  # tests read and write images with cv::imread / cv::imwrite directly
 target_compile_definitions(povscan_test_utilities INTERFACE
   POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -39,7 +40,7 @@ povscan_test(image_proc stripe_extractor povscan::image_proc)
 povscan_test(image_proc sensor_model povscan::image_proc)
 povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan::opencv
   RENDERS "*")
-povscan_test(scene_gen povray_runner povscan::scene_gen povscan::opencv RENDERS "*")
+povscan_test(scene_gen povray_runner povscan::scene_gen povscan::core povscan::opencv RENDERS "*")
 povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv
   RENDERS "PovWriterTest.MeshRendersLikeTheSameBox")
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv RENDERS "OverviewSceneTest.*")
@@ -115,4 +116,26 @@ target_include_directories(machining_depth_map_test SYSTEM PRIVATE ${OIIO_INCLUD
 povscan_test(machining cam_params povscan::machining)
 povscan_test(machining toolpath povscan::machining)
 find_package(nlohmann_json 3 REQUIRED)
-povscan_test(pipeline machine_job povscan::pipeline povscan::opencv nlohmann_json::nlohmann_json)
+povscan_test(pipeline machine_job povscan::pipeline povscan::opencv nlohmann_json::nlohmann_json
+  RENDERS "MachineJobTest.*")
+
+# Faults during a scan (issue #19 s.4): signals, a crashing / hanging / broken-image povray stand-in,
+# a full disk; every rerun resumes to a byte-identical cloud.
+add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults_end_to_end PROPERTIES LABELS renders)
+povscan_test(pipeline light_band povscan::pipeline povscan::opencv RENDERS "*")
+
+# The plots, the files beside the cloud, the page's data, the HTML report and the live server.
+povscan_test(plot map_plot povscan::plot povscan::opencv)
+povscan_test(cloud scan_files povscan::cloud)
+povscan_test(web page_data povscan::web povscan::opencv)
+povscan_test(report html_report povscan::report povscan::opencv)
+povscan_test(live live_server povscan::live)
+povscan_test(live live_scan povscan::live povscan::opencv RENDERS "*")
+# The pages in a real browser (headless Chromium with SwiftShader WebGL, Selenium): the live view
+# of a small scan, `povscan view`, report.html from file://. Screenshots in build/web_artifacts.
+add_test(NAME browser_pages COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py
+  $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/web_artifacts)
+set_tests_properties(browser_pages PROPERTIES LABELS renders TIMEOUT 600)
+add_test(NAME live_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/live_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(live_cli PROPERTIES LABELS renders)

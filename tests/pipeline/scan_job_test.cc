@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "cloud/ply_io.h"
@@ -134,6 +135,15 @@ TEST_F(ScanJobTest, ReportHasTheFigures) {
                           "\"max_mm\"",
                           "\"outliers\""})
     EXPECT_NE(r.find(key), std::string::npos) << key;
+}
+
+TEST_F(ScanJobTest, ReportSetsRenderingAgainstPovRaysFloor) {
+  std::ifstream in(*dir_ / "report.json");
+  const auto render = nlohmann::json::parse(in).at("render");
+  const double cpu = render.at("cpu_s"), floor = render.at("floor_s");
+  EXPECT_GT(floor, 0);
+  EXPECT_LT(floor, cpu);  // parse + trace over the cores is less than all of povray's CPU
+  EXPECT_GT(render.at("images_per_s").get<double>(), 0);
 }
 
 // The events come in data-flow order: the start, every frame planned, then for each image in
