@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "image_proc/stripe_extractor.h"
+#include "scene_gen/shard.h"
 
 namespace povscan::apps {
 
@@ -61,6 +62,7 @@ pipeline::ScanOptions ToScanOptions(const ScanFlags& f, const CLI::App& sub) {
   if (f.no_interpolation) o.interpolate = false;
   if ((o.latch_mode || f.no_interpolation) && !o.sync_tcp)
     throw Error("--latch-mode", "needs --sync tcp");
+  if (!f.shard.empty()) o.shard = scene_gen::ParseShard(f.shard, "--shard");
   return o;
 }
 

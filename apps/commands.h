@@ -48,6 +48,7 @@ struct ScanFlags {
   int overview{-1};              ///< --overview N (-1 = the scene's)
   std::string sync, latch_mode;  ///< --sync planned|tcp, --latch-mode M
   bool no_interpolation{false};  ///< --no-interpolation
+  std::string shard;             ///< render --shard K/N ("" = the whole scan).
 };
 
 /// Adds --extractor, --no-truth and -q to `sub`, stored in `flags`.
@@ -67,5 +68,7 @@ void AddSyncCommands(Commands& commands);
 void AddStudyCommands(Commands& commands);
 /// machine, depthmap.
 void AddMachineCommands(Commands& commands);
+/// slurm (a scan as a Slurm job array plus its merge).
+void AddClusterCommands(Commands& commands);
 
 }  // namespace povscan::apps

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   apps::AddSyncCommands(commands);
   apps::AddRobotCommands(commands);
   apps::AddMachineCommands(commands);
+  apps::AddClusterCommands(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

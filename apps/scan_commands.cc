@@ -4,7 +4,9 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "core/error.h"
 #include "pipeline/jobs.h"
+#include "pipeline/shard_merge.h"
 
 namespace povscan::apps {
 
@@ -12,6 +14,7 @@ namespace {
 
 struct ScanArgs {
   std::string config, dir;
+  std::vector<std::string> dirs;  ///< reconstruct: one scan folder, or shard folders to merge.
   ScanFlags flags;
   CLI::App* sub{nullptr};  ///< The subcommand the flags belong to.
 };
@@ -52,16 +55,36 @@ void AddScanCommands(Commands& commands) {
   render->add_option("-o,--out", r->dir, "Output folder")->required();
   AddRenderFlags(render, &r->flags);
   render->add_flag("-q,--quiet", r->flags.quiet, "No progress bar");
+  render->add_option("--shard",
+                     r->flags.shard,
+                     "K/N: render only shard K (0-based) of N, the frames f with f mod N = K "
+                     "(merge the N folders with: povscan reconstruct SHARD_DIR... -o DIR)");
 
   auto c = std::make_shared<ScanArgs>();
-  CLI::App* recon = commands.Add("reconstruct", "Rebuild the cloud from the images in DIR", [c] {
-    const auto s = pipeline::ReconstructScan(c->dir, ToScanOptions(c->flags, *c->sub));
-    std::cout << s.BriefReport() << "wrote " << c->dir << "/cloud.ply and " << c->dir
-              << "/report.json\n";
-    return 0;
-  });
+  CLI::App* recon = commands.Add(
+      "reconstruct", "Rebuild the cloud from the images in DIR, or merge shard folders", [c] {
+        const auto options = ToScanOptions(c->flags, *c->sub);
+        if (c->dir.empty()) {
+          if (c->dirs.size() > 1)
+            throw Error("--out", Str("merging ", c->dirs.size(), " shard folders needs -o DIR"));
+          const auto s = pipeline::ReconstructScan(c->dirs[0], options);
+          std::cout << s.BriefReport() << "wrote " << c->dirs[0] << "/cloud.ply and " << c->dirs[0]
+                    << "/report.json\n";
+          return 0;
+        }
+        const std::vector<std::filesystem::path> shards(c->dirs.begin(), c->dirs.end());
+        std::cout << pipeline::MergeShards(shards, c->dir, options).BriefReport(c->dir);
+        return 0;
+      });
   c->sub = recon;
-  recon->add_option("DIR", c->dir, "A folder written by render or scan")->required();
+  recon
+      ->add_option("DIR",
+                   c->dirs,
+                   "A folder written by render or scan; or, with -o, the shard "
+                   "folders of 'render --shard K/N' to merge")
+      ->required();
+  recon->add_option(
+      "-o,--out", c->dir, "Merge the shard folders DIR... into this folder and reconstruct it");
   AddAnalysisFlags(recon, &c->flags);
 }
 

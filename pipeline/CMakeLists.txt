@@ -1,7 +1,7 @@
 # pipeline: the jobs that run the modules in order (scene file -> images -> cloud -> report).
 add_library(povscan_pipeline adaptive_job.cc files.cc image_stream.cc jobs.cc plot.cc render_stage.cc
   scan_job.cc scan_report.cc scan_session.cc scene_config.cc sync_run.cc sync_study.cc
-  validate_job.cc machine_job.cc map_plot.cc)
+  validate_job.cc machine_job.cc map_plot.cc shard_merge.cc slurm_job.cc)
 target_link_libraries(povscan_pipeline
   PUBLIC povscan::core povscan::image_proc povscan::scene_gen povscan::cloud povscan::robot povscan::sync
   povscan::planner povscan::machining nlohmann_json::nlohmann_json

@@ -59,6 +59,7 @@ void AddOverviewJobs(const SceneConfig& c,
   const auto housing = robot::ProbeHousing(c.probe);
   int n = 0;
   for (size_t i = 0; i < frames.size(); i += every, ++n) {
+    if (!scan.session.HoldsFrame(static_cast<int>(i))) continue;  // another shard's picture
     scene_gen::OverviewState st;
     st.X_WP = frames[i].X_WP;
     st.table_deg = frames[i].table_deg;
@@ -126,6 +127,15 @@ scene_gen::RenderParams RenderSettings(const SceneConfig& c,
   if (processes) rp.processes = *processes;
   if (threads) rp.threads = *threads;
   return rp;
+}
+
+std::optional<scene_gen::ImageProvenance> RenderProvenance(
+    const std::vector<scene_gen::RenderJob>& jobs, const scene_gen::RenderParams& params) {
+  if (jobs.empty()) return std::nullopt;
+  auto p = scene_gen::ParseProvenance(scene_gen::Provenance(jobs[0], params), "render");
+  p.key.clear();
+  p.rows.clear();
+  return p;
 }
 
 scene_gen::RenderStats RenderImages(const std::vector<scene_gen::RenderJob>& jobs,

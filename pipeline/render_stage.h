@@ -12,6 +12,7 @@
 #include "pipeline/scene_config.h"
 #include "robot/arm_plan.h"
 #include "scene_gen/povray_runner.h"
+#include "scene_gen/provenance.h"
 
 namespace povscan::pipeline {
 
@@ -36,6 +37,10 @@ std::vector<scene_gen::RenderJob> RenderJobs(const SceneConfig& config,
 scene_gen::RenderParams RenderSettings(const SceneConfig& config,
                                        std::optional<int> processes,
                                        std::optional<int> threads);
+
+/// What rendered `jobs` (the first one's provenance without its key and rows): nullopt for none.
+std::optional<scene_gen::ImageProvenance> RenderProvenance(
+    const std::vector<scene_gen::RenderJob>& jobs, const scene_gen::RenderParams& params);
 
 /// Renders `jobs`; for each session image (job index < images) that is on disk, emits
 /// ImageRendered and calls `on_image(index)` (which may be empty).

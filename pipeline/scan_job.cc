@@ -127,8 +127,10 @@ ScanSession SessionOf(const SceneConfig& c,
   s.scan_time_s = plan.scan_time_s;
   s.line_width_mm = plan.line_width_mm;
   const int n_cam = static_cast<int>(c.probe.cameras.size());
+  s.shard = o.shard;
   for (const auto& f : plan.frames) {
     s.frames.push_back({f.index, f.time_s, f.pass, f.table_deg, ToVPlus(f.X_TP), ToVPlus(f.X_WP)});
+    if (!s.HoldsFrame(f.index)) continue;
     for (int cam = 0; cam < n_cam; ++cam) {
       const int k = static_cast<int>(cam);
       const int h = c.probe.cameras[cam].height;
@@ -186,6 +188,8 @@ PlannedScan Plan(const SceneConfig& c,
   PlannedScan p;
   p.plan = std::move(plan);
   POVSCAN_THROW_UNLESS(!p.plan.frames.empty(), c.file.string(), "the scan has no frames");
+  if (o.shard)
+    scene_gen::CheckShardHasFrames(*o.shard, static_cast<int>(p.plan.frames.size()), "--shard");
   p.session = SessionOf(c, p.plan, window, o);
   const ScanSession& s = p.session;
   POVSCAN_THROW_UNLESS(s.frame_rate_hz <= window.max_frame_rate_hz + 1e-9,
@@ -351,6 +355,7 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
     events.Emit([&](ScanObserver& ob) { ob.OnNote({note}); });
   const auto stats = RenderImages(jobs, rp, p.session, &events, {});
   RecordRender(stats, rp, static_cast<int>(jobs.size() - p.session.images.size()), &p.session);
+  p.session.provenance = RenderProvenance(jobs, rp);
   WriteSession(p.session, dir);
   bar.OnDone({p.session, ScanTotals{}, 0, stats.wall_s});
   return SummaryOf(std::move(p), stats);
@@ -363,6 +368,7 @@ ScanSummary RunPlannedScan(const SceneConfig& c,
                            const ScanOptions& o,
                            const std::string& name) {
   const auto t0 = std::chrono::steady_clock::now();
+  POVSCAN_THROW_UNLESS(!o.shard, "--shard", "only 'povscan render' renders a shard");
   const RayCaster truth(c.workpiece);
   PlannedScan p = Plan(c, std::move(plan), window, o, dir);
   if (c.scan.pattern != robot::ScanPattern::kAdaptive) {
@@ -387,6 +393,7 @@ ScanSummary RunPlannedScan(const SceneConfig& c,
   }
   const double tail = SecondsSince(t_render) - stats.wall_s;
   RecordRender(stats, rp, static_cast<int>(jobs.size() - p.session.images.size()), &p.session);
+  p.session.provenance = RenderProvenance(jobs, rp);
   WriteSession(p.session, dir);
   out.events.Emit([&](ScanObserver& ob) {
     ob.OnDone({p.session, totals, tail, SecondsSince(t0)});
@@ -410,6 +417,12 @@ ScanSummary RunScan(const SceneConfig& c, const fs::path& dir, const ScanOptions
 ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   ScanSession s = ReadSession(dir);
+  POVSCAN_THROW_UNLESS(
+      !s.shard,
+      dir.string(),
+      "holds shard ",
+      s.shard ? s.shard->Name() : "",
+      " of a scan only; merge every shard: povscan reconstruct SHARD_DIR... -o DIR");
   CheckInputsUnchanged(s);
   const SceneConfig c = LoadSceneConfig(s.config);
   if (o.extractor) {

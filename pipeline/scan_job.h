@@ -46,6 +46,8 @@ struct ScanOptions {
   std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
   bool coverage{true};  ///< With ground_truth: coverage of the scannable surface (coverage.png).
   std::vector<ScanObserver*> observers;  ///< More observers of the scan's events (not owned).
+  /// `povscan render --shard K/N`: plan the whole scan, render only shard K's frames.
+  std::optional<scene_gen::ShardSpec> shard;
 };
 
 /// Highest and lowest surface seen from above inside the scan region of `config`.
@@ -118,7 +120,8 @@ struct ScanSummary {
   ReconstructSummary reconstruct;
 };
 
-/// Plans the raster or spiral of `config` and renders every image into `dir` (`povscan render`).
+/// Plans the raster or spiral of `config` and renders every image into `dir` (`povscan render`);
+/// with options.shard only that shard's images (the session lists the whole plan).
 RenderSummary RenderScan(const SceneConfig& config,
                          const std::filesystem::path& dir,
                          const ScanOptions& options);
@@ -138,7 +141,8 @@ ScanSummary RunPlannedScan(const SceneConfig& config,
                            const ScanOptions& options,
                            const std::string& name = "scan");
 
-/// Streams the images already in `dir` into the cloud and report (`povscan reconstruct`).
+/// Streams the images already in `dir` into the cloud and report (`povscan reconstruct`). Throws
+/// Error for a shard folder (pipeline/shard_merge.h merges shards).
 ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);
 
 /// The coverage of `cloud` (table frame) over the scan region of `config`; writes `png` if set.

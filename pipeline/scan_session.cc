@@ -246,7 +246,12 @@ json ToJson(const ScanSession& s) {
                {"line_width_mm", s.line_width_mm}};
   j["frames"] = s.frames;
   j["images"] = s.images;
+  if (s.shard) j["shard"] = {{"index", s.shard->index}, {"count", s.shard->count}};
   j["render"] = s.render;
+  if (s.provenance)
+    j["provenance"] = {{"povray", s.provenance->povray},
+                       {"templates", s.provenance->templates},
+                       {"settings", s.provenance->settings}};
   if (s.robot) j["robot"] = *s.robot;
   j["clearance"] = s.clearance;
   j["clearance"]["arm_checked"] = s.arm_checked;
@@ -272,7 +277,18 @@ ScanSession FromJson(const json& j) {
   p.at("line_width_mm").get_to(s.line_width_mm);
   j.at("frames").get_to(s.frames);
   j.at("images").get_to(s.images);
+  if (j.contains("shard"))
+    s.shard = scene_gen::ShardSpec{j.at("shard").at("index").get<int>(),
+                                   j.at("shard").at("count").get<int>()};
   j.at("render").get_to(s.render);
+  if (j.contains("provenance")) {
+    const json& p = j.at("provenance");
+    s.provenance = scene_gen::ImageProvenance{"",
+                                              p.at("povray").get<std::string>(),
+                                              p.at("templates").get<std::string>(),
+                                              p.at("settings").get<std::string>(),
+                                              ""};
+  }
   if (j.contains("robot")) s.robot = j.at("robot").get<ArmFigures>();
   j.at("clearance").get_to(s.clearance);
   j.at("clearance").at("arm_checked").get_to(s.arm_checked);
@@ -319,14 +335,29 @@ ScanSession ReadSession(const std::filesystem::path& dir) {
                        " this povscan reads; render the folder again");
   try {
     ScanSession s = FromJson(j);
-    POVSCAN_THROW_UNLESS(s.images.size() == s.frames.size() * s.window.rows.size(),
+    POVSCAN_THROW_UNLESS(
+        !s.shard || (s.shard->count >= 1 && s.shard->index >= 0 && s.shard->index < s.shard->count),
+        file.string(),
+        "bad shard ",
+        s.shard ? s.shard->Name() : "");
+    const int frames = static_cast<int>(s.frames.size());
+    const size_t held = s.shard ? s.shard->FramesOf(frames) : frames;
+    POVSCAN_THROW_UNLESS(s.images.size() == held * s.window.rows.size(),
                          file.string(),
                          s.images.size(),
                          " images for ",
-                         s.frames.size(),
+                         held,
                          " frames and ",
                          s.window.rows.size(),
                          " cameras");
+    for (const auto& im : s.images)
+      POVSCAN_THROW_UNLESS(im.frame >= 0 && im.frame < frames && s.HoldsFrame(im.frame),
+                           file.string(),
+                           "image ",
+                           im.file,
+                           " is of frame ",
+                           im.frame,
+                           ", which this folder does not hold");
     for (size_t i = 0; i < s.frames.size(); ++i)
       POVSCAN_THROW_UNLESS(s.frames[i].index == static_cast<int>(i),
                            file.string(),
@@ -344,6 +375,22 @@ ScanSession ReadSession(const std::filesystem::path& dir) {
   } catch (const json::exception& e) {
     throw Error(file.string(), Str("bad session field: ", e.what()));
   }
+}
+
+std::string PlanDifference(const ScanSession& a, const ScanSession& b) {
+  const json ja = ToJson(a), jb = ToJson(b);
+  for (const char* key : {"config",
+                          "inputs",
+                          "used",
+                          "window",
+                          "plan",
+                          "frames",
+                          "robot",
+                          "clearance",
+                          "sync",
+                          "notes"})
+    if (ja.value(key, json()) != jb.value(key, json())) return key;
+  return "";
 }
 
 void CheckInputsUnchanged(const ScanSession& s) {

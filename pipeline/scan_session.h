@@ -20,6 +20,8 @@
 #include "image_proc/stripe_extractor.h"
 #include "planner/scan_setup.h"
 #include "robot/arm_plan.h"
+#include "scene_gen/provenance.h"
+#include "scene_gen/shard.h"
 #include "sync/controller_sim.h"
 
 namespace povscan::robot {
@@ -136,17 +138,25 @@ struct ScanSession {
   double path_length_mm{0}, scan_time_s{0}, line_width_mm{0};  ///< Of the plan.
   std::vector<SessionFrame> frames;                            ///< In trigger order.
   std::vector<SessionImage> images;                            ///< Frame-major, camera-minor.
-  RenderFigures render;                                        ///< Filled when rendering ends.
-  std::optional<ArmFigures> robot;                             ///< With a `robot:` block.
-  robot::ClearanceReport clearance;                            ///< Closest approach along the path.
-  bool arm_checked{false};          ///< The arm (not only the probe) was checked.
-  std::optional<SyncFigures> sync;  ///< With --sync tcp.
-  std::vector<std::string> notes;   ///< What the configuration cannot deliver.
+  /// With `render --shard K/N`: this folder holds only shard K's images (frames f with
+  /// f mod N = K); `frames` is still the whole scan. Merged by `reconstruct SHARDS... -o DIR`.
+  std::optional<scene_gen::ShardSpec> shard;
+  /// What rendered the images (POV-Ray version, templates' hash, render settings without the
+  /// rows); each image's own record is its `.key` file. Set when rendering ends.
+  std::optional<scene_gen::ImageProvenance> provenance;
+  RenderFigures render;              ///< Filled when rendering ends.
+  std::optional<ArmFigures> robot;   ///< With a `robot:` block.
+  robot::ClearanceReport clearance;  ///< Closest approach along the path.
+  bool arm_checked{false};           ///< The arm (not only the probe) was checked.
+  std::optional<SyncFigures> sync;   ///< With --sync tcp.
+  std::vector<std::string> notes;    ///< What the configuration cannot deliver.
 
   /// The frame poses the cloud is built with: planned, or latched with --sync tcp.
   RigidTransform UsedPose(int frame) const;
   /// False for a frame without a usable latched pose.
   bool Usable(int frame) const;
+  /// True when frame `frame`'s images belong in this folder (always, unless it is a shard).
+  bool HoldsFrame(int frame) const { return !shard || shard->Owns(frame); }
 };
 
 /// The JSON of the arm's figures, as session.json and the reports write them.
@@ -161,6 +171,11 @@ void WriteSession(const ScanSession& session, const std::filesystem::path& dir);
 /// Reads DIR/session.json. Throws Error naming the file and the field for a missing folder, a
 /// session of another schema version, or a field of the wrong type.
 ScanSession ReadSession(const std::filesystem::path& dir);
+
+/// The first part of the plan ("config", "inputs", "used", "window", "plan", "frames", "robot",
+/// "clearance", "sync", "notes") in which `a` and `b` differ, or "" when they describe the same
+/// scan (images, shard, render figures and settings are not compared).
+std::string PlanDifference(const ScanSession& a, const ScanSession& b);
 
 /// Throws Error naming the first of `session.inputs` whose content changed since the scan.
 void CheckInputsUnchanged(const ScanSession& session);

@@ -15,6 +15,10 @@ PACKAGES=(
   linuxcnc-uspace                         # LinuxCNC's standalone rs274 interpreter: every G-code
                                           # program povscan writes is checked by it (machining/)
   libgtest-dev libgmock-dev libbenchmark-dev
+  slurm-wlm munge                         # a one-node Slurm for the cluster test
+                                          # (scripts/slurm_local.sh, scripts/cluster_test.sh)
+  parallel                                # GNU parallel: the light alternative to Slurm (README)
+  jq                                      # the cluster test compares report.json without timings
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

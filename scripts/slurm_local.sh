@@ -5,10 +5,12 @@
 #   export SLURM_CONF=/tmp/povscan-slurm/slurm.conf   # (start prints it) then sbatch, squeue, ...
 #   scripts/slurm_local.sh stop     # cancels every job, stops the daemons
 # Needs root (the daemons run as root: SlurmdUser=root). Everything lives in POVSCAN_SLURM_DIR
-# (default /tmp/povscan-slurm). No cgroup plugin is used (proctrack/linuxproc, task/none), since
-# cgroups fail in containers.
+# (default /tmp/povscan-slurm); slurmctld listens on POVSCAN_SLURM_PORT (default 6817) and slurmd
+# on the next port, so that two such clusters can run side by side. No cgroup plugin is used
+# (proctrack/linuxproc, task/none), since cgroups fail in containers.
 set -euo pipefail
 DIR=${POVSCAN_SLURM_DIR:-/tmp/povscan-slurm}
+PORT=${POVSCAN_SLURM_PORT:-6817}
 CONF=$DIR/slurm.conf
 export SLURM_CONF=$CONF
 
@@ -58,6 +60,8 @@ ClusterName=povscan
 SlurmctldHost=$name(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
+SlurmctldPort=$PORT
+SlurmdPort=$((PORT + 1))
 AuthType=auth/munge
 StateSaveLocation=$DIR/ctld
 SlurmdSpoolDir=$DIR/d

@@ -28,6 +28,7 @@ povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan
 povscan_test(scene_gen povray_runner povscan::scene_gen povscan::core povscan::opencv)
 povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv)
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv)
+povscan_test(scene_gen shard povscan::scene_gen)
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
 povscan_test(cloud ground_truth povscan::cloud)
@@ -38,6 +39,7 @@ povscan_test(robot collision povscan::robot)
 povscan_test(pipeline scene_config povscan::pipeline)
 povscan_test(pipeline scan_session povscan::pipeline)
 povscan_test(pipeline scan_job povscan::pipeline povscan::opencv)
+povscan_test(pipeline shard_merge povscan::pipeline)
 povscan_test(pipeline adaptive_job povscan::pipeline)
 povscan_test(sync loc_packet povscan::sync)
 povscan_test(sync latching_server povscan::sync)
@@ -76,3 +78,9 @@ povscan_test(pipeline machine_job povscan::pipeline povscan::opencv nlohmann_jso
 add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults_end_to_end PROPERTIES LABELS apps)
 povscan_test(pipeline light_band povscan::pipeline povscan::opencv)
+
+# Shards on real engines (#16 s.4): a one-node Slurm (a 4-task job array and the merge as a
+# dependent job) and GNU parallel, each merged cloud byte-identical to a local scan. Needs root
+# for the Slurm daemons (exit 77: skipped otherwise).
+add_test(NAME cluster_end_to_end COMMAND ${PROJECT_SOURCE_DIR}/scripts/cluster_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_end_to_end PROPERTIES LABELS apps SKIP_RETURN_CODE 77)

@@ -115,4 +115,29 @@ grep -q "the 18 mm flat does not fit the pocket at x .*: left unmachined" "$TMP/
 "$POVSCAN" depthmap "$TMP/pocket" -o "$TMP/d" --cell 0.5 >"$TMP/d.out" || fail "depthmap failed"
 grep -q "depth map against the truth: RMS" "$TMP/d.out" || fail "depthmap: $(cat "$TMP/d.out")"
 [ -s "$TMP/d/depth.png" ] && [ -s "$TMP/d/depth_report.json" ] || fail "depthmap outputs"
+# Shards and the Slurm job: bad values are refused with the flag and the value (exit 2); the
+# scripts name one shard a task and the merge of all of them (the cluster run itself:
+# scripts/cluster_test.sh).
+SMALL=$SRC/tests/pipeline/data/small_step.yaml
+expect_error() {  # expect_error MESSAGE ARGS...: exit 2 and MESSAGE on stderr
+  local msg=$1; shift
+  "$POVSCAN" "$@" >/dev/null 2>"$TMP/err"; local rc=$?
+  [ $rc -eq 2 ] || fail "$*: exit $rc"
+  grep -qF -- "$msg" "$TMP/err" || fail "$*: $(cat "$TMP/err")"
+}
+expect_error "--shard: K must be in 0..3 (shards count from 0), got 5/4" render "$SMALL" -o "$TMP/s" --shard 5/4
+expect_error "--shard: expected K/N" render "$SMALL" -o "$TMP/s" --shard 2
+expect_error "--shard: shard 6/7 has no frames: the scan has only 6 frames" render "$SMALL" -o "$TMP/s" --shard 6/7
+expect_error "--tasks: 7 tasks for a scan of 6 frames" slurm "$SMALL" -o "$TMP/sl" --tasks 7
+expect_error "--tasks: must be >= 1, got 0" slurm "$SMALL" -o "$TMP/sl" --tasks 0
+expect_error "--out: merging 2 shard folders needs -o DIR" reconstruct "$TMP/a" "$TMP/b"
+"$POVSCAN" slurm "$SMALL" -o "$TMP/sl" --tasks 3 --throttle 2 --max-frames 5 --sbatch=--partition=debug \
+  --extractor peak >"$TMP/sl.out" || fail "slurm: $(cat "$TMP/sl.out")"
+grep -q "^#SBATCH --array=0-2%2$" "$TMP/sl/slurm/render.sbatch" || fail "render.sbatch: $(cat "$TMP/sl/slurm/render.sbatch")"
+grep -q "^#SBATCH --partition=debug$" "$TMP/sl/slurm/render.sbatch" || fail "render.sbatch: no --partition"
+grep -q -- "--shard \"\$K/3\" -q '--max-frames' '5'$" "$TMP/sl/slurm/render.sbatch" || fail "render.sbatch: $(cat "$TMP/sl/slurm/render.sbatch")"
+grep -q "reconstruct '$TMP/sl/shards/0' '$TMP/sl/shards/1' '$TMP/sl/shards/2' -o '$TMP/sl' -q '--extractor' 'peak'$" \
+  "$TMP/sl/slurm/merge.sbatch" || fail "merge.sbatch: $(cat "$TMP/sl/slurm/merge.sbatch")"
+grep -q "dependency=afterok" "$TMP/sl/slurm/submit.sh" || fail "submit.sh"
+bash -n "$TMP/sl/slurm/render.sbatch" && bash -n "$TMP/sl/slurm/merge.sbatch" || fail "scripts do not parse"
 echo "cli_test: all checks passed"

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# Shards on real engines (issue #16 s.4): starts a one-node Slurm cluster (scripts/slurm_local.sh:
+# munged, slurmctld -i, slurmd on 127.0.0.1), runs `povscan slurm --tasks 4 --submit` on a small
+# scan (a 4-task job array and the merge as a dependent job), checks that the merged cloud and the
+# other deterministic outputs are byte-identical to a local `povscan scan`, checks that a failing
+# task makes --submit fail naming it (no hang), and shuts the cluster down. Then the same shards
+# through GNU parallel with --joblog and --resume (the README's recipe).
+# Usage: scripts/cluster_test.sh POVSCAN [SOURCE_DIR]      (root: the Slurm daemons run as root)
+# Exit 77 (ctest: skipped) when not root.
+set -uo pipefail
+POVSCAN=$(realpath "$1")
+SRC=$(realpath "${2:-$(dirname "$0")/..}")
+CONFIG=$SRC/tests/apps/data/cluster_scan.yaml
+[ "$(id -u)" -eq 0 ] || { echo "cluster_test: needs root for the Slurm daemons; skipped"; exit 77; }
+TMP=$(mktemp -d /tmp/povscan-cluster-test.XXXXXX)
+export POVSCAN_SLURM_DIR=$TMP/slurm-state
+# A port pair of its own, so that the test never meets another one-node cluster on this machine.
+export POVSCAN_SLURM_PORT=${POVSCAN_SLURM_PORT:-$((20000 + $$ % 20000 * 2))}
+export SLURM_CONF=$POVSCAN_SLURM_DIR/slurm.conf
+cleanup() {
+  [ -f "$SLURM_CONF" ] && "$SRC/scripts/slurm_local.sh" stop >/dev/null 2>&1
+  rm -rf "$TMP"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+for tool in jq parallel; do
+  command -v $tool >/dev/null || fail "$tool is not installed (scripts/setup.sh installs it)"
+done
+
+# The deterministic outputs of folder $1 equal those of $2: cloud, outliers, coverage, frames and
+# report.json without its timings and process counts.
+same_outputs() {
+  for f in cloud.ply outliers.csv coverage.png frames.csv; do
+    cmp -s "$1/$f" "$2/$f" || fail "$1/$f differs from $2/$f"
+  done
+  local drop='del(.render_seconds, .reconstruct_seconds, .wall_seconds, .frames_per_second,
+                  .render, .scan.render_processes, .scan.povray_cpu_utilisation)'
+  diff <(jq -S "$drop" "$1/report.json") <(jq -S "$drop" "$2/report.json") >"$TMP/report.diff" ||
+    fail "$1/report.json differs from $2/report.json: $(head -20 "$TMP/report.diff")"
+}
+
+"$POVSCAN" scan "$CONFIG" -o "$TMP/local" -q >"$TMP/local.out" || fail "local scan: $(cat "$TMP/local.out")"
+frames=$(jq .frames "$TMP/local/report.json")
+points=$(jq .points "$TMP/local/report.json")
+[ "$frames" -ge 8 ] && [ "$points" -gt 1000 ] || fail "local scan: $frames frames, $points points"
+
+# --- Slurm -------------------------------------------------------------------------------------
+"$SRC/scripts/slurm_local.sh" start || fail "the one-node cluster did not start"
+t0=$(date +%s.%N)
+timeout 600 "$POVSCAN" slurm "$CONFIG" -o "$TMP/slurm" --tasks 4 --throttle 2 --submit \
+  >"$TMP/slurm.out" 2>&1 || fail "povscan slurm --submit: $(cat "$TMP/slurm.out")"
+t1=$(date +%s.%N)
+grep -q -- "--array=0-3%2" "$TMP/slurm/slurm/render.sbatch" || fail "render.sbatch: no --array=0-3%2"
+grep -q -- "--kill-on-invalid-dep=yes" "$TMP/slurm/slurm/merge.sbatch" || fail "merge.sbatch"
+for k in 0 1 2 3; do
+  ls "$TMP"/slurm/slurm/render-*_$k.out >/dev/null 2>&1 || fail "no log of task $k"
+  [ "$(jq -r '.shard.index' "$TMP/slurm/shards/$k/session.json")" = "$k" ] || fail "shard $k"
+done
+same_outputs "$TMP/slurm" "$TMP/local"
+printf 'cluster_test: Slurm: 4-task array (throttle 2) + merge of %s frames, wall %.1f s, cloud byte-identical\n' \
+  "$frames" "$(awk "BEGIN { print $t1 - $t0 }")"
+
+# A task that fails (no POV-Ray) makes --submit fail, naming the task, instead of waiting forever
+# for a merge whose dependency can never be satisfied.
+POVSCAN_POVRAY=/bin/false timeout 300 "$POVSCAN" slurm "$CONFIG" -o "$TMP/slurm_bad" --tasks 2 --submit \
+  >"$TMP/bad.out" 2>&1; rc=$?
+[ $rc -eq 2 ] || fail "a failing task: exit $rc: $(cat "$TMP/bad.out")"
+grep -q "the render array task [01] (job [0-9]*) ended FAILED" "$TMP/bad.out" ||
+  fail "a failing task: $(cat "$TMP/bad.out")"
+"$SRC/scripts/slurm_local.sh" stop >/dev/null
+
+# --- GNU parallel: the README's recipe ---------------------------------------------------------
+OUT=$TMP/par
+mkdir -p "$OUT"
+recipe() {
+  seq 0 3 | parallel --will-cite -j 2 --joblog "$OUT/joblog" --resume \
+    "$POVSCAN" render "$CONFIG" -o "$OUT/shards/{}" --shard {}/4 -q
+}
+recipe >"$TMP/par.out" 2>&1 || fail "parallel: $(cat "$TMP/par.out")"
+[ "$(tail -n +2 "$OUT/joblog" | awk '$7 == 0' | wc -l)" -eq 4 ] || fail "joblog: $(cat "$OUT/joblog")"
+"$POVSCAN" reconstruct "$OUT"/shards/{0,1,2,3} -o "$OUT" -q >"$TMP/merge.out" ||
+  fail "merge: $(cat "$TMP/merge.out")"
+same_outputs "$OUT" "$TMP/local"
+# --resume: a rerun starts none of the shards the joblog has as done.
+recipe >"$TMP/par2.out" 2>&1 || fail "parallel --resume: $(cat "$TMP/par2.out")"
+[ "$(tail -n +2 "$OUT/joblog" | wc -l)" -eq 4 ] || fail "--resume ran shards again: $(cat "$OUT/joblog")"
+# A lost shard is rendered again once its joblog line is gone (or with --resume-failed).
+rm -rf "$OUT/shards/2"
+sed -i '/--shard 2\/4/d' "$OUT/joblog"
+recipe >"$TMP/par3.out" 2>&1 || fail "parallel rerun of shard 2: $(cat "$TMP/par3.out")"
+"$POVSCAN" reconstruct "$OUT"/shards/{0,1,2,3} -o "$OUT" -q >"$TMP/merge.out" ||
+  fail "merge after the rerun: $(cat "$TMP/merge.out")"
+same_outputs "$OUT" "$TMP/local"
+echo "cluster_test: GNU parallel: 4 shards, --joblog/--resume, cloud byte-identical"
+echo "cluster_test: OK"
