@@ -3,6 +3,7 @@
 #   build/bench/extractor_bench
 #   build/bench/plan_bench [CONFIG] [REPEATS]
 #   build/bench/machining_bench [THREADS] [REPEATS]
+#   build/bench/live_bench DIR [REPEATS]
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE povscan::pipeline)
 target_compile_definitions(render_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -17,3 +18,6 @@ target_compile_definitions(plan_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SOUR
 
 add_executable(machining_bench machining_bench.cc)
 target_link_libraries(machining_bench PRIVATE povscan::machining)
+
+add_executable(live_bench live_bench.cc)
+target_link_libraries(live_bench PRIVATE povscan::live)

@@ -54,6 +54,15 @@ void WriteImageFile(const std::filesystem::path& file, const cv::Mat& image) {
   POVSCAN_THROW_UNLESS(internal::Codecs().write(file.c_str(), image, &error), file.string(), error);
 }
 
+std::vector<uint8_t> EncodeImage(const std::string& ext,
+                                 const cv::Mat& image,
+                                 const std::string& what) {
+  std::vector<uint8_t> bytes;
+  std::string error;
+  POVSCAN_THROW_UNLESS(internal::Codecs().encode(ext.c_str(), image, &bytes, &error), what, error);
+  return bytes;
+}
+
 void WriteDescribedImage(const std::filesystem::path& file,
                          const cv::Mat& image,
                          const std::string& description) {

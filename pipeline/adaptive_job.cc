@@ -9,9 +9,11 @@
 #include <sstream>
 
 #include "cloud/ply_io.h"
+#include "cloud/scan_files.h"
 #include "core/error.h"
 #include "image_proc/image_file.h"
 #include "pipeline/files.h"
+#include "pipeline/html_report.h"
 #include "pipeline/scan_report.h"
 #include "planner/coverage.h"
 #include "planner/height_map.h"
@@ -256,29 +258,6 @@ void WritePlanYaml(robot::ScanPattern strategy,
   WriteText(file, os.str());
 }
 
-void WriteHeightMapPng(const planner::HeightMap& m, const fs::path& png) {
-  double lo = 1e300, hi = -1e300;
-  for (double z : m.z)
-    if (!std::isnan(z)) {
-      lo = std::min(lo, z);
-      hi = std::max(hi, z);
-    }
-  const int sx = std::max(1, static_cast<int>(std::round(4 * m.grid.cell.x())));
-  const int sy = std::max(1, static_cast<int>(std::round(4 * m.grid.cell.y())));
-  cv::Mat img(m.grid.ny * sy, m.grid.nx * sx, CV_8UC3);
-  for (int k = 0; k < m.grid.Size(); ++k) {
-    const int i = k % m.grid.nx, j = m.grid.ny - 1 - k / m.grid.nx;
-    cv::Scalar col(40, 40, 220);
-    if (!std::isnan(m.z[k])) {
-      const double v = hi > lo ? (m.z[k] - lo) / (hi - lo) : 0.5;
-      const int g = static_cast<int>(60 + 180 * v);
-      col = cv::Scalar(g, g, g);
-    }
-    img(cv::Rect(i * sx, j * sy, sx, sy)).setTo(col);
-  }
-  image_proc::WriteImageFile(png, img);
-}
-
 // Scans each pass for real: its own folder, streamed through RunPlannedScan, its cloud kept in
 // memory for the planner.
 PassScanner RealPasses(const SceneConfig& c,
@@ -292,6 +271,7 @@ PassScanner RealPasses(const SceneConfig& c,
         po.coverage = false;
         po.max_frames.reset();
         po.sync_tcp = false;
+        po.html_report = false;  // the adaptive scan's own report covers its passes
         CloudCollector collector;
         po.observers.push_back(&collector);
         const ScanSummary r = RunPlannedScan(c, PlanOf(c, {p}), w, dir / name, po, name);
@@ -329,6 +309,23 @@ MergedPasses Merge(const std::vector<PassData>& passes) {
     }
   }
   return m;
+}
+
+// The laser origin of every frame of the merged cloud, with its pass's index.
+std::vector<std::array<float, 4>> MergedPath(const AdaptiveRun& run) {
+  std::vector<std::array<float, 4>> path;
+  for (size_t k = 0; k < run.data.size(); ++k)
+    for (const auto& X : run.data[k].poses_T) {
+      const Vector3d p = X.translation();
+      path.push_back({float(p.x()), float(p.y()), float(p.z()), float(k)});
+    }
+  return path;
+}
+
+std::vector<std::string> PassNames(const std::vector<PassRecord>& records) {
+  std::vector<std::string> names;
+  for (const auto& r : records) names.push_back(r.name);
+  return names;
 }
 
 // The given-against-used record of an adaptive scan: the frame cap and the latching chain apply
@@ -435,7 +432,9 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   s.frames = static_cast<int>(m.poses.size());
   cloud::WritePly(m.cloud, dir / "cloud.ply");
   if (opt.ground_truth) {
-    s.errors = cloud::SummarizeErrors(cloud::PointErrors(m.cloud, c.probe, m.poses, truth));
+    const std::vector<double> errors = cloud::PointErrors(m.cloud, c.probe, m.poses, truth);
+    s.errors = cloud::SummarizeErrors(errors);
+    cloud::WritePointErrors(errors, dir / "point_errors.f32");
     s.coverage = MeasureScanCoverage(c, truth, m.cloud, dir / "coverage.png");
   }
   s.passes = run.records;
@@ -447,8 +446,15 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   s.path_length_mm = run.combined.path_length_mm;
   s.scan_time_s = run.combined.scan_time_s;
   WritePlanYaml(robot::ScanPattern::kAdaptive, run.records, run.combined, dir / "plan.yaml");
-  WriteHeightMapPng(run.stage1_map, dir / "height_map.png");
+  planner::WriteHeightMapPlot(run.stage1_map,
+                              Str("Stage-1 height map (top view, highest point per ",
+                                  run.stage1_map.grid.cell.x(),
+                                  " x ",
+                                  run.stage1_map.grid.cell.y(),
+                                  " mm cell)"),
+                              dir / "height_map.png");
   WriteJson(AdaptiveReport(c, s, run, settings, opt.ground_truth), dir / "report.json");
+  if (opt.html_report) WriteAdaptiveHtml(c, dir, MergedPath(run), PassNames(run.records));
   return s;
 }
 
@@ -672,6 +678,14 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
   const StrategyTables t = TabulateStrategies(rows, c.scan.pass_direction);
   WriteText(dir / "strategies.csv", t.csv);
   WriteText(dir / "strategies.md", t.markdown);
+  if (opt.html_report) {
+    std::vector<std::string> names, verdicts;
+    for (const auto& r : rows) names.push_back(r.name);
+    std::istringstream md(t.markdown);
+    for (std::string line; std::getline(md, line);)
+      if (line.rfind("Rasters", 0) == 0) verdicts.push_back(line);
+    WriteCompareHtml(c, dir, names, verdicts);
+  }
   return t.markdown;
 }
 

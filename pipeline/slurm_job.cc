@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <iostream>
 #include <sstream>
 
 #include "core/error.h"
@@ -188,6 +189,9 @@ SlurmRun SubmitSlurmJob(const SlurmJob& job) {
   int status = 0;
   const std::string submit = "sbatch --parsable " + ShellQuote(job.render_script.string());
   r.array_id = JobId(Run(submit, &status), submit, status);
+  std::cerr << "povscan: submitted the render array as job " << r.array_id
+            << "; waiting for the merge (interrupting leaves the jobs queued: scancel "
+            << r.array_id << ")\n";
   const std::string merge = "sbatch --parsable --wait --dependency=afterok:" + r.array_id + " " +
                             ShellQuote(job.merge_script.string());
   const std::string out = Run(merge, &status);

@@ -49,8 +49,8 @@ struct SlurmRun {
   double wall_s{0};                ///< From submission to the merge's end.
 };
 
-/// Submits `job` (sbatch), waits for the merge (sbatch --wait) and checks with scontrol that every
-/// task and the merge completed. Throws Error naming the failed task and its log file, or saying
+/// Submits `job` (sbatch), says the array's job id on stderr, waits for the merge (sbatch --wait)
+/// and checks with scontrol that every task and the merge completed. Throws Error naming the failed task and its log file, or saying
 /// that sbatch cannot be run.
 SlurmRun SubmitSlurmJob(const SlurmJob& job);
 

@@ -11,9 +11,9 @@
 #include "core/error.h"
 #include "core/ray_caster.h"
 #include "pipeline/files.h"
-#include "pipeline/plot.h"
 #include "pipeline/scan_job.h"
 #include "pipeline/sync_run.h"
+#include "plot/line_plot.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -150,10 +150,10 @@ void WriteTables(const SceneConfig& c, const std::vector<SyncStudyRow>& rows, co
 void WritePlot(const std::vector<SyncStudyRow>& rows,
                const SyncStudyOptions& opt,
                const fs::path& png) {
-  std::vector<PlotSeries> series;
+  std::vector<plot::PlotSeries> series;
   for (auto mode : opt.modes)
     for (int variant = 0; variant < 3; ++variant) {
-      PlotSeries s;
+      plot::PlotSeries s;
       const bool interp = variant > 0;
       s.label = sync::LatchModeName(mode) + (variant == 0   ? " raw"
                                              : variant == 1 ? " interp."
@@ -166,12 +166,12 @@ void WritePlot(const std::vector<SyncStudyRow>& rows,
         }
       series.push_back(s);
     }
-  PlotSpec spec;
+  plot::PlotSpec spec;
   spec.title = "Registration error from synchronisation";
   spec.x_label = "scan speed (mm/s)";
   spec.y_label = "RMS error (mm, log)";
   spec.log_y = true;
-  WriteLinePlot(series, spec, png);
+  plot::WriteLinePlot(series, spec, png);
 }
 
 }  // namespace

@@ -17,7 +17,8 @@
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/files.h"
-#include "pipeline/plot.h"
+#include "plot/line_plot.h"
+#include "report/html_report.h"
 #include "scene_gen/frame_job.h"
 #include "scene_gen/povray_runner.h"
 
@@ -411,7 +412,7 @@ void PlotAxis(const Spec& s,
               const std::string& axis,
               const fs::path& file,
               const std::string& xlabel) {
-  std::vector<PlotSeries> series;
+  std::vector<plot::PlotSeries> series;
   for (auto m : s.extractors) {
     std::vector<std::pair<double, double>> pts;
     for (const auto& r : rows) {
@@ -427,25 +428,25 @@ void PlotAxis(const Spec& s,
     }
     std::stable_sort(
         pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    PlotSeries ps{image_proc::MethodName(m), {}, {}};
+    plot::PlotSeries ps{image_proc::MethodName(m), {}, {}};
     for (const auto& [x, y] : pts) ps.x.push_back(x), ps.y.push_back(y);
     series.push_back(ps);
   }
-  PlotSpec spec;
+  plot::PlotSpec spec;
   spec.title = "Stripe error against " + axis;
   spec.x_label = xlabel;
   spec.y_label = "RMS stripe error (px, log)";
   spec.log_y = true;
-  WriteLinePlot(series, spec, file);
+  plot::WriteLinePlot(series, spec, file);
 }
 
 // O'Gorman's grid: per extractor, the error against the second grid axis, a curve per value of
 // the first.
 void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::path& dir) {
   for (auto m : s.extractors) {
-    std::vector<PlotSeries> series;
+    std::vector<plot::PlotSeries> series;
     for (const auto& v1 : s.sweeps.at(s.grid[0])) {
-      PlotSeries ps;
+      plot::PlotSeries ps;
       ps.label = s.grid[0] + " " + v1;
       const ValidateCondition c1 = With(s.base, s.grid[0], v1);
       for (const auto& v2 : s.sweeps.at(s.grid[1])) {
@@ -459,13 +460,49 @@ void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::pat
       }
       series.push_back(ps);
     }
-    PlotSpec spec;
+    plot::PlotSpec spec;
     spec.title = image_proc::MethodName(m) + ": RMS error against " + s.grid[1];
     spec.x_label = s.grid[1];
     spec.y_label = "RMS stripe error (px, log)";
     spec.log_y = true;
-    WriteLinePlot(series, spec, dir / ("grid_" + image_proc::MethodName(m) + ".png"));
+    plot::WriteLinePlot(series, spec, dir / ("grid_" + image_proc::MethodName(m) + ".png"));
   }
+}
+
+// DIR/report.html: the table, the plots, and the first few targets' renders with the Gaussian
+// extractor's stripe and the truth.
+void WriteValidationHtml(const Spec& s,
+                         const std::map<std::string, Geometry>& geoms,
+                         const fs::path& dir) {
+  report::ReportInput in;
+  in.dir = dir;
+  in.title = "povscan validate: " + s.file.stem().string();
+  in.summary = Str("Validation file ",
+                   s.file.string(),
+                   ": ",
+                   s.extractors.size(),
+                   " extractors against the exact truth, ",
+                   geoms.size(),
+                   " renders.");
+  in.tables = {"validation.csv"};
+  in.plots = {"error_vs_noise.png", "error_vs_skew.png"};
+  for (auto m : s.extractors) in.plots.push_back("grid_" + image_proc::MethodName(m) + ".png");
+  for (const auto& [key, g] : geoms) {
+    if (in.samples.size() >= 3) break;
+    const cv::Mat ideal = image_proc::ToFloatImage(image_proc::ReadImageFile(g.image));
+    if (ideal.empty()) continue;
+    image_proc::ExtractorParams ep;
+    ep.method = image_proc::ExtractorMethod::kGaussian3;
+    const auto profile = image_proc::ExtractStripe(ideal, ep, g.first_row, g.last_row);
+    report::SampleImage sample;
+    sample.label = "target " + key + " (gaussian extractor)";
+    sample.image = g.image;
+    sample.profile = web::ProfileOf(profile, g.truth);
+    sample.profile.first_row = g.first_row;
+    sample.profile.last_row = g.last_row;
+    in.samples.push_back(std::move(sample));
+  }
+  report::WriteHtmlReport(in);
 }
 
 }  // namespace
@@ -502,6 +539,7 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
   if (s.sweeps.count("skew_deg"))
     PlotAxis(s, rows, "skew_deg", dir / "error_vs_skew.png", "skew of the stripe (deg)");
   if (s.grid.size() == 2) PlotGrid(s, rows, dir);
+  WriteValidationHtml(s, geoms, dir);
   return rows;
 }
 

@@ -30,7 +30,7 @@ done
 # The deterministic outputs of folder $1 equal those of $2: cloud, outliers, coverage, frames and
 # report.json without its timings and process counts.
 same_outputs() {
-  for f in cloud.ply outliers.csv coverage.png frames.csv; do
+  for f in cloud.ply outliers.csv coverage.png frames.csv profiles.csv point_errors.f32; do
     cmp -s "$1/$f" "$2/$f" || fail "$1/$f differs from $2/$f"
   done
   local drop='del(.render_seconds, .reconstruct_seconds, .wall_seconds, .frames_per_second,

@@ -79,6 +79,20 @@ add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_
 set_tests_properties(faults_end_to_end PROPERTIES LABELS apps)
 povscan_test(pipeline light_band povscan::pipeline povscan::opencv)
 
+# The plots, the files beside the cloud, the page's data, the HTML report and the live server.
+povscan_test(plot map_plot povscan::plot povscan::opencv)
+povscan_test(cloud scan_files povscan::cloud)
+povscan_test(web page_data povscan::web povscan::opencv)
+povscan_test(report html_report povscan::report povscan::opencv)
+povscan_test(live live_server povscan::live)
+povscan_test(live live_scan povscan::live povscan::opencv)
+# The pages in a real browser (headless Chromium with SwiftShader WebGL, Selenium): the live view
+# of a small scan, `povscan view`, report.html from file://. Screenshots in build/web_artifacts.
+add_test(NAME browser_pages COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py
+  $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/web_artifacts)
+set_tests_properties(browser_pages PROPERTIES LABELS web TIMEOUT 600)
+add_test(NAME live_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/live_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(live_cli PROPERTIES LABELS apps)
 # Shards on real engines (#16 s.4): a one-node Slurm (a 4-task job array and the merge as a
 # dependent job) and GNU parallel, each merged cloud byte-identical to a local scan. Needs root
 # for the Slurm daemons (exit 77: skipped otherwise).

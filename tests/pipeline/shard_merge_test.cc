@@ -101,7 +101,12 @@ TEST_F(ShardMergeTest, MergedEqualsTheSingleMachineRun) {
   EXPECT_EQ(m.shards, 3);
   EXPECT_EQ(m.images, 12);
   const fs::path local = *dir_ / "local";
-  for (const char* f : {"cloud.ply", "outliers.csv", "coverage.png", "frames.csv"})
+  for (const char* f : {"cloud.ply",
+                        "outliers.csv",
+                        "coverage.png",
+                        "frames.csv",
+                        "profiles.csv",
+                        "point_errors.f32"})
     EXPECT_TRUE(Bytes(out / f) == Bytes(local / f)) << f << " differs";
   EXPECT_GT(fs::file_size(out / "cloud.ply"), 1000u);
   EXPECT_EQ(DeterministicReport(out), DeterministicReport(local));
