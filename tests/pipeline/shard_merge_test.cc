@@ -13,11 +13,13 @@
 #include "core/error.h"
 #include "pipeline/files.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/error_of.h"
 
 namespace povscan::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
+using test::ErrorOf;
 using ::testing::HasSubstr;
 
 const fs::path kConfig = test::SourceDir() / "tests/pipeline/data/small_step.yaml";
@@ -36,15 +38,6 @@ nlohmann::json DeterministicReport(const fs::path& dir) {
     j.erase(k);
   for (const char* k : {"render_processes", "povray_cpu_utilisation"}) j["scan"].erase(k);
   return j;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 class ShardMergeTest : public ::testing::Test {

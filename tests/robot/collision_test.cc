@@ -8,11 +8,13 @@
 #include "core/error.h"
 #include "robot/arm_plan.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/error_of.h"
 
 namespace povscan::robot {
 namespace {
 
 using Eigen::Vector3d;
+using test::ErrorOf;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
@@ -20,15 +22,6 @@ Workpiece OneBox(const Vector3d& min, const Vector3d& max) {
   Workpiece w;
   w.parts.push_back(BoxSolid{min, max});
   return w;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(ArmCapsulesTest, ChainFollowsTheKinematics) {

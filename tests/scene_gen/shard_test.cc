@@ -8,20 +8,13 @@
 #include "core/error.h"
 #include "scene_gen/povray_runner.h"
 #include "scene_gen/provenance.h"
+#include "tests/test_utilities/error_of.h"
 
 namespace povscan::scene_gen {
 namespace {
 
+using test::ErrorOf;
 using ::testing::HasSubstr;
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 TEST(ShardTest, EveryFrameInExactlyOneShard) {
   for (int n = 1; n <= 7; ++n)
