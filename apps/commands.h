@@ -50,6 +50,7 @@ struct ScanFlags {
   int overview{-1};              ///< --overview N (-1 = the scene's)
   std::string sync, latch_mode;  ///< --sync planned|tcp, --latch-mode M
   bool no_interpolation{false};  ///< --no-interpolation
+  std::string shard;             ///< render --shard K/N ("" = the whole scan).
 };
 
 /// The live view's flags, as given.
@@ -83,5 +84,7 @@ void AddStudyCommands(Commands& commands);
 void AddMachineCommands(Commands& commands);
 /// view.
 void AddLiveCommands(Commands& commands);
+/// slurm (a scan as a Slurm job array plus its merge).
+void AddClusterCommands(Commands& commands);
 
 }  // namespace povscan::apps

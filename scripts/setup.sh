@@ -20,6 +20,10 @@ PACKAGES=(
   libcpp-httplib-dev                      # the live view's HTTP server and Server-Sent Events (live/)
   libjs-three                             # three.js r111 + OrbitControls, embedded in the binary (web/)
   libgtest-dev libgmock-dev libbenchmark-dev
+  slurm-wlm munge                         # a one-node Slurm for the cluster test
+                                          # (scripts/slurm_local.sh, scripts/cluster_test.sh)
+  parallel                                # GNU parallel: the light alternative to Slurm (README)
+  jq                                      # the cluster test compares report.json without timings
 )
 # The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/).
 if [ $TEST_TOOLS -eq 1 ]; then PACKAGES+=(chromium chromium-driver python3-selenium); fi
