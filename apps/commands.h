@@ -51,6 +51,7 @@ struct ScanFlags {
   std::string sync, latch_mode;     ///< --sync planned|tcp, --latch-mode M
   bool no_interpolation{false};     ///< --no-interpolation
   std::vector<std::string> limits;  ///< --limit KIND=N, repeatable
+  std::string shard;                ///< render --shard K/N ("" = the whole scan).
 };
 
 /// The live view's flags, as given.
@@ -88,5 +89,7 @@ void AddStudyCommands(Commands& commands);
 void AddMachineCommands(Commands& commands);
 /// view.
 void AddLiveCommands(Commands& commands);
+/// slurm (a scan as a Slurm job array plus its merge).
+void AddClusterCommands(Commands& commands);
 
 }  // namespace povscan::apps

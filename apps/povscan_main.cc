@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   apps::AddRobotCommands(commands);
   apps::AddMachineCommands(commands);
   apps::AddLiveCommands(commands);
+  apps::AddClusterCommands(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -53,6 +53,8 @@ struct ScanOptions {
   /// scene); a scene loaded by the caller carries its own (LoadSceneConfig's, in scan.budget).
   WorkLimits limits;
   bool html_report{true};  ///< Write DIR/report.html at the end (pipeline/html_report.h).
+  /// `povscan render --shard K/N`: plan the whole scan, render only shard K's frames.
+  std::optional<scene_gen::ShardSpec> shard;
 };
 
 /// Highest and lowest surface seen from above inside the scan region of `config`.
@@ -125,7 +127,8 @@ struct ScanSummary {
   ReconstructSummary reconstruct;
 };
 
-/// Plans the raster or spiral of `config` and renders every image into `dir` (`povscan render`).
+/// Plans the raster or spiral of `config` and renders every image into `dir` (`povscan render`);
+/// with options.shard only that shard's images (the session lists the whole plan).
 RenderSummary RenderScan(const SceneConfig& config,
                          const std::filesystem::path& dir,
                          const ScanOptions& options);
@@ -145,7 +148,8 @@ ScanSummary RunPlannedScan(const SceneConfig& config,
                            const ScanOptions& options,
                            const std::string& name = "scan");
 
-/// Streams the images already in `dir` into the cloud and report (`povscan reconstruct`).
+/// Streams the images already in `dir` into the cloud and report (`povscan reconstruct`). Throws
+/// Error for a shard folder (pipeline/shard_merge.h merges shards).
 ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);
 
 /// The coverage of `cloud` (table frame) over the scan region of `config`; writes `png` if set.

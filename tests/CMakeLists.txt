@@ -44,6 +44,7 @@ povscan_test(scene_gen povray_runner povscan::scene_gen povscan::core povscan::o
 povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv
   RENDERS "PovWriterTest.MeshRendersLikeTheSameBox")
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv RENDERS "OverviewSceneTest.*")
+povscan_test(scene_gen shard povscan::scene_gen)
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
 povscan_test(cloud ground_truth povscan::cloud)
@@ -56,6 +57,7 @@ povscan_test(pipeline scene_config povscan::pipeline)
 povscan_test(pipeline scan_session povscan::pipeline)
 povscan_test(pipeline scan_job povscan::pipeline povscan::opencv
   RENDERS "ScanJobTest.*:ScanJobSensorTest.*:ScanJobTableTest.*")
+povscan_test(pipeline shard_merge povscan::pipeline RENDERS "*")
 povscan_test(pipeline adaptive_job povscan::pipeline
   RENDERS "AdaptiveJobTest.BothStagesCoverWhatTheRasterCannot")
 povscan_test(sync loc_packet povscan::sync)
@@ -139,3 +141,8 @@ add_test(NAME browser_pages COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(browser_pages PROPERTIES LABELS renders TIMEOUT 600)
 add_test(NAME live_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/live_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(live_cli PROPERTIES LABELS renders)
+# Shards on real engines (#16 s.4): a one-node Slurm (a 4-task job array and the merge as a
+# dependent job) and GNU parallel, each merged cloud byte-identical to a local scan. Needs root
+# for the Slurm daemons (exit 77: skipped otherwise).
+add_test(NAME cluster_end_to_end COMMAND ${PROJECT_SOURCE_DIR}/scripts/cluster_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_end_to_end PROPERTIES LABELS renders SKIP_RETURN_CODE 77)
