@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/scene.h"
@@ -17,8 +19,57 @@ Eigen::Matrix3d CameraModel::K() const {
   return K;
 }
 
+Vector2d LensDistortion::Distort(const Vector2d& q) const {
+  const double x = q.x(), y = q.y(), r2 = x * x + y * y;
+  const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+  return {x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
+          y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
+}
+
+Eigen::Matrix2d LensDistortion::Jacobian(const Vector2d& q) const {
+  const double x = q.x(), y = q.y(), r2 = x * x + y * y;
+  const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+  const double dradial_dr2 = k1 + r2 * (2 * k2 + 3 * r2 * k3);  // d radial / d r^2
+  Eigen::Matrix2d J;
+  J(0, 0) = radial + 2 * x * x * dradial_dr2 + 2 * p1 * y + 6 * p2 * x;
+  J(0, 1) = 2 * x * y * dradial_dr2 + 2 * p1 * x + 2 * p2 * y;
+  J(1, 0) = 2 * x * y * dradial_dr2 + 2 * p1 * x + 2 * p2 * y;
+  J(1, 1) = radial + 2 * y * y * dradial_dr2 + 6 * p1 * y + 2 * p2 * x;
+  return J;
+}
+
+bool LensDistortion::Undistort(const Vector2d& xy_d, Vector2d* xy) const {
+  Vector2d q = xy_d;
+  if (!Any()) {
+    *xy = q;
+    return true;
+  }
+  // Newton's method on F(q) = Distort(q) - xy_d, halving a step that does not reduce |F|.
+  Vector2d F = Distort(q) - xy_d;
+  for (int it = 0; it < 100; ++it) {
+    if (F.norm() <= 1e-15 * (1 + xy_d.norm())) break;
+    const Eigen::Matrix2d J = Jacobian(q);
+    if (!(std::abs(J.determinant()) > 1e-12)) return false;
+    Vector2d step = J.partialPivLu().solve(F);
+    double scale = 1;
+    Vector2d next = q - step, F_next = Distort(next) - xy_d;
+    while (F_next.norm() >= F.norm() && scale > 1e-6) {
+      scale *= 0.5;
+      next = q - scale * step;
+      F_next = Distort(next) - xy_d;
+    }
+    if (F_next.norm() >= F.norm()) break;  // no further progress: at machine precision
+    q = next;
+    F = F_next;
+  }
+  if (!(F.norm() <= 1e-12 * (1 + xy_d.norm()))) return false;
+  *xy = q;
+  return true;
+}
+
 Vector2d CameraModel::ProjectCamera(const Vector3d& p) const {
-  return {cx + fx * p.x() / p.z(), cy + fy * p.y() / p.z()};
+  const Vector2d d = distortion.Distort(Vector2d(p.x() / p.z(), p.y() / p.z()));
+  return {cx + fx * d.x(), cy + fy * d.y()};
 }
 
 Vector2d CameraModel::Project(const Vector3d& p_PQ) const {
@@ -26,7 +77,11 @@ Vector2d CameraModel::Project(const Vector3d& p_PQ) const {
 }
 
 Vector3d CameraModel::RayCamera(double u, double v) const {
-  return Vector3d((u - cx) / fx, (v - cy) / fy, 1.0).normalized();
+  const Vector2d d((u - cx) / fx, (v - cy) / fy);
+  if (!distortion.Any()) return Vector3d(d.x(), d.y(), 1.0).normalized();
+  Vector2d q;
+  if (!distortion.Undistort(d, &q)) return Vector3d::Constant(std::nan(""));
+  return Vector3d(q.x(), q.y(), 1.0).normalized();
 }
 
 double SensorTiming::MaxFrameRate(int rows) const {
@@ -38,7 +93,7 @@ bool Probe::PixelToLaserPlane(int cam, double u, double v, Vector3d* p_PQ) const
   const CameraModel& c = cameras.at(cam);
   const Vector3d origin = c.X_PC.translation();
   const Vector3d dir = c.X_PC.linear() * c.RayCamera(u, v);
-  if (std::abs(dir.y()) < 1e-12) return false;
+  if (!(std::abs(dir.y()) >= 1e-12)) return false;  // parallel, or no ray (NaN)
   const double t = -origin.y() / dir.y();
   if (t <= 0) return false;
   *p_PQ = origin + t * dir;
@@ -166,8 +221,87 @@ Probe DesignProbe(const ProbeDesign& d, const LaserModel& laser, const SensorTim
   return p;
 }
 
+void CheckDistortion(const CameraModel& c, const std::string& source) {
+  if (!c.distortion.Any()) return;
+  // The map must stay one-to-one over the sensor: every pixel undistorts, and along each ray from
+  // the principal point to the sensor's border the Jacobian keeps a positive determinant.
+  constexpr int kSteps = 24;
+  for (int i = 0; i <= kSteps; ++i)
+    for (int j = 0; j <= kSteps; ++j) {
+      if (i != 0 && i != kSteps && j != 0 && j != kSteps) continue;  // the border
+      const double u = -0.5 + c.width * static_cast<double>(i) / kSteps;
+      const double v = -0.5 + c.height * static_cast<double>(j) / kSteps;
+      Vector2d q;
+      const bool ok = c.distortion.Undistort(Vector2d((u - c.cx) / c.fx, (v - c.cy) / c.fy), &q);
+      POVSCAN_THROW_UNLESS(ok,
+                           source,
+                           "the distortion of camera ",
+                           c.name,
+                           " folds over inside its sensor (pixel ",
+                           u,
+                           ", ",
+                           v,
+                           " has no ray); use smaller coefficients");
+      for (int s = 0; s <= 64; ++s) {
+        const double det = c.distortion.Jacobian(q * (s / 64.0)).determinant();
+        POVSCAN_THROW_UNLESS(det > 0.05,
+                             source,
+                             "the distortion of camera ",
+                             c.name,
+                             " folds over inside its sensor (towards pixel ",
+                             u,
+                             ", ",
+                             v,
+                             "); use smaller coefficients");
+      }
+    }
+}
+
+namespace {
+
+// A 64-bit FNV-1a hash, hex.
+std::string Fnv1a(const std::string& text) {
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+LensDistortion ReadDistortion(const YamlNode& node) {
+  YamlMap m(node);
+  LensDistortion d;
+  m.Get("k1", &d.k1, Between(-5, 5));
+  m.Get("k2", &d.k2, Between(-50, 50));
+  m.Get("p1", &d.p1, Between(-0.1, 0.1));
+  m.Get("p2", &d.p2, Between(-0.1, 0.1));
+  m.Get("k3", &d.k3, Between(-500, 500));
+  m.Finish();
+  return d;
+}
+
+}  // namespace
+
+std::string ProbeIdentity(const Probe& p) {
+  if (!p.id.empty()) return p.id;
+  std::ostringstream os;
+  os.precision(17);
+  os << p.near_mm << ' ' << p.far_mm << ' ' << p.laser.fan_half_angle_deg << ' '
+     << p.laser.stripe_sigma_mm;
+  for (const CameraModel& c : p.cameras) {
+    os << ' ' << c.width << ' ' << c.height << ' ' << c.fx << ' ' << c.fy << ' ' << c.cx << ' '
+       << c.cy;
+    for (double k : c.distortion.Coefficients()) os << ' ' << k;
+    os << ' ' << c.X_PC.matrix().format(Eigen::IOFormat(17));
+  }
+  os << ' ' << p.X_FP.matrix().format(Eigen::IOFormat(17));
+  return "sim-" + Fnv1a(os.str());
+}
+
 Probe LoadProbe(const YamlNode& node) {
   YamlMap m(node);
+  std::string id;
+  m.Get("id", &id);
   ProbeDesign design;
   if (auto n = m.Maybe("design")) {
     YamlMap dm(*n);
@@ -212,6 +346,20 @@ Probe LoadProbe(const YamlNode& node) {
   }
   RigidTransform X_FP = RigidTransform::Identity();
   if (auto n = m.Maybe("tool")) X_FP = ReadPose(*n);
+  std::vector<std::pair<LensDistortion, std::string>> lenses;  // per camera, with its source
+  if (auto n = m.Maybe("distortion")) {
+    if (n->IsSequence()) {
+      const auto els = n->Elements();
+      POVSCAN_THROW_UNLESS(els.size() == 2,
+                           n->Source(),
+                           "a distortion list needs one map per camera (2), got ",
+                           els.size());
+      for (const auto& e : els) lenses.emplace_back(ReadDistortion(e), e.Source());
+    } else {
+      const LensDistortion d = ReadDistortion(*n);
+      lenses = {{d, n->Source()}, {d, n->Source()}};
+    }
+  }
   m.Finish();
   Probe p;
   try {
@@ -220,6 +368,11 @@ Probe LoadProbe(const YamlNode& node) {
     throw Error(node.Source(), e.message());
   }
   p.X_FP = X_FP;
+  p.id = id;
+  for (size_t k = 0; k < lenses.size(); ++k) {
+    p.cameras[k].distortion = lenses[k].first;
+    CheckDistortion(p.cameras[k], lenses[k].second);
+  }
   return p;
 }
 

@@ -14,22 +14,45 @@
 
 namespace povscan {
 
-/// A distortion-free pinhole camera with its pose in the probe frame.
+/// OpenCV's lens distortion (Brown-Conrady, the first five coefficients of cv::calibrateCamera):
+/// a normalised point (x, y), r^2 = x^2 + y^2, moves to
+///   x_d = x (1 + k1 r^2 + k2 r^4 + k3 r^6) + 2 p1 x y + p2 (r^2 + 2 x^2),
+///   y_d = y (1 + k1 r^2 + k2 r^4 + k3 r^6) + p1 (r^2 + 2 y^2) + 2 p2 x y.
+struct LensDistortion {
+  double k1{0}, k2{0}, p1{0}, p2{0}, k3{0};  ///< OpenCV's order; all zero: a pinhole.
+  /// True if any coefficient is non-zero.
+  bool Any() const { return k1 != 0 || k2 != 0 || p1 != 0 || p2 != 0 || k3 != 0; }
+  /// The distorted normalised point of the undistorted normalised point `xy`.
+  Eigen::Vector2d Distort(const Eigen::Vector2d& xy) const;
+  /// The inverse of Distort by Newton's method on the exact Jacobian, to machine precision
+  /// (OpenCV's cv::undistortPoints iterates a fixed-point rule a few times and stops short of it).
+  /// Returns false if it does not converge (the map folds over there).
+  bool Undistort(const Eigen::Vector2d& xy_d, Eigen::Vector2d* xy) const;
+  /// The 2x2 Jacobian of Distort at `xy`.
+  Eigen::Matrix2d Jacobian(const Eigen::Vector2d& xy) const;
+  /// The coefficients as OpenCV's (k1, k2, p1, p2, k3) vector.
+  std::array<double, 5> Coefficients() const { return {k1, k2, p1, p2, k3}; }
+};
+
+/// A pinhole camera with OpenCV's lens distortion and its pose in the probe frame.
 struct CameraModel {
   std::string name;             ///< "left"/"right" etc., used in file names.
   int width{480};               ///< Pixels along the laser line (sensor columns).
   int height{640};              ///< Pixels across the line (sensor rows, the depth direction).
   double fx{1000}, fy{1000};    ///< Focal lengths, px.
   double cx{239.5}, cy{319.5};  ///< Principal point, px (OpenCV convention).
+  LensDistortion distortion;    ///< Lens distortion (default none: today's pinhole).
   RigidTransform X_PC{RigidTransform::Identity()};  ///< Camera pose in the probe frame.
 
   /// The OpenCV camera matrix K.
   Eigen::Matrix3d K() const;
-  /// Projects p_CQ (camera frame) to pixel coordinates; requires z > 0.
+  /// Projects p_CQ (camera frame) to pixel coordinates with the distortion, as cv::projectPoints
+  /// does; requires z > 0.
   Eigen::Vector2d ProjectCamera(const Eigen::Vector3d& p_CQ) const;
   /// Projects p_PQ (probe frame) to pixel coordinates.
   Eigen::Vector2d Project(const Eigen::Vector3d& p_PQ) const;
-  /// The unit direction, in the camera frame, of the ray through pixel (u, v).
+  /// The unit direction, in the camera frame, of the ray through pixel (u, v): the pixel is
+  /// undistorted exactly (LensDistortion::Undistort). NaN if the undistortion does not converge.
   Eigen::Vector3d RayCamera(double u, double v) const;
 };
 
@@ -62,6 +85,7 @@ struct ProbeDesign {
 
 /// The whole probe.
 struct Probe {
+  std::string id;      ///< The probe file's `id` (a serial number); empty: see ProbeIdentity.
   double near_mm{71};  ///< Measuring range, from O along +z_P.
   double far_mm{242};
   LaserModel laser;                  ///< The laser sheet.
@@ -96,7 +120,16 @@ double LineWidthAt(const Probe& probe, double depth_mm);
 /// Derivation: docs/probe_design.md.
 Probe DesignProbe(const ProbeDesign& design, const LaserModel& laser, const SensorTiming& timing);
 
-/// Loads a probe file (see examples/probes/paper_probe.yaml).
+/// The identity a calibration file names its probe by: `id` when the probe file gives one, else a
+/// hash of everything that makes the probe what it is (design, laser, distortion, tool).
+std::string ProbeIdentity(const Probe& probe);
+
+/// Refuses a distortion that folds over inside camera `camera`'s sensor (its map must stay
+/// one-to-one there, or no ray is defined): throws Error at `source`.
+void CheckDistortion(const CameraModel& camera, const std::string& source);
+
+/// Loads a probe file (see examples/probes/paper_probe.yaml). `distortion:` is one map of k1, k2,
+/// p1, p2, k3 for both cameras, or a list with one map per camera.
 Probe LoadProbe(const YamlNode& node);
 
 }  // namespace povscan

@@ -317,7 +317,15 @@ RenderSummary RenderPlan(const SceneConfig& c,
     const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (old != workpiece_inc) WriteText(inc_path, workpiece_inc);
   }
-  const std::string dep_key = scene_gen::HashText(workpiece_inc + scene_gen::TemplatesKey());
+  // Cameras with lens distortion render through a mesh camera whose include is written here.
+  std::vector<std::array<int, 2>> rendered_rows = out.window.rows;
+  if (opt.full_frame)
+    for (size_t k = 0; k < rendered_rows.size(); ++k)
+      rendered_rows[k] = {0, c.probe.cameras[k].height - 1};
+  const std::string lens_key = scene_gen::WriteLensIncludes(
+      c.probe, rendered_rows, c.render.supersample, c.render.antialias, dir / "scenes");
+  const std::string dep_key =
+      scene_gen::HashText(workpiece_inc + scene_gen::TemplatesKey() + lens_key);
 
   std::vector<scene_gen::RenderJob> jobs;
   std::ostringstream frames_csv;
@@ -343,6 +351,7 @@ RenderSummary RenderPlan(const SceneConfig& c,
       j.first_row = opt.full_frame ? 0 : out.window.rows[k][0];
       j.last_row = opt.full_frame ? j.height - 1 : out.window.rows[k][1];
       j.dependency_key = dep_key;
+      j.mesh_camera = c.probe.cameras[k].distortion.Any();
       jobs.push_back(std::move(j));
     }
   }

@@ -272,7 +272,14 @@ std::vector<ValidateRow> RunValidation(const fs::path& config, const fs::path& d
     j.height = H;
     j.first_row = g.first_row;
     j.last_row = g.last_row;
-    j.dependency_key = scene_gen::HashText(inc + templates_key);
+    const std::string lens_key = scene_gen::WriteLensIncludes(  // a distorted probe's mesh camera
+        g.probe,
+        {{g.first_row, g.last_row}, {g.first_row, g.last_row}},
+        1,
+        "none",
+        sub);
+    j.mesh_camera = g.probe.cameras[0].distortion.Any();
+    j.dependency_key = scene_gen::HashText(inc + templates_key + lens_key);
     g.image = j.image_file;
     jobs.push_back(j);
     geoms.emplace(key, std::move(g));

@@ -7,6 +7,14 @@
 camera { perspective location Loc direction Dir right Right up Up }
 #end
 
+// Povscan_Mesh_Camera: a camera with lens distortion. mesh_camera distribution 0 traces image
+// pixel (x, y) from the centroid of face y * width + x of Mesh along that face's normal; the mesh
+// (scene_gen LensMeshInclude, in the camera frame) holds each pixel's exact ray, and CamToPov
+// places it. Location and direction stay at their defaults: no offset along the normal, no flip.
+#macro Povscan_Mesh_Camera(Mesh, CamToPov)
+camera { mesh_camera { 1 0 mesh { Mesh transform { CamToPov } } } }
+#end
+
 // Povscan_Laser_Light: the laser origin O as a point light that casts real shadows. Its colour
 // carries the laser power; the sheet's shape is in the pigment below.
 #macro Povscan_Laser_Light(Origin, Power)

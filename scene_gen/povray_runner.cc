@@ -106,20 +106,21 @@ std::vector<std::string> PovrayArgs(const RenderJob& job,
   }
   const int k = p.supersample;
   const int last = job.last_row < 0 ? job.height - 1 : job.last_row;
+  const int pad = job.mesh_camera ? 1 : 0;  // the mesh camera's extra top row
   std::vector<std::string> a = {
       PovrayBinary(p),
       "+I" + job.scene_file.string(),
       "+O" + out.string(),
       "+W" + std::to_string(k * job.width),
-      "+H" + std::to_string(k * job.height),
+      "+H" + std::to_string(k * job.height + pad),
       "+FN16",
       "Grayscale_Output=on",
       "File_Gamma=1.0",
       "-D",
       "-V",
       "-P",
-      "+SR" + std::to_string(k * job.first_row + 1),
-      "+ER" + std::to_string(k * (last + 1)),
+      "+SR" + std::to_string(k * job.first_row + 1 + pad),
+      "+ER" + std::to_string(k * (last + 1) + pad),
       "+L" + TemplateDir().string(),
       "+L" + job.scene_file.parent_path().string(),
   };
@@ -268,10 +269,11 @@ RenderStats RenderAll(const std::vector<RenderJob>& jobs,
                       Tail(log, 12)));
     }
     fs::remove(r.log);
-    if (params.supersample > 1 && !j.display) {
+    if ((params.supersample > 1 || j.mesh_camera) && !j.display) {
       // Box-average k x k sub-samples: their mean position is the pixel centre, so no shift.
       cv::Mat hi = cv::imread(r.tmp_image.string(), cv::IMREAD_UNCHANGED);
       POVSCAN_THROW_UNLESS(!hi.empty(), r.tmp_image.string(), "cannot read povray's output");
+      if (j.mesh_camera) hi = hi.rowRange(1, hi.rows).clone();  // the padding row
       cv::Mat f, lo;
       hi.convertTo(f, CV_32F);
       cv::resize(f, lo, cv::Size(j.width, j.height), 0, 0, cv::INTER_AREA);

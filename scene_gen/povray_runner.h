@@ -41,6 +41,10 @@ struct RenderJob {
   std::string dependency_key;        ///< Hash of everything the text includes (see CacheKey).
   bool display{false};  ///< A picture for people (overviews): 8-bit sRGB colour, antialiased,
                         ///< no supersampling or window of interest.
+  /// The scene's camera is a lens mesh_camera (pov_writer.h LensMeshInclude). POV-Ray 3.7 traces
+  /// image row r >= 1 with face row r - 1 and row 0 with face row 0 too, so such a job is rendered
+  /// one row taller, with that row on top, and the row is cut off (docs/lens_distortion.md).
+  bool mesh_camera{false};
 };
 
 /// What RenderAll did.

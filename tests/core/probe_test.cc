@@ -103,6 +103,91 @@ TEST(ProbeTest, RowWindowCoversTheDepthBand) {
   EXPECT_EQ(full[1], 639);
 }
 
+Probe DistortedProbe() {
+  return LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe_distorted.yaml"));
+}
+
+TEST(ProbeTest, DistortionProjectsLikeOpenCv) {
+  const Probe p = DistortedProbe();
+  for (const auto& c : p.cameras) {
+    ASSERT_TRUE(c.distortion.Any());
+    std::vector<cv::Point3d> pts;
+    for (double x : {-40.0, -13.0, 0.0, 21.0, 44.0})
+      for (double z : {75.0, 150.0, 240.0}) pts.emplace_back(x, 0.5 * x - 3, z);
+    const RigidTransform X_CP = c.X_PC.inverse();
+    cv::Mat R, rvec, tvec, K, dist(1, 5, CV_64F);
+    cv::eigen2cv(Eigen::Matrix3d(X_CP.linear()), R);
+    cv::Rodrigues(R, rvec);
+    cv::eigen2cv(Eigen::Vector3d(X_CP.translation()), tvec);
+    cv::eigen2cv(c.K(), K);
+    for (int i = 0; i < 5; ++i) dist.at<double>(i) = c.distortion.Coefficients()[i];
+    std::vector<cv::Point2d> cv_uv;
+    cv::projectPoints(pts, rvec, tvec, K, dist, cv_uv);
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const auto uv = c.Project(Vector3d(pts[i].x, pts[i].y, pts[i].z));
+      EXPECT_NEAR(uv.x(), cv_uv[i].x, 1e-9);
+      EXPECT_NEAR(uv.y(), cv_uv[i].y, 1e-9);
+    }
+  }
+}
+
+TEST(ProbeTest, RaysUndistortExactlyOverTheWholeSensor) {
+  const Probe p = DistortedProbe();
+  const CameraModel& c = p.cameras[0];
+  double worst = 0, corner_shift = 0;
+  for (double u = -0.5; u <= c.width - 0.5; u += 23.9)
+    for (double v = -0.5; v <= c.height - 0.5; v += 31.9) {
+      const Vector3d d = c.RayCamera(u, v);
+      ASSERT_TRUE(d.allFinite());
+      const auto uv = c.ProjectCamera(d);
+      worst = std::max(worst, (uv - Eigen::Vector2d(u, v)).norm());
+      const Eigen::Vector2d pinhole(c.cx + c.fx * d.x() / d.z(), c.cy + c.fy * d.y() / d.z());
+      corner_shift = std::max(corner_shift, (pinhole - uv).norm());
+    }
+  EXPECT_LT(worst, 1e-9);
+  // The example lens moves the sensor's corners by a few pixels (docs/lens_distortion.md).
+  EXPECT_GT(corner_shift, 2.5);
+  EXPECT_LT(corner_shift, 5);
+  std::cerr << "[ measured ] largest distortion shift on the sensor " << corner_shift << " px\n";
+}
+
+TEST(ProbeTest, TriangulationInvertsDistortedProjection) {
+  const Probe p = DistortedProbe();
+  for (int k = 0; k < 2; ++k)
+    for (double x : {-30.0, 0.0, 35.0})
+      for (double z : {80.0, 160.0, 235.0}) {
+        const Vector3d q(x * z / 240, 0, z);
+        const auto uv = p.cameras[k].Project(q);
+        Vector3d back;
+        ASSERT_TRUE(p.PixelToLaserPlane(k, uv.x(), uv.y(), &back));
+        EXPECT_TRUE(test::CompareMatrices(back, q, 1e-9));
+      }
+}
+
+TEST(ProbeTest, DistortionKeysAreChecked) {
+  const Probe two =
+      LoadProbe(LoadYamlString("distortion: [ { k1: -0.1 }, { k1: 0.05, p2: 0.001 } ]"));
+  EXPECT_EQ(two.cameras[0].distortion.k1, -0.1);
+  EXPECT_EQ(two.cameras[1].distortion.p2, 0.001);
+  EXPECT_FALSE(LoadProbe(LoadYamlString("id: x")).cameras[0].distortion.Any());
+  EXPECT_THROW(LoadProbe(LoadYamlString("distortion: { k1: 9 }")), Error);        // range
+  EXPECT_THROW(LoadProbe(LoadYamlString("distortion: { k4: 0.1 }")), Error);      // unknown key
+  EXPECT_THROW(LoadProbe(LoadYamlString("distortion: [ { k1: 0.1 } ]")), Error);  // one of two
+  try {
+    LoadProbe(LoadYamlString("distortion: { k1: -4 }"));  // folds over inside the sensor
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("folds over"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ProbeTest, IdentityNamesTheProbe) {
+  const Probe a = PaperProbe(), b = DistortedProbe();
+  EXPECT_NE(ProbeIdentity(a), ProbeIdentity(b));
+  EXPECT_EQ(ProbeIdentity(a), ProbeIdentity(PaperProbe()));
+  EXPECT_EQ(ProbeIdentity(LoadProbe(LoadYamlString("id: SN-0042"))), "SN-0042");
+}
+
 TEST(ProbeTest, ImpossibleDesignIsRefused) {
   EXPECT_THROW(LoadProbe(LoadYamlString("design: { near_mm: 100, far_mm: 90 }")), Error);
   EXPECT_THROW(LoadProbe(LoadYamlString("design: { depth_pixels: 4000, line_samples: 100 }")),

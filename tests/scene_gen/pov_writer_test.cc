@@ -36,6 +36,36 @@ TEST(PovWriterTest, CameraVectorsReproduceTheOpenCvRay) {
     }
 }
 
+TEST(PovWriterTest, LensFacesCarryTheExactRay) {
+  // What POV-Ray computes from the single-precision vertices (Mesh::Compute_Mesh_Triangle): the
+  // normal (P3 - P1) x (P2 - P1), stored in single precision, and the centroid as the ray origin.
+  CameraModel c;
+  c.width = 40;
+  c.height = 30;
+  c.fx = 50;
+  c.fy = 55;
+  c.cx = 18.2;
+  c.cy = 16.9;
+  c.distortion = {-0.2, 0.05, 0.004, -0.003, 0.0};
+  double worst_px = 0, worst_origin = 0;
+  for (double u : {-0.5, 0.0, 7.3, 39.0, 39.5})
+    for (double v : {-0.5, 0.0, 12.5, 29.0, 29.5}) {
+      const auto f = LensFace(c, u, v);
+      const Vector3d p1 = f[0].cast<double>(), p2 = f[1].cast<double>(), p3 = f[2].cast<double>();
+      const Eigen::Vector3f n = (p3 - p1).cross(p2 - p1).normalized().cast<float>();
+      const Eigen::Vector2d uv = c.ProjectCamera(n.cast<double>());
+      worst_px = std::max(worst_px, (uv - Eigen::Vector2d(u, v)).norm());
+      worst_origin = std::max(worst_origin, ((p1 + p2 + p3) / 3).norm());
+    }
+  EXPECT_LT(worst_px, 1e-4);      // px, from single precision alone
+  EXPECT_LT(worst_origin, 1e-6);  // mm from the camera centre
+  const std::string inc = LensMeshInclude(c, 10, 19, 2);
+  EXPECT_NE(inc.find("#declare Povscan_Lens_"), std::string::npos);
+  // 2 x 2 samples per pixel: 80 x 20 real faces, 80 x 20 placeholders above the window.
+  EXPECT_NE(inc.find("vertex_vectors { " + std::to_string(3 + 3 * 80 * 20)), std::string::npos);
+  EXPECT_NE(inc.find("face_indices { " + std::to_string(80 * 40)), std::string::npos);
+}
+
 TEST(PovWriterTest, MeshRendersLikeTheSameBox) {
   const Probe p = test::PaperProbe();
   RigidTransform X_WP = RigidTransform::Identity();

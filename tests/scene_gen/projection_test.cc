@@ -50,10 +50,16 @@ cv::Mat RenderCode(const CameraModel& c,
   const Eigen::Affine3d S = PovFromFrame(RigidTransform::Identity());
   std::ostringstream os;
   os << std::setprecision(17) << "#version 3.7;\n#include \"probe.inc\"\n"
-     << "global_settings { assumed_gamma 1.0 ambient_light rgb 0 }\n"
-     << "Povscan_Camera(" << V(pc.location) << ", " << V(pc.direction) << ", " << V(pc.right)
-     << ", " << V(pc.up) << ")\n"
-     << "plane { " << V(n_pov) << ", " << d << "\n  pigment { average pigment_map {\n"
+     << "global_settings { assumed_gamma 1.0 ambient_light rgb 0 }\n";
+  if (c.distortion.Any()) {  // the mesh camera, as FrameScene writes it
+    std::ofstream(dir / LensIncludeName(c)) << LensMeshInclude(c, first_row, last_row, 1);
+    os << "#include \"" << LensIncludeName(c) << "\"\nPovscan_Mesh_Camera(Povscan_Lens_" << c.name
+       << ", " << PovTransform(PovFromFrame(X_WC)) << ")\n";
+  } else {
+    os << "Povscan_Camera(" << V(pc.location) << ", " << V(pc.direction) << ", " << V(pc.right)
+       << ", " << V(pc.up) << ")\n";
+  }
+  os << "plane { " << V(n_pov) << ", " << d << "\n  pigment { average pigment_map {\n"
      << "    [1 function { (" << axis << " + " << kCoarse / 2 << ") / " << kCoarse
      << " } color_map { [0 rgb 0] [1 rgb <2,0,0>] }]\n"
      << "    [1 function { mod(" << axis << " + 1000, " << kPeriod << ") / " << kPeriod
@@ -62,6 +68,8 @@ cv::Mat RenderCode(const CameraModel& c,
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) os << S.linear()(j, i) << ",";
   os << "0,0,0> } }\n  finish { ambient 0 diffuse 0 emission 1 } }\n";
+  // A mesh camera is rendered one row taller, the extra row on top (povray_runner.h).
+  const int pad = c.distortion.Any() ? 1 : 0;
   const auto pov = dir / (std::string("code_") + axis + ".pov");
   const auto png = dir / (std::string("code_") + axis + ".png");
   std::ofstream(pov) << os.str();
@@ -72,18 +80,21 @@ cv::Mat RenderCode(const CameraModel& c,
                               " +W",
                               c.width,
                               " +H",
-                              c.height,
+                              c.height + pad,
                               " +FN16 File_Gamma=1.0 -D -V -A +WT1 +SR",
-                              first_row + 1,
+                              first_row + 1 + pad,
                               " +ER",
-                              last_row + 1,
+                              last_row + 1 + pad,
                               " +L",
                               TemplateDir().string(),
+                              " +L",
+                              dir.string(),
                               " > ",
                               (dir / "log.txt").string(),
                               " 2>&1");
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  return cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat image = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+  return pad ? cv::Mat(image.rowRange(pad, image.rows)) : image;
 }
 
 double Decode(const cv::Vec3w& bgr) {
@@ -112,13 +123,14 @@ double MaxDisagreement(
       pixel.emplace_back(u, v);
     }
   const RigidTransform X_CW = X_WC.inverse();
-  cv::Mat R, rvec, tvec, K;
+  cv::Mat R, rvec, tvec, K, dist(1, 5, CV_64F);
   cv::eigen2cv(Eigen::Matrix3d(X_CW.linear()), R);
   cv::Rodrigues(R, rvec);
   cv::eigen2cv(Eigen::Vector3d(X_CW.translation()), tvec);
   cv::eigen2cv(c.K(), K);
+  for (int i = 0; i < 5; ++i) dist.at<double>(i) = c.distortion.Coefficients()[i];
   std::vector<cv::Point2d> projected;
-  cv::projectPoints(world, rvec, tvec, K, cv::noArray(), projected);
+  cv::projectPoints(world, rvec, tvec, K, dist, projected);
   double worst = 0;
   for (size_t i = 0; i < world.size(); ++i)
     worst = std::max(
@@ -153,6 +165,42 @@ TEST(ProjectionTest, OffCentreNonSquareCameraAgrees) {
   const double worst = MaxDisagreement(c, X_WC, 0, 47, &n);
   EXPECT_EQ(n, 64 * 48);
   EXPECT_LT(worst, 0.02) << "max disagreement " << worst << " px";
+}
+
+TEST(ProjectionTest, DistortedProbeCameraAgreesWithOpenCvOverTheWholeSensor) {
+  // examples/probes/paper_probe_distorted.yaml: 3.8 px of barrel distortion at the corners,
+  // rendered through the mesh camera. Every pixel of the full sensor, corners included.
+  const Probe p =
+      LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe_distorted.yaml"));
+  const CameraModel& c = p.cameras[1];
+  ASSERT_TRUE(c.distortion.Any());
+  const RigidTransform X_WP = ToTransform({5, -3, 170, 30, 172, 10});
+  int n = 0;
+  const double worst = MaxDisagreement(c, X_WP * c.X_PC, 0, c.height - 1, &n);
+  EXPECT_EQ(n, 480 * 640);
+  EXPECT_LT(worst, 0.02) << "max disagreement " << worst << " px";
+  std::cerr << "[ measured ] distorted probe camera, full sensor: max " << worst << " px\n";
+}
+
+TEST(ProjectionTest, StronglyDistortedOffCentreCameraAgrees) {
+  // Strong barrel and decentring terms on an asymmetric camera: a sign error in p1/p2 or a swapped
+  // axis in the mesh would show at the corners.
+  CameraModel c;
+  c.name = "odd_lens";
+  c.width = 64;
+  c.height = 48;
+  c.fx = 60;
+  c.fy = 66;
+  c.cx = 27.3;
+  c.cy = 20.1;
+  c.distortion = {0.2, -0.05, 0.01, -0.008, 0.01};
+  CheckDistortion(c, "test");
+  const RigidTransform X_WC = ToTransform({-4, 7, 90, -20, 165, 35});
+  int n = 0;
+  const double worst = MaxDisagreement(c, X_WC, 0, 47, &n);
+  EXPECT_EQ(n, 64 * 48);
+  EXPECT_LT(worst, 0.02) << "max disagreement " << worst << " px";
+  std::cerr << "[ measured ] strongly distorted camera: max " << worst << " px\n";
 }
 
 // The shift of a stripe's measured centre caused by the sampling pattern within each pixel.
