@@ -77,6 +77,103 @@ const char* TruthFlagName(TruthFlag f) {
   return "?";
 }
 
+namespace {
+
+// The surface points of one image's laser plane that sensor column u can image, found by exact
+// ray casting: along the straight line L_u for a pinhole, along the curve of pixels (u, v) for a
+// distorted camera (the column's rays no longer form a plane).
+class ColumnTracer {
+ public:
+  ColumnTracer(const Probe& probe, int cam, const RigidTransform& X_WP, const RayCaster& truth)
+      : probe_(probe), cam_(cam), X_WP_(X_WP), truth_(truth) {}
+
+  // Calls visit(hit) for every surface point along column u, nearest to O first.
+  template <typename Visit>
+  void Trace(int u, int first_row, int last_row, const Visit& visit) const {
+    if (probe_.cameras[cam_].distortion.Any())
+      TraceCurve(u, first_row, last_row, visit);
+    else
+      TraceLine(u, visit);
+  }
+
+ private:
+  template <typename Visit>
+  void TraceLine(int u, const Visit& visit) const {
+    const CameraModel& cam = probe_.cameras[cam_];
+    // L_u in the probe frame: two laser-plane points seen by column u.
+    Vector3d a_P, b_P;
+    if (!probe_.PixelToLaserPlane(cam_, u, cam.cy - 50, &a_P) ||
+        !probe_.PixelToLaserPlane(cam_, u, cam.cy + 50, &b_P))
+      return;
+    Vector3d dir_P = (b_P - a_P).normalized();
+    if (dir_P.z() < 0) dir_P = -dir_P;
+    // Start just in front of O, run past the far range.
+    const Vector3d start_P = a_P + dir_P * ((1.0 - a_P.z()) / dir_P.z());
+    const double length = (probe_.far_mm + 50 - 1.0) / dir_P.z();
+    CastAlong(X_WP_ * start_P, X_WP_.linear() * dir_P, 0, length, visit);
+  }
+
+  // The curve q(v) of laser-plane points seen by pixels (u, v) is followed in chords of kStep
+  // rows; a hit on a chord is moved onto the curve by re-casting a chord of +-kRefine rows about
+  // the row the hit projects to, until it stays put.
+  template <typename Visit>
+  void TraceCurve(int u, int first_row, int last_row, const Visit& visit) const {
+    constexpr double kStep = 4.0, kRefine = 0.01;
+    const double v0 = first_row - 1.0, v1 = last_row + 1.0;
+    const int n = std::max(1, static_cast<int>(std::ceil((v1 - v0) / kStep)));
+    for (int i = 0; i < n; ++i) {
+      const double va = v0 + (v1 - v0) * i / n, vb = v0 + (v1 - v0) * (i + 1) / n;
+      Vector3d a, b;
+      if (!Point(u, va, &a) || !Point(u, vb, &b)) continue;
+      const double len = (b - a).norm();
+      if (len <= 0) continue;
+      CastAlong(a, (b - a) / len, 0, len, [&](const RayHit& chord_hit) {
+        RayHit hit = chord_hit;
+        for (int it = 0; it < 4; ++it) {
+          const Eigen::Vector2d uv = probe_.cameras[cam_].ProjectCamera(
+              (X_WP_ * probe_.cameras[cam_].X_PC).inverse() * hit.p_W);
+          Vector3d c, d;
+          if (!Point(u, uv.y() - kRefine, &c) || !Point(u, uv.y() + kRefine, &d)) break;
+          const Vector3d dir = (d - c).normalized();
+          const auto h = truth_.Cast(c - dir * kRefine, dir, 0, (d - c).norm() + 2 * kRefine);
+          if (!h) break;
+          const double moved = (h->p_W - hit.p_W).norm();
+          hit = *h;
+          if (moved < 1e-10) break;
+        }
+        visit(hit);
+      });
+    }
+  }
+
+  // The laser-plane point of pixel (u, v), world frame.
+  bool Point(double u, double v, Vector3d* p_W) const {
+    Vector3d p_P;
+    if (!probe_.PixelToLaserPlane(cam_, u, v, &p_P)) return false;
+    *p_W = X_WP_ * p_P;
+    return true;
+  }
+
+  template <typename Visit>
+  void CastAlong(
+      const Vector3d& o, const Vector3d& d, double t0, double t1, const Visit& visit) const {
+    double t = t0;
+    for (int guard = 0; guard < 64; ++guard) {
+      const auto hit = truth_.Cast(o, d, t, t1);
+      if (!hit) break;
+      t = hit->t + 1e-7;
+      visit(*hit);
+    }
+  }
+
+  const Probe& probe_;
+  int cam_;
+  const RigidTransform& X_WP_;
+  const RayCaster& truth_;
+};
+
+}  // namespace
+
 std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
                                                    int cam_index,
                                                    const RigidTransform& X_WP,
@@ -93,39 +190,28 @@ std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
   const double cos_grazing = std::cos(DegToRad(grazing_deg));
   last_row = last_row < 0 ? cam.height - 1 : last_row;
   constexpr double kFaceOffset = 1e-3;  // mm: probe points either side of a face
+  const ColumnTracer tracer(probe, cam_index, X_WP, truth);
   std::vector<std::vector<TruthCrossing>> out(cam.width);
   for (int u = 0; u < cam.width; ++u) {
-    // L_u in the probe frame: two laser-plane points seen by column u.
-    Vector3d a_P, b_P;
-    if (!probe.PixelToLaserPlane(cam_index, u, cam.cy - 50, &a_P) ||
-        !probe.PixelToLaserPlane(cam_index, u, cam.cy + 50, &b_P))
-      continue;
-    Vector3d dir_P = (b_P - a_P).normalized();
-    if (dir_P.z() < 0) dir_P = -dir_P;
-    // Start just in front of O, run past the far range.
-    const Vector3d start_P = a_P + dir_P * ((1.0 - a_P.z()) / dir_P.z());
-    const double length = (probe.far_mm + 50 - 1.0) / dir_P.z();
-    const Vector3d o = X_WP * start_P, d = X_WP.linear() * dir_P;
-    double t = 0;
-    for (int guard = 0; guard < 64; ++guard) {
-      const auto hit = truth.Cast(o, d, t, length);
-      if (!hit) break;
-      t = hit->t + 1e-7;
-      const Vector3d& p = hit->p_W;
+    tracer.Trace(u, first_row, last_row, [&](const RayHit& hit) {
+      const Vector3d& p = hit.p_W;
       // A face shared inside the union has solid on both sides.
       const bool boundary =
-          truth.Inside(p + kFaceOffset * hit->n_W) != truth.Inside(p - kFaceOffset * hit->n_W);
-      if (!boundary) continue;
+          truth.Inside(p + kFaceOffset * hit.n_W) != truth.Inside(p - kFaceOffset * hit.n_W);
+      if (!boundary) return;
       const Vector3d p_C = X_WC.inverse() * p;
-      if (p_C.z() <= 0) continue;
+      if (p_C.z() <= 0) return;
       const Eigen::Vector2d uv = cam.ProjectCamera(p_C);
-      if (uv.y() < first_row - 0.5 || uv.y() > last_row + 0.5) continue;
+      if (uv.y() < first_row - 0.5 || uv.y() > last_row + 0.5) return;
+      // A distorted column's chords meet at shared rows: a hit there is seen twice.
+      for (const auto& prev : out[u])
+        if ((prev.p_W - p).norm() < 1e-6) return;
       TruthCrossing c;
       c.v = uv.y();
       c.p_W = p;
       const Vector3d p_P = X_PW * p;
       const Vector3d to_laser = (O_W - p).normalized();
-      const double cos_inc = to_laser.dot(hit->n_W) * (hit->n_W.dot(C_W - p) > 0 ? 1 : -1);
+      const double cos_inc = to_laser.dot(hit.n_W) * (hit.n_W.dot(C_W - p) > 0 ? 1 : -1);
       c.irradiance = std::max(0.0, cos_inc) * probe.laser.reference_distance_mm / (O_W - p).norm();
       if (p_P.z() < probe.near_mm || p_P.z() > probe.far_mm ||
           std::abs(p_P.x()) > p_P.z() * tan_fan)
@@ -137,7 +223,7 @@ std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
       else if (cos_inc < cos_grazing)
         c.flag = TruthFlag::kGrazing;
       out[u].push_back(c);
-    }
+    });
   }
   return out;
 }

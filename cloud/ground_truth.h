@@ -58,8 +58,10 @@ struct TruthCrossing {
 
 /// The true stripe of one image. The laser-plane points that sensor column u can image form a line
 /// L_u (the column's plane of rays meets the laser plane); every place where L_u meets the
-/// workpiece surface is a candidate stripe point, found by exact ray casting along L_u. Each gets
-/// its exact subpixel row (its projection) and a flag. Faces shared inside the union are skipped.
+/// workpiece surface is a candidate stripe point, found by exact ray casting along L_u. With lens
+/// distortion L_u is the curve of laser-plane points of pixels (u, v), followed in chords and each
+/// hit moved onto the curve. Each gets its exact subpixel row (its distorted projection) and a
+/// flag. Faces shared inside the union are skipped.
 std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
                                                    int cam,
                                                    const RigidTransform& X_WP,

@@ -50,6 +50,40 @@ TEST(GroundTruthTest, FlatPlateStripeIsTheProjectedLine) {
   EXPECT_EQ(valid, 480);
 }
 
+TEST(GroundTruthTest, DistortedCameraStripeIsExact) {
+  // With lens distortion a sensor column's rays form a curved surface, not a plane: the true
+  // stripe must still project exactly to its column, and the undistorted triangulation of
+  // (u, v) must land on the true surface point (what the extractor and PointErrors rely on).
+  const Probe p =
+      LoadProbe(LoadYamlFile(test::SourceDir() / "examples/probes/paper_probe_distorted.yaml"));
+  Workpiece w;
+  w.parts.push_back(BoxSolid{{-100, -100, 0}, {100, 100, 10}});
+  w.parts.push_back(SphereSolid{{6, 0, 10}, 15});
+  const RayCaster rc(w);
+  const RigidTransform X_WP = Down(0, 170);
+  for (int cam = 0; cam < 2; ++cam) {
+    const auto truth = TrueStripe(p, cam, X_WP, rc, 0, 639);
+    int valid = 0;
+    double worst_u = 0, worst_v = 0, worst_mm = 0;
+    for (int u = 0; u < 480; ++u)
+      for (const auto& t : truth[u]) {
+        if (t.flag != TruthFlag::kValid) continue;
+        ++valid;
+        EXPECT_NEAR(t.p_W.y(), 0, 1e-6);
+        const auto uv = p.cameras[cam].Project(X_WP.inverse() * t.p_W);
+        worst_u = std::max(worst_u, std::abs(uv.x() - u));
+        worst_v = std::max(worst_v, std::abs(uv.y() - t.v));
+        const auto q_P = TriangulatePixel(p, cam, u, t.v);
+        ASSERT_TRUE(q_P.has_value());
+        worst_mm = std::max(worst_mm, (X_WP * *q_P - t.p_W).norm());
+      }
+    EXPECT_GT(valid, 470) << "cam " << cam;  // nearly every column sees the plate or the sphere
+    EXPECT_LT(worst_u, 1e-6) << "cam " << cam;
+    EXPECT_LT(worst_v, 1e-6) << "cam " << cam;
+    EXPECT_LT(worst_mm, 1e-6) << "cam " << cam;
+  }
+}
+
 TEST(GroundTruthTest, FloorBehindTheWallIsNotMeasurable) {
   // Paper Fig. 3: O (and the cameras, which sit beside the sheet, not across it) are above the
   // high side; the floor just in front of the wall is hidden from both.
