@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/probe.h"
 #include "pipeline/adaptive_job.h"
+#include "pipeline/calibrate_job.h"
 #include "pipeline/scan_job.h"
 #include "pipeline/sync_run.h"
 #include "pipeline/sync_study.h"
@@ -80,6 +81,20 @@ int main(int argc, char** argv) {
   auto* recon = app.add_subcommand("reconstruct", "Rebuild the cloud from the images in DIR");
   recon->add_option("DIR", dir, "A folder written by render or scan")->required();
   add_common(recon);
+  // Calibration (issue #13): calibrate a scene's scanner; reconstruct with an estimate.
+  std::string calibration;
+  for (auto* sub : {scan, recon})
+    sub->add_option("--calibration",
+                    calibration,
+                    "Reconstruct with this calibration.yaml (povscan calibrate) instead of the "
+                    "true probe; images are still rendered with the true one");
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "Calibrate CONFIG's scanner from rendered target images, scored against the truth");
+  calibrate->add_option("CONFIG", config, "Calibration config (YAML, see examples/calibrate.yaml)")
+      ->required();
+  calibrate->add_option("-o,--out", dir, "Output folder")->required();
+  calibrate->add_option("-j,--processes", processes, "povray processes at once");
+  calibrate->add_flag("-q,--quiet", quiet, "No progress");
   std::string sync_mode, latch_mode;
   bool no_interp = false;
   scan->add_option(
@@ -184,6 +199,16 @@ int main(int argc, char** argv) {
     if (no_interp) opt.interpolate = false;
     if ((opt.latch_mode || no_interp) && scan->parsed() && !opt.sync_tcp)
       throw Error("--latch-mode", "needs --sync tcp");
+    if (!calibration.empty()) opt.calibration = calibration;
+    if (calibrate->parsed()) {
+      pipeline::CalibrateOptions co;
+      co.progress = !quiet;
+      co.processes = opt.processes;
+      const auto s = pipeline::RunCalibration(pipeline::LoadCalibrateConfig(config), dir, co);
+      std::cout << s.BriefReport() << "wrote " << dir << "/calibration.yaml, calibration.json and "
+                << "calibration.md\n";
+      return 0;
+    }
     if (server->parsed()) {
       server_params.out_csv = out_csv;
       server_params.order = sync::ParseByteOrder(byte_order, "--byte-order");

@@ -93,8 +93,10 @@ bool Probe::PixelToLaserPlane(int cam, double u, double v, Vector3d* p_PQ) const
   const CameraModel& c = cameras.at(cam);
   const Vector3d origin = c.X_PC.translation();
   const Vector3d dir = c.X_PC.linear() * c.RayCamera(u, v);
-  if (!(std::abs(dir.y()) >= 1e-12)) return false;  // parallel, or no ray (NaN)
-  const double t = -origin.y() / dir.y();
+  const Vector3d& n = laser_plane_P.normal();
+  const double along = n.dot(dir);
+  if (!(std::abs(along) >= 1e-12)) return false;  // parallel, or no ray (NaN)
+  const double t = -laser_plane_P.signedDistance(origin) / along;
   if (t <= 0) return false;
   *p_PQ = origin + t * dir;
   return true;

@@ -92,6 +92,9 @@ struct Probe {
   SensorTiming timing;               ///< Sensor readout timing.
   std::vector<CameraModel> cameras;  ///< Both cameras (index = camera id in clouds and files).
   RigidTransform X_FP{RigidTransform::Identity()};  ///< Tool transform: probe in robot flange.
+  /// The laser plane in P, n . p + d = 0: y_P = 0 for a designed probe; a calibrated probe
+  /// (calib/ ProbeFromCalibration) carries its estimate expressed in the true P.
+  Eigen::Hyperplane<double, 3> laser_plane_P{Eigen::Vector3d::UnitY(), 0.0};
 
   /// Intersects camera `cam`'s ray through pixel (u, v) with the laser plane; false if parallel or
   /// behind the camera. Writes the point in the probe frame.

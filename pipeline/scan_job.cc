@@ -20,6 +20,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/ray_caster.h"
+#include "pipeline/calibrate_job.h"
 #include "pipeline/json.h"
 #include "pipeline/sync_run.h"
 #include "scene_gen/pov_writer.h"
@@ -506,6 +507,8 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
                        " cameras; the probe has ",
                        n_cam);
   const RayCaster truth(c.workpiece);
+  // The probe to triangulate with: the true one, or a calibration's estimate (issue #13).
+  const Probe recon_probe = opt.calibration ? CalibratedProbe(c, *opt.calibration) : c.probe;
 
   ReconstructSummary s;
   s.frames = static_cast<int>(poses.size());
@@ -549,7 +552,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
         const auto& rows = man.rows[cam];
         const auto profile = image_proc::ExtractStripe(f, ep, rows[0], rows[1]);
         if (usable[frame])
-          cloud::AddProfile(c.probe, cam, used[frame], frame, profile, &per_image[i]);
+          cloud::AddProfile(recon_probe, cam, used[frame], frame, profile, &per_image[i]);
         if (opt.ground_truth) {
           const auto t = cloud::TrueStripe(c.probe, cam, poses[frame], truth, rows[0], rows[1]);
           comparisons[i] = cloud::CompareStripe(profile, t);
@@ -600,6 +603,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& opt) 
 
   Json report = Json::Object();
   report.Set("config", c.file.string());
+  report.Set("calibration", opt.calibration ? opt.calibration->string() : "true probe");
   report.Set("frames", s.frames);
   report.Set("images", s.images);
   report.Set("points", s.points);

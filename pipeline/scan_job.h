@@ -39,6 +39,8 @@ struct ScanOptions {
   bool progress{true};                        ///< Progress bar on stderr.
   std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
   bool coverage{true};  ///< With ground_truth: coverage of the scannable surface (coverage.png).
+  /// Reconstruct with this calibration file's probe (CalibratedProbe) instead of the true one.
+  std::optional<std::filesystem::path> calibration;
 };
 
 /// The window of interest and frame-rate figures of a planned scan.

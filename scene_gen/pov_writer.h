@@ -61,6 +61,10 @@ std::string WriteLensIncludes(const Probe& probe,
                               const std::string& antialias,
                               const std::filesystem::path& scene_dir);
 
+/// The camera lines of a scene: the pinhole camera of MakePovCamera, or with distortion the lens
+/// include and the mesh camera placed at X_WC.
+std::string CameraStatement(const CameraModel& camera, const RigidTransform& X_WC);
+
 /// The text of one frame's .pov: camera `cam` of `probe` with the probe at X_WP, including
 /// `povscan.inc` (templates) and `workpiece_include` (relative to the .pov's folder). A camera
 /// with distortion is a mesh_camera and includes its lens include (WriteLensIncludes).

@@ -10,7 +10,9 @@ PACKAGES=(
   povray                                  # the renderer, run as a separate process
   libeigen3-dev libyaml-cpp-dev libcli11-dev libembree-dev libopenimageio-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
+  libopencv-features2d-dev                # the circle-grid target's blob detector (calib/)
   libfcl-dev                              # collision and clearance checks (robot/)
+  nlohmann-json3-dev                      # calibration.json (pipeline/calibrate_job.cc)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

@@ -1,0 +1,95 @@
+#include "calib/target_detection.h"
+
+#include <algorithm>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace povscan::calib {
+
+namespace {
+
+using Eigen::Vector2d;
+
+double Sample(const cv::Mat& img, const Vector2d& p) {
+  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+  if (x < 0 || y < 0 || x + 1 >= img.cols || y + 1 >= img.rows) return -1;
+  const double fx = p.x() - x, fy = p.y() - y;
+  return (1 - fy) * ((1 - fx) * img.at<float>(y, x) + fx * img.at<float>(y, x + 1)) +
+         fy * ((1 - fx) * img.at<float>(y + 1, x) + fx * img.at<float>(y + 1, x + 1));
+}
+
+// The image of target-plane point (x, y) under the homography of one ordering.
+Vector2d Map(const cv::Mat& H, double x, double y) {
+  const cv::Mat q = H * (cv::Mat_<double>(3, 1) << x, y, 1);
+  return {q.at<double>(0) / q.at<double>(2), q.at<double>(1) / q.at<double>(2)};
+}
+
+}  // namespace
+
+std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
+                                                  const CalibrationTarget& t) {
+  double max_v = 0;
+  cv::minMaxLoc(image, nullptr, &max_v);
+  if (!(max_v > 0)) return std::nullopt;
+  cv::Mat img8;
+  image.convertTo(img8, CV_8U, 255.0 / max_v);
+  const cv::Size size(t.cols, t.rows);
+  std::vector<cv::Point2f> found;
+  bool ok = false;
+  if (t.pattern == TargetPattern::kChessboard) {
+    ok = cv::findChessboardCornersSB(
+        img8, size, found, cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
+  } else {
+    cv::SimpleBlobDetector::Params bp;
+    bp.minArea = 4;
+    bp.maxArea = 1e5;
+    bp.minDistBetweenBlobs = 2;
+    ok = cv::findCirclesGrid(
+        img8, size, found, cv::CALIB_CB_SYMMETRIC_GRID, cv::SimpleBlobDetector::create(bp));
+  }
+  if (!ok || found.size() != static_cast<size_t>(t.cols * t.rows)) return std::nullopt;
+  // The four walks of the grid: feature (r, c) of the target is found[index(r, c)].
+  const std::vector<Eigen::Vector3d> f_T = t.Features_T();
+  std::vector<cv::Point2f> plane(f_T.size());
+  for (size_t i = 0; i < f_T.size(); ++i)
+    plane[i] = cv::Point2f(static_cast<float>(f_T[i].x()), static_cast<float>(f_T[i].y()));
+  double best_score = -1e300;
+  std::optional<std::vector<Vector2d>> best;
+  for (int flip = 0; flip < 4; ++flip) {
+    std::vector<cv::Point2f> ordered(found.size());
+    for (int r = 0; r < t.rows; ++r)
+      for (int c = 0; c < t.cols; ++c) {
+        const int rr = (flip & 1) ? t.rows - 1 - r : r, cc = (flip & 2) ? t.cols - 1 - c : c;
+        ordered[r * t.cols + c] = found[rr * t.cols + cc];
+      }
+    // Seen from the front (z_T towards the camera), x_T then y_T turn clockwise in the image.
+    const cv::Point2f ex = ordered[1] - ordered[0], ey = ordered[t.cols] - ordered[0];
+    if (ex.x * ey.y - ex.y * ey.x >= 0) continue;
+    const cv::Mat H = cv::findHomography(plane, ordered);
+    if (H.empty()) continue;
+    const double p = t.pitch_mm;
+    double score = 0;
+    if (t.pattern == TargetPattern::kChessboard) {
+      // Square (0, 0) is light, square (0, -1) dark (scene_gen/calibration_scene.cc).
+      score = Sample(image, Map(H, 0.5 * p, 0.5 * p)) - Sample(image, Map(H, 0.5 * p, -0.5 * p));
+    } else {
+      // The first disc is half the size: its ring at 0.75 r is light, the last disc's dark.
+      const double r = 0.375 * t.circle_diameter_mm;
+      const double xl = (t.cols - 1) * p, yl = (t.rows - 1) * p;
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * M_PI / 4;
+        score += Sample(image, Map(H, r * std::cos(a), r * std::sin(a))) -
+                 Sample(image, Map(H, xl + r * std::cos(a), yl + r * std::sin(a)));
+      }
+    }
+    if (score > best_score) {
+      best_score = score;
+      std::vector<Vector2d> out(ordered.size());
+      for (size_t i = 0; i < ordered.size(); ++i) out[i] = Vector2d(ordered[i].x, ordered[i].y);
+      best = out;
+    }
+  }
+  return best_score > 0 ? best : std::nullopt;
+}
+
+}  // namespace povscan::calib

@@ -1,0 +1,23 @@
+#pragma once
+// Finding a calibration target's features in an image, in the order of
+// CalibrationTarget::Features_T whatever the view: OpenCV's detectors (findChessboardCornersSB,
+// findCirclesGrid) return a grid whose starting corner and direction depend on the view.
+
+#include <Eigen/Core>
+#include <optional>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/calibration_target.h"
+
+namespace povscan::calib {
+
+/// The features of `target` in `image` (CV_32FC1, 1 = full scale), subpixel, in Features_T order;
+/// nullopt if the target is not found whole. The grid's orientation is resolved from the view:
+/// of the four ways to walk it, the ones seen from behind (mirrored) are dropped, and of the two
+/// left a half turn apart the chessboard's square colours (cols + rows odd) or the circle grid's
+/// small first disc pick one.
+std::optional<std::vector<Eigen::Vector2d>> DetectTarget(const cv::Mat& image,
+                                                         const CalibrationTarget& target);
+
+}  // namespace povscan::calib

@@ -1,0 +1,73 @@
+#include "core/calibration_target.h"
+
+#include "core/error.h"
+#include "core/scene.h"
+
+namespace povscan {
+
+std::vector<Eigen::Vector3d> CalibrationTarget::Features_T() const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(static_cast<size_t>(cols * rows));
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) out.emplace_back(c * pitch_mm, r * pitch_mm, 0);
+  return out;
+}
+
+std::array<Eigen::Vector3d, 2> CalibrationTarget::PlateBox_T() const {
+  // A chessboard's outer squares reach one pitch past the outer corners.
+  const double pad = (pattern == TargetPattern::kChessboard ? pitch_mm : 0.5 * pitch_mm) +
+                     margin_mm;
+  return {Eigen::Vector3d(-pad, -pad, -thickness_mm),
+          Eigen::Vector3d((cols - 1) * pitch_mm + pad, (rows - 1) * pitch_mm + pad, 0)};
+}
+
+std::string CalibrationTarget::Describe() const {
+  return Str(pattern == TargetPattern::kChessboard ? "chessboard " : "circle grid ",
+             cols,
+             "x",
+             rows,
+             ", pitch ",
+             pitch_mm,
+             " mm");
+}
+
+CalibrationTarget LoadCalibrationTarget(const YamlNode& node) {
+  YamlMap m(node);
+  CalibrationTarget t;
+  std::string pattern = "chessboard";
+  m.GetChoice("pattern", &pattern, {"chessboard", "circle_grid"});
+  t.pattern = pattern == "chessboard" ? TargetPattern::kChessboard : TargetPattern::kCircleGrid;
+  m.Get("cols", &t.cols, Between(3, 64));
+  m.Get("rows", &t.rows, Between(3, 64));
+  m.Get("pitch_mm", &t.pitch_mm, Positive());
+  m.Get("circle_diameter_mm", &t.circle_diameter_mm, Positive());
+  m.Get("margin_mm", &t.margin_mm, NonNegative());
+  m.Get("thickness_mm", &t.thickness_mm, Positive());
+  m.Get("light_albedo", &t.light_albedo, Between(0, 1));
+  m.Get("dark_albedo", &t.dark_albedo, Between(0, 1));
+  if (auto n = m.Maybe("pose")) t.X_WT = ReadPose(*n);
+  m.Finish();
+  if (t.pattern == TargetPattern::kChessboard)
+    POVSCAN_THROW_UNLESS((t.cols + t.rows) % 2 == 1,
+                         node.Source(),
+                         "a chessboard needs cols + rows odd (got ",
+                         t.cols,
+                         " + ",
+                         t.rows,
+                         "): otherwise a half turn maps it onto itself and its corners cannot be "
+                         "told apart");
+  else
+    POVSCAN_THROW_UNLESS(t.circle_diameter_mm < t.pitch_mm,
+                         node.Source(),
+                         "circle_diameter_mm (",
+                         t.circle_diameter_mm,
+                         ") must be below pitch_mm (",
+                         t.pitch_mm,
+                         ")");
+  POVSCAN_THROW_UNLESS(t.light_albedo > t.dark_albedo + 0.1,
+                       node.Source(),
+                       "light_albedo must exceed dark_albedo by 0.1 or more for any contrast");
+  return t;
+}
+
+}  // namespace povscan

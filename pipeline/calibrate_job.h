@@ -1,0 +1,97 @@
+#pragma once
+// `povscan calibrate CONFIG -o DIR`: calibrates a scene's scanner from rendered target images, as
+// a user calibrates the real one, and scores every estimate against the truth. Options in,
+// Summary out.
+//
+// Output folder layout:
+//   DIR/scenes/*.pov, DIR/images/*.png   the calibration frames (flood light, then laser)
+//   DIR/sensor/*.tif                     with a `sensor:` block: what the estimators saw
+//   DIR/calibration.yaml                 the estimate (cv::FileStorage, calib/calibration_file.h)
+//   DIR/calibration.json, .md            every estimated parameter against the truth
+//
+// The config (examples/calibrate.yaml):
+//   scene: step_block.yaml      # the scanner to calibrate: probe, robot, sensor, render
+//   targets: [ {pattern: chessboard, ...}, {pattern: circle_grid, ...} ]   # the first one is
+//                               # used for everything; the others give intrinsics to compare
+//   views: { standoff_mm: 155, depths_mm: [-20, 0, 20], tilts_deg: [0, 20], azimuths: 4,
+//            roll_deg: 15 }
+//   laser_plane: { inlier_mm: 0.05, iterations: 500 }
+//   flood_irradiance: 0.9
+//   render: {...}, sensor: {...}   # optional: replace the scene's for the calibration images
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/calibration_file.h"
+#include "calib/estimation.h"
+#include "core/calibration_target.h"
+#include "pipeline/scene_config.h"
+
+namespace povscan::pipeline {
+
+/// The probe poses a target is viewed from.
+struct CalibrationViews {
+  double standoff_mm{155};            ///< Laser origin O to the target's centre along z_P.
+  std::vector<double> depths_mm{-20, 0, 20};  ///< Added to the standoff.
+  std::vector<double> tilts_deg{0, 20};       ///< Angle of z_P from the target's normal.
+  int azimuths{4};                    ///< Tilt directions per non-zero tilt.
+  double roll_deg{15};                ///< The probe turns about z_P by +-roll_deg, alternately.
+};
+
+/// A calibration run's configuration.
+struct CalibrateConfig {
+  std::filesystem::path file;              ///< The YAML file.
+  SceneConfig scene;                       ///< `scene:` the scanner (its workpiece is not used).
+  std::vector<CalibrationTarget> targets;  ///< `targets:` at least one.
+  CalibrationViews views;                  ///< `views:`
+  calib::PlaneFitParams plane;             ///< `laser_plane:`
+  double flood_irradiance{0.9};            ///< `flood_irradiance:`
+};
+
+/// Loads and checks a calibration config. Throws Error for bad input.
+CalibrateConfig LoadCalibrateConfig(const std::filesystem::path& file);
+
+/// Probe poses X_WP looking at `target`'s centre, per `views`.
+std::vector<RigidTransform> PlanCalibrationViews(const CalibrationViews& views,
+                                                 const CalibrationTarget& target);
+
+/// Options of a calibration run.
+struct CalibrateOptions {
+  std::optional<int> processes;  ///< Overrides `render.processes`.
+  bool progress{true};           ///< Progress on stderr.
+};
+
+/// One estimated figure against the truth.
+struct Scored {
+  std::string name;     ///< E.g. "cam0.fx".
+  double estimate{0}, truth{0};
+  std::string unit;     ///< "px", "mm", "deg", "um", "" (coefficients).
+  double error{0};      ///< |estimate - truth| in `unit` (or the figure's own error measure).
+  double error_pct{0};  ///< 100 |error / truth|, 0 when the truth is 0.
+};
+
+/// What a calibration run found.
+struct CalibrateSummary {
+  calib::ProbeCalibration calibration;  ///< What was written to calibration.yaml.
+  std::vector<Scored> scores;           ///< Every figure against the truth.
+  int views{0}, images{0};              ///< Views of the first target; images rendered in all.
+  std::vector<std::string> hand_eye_best;  ///< The best hand-eye method (by rotation error).
+  /// A few lines for the terminal.
+  std::string BriefReport() const;
+  /// The score named `name` (throws std::out_of_range when there is none).
+  const Scored& Score(const std::string& name) const;
+};
+
+/// Renders, detects, estimates, scores and writes the calibration into `dir`.
+CalibrateSummary RunCalibration(const CalibrateConfig& config,
+                                const std::filesystem::path& dir,
+                                const CalibrateOptions& options);
+
+/// The probe to reconstruct `config`'s scans with, from a calibration file: the file is read and
+/// checked against the scene's probe (calib::ProbeFromCalibration). Throws Error for a file of
+/// the wrong schema or for another probe.
+Probe CalibratedProbe(const SceneConfig& config, const std::filesystem::path& calibration_file);
+
+}  // namespace povscan::pipeline
