@@ -240,7 +240,7 @@ const char* HandEyeMethodName(HandEyeMethod m) {
   return "?";
 }
 
-RigidTransform SolveHandEye(const std::vector<RigidTransform>& X_BF,
+std::optional<RigidTransform> SolveHandEye(const std::vector<RigidTransform>& X_BF,
                             const std::vector<RigidTransform>& X_CT,
                             HandEyeMethod method,
                             const std::string& source) {
@@ -263,8 +263,12 @@ RigidTransform SolveHandEye(const std::vector<RigidTransform>& X_BF,
     t_t2c.push_back(t2);
   }
   cv::Mat R, t;
-  cv::calibrateHandEye(R_g2b, t_g2b, R_t2c, t_t2c, R, t,
-                       static_cast<cv::HandEyeCalibrationMethod>(static_cast<int>(method)));
+  try {
+    cv::calibrateHandEye(R_g2b, t_g2b, R_t2c, t_t2c, R, t,
+                         static_cast<cv::HandEyeCalibrationMethod>(static_cast<int>(method)));
+  } catch (const cv::Exception&) {
+    return std::nullopt;  // e.g. "Rotation normalization issue" on near-degenerate motions
+  }
   Matrix3d Re;
   Vector3d te;
   cv::cv2eigen(R, Re);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -96,8 +97,9 @@ const char* HandEyeMethodName(HandEyeMethod method);
 
 /// The camera C in the flange F (X_FC) from flange poses X_BF (flange in the robot base) and the
 /// target's poses X_CT seen at the same stations: AX = XB solved by cv::calibrateHandEye.
-/// Throws Error at `source` with fewer than 3 stations.
-RigidTransform SolveHandEye(const std::vector<RigidTransform>& X_BF,
+/// Throws Error at `source` with fewer than 3 stations; nullopt when the method's solver fails
+/// (OpenCV throws for near-degenerate motions, Tsai's and Daniilidis's more readily).
+std::optional<RigidTransform> SolveHandEye(const std::vector<RigidTransform>& X_BF,
                             const std::vector<RigidTransform>& X_CT,
                             HandEyeMethod method,
                             const std::string& source);

@@ -70,8 +70,13 @@ std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
     const double p = t.pitch_mm;
     double score = 0;
     if (t.pattern == TargetPattern::kChessboard) {
-      // Square (0, 0) is light, square (0, -1) dark (scene_gen/calibration_scene.cc).
-      score = Sample(image, Map(H, 0.5 * p, 0.5 * p)) - Sample(image, Map(H, 0.5 * p, -0.5 * p));
+      // Square (i, j) between the corners is light when i + j is even
+      // (scene_gen/calibration_scene.cc): every inner square votes.
+      for (int j = 0; j + 1 < t.rows; ++j)
+        for (int i = 0; i + 1 < t.cols; ++i) {
+          const double v = Sample(image, Map(H, (i + 0.5) * p, (j + 0.5) * p));
+          if (v >= 0) score += (i + j) % 2 == 0 ? v : -v;
+        }
     } else {
       // The first disc is half the size: its ring at 0.75 r is light, the last disc's dark.
       const double r = 0.375 * t.circle_diameter_mm;

@@ -328,7 +328,8 @@ std::vector<calib::TargetView> Found(const Detections& d) {
   return v;
 }
 
-// The laser points of every first-target station, in camera 0's frame.
+// The laser points camera 0 saw at every first-target station, in its frame. (Camera 1's points
+// mapped through the stereo pose would add its error, 0.06 deg measured, to the plane.)
 std::vector<Vector3d> LaserPoints(const CalibrateConfig& c,
                                   const std::vector<Station>& stations,
                                   const std::vector<Detections>& det,
@@ -339,7 +340,7 @@ std::vector<Vector3d> LaserPoints(const CalibrateConfig& c,
   if (Noisy(c.scene.sensor) && !ep.background) ep.background = -1;
   std::vector<Vector3d> pts;
   for (size_t i = 0; i < stations.size(); ++i)
-    for (int k = 0; k < static_cast<int>(cams.size()); ++k) {
+    for (int k = 0; k < 1; ++k) {
       if (stations[i].target != 0 || !det[k][i]) continue;
       const RigidTransform X_CT = calib::TargetPose(cams[k], *det[k][i]);
       const std::string name =
@@ -527,7 +528,10 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   double best_deg = 1e300;
   RigidTransform X_FC0 = RigidTransform::Identity();
   for (auto m : calib::kHandEyeMethods) {
-    const RigidTransform e = calib::SolveHandEye(X_BF, X_CT, m, src);
+    const auto solved = calib::SolveHandEye(X_BF, X_CT, m, src);
+    Add(&out.scores, Str("hand_eye.", calib::HandEyeMethodName(m), ".solved"), solved ? 1 : 0, 1, "");
+    if (!solved) continue;
+    const RigidTransform e = *solved;
     AddPose(&out.scores, Str("hand_eye.", calib::HandEyeMethodName(m)), e, true_FC0);
     const double deg = calib::AngleBetweenDeg(e.linear(), true_FC0.linear()) +
                        (e.translation() - true_FC0.translation()).norm();  // deg + mm
@@ -537,6 +541,8 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
       out.hand_eye_best = {calib::HandEyeMethodName(m)};
     }
   }
+  POVSCAN_THROW_UNLESS(!out.hand_eye_best.empty(), src,
+                       "no hand-eye method solved these views; vary the views' rotations");
   // The calibrated probe frame, the cameras in it and the tool.
   const RigidTransform X_PC0 = CalibratedCam0InProbe(fit.plane, truth.cameras[0].X_PC);
   const RigidTransform X_PC1 = X_PC0 * X_C0C1;

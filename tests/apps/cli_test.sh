@@ -26,6 +26,16 @@ grep -q "bad.yaml:3 key 'scan.sped': unknown key 'sped'" "$TMP/err" || fail "unk
 "$POVSCAN" scan "$SRC/examples/step_block.yaml" -o "$TMP/o" --extractor sobel 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "bad extractor: exit $rc"
 grep -q "unknown extractor 'sobel'" "$TMP/err" || fail "bad extractor message"
+# Calibration (issue #13): a config without targets, and a calibration file of another schema.
+printf 'scene: %s\nviews: {}\n' "$SRC/examples/step_block.yaml" > "$TMP/cal.yaml"
+"$POVSCAN" calibrate "$TMP/cal.yaml" -o "$TMP/c" 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "calibrate without targets: exit $rc"
+grep -q "missing required key 'targets'" "$TMP/err" || fail "calibrate without targets: $(cat "$TMP/err")"
+printf '%%YAML:1.0\n---\nschema: "opencv.stereo"\nschema_version: 1\n' > "$TMP/other_cal.yaml"
+"$POVSCAN" scan "$SRC/examples/step_block.yaml" -o "$TMP/cs" --max-frames 1 -q \
+  --calibration "$TMP/other_cal.yaml" 2>"$TMP/err" >/dev/null; rc=$?
+[ $rc -eq 2 ] || fail "calibration of another schema: exit $rc"
+grep -q "not a povscan probe calibration" "$TMP/err" || fail "calibration schema: $(cat "$TMP/err")"
 "$POVSCAN" controller-sim "$SRC/examples/step_block.yaml" --port 1 --time-scale 0 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "no server: exit $rc"
 grep -q "cannot connect to the latching server" "$TMP/err" || fail "no server message: $(cat "$TMP/err")"

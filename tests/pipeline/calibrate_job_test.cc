@@ -1,0 +1,93 @@
+// povscan calibrate end to end on a small set of real renders, and its refusals.
+
+#include "pipeline/calibrate_job.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::pipeline {
+namespace {
+
+std::filesystem::path WriteConfig(const std::string& name, const std::string& body) {
+  const auto dir = test::TempDir("calibrate_" + name);
+  const auto file = dir / "calibrate.yaml";
+  std::ofstream(file) << "scene: " << (test::SourceDir() / "examples/step_block.yaml").string()
+                      << "\n" << body;
+  return file;
+}
+
+const char* kTarget =
+    "targets: [ { pattern: chessboard, cols: 11, rows: 8, pitch_mm: 4, pose: { xyz: [-20, -14, 0] } } ]\n";
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CalibrateJobTest, CalibratesFromRendersAndScoresAgainstTheTruth) {
+  // 8 views, point-sampled (supersample 1): the figures docs/calibration.md gives for this set.
+  const auto file = WriteConfig(
+      "run", std::string(kTarget) + "views: { depths_mm: [-20, 20], tilts_deg: [0, 20], azimuths: 3 }\n");
+  const CalibrateConfig c = LoadCalibrateConfig(file);
+  CalibrateOptions opt;
+  opt.progress = false;
+  const auto dir = file.parent_path() / "out";
+  const CalibrateSummary s = RunCalibration(c, dir, opt);
+  EXPECT_EQ(s.views, 8);
+  for (const std::string cam : {"cam0", "cam1"}) {
+    EXPECT_LT(s.Score(cam + ".reprojection_rms").error, 0.1) << cam;
+    EXPECT_LT(s.Score(cam + ".fx").error_pct, 0.3) << cam;
+    EXPECT_LT(s.Score(cam + ".cx").error, 3) << cam;
+    EXPECT_LT(s.Score(cam + ".k1").error, 0.05) << cam;
+  }
+  EXPECT_LT(s.Score("laser_plane.normal").error, 0.1);
+  EXPECT_LT(s.Score("laser_plane.offset_at_150mm").error, 100);  // um
+  EXPECT_LT(s.Score("hand_eye." + s.hand_eye_best[0] + ".rotation").error, 0.2);
+  EXPECT_LT(s.Score("tool.X_FP.translation").error, 0.5);
+  // The file reads back as the scene probe's calibration; another probe is refused.
+  const Probe p = CalibratedProbe(c.scene, dir / "calibration.yaml");
+  EXPECT_NEAR(p.cameras[0].fx, s.calibration.cameras[0].K(0, 0), 1e-9);
+  SceneConfig other = c.scene;
+  other.probe.id = "SN-0001";
+  EXPECT_NE(ErrorOf([&] { CalibratedProbe(other, dir / "calibration.yaml"); }).find("is for probe"),
+            std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "calibration.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "calibration.md"));
+}
+
+TEST(CalibrateJobTest, BadInputIsRefused) {
+  CalibrateOptions opt;
+  opt.progress = false;
+  // No target.
+  EXPECT_NE(ErrorOf([&] { LoadCalibrateConfig(WriteConfig("none", "views: {}\n")); })
+                .find("missing required key 'targets'"),
+            std::string::npos);
+  // A target the arm cannot reach: 900 mm from the robot's base.
+  const auto far = WriteConfig(
+      "far", "targets: [ { pattern: chessboard, cols: 11, rows: 8, pose: { xyz: [500, 0, 0] } } ]\n");
+  EXPECT_NE(ErrorOf([&] {
+              RunCalibration(LoadCalibrateConfig(far), far.parent_path() / "out", opt);
+            }).find("the robot cannot take"),
+            std::string::npos);
+  // Too few views: one view cannot calibrate a camera (refused after its four renders).
+  const auto one = WriteConfig("one", std::string(kTarget) + "views: { depths_mm: [0], tilts_deg: [0] }\n");
+  EXPECT_NE(ErrorOf([&] {
+              RunCalibration(LoadCalibrateConfig(one), one.parent_path() / "out", opt);
+            }).find("too few views"),
+            std::string::npos);
+  // A chessboard whose half turn maps it onto itself.
+  EXPECT_THROW(LoadCalibrateConfig(WriteConfig(
+                   "even", "targets: [ { pattern: chessboard, cols: 10, rows: 8 } ]\n")),
+               Error);
+}
+
+}  // namespace
+}  // namespace povscan::pipeline
