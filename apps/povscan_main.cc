@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
                     "Reconstruct with this calibration.yaml (povscan calibrate) instead of the "
                     "true probe; images are still rendered with the true one");
   auto* calibrate = app.add_subcommand(
-      "calibrate", "Calibrate CONFIG's scanner from rendered target images, scored against the truth");
+      "calibrate",
+      "Calibrate CONFIG's scanner from rendered target images, scored against the truth");
   calibrate->add_option("CONFIG", config, "Calibration config (YAML, see examples/calibrate.yaml)")
       ->required();
   calibrate->add_option("-o,--out", dir, "Output folder")->required();

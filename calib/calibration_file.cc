@@ -74,14 +74,16 @@ void WriteCalibration(const ProbeCalibration& cal, const std::filesystem::path& 
   POVSCAN_THROW_UNLESS(fs.isOpened(), file.string(), "cannot write the calibration");
   fs << "schema" << kCalibrationSchema << "schema_version" << kCalibrationSchemaVersion;
   fs << "probe_id" << cal.probe_id;
-  fs << "cameras" << "[";
+  fs << "cameras"
+     << "[";
   for (const auto& c : cal.cameras) {
     cv::Mat K, d(1, 5, CV_64F);
     cv::eigen2cv(c.K, K);
     for (int i = 0; i < 5; ++i) d.at<double>(i) = c.distortion.Coefficients()[i];
-    fs << "{" << "name" << c.name << "image_width" << c.width << "image_height" << c.height
-       << "K" << K << "distortion" << d << "T_probe_camera" << Mat4(c.X_PC)
-       << "reprojection_rms_px" << c.reprojection_rms_px << "}";
+    fs << "{"
+       << "name" << c.name << "image_width" << c.width << "image_height" << c.height << "K" << K
+       << "distortion" << d << "T_probe_camera" << Mat4(c.X_PC) << "reprojection_rms_px"
+       << c.reprojection_rms_px << "}";
   }
   fs << "]";
   const cv::Mat plane = (cv::Mat_<double>(1, 4) << cal.laser_plane_P.normal().x(),
@@ -137,8 +139,8 @@ ProbeCalibration ReadCalibration(const std::filesystem::path& file) {
     POVSCAN_THROW_UNLESS(c.width > 0 && c.height > 0, where, "missing or bad image size");
     cv::cv2eigen(Need(n, "K", 3, 3, where), c.K);
     const cv::Mat d = Need(n, "distortion", 1, 5, where);
-    c.distortion = {d.at<double>(0), d.at<double>(1), d.at<double>(2), d.at<double>(3),
-                    d.at<double>(4)};
+    c.distortion = {
+        d.at<double>(0), d.at<double>(1), d.at<double>(2), d.at<double>(3), d.at<double>(4)};
     c.X_PC = Rigid(Need(n, "T_probe_camera", 4, 4, where), where, "T_probe_camera");
     if (!n["reprojection_rms_px"].empty()) n["reprojection_rms_px"] >> c.reprojection_rms_px;
     cal.cameras.push_back(c);

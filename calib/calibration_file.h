@@ -33,8 +33,8 @@ struct CameraCalibration {
 
 /// Everything a probe calibration says.
 struct ProbeCalibration {
-  std::string probe_id;                     ///< ProbeIdentity of the probe it belongs to.
-  std::vector<CameraCalibration> cameras;   ///< Same order as the probe's cameras.
+  std::string probe_id;                    ///< ProbeIdentity of the probe it belongs to.
+  std::vector<CameraCalibration> cameras;  ///< Same order as the probe's cameras.
   Eigen::Hyperplane<double, 3> laser_plane_P{Eigen::Vector3d::UnitY(), 0.0};  ///< In P.
   RigidTransform X_FP{RigidTransform::Identity()};  ///< The tool transform.
 };

@@ -2,9 +2,9 @@
 
 #include <Eigen/SVD>
 #include <cmath>
-#include <optional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
+#include <optional>
 
 #include "core/error.h"
 
@@ -18,8 +18,8 @@ namespace {
 std::vector<cv::Point3f> Object(const TargetView& v) {
   std::vector<cv::Point3f> out;
   for (const auto& p : v.p_T)
-    out.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                     static_cast<float>(p.z()));
+    out.emplace_back(
+        static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   return out;
 }
 
@@ -109,8 +109,8 @@ CameraModel ModelOf(const IntrinsicsResult& r, const CameraModel& like) {
 RigidTransform TargetPose(const CameraModel& c, const TargetView& v) {
   cv::Mat K, rvec, tvec;
   cv::eigen2cv(c.K(), K);
-  cv::solvePnP(Object(v), Image(v), K, DistMat(c.distortion), rvec, tvec, false,
-               cv::SOLVEPNP_ITERATIVE);
+  cv::solvePnP(
+      Object(v), Image(v), K, DistMat(c.distortion), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
   return FromRvecTvec(rvec, tvec);
 }
 
@@ -241,9 +241,9 @@ const char* HandEyeMethodName(HandEyeMethod m) {
 }
 
 std::optional<RigidTransform> SolveHandEye(const std::vector<RigidTransform>& X_BF,
-                            const std::vector<RigidTransform>& X_CT,
-                            HandEyeMethod method,
-                            const std::string& source) {
+                                           const std::vector<RigidTransform>& X_CT,
+                                           HandEyeMethod method,
+                                           const std::string& source) {
   POVSCAN_THROW_UNLESS(X_BF.size() >= 3 && X_BF.size() == X_CT.size(),
                        source,
                        "too few robot stations for hand-eye calibration: ",
@@ -264,7 +264,12 @@ std::optional<RigidTransform> SolveHandEye(const std::vector<RigidTransform>& X_
   }
   cv::Mat R, t;
   try {
-    cv::calibrateHandEye(R_g2b, t_g2b, R_t2c, t_t2c, R, t,
+    cv::calibrateHandEye(R_g2b,
+                         t_g2b,
+                         R_t2c,
+                         t_t2c,
+                         R,
+                         t,
                          static_cast<cv::HandEyeCalibrationMethod>(static_cast<int>(method)));
   } catch (const cv::Exception&) {
     return std::nullopt;  // e.g. "Rotation normalization issue" on near-degenerate motions

@@ -23,10 +23,10 @@ struct TargetView {
 /// What cv::calibrateCamera estimated for one camera.
 struct IntrinsicsResult {
   Eigen::Matrix3d K{Eigen::Matrix3d::Identity()};
-  LensDistortion distortion;              ///< k1, k2, p1, p2, k3.
-  double rms_px{0};                       ///< Reprojection RMS over all views.
-  std::vector<RigidTransform> X_CT;       ///< The target in the camera, per view.
-  std::vector<double> view_rms_px;        ///< Reprojection RMS per view.
+  LensDistortion distortion;         ///< k1, k2, p1, p2, k3.
+  double rms_px{0};                  ///< Reprojection RMS over all views.
+  std::vector<RigidTransform> X_CT;  ///< The target in the camera, per view.
+  std::vector<double> view_rms_px;   ///< Reprojection RMS per view.
 };
 
 /// Zhang's method (Zhang 2000, "A flexible new technique for camera calibration", IEEE PAMI 22)
@@ -88,10 +88,10 @@ std::vector<Eigen::Vector3d> StripeOnTarget(const CameraModel& camera,
 enum class HandEyeMethod { kTsai, kPark, kHoraud, kAndreff, kDaniilidis };
 /// All five, in OpenCV's order.
 constexpr std::array<HandEyeMethod, 5> kHandEyeMethods{HandEyeMethod::kTsai,
-                                                      HandEyeMethod::kPark,
-                                                      HandEyeMethod::kHoraud,
-                                                      HandEyeMethod::kAndreff,
-                                                      HandEyeMethod::kDaniilidis};
+                                                       HandEyeMethod::kPark,
+                                                       HandEyeMethod::kHoraud,
+                                                       HandEyeMethod::kAndreff,
+                                                       HandEyeMethod::kDaniilidis};
 /// Tsai, Park, Horaud, Andreff, Daniilidis (the papers cv::calibrateHandEye cites).
 const char* HandEyeMethodName(HandEyeMethod method);
 
@@ -100,9 +100,9 @@ const char* HandEyeMethodName(HandEyeMethod method);
 /// Throws Error at `source` with fewer than 3 stations; nullopt when the method's solver fails
 /// (OpenCV throws for near-degenerate motions, Tsai's and Daniilidis's more readily).
 std::optional<RigidTransform> SolveHandEye(const std::vector<RigidTransform>& X_BF,
-                            const std::vector<RigidTransform>& X_CT,
-                            HandEyeMethod method,
-                            const std::string& source);
+                                           const std::vector<RigidTransform>& X_CT,
+                                           HandEyeMethod method,
+                                           const std::string& source);
 
 /// Rotation angle of R_a^T R_b, degrees.
 double AngleBetweenDeg(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);

@@ -40,12 +40,17 @@ std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
     ok = cv::findChessboardCornersSB(
         img8, size, found, cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
   } else {
+    // Sensor noise roughens the discs' outlines: no convexity test, and a light blur first.
     cv::SimpleBlobDetector::Params bp;
     bp.minArea = 4;
     bp.maxArea = 1e5;
     bp.minDistBetweenBlobs = 2;
+    bp.filterByConvexity = false;
+    bp.minInertiaRatio = 0.05;
+    cv::Mat smooth;
+    cv::GaussianBlur(img8, smooth, cv::Size(0, 0), 0.8);
     ok = cv::findCirclesGrid(
-        img8, size, found, cv::CALIB_CB_SYMMETRIC_GRID, cv::SimpleBlobDetector::create(bp));
+        smooth, size, found, cv::CALIB_CB_SYMMETRIC_GRID, cv::SimpleBlobDetector::create(bp));
   }
   if (!ok || found.size() != static_cast<size_t>(t.cols * t.rows)) return std::nullopt;
   // The four walks of the grid: feature (r, c) of the target is found[index(r, c)].

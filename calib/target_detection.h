@@ -4,8 +4,8 @@
 // findCirclesGrid) return a grid whose starting corner and direction depend on the view.
 
 #include <Eigen/Core>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "core/calibration_target.h"

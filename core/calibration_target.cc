@@ -15,8 +15,8 @@ std::vector<Eigen::Vector3d> CalibrationTarget::Features_T() const {
 
 std::array<Eigen::Vector3d, 2> CalibrationTarget::PlateBox_T() const {
   // A chessboard's outer squares reach one pitch past the outer corners.
-  const double pad = (pattern == TargetPattern::kChessboard ? pitch_mm : 0.5 * pitch_mm) +
-                     margin_mm;
+  const double pad =
+      (pattern == TargetPattern::kChessboard ? pitch_mm : 0.5 * pitch_mm) + margin_mm;
   return {Eigen::Vector3d(-pad, -pad, -thickness_mm),
           Eigen::Vector3d((cols - 1) * pitch_mm + pad, (rows - 1) * pitch_mm + pad, 0)};
 }

@@ -24,14 +24,14 @@ enum class TargetPattern {
 /// A flat calibration plate.
 struct CalibrationTarget {
   TargetPattern pattern{TargetPattern::kChessboard};
-  int cols{11};                ///< Features per row (inner corners, or circles).
-  int rows{8};                 ///< Rows of features. A chessboard needs cols + rows odd.
-  double pitch_mm{4};          ///< Square size, or circle spacing.
+  int cols{11};                  ///< Features per row (inner corners, or circles).
+  int rows{8};                   ///< Rows of features. A chessboard needs cols + rows odd.
+  double pitch_mm{4};            ///< Square size, or circle spacing.
   double circle_diameter_mm{2};  ///< Circle grid: disc diameter.
-  double margin_mm{4};         ///< Plain border around the pattern (past the outer squares).
-  double thickness_mm{3};      ///< Plate thickness.
-  double light_albedo{0.8};    ///< Reflectance of the light squares / the plate.
-  double dark_albedo{0.05};    ///< Reflectance of the dark squares / discs.
+  double margin_mm{4};           ///< Plain border around the pattern (past the outer squares).
+  double thickness_mm{3};        ///< Plate thickness.
+  double light_albedo{0.8};      ///< Reflectance of the light squares / the plate.
+  double dark_albedo{0.05};      ///< Reflectance of the dark squares / discs.
   RigidTransform X_WT{RigidTransform::Identity()};  ///< The target frame in the world.
 
   /// The features in T, OpenCV order.

@@ -7,9 +7,8 @@ targets:
   # The main target: every estimate comes from it. 11 x 8 inner corners of 4 mm (cols + rows odd
   # so that a half turn cannot be mistaken for the board).
   - { pattern: chessboard, cols: 11, rows: 8, pitch_mm: 4, pose: { xyz: [-20, -14, 0] } }
-  # A second target: its own intrinsics, to compare (a 9 x 7 grid of 2.5 mm discs, 5 mm apart).
-  - { pattern: circle_grid, cols: 9, rows: 7, pitch_mm: 5, circle_diameter_mm: 2.5,
-      pose: { xyz: [60, -15, 0] } }
+  # (no circle grid here: through industrial_cmos findCirclesGrid's blob detector finds none of
+  # its discs; docs/calibration.md)
 views:                          # probe poses per target, all checked for reach and collisions
   standoff_mm: 155              # laser origin to the target's centre
   depths_mm: [-25, 0, 25]       # added to the standoff

@@ -12,11 +12,11 @@
 #include "core/error.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
+#include "pipeline/scan_job.h"
 #include "robot/arm_plan.h"
 #include "scene_gen/calibration_scene.h"
 #include "scene_gen/pov_writer.h"
 #include "scene_gen/povray_runner.h"
-#include "pipeline/scan_job.h"
 
 namespace povscan::pipeline {
 
@@ -82,9 +82,8 @@ CalibrateConfig LoadCalibrateConfig(const fs::path& file) {
 
 std::vector<RigidTransform> PlanCalibrationViews(const CalibrationViews& v,
                                                  const CalibrationTarget& t) {
-  const Vector3d centre = t.X_WT * Vector3d(0.5 * (t.cols - 1) * t.pitch_mm,
-                                            0.5 * (t.rows - 1) * t.pitch_mm,
-                                            0);
+  const Vector3d centre =
+      t.X_WT * Vector3d(0.5 * (t.cols - 1) * t.pitch_mm, 0.5 * (t.rows - 1) * t.pitch_mm, 0);
   const Eigen::Matrix3d R_WT = t.X_WT.linear();
   const Vector3d n = R_WT.col(2), a1 = R_WT.col(0), a2 = R_WT.col(1);
   std::vector<RigidTransform> out;
@@ -213,7 +212,10 @@ struct Station {
 };
 
 // What the sensor delivers for one rendered image (CV_32F, 1 = full scale).
-cv::Mat Digital(const CalibrateConfig& c, const fs::path& dir, const std::string& name, uint64_t seed) {
+cv::Mat Digital(const CalibrateConfig& c,
+                const fs::path& dir,
+                const std::string& name,
+                uint64_t seed) {
   const fs::path png = dir / "images" / (name + ".png");
   const cv::Mat raw = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
   POVSCAN_THROW_UNLESS(!raw.empty(), png.string(), "missing or unreadable image");
@@ -277,7 +279,8 @@ int RenderStations(const CalibrateConfig& c,
   std::vector<scene_gen::RenderJob> jobs;
   for (const Station& s : stations)
     for (int k = 0; k < static_cast<int>(probe.cameras.size()); ++k)
-      for (auto light : {scene_gen::CalibrationLight::kFlood, scene_gen::CalibrationLight::kLaser}) {
+      for (auto light :
+           {scene_gen::CalibrationLight::kFlood, scene_gen::CalibrationLight::kLaser}) {
         if (light == scene_gen::CalibrationLight::kLaser && s.target != 0) continue;
         const std::string name = ImageName(s.target, s.view, k, light);
         scene_gen::RenderJob j;
@@ -375,7 +378,8 @@ RigidTransform CalibratedCam0InProbe(const calib::Plane& plane_C0, const RigidTr
 // The target a figure is checked against in the list (docs/calibration.md), if any.
 std::string TargetOf(const Scored& s) {
   const auto ends = [&](const std::string& tail) {
-    return s.name.size() >= tail.size() && s.name.compare(s.name.size() - tail.size(), tail.size(), tail) == 0;
+    return s.name.size() >= tail.size() &&
+           s.name.compare(s.name.size() - tail.size(), tail.size(), tail) == 0;
   };
   if (s.name.rfind("target", 0) == 0) return "";
   if (ends(".reprojection_rms") && s.name.rfind("stereo", 0) != 0) return "<= 0.05 px";
@@ -397,9 +401,9 @@ void WriteReports(const CalibrateConfig& c, const CalibrateSummary& out, const f
   nlohmann::ordered_json figures = nlohmann::ordered_json::array();
   std::ostringstream md;
   md << std::setprecision(6);
-  md << "# Calibration against the truth\n\nConfig `" << c.file.filename().string()
-     << "`, probe `" << out.calibration.probe_id << "`, " << out.views << " views of "
-     << c.targets[0].Describe() << ", " << out.images << " images. Best hand-eye method: "
+  md << "# Calibration against the truth\n\nConfig `" << c.file.filename().string() << "`, probe `"
+     << out.calibration.probe_id << "`, " << out.views << " views of " << c.targets[0].Describe()
+     << ", " << out.images << " images. Best hand-eye method: "
      << (out.hand_eye_best.empty() ? "-" : out.hand_eye_best[0])
      << ".\n\n| figure | estimate | truth | error | error % | unit | target |\n"
         "| --- | --- | --- | --- | --- | --- | --- |\n";
@@ -469,8 +473,14 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   for (size_t t = 0; t < c.targets.size(); ++t)
     for (int k = 0; k < n_cam; ++k) {
       det[t].push_back(Detect(c, stations, t, k, dir));
-      const std::string where = Str(src, " key 'targets[", t, "]' (", c.targets[t].Describe(),
-                                    ", camera ", truth.cameras[k].name, ")");
+      const std::string where = Str(src,
+                                    " key 'targets[",
+                                    t,
+                                    "]' (",
+                                    c.targets[t].Describe(),
+                                    ", camera ",
+                                    truth.cameras[k].name,
+                                    ")");
       const auto r = calib::CalibrateIntrinsics(
           Found(det[t][k]), truth.cameras[k].width, truth.cameras[k].height, where);
       const std::string p = Str(t == 0 ? "" : Str("target", t, "."), truth.cameras[k].name, ".");
@@ -497,8 +507,11 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
       v0.push_back(*det[0][0][i]);
       v1.push_back(*det[0][1][i]);
     }
-  POVSCAN_THROW_UNLESS(v0.size() >= 3, src, "too few views where both cameras see the target: ",
-                       v0.size(), ", at least 3 needed");
+  POVSCAN_THROW_UNLESS(v0.size() >= 3,
+                       src,
+                       "too few views where both cameras see the target: ",
+                       v0.size(),
+                       ", at least 3 needed");
   double stereo_rms = 0;
   const RigidTransform X_C0C1 = calib::StereoPose(cams[0], cams[1], v0, v1, &stereo_rms);
   const RigidTransform true_C0C1 = truth.cameras[0].X_PC.inverse() * truth.cameras[1].X_PC;
@@ -509,16 +522,26 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   const calib::PlaneFit fit = calib::FitPlane(pts, c.plane, src + " key 'laser_plane'");
   const RigidTransform X_C0P = truth.cameras[0].X_PC.inverse();
   const calib::Plane true_plane(X_C0P.linear() * Vector3d::UnitY(), X_C0P.translation());
-  const double normal_err = std::acos(std::min(1.0, std::abs(fit.plane.normal().dot(true_plane.normal())))) * 180 / M_PI;
+  const double normal_err =
+      std::acos(std::min(1.0, std::abs(fit.plane.normal().dot(true_plane.normal())))) * 180 / M_PI;
   Add(&out.scores, "laser_plane.normal", 0, 0, "deg", normal_err);
   const Vector3d at150 = X_C0P * Vector3d(0, 0, 150);  // on the true plane, 150 mm from O
-  Add(&out.scores, "laser_plane.offset_at_150mm", 0, 0, "um",
+  Add(&out.scores,
+      "laser_plane.offset_at_150mm",
+      0,
+      0,
+      "um",
       1000 * std::abs(fit.plane.signedDistance(at150)));
-  Add(&out.scores, "laser_plane.points", static_cast<double>(fit.inliers), static_cast<double>(pts.size()), "");
+  Add(&out.scores,
+      "laser_plane.points",
+      static_cast<double>(fit.inliers),
+      static_cast<double>(pts.size()),
+      "");
   Add(&out.scores, "laser_plane.fit_rms", 1000 * fit.rms_mm, 0, "um");
   // Hand-eye: camera 0 on the flange, from the first target's stations.
   std::vector<RigidTransform> X_BF, X_CT;
-  const RigidTransform X_BW = c.scene.robot ? c.scene.robot->X_WB.inverse() : RigidTransform::Identity();
+  const RigidTransform X_BW =
+      c.scene.robot ? c.scene.robot->X_WB.inverse() : RigidTransform::Identity();
   for (size_t i = 0; i < stations.size(); ++i)
     if (det[0][0][i]) {
       X_BF.push_back(X_BW * stations[i].X_WP * truth.X_FP.inverse());
@@ -529,7 +552,11 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   RigidTransform X_FC0 = RigidTransform::Identity();
   for (auto m : calib::kHandEyeMethods) {
     const auto solved = calib::SolveHandEye(X_BF, X_CT, m, src);
-    Add(&out.scores, Str("hand_eye.", calib::HandEyeMethodName(m), ".solved"), solved ? 1 : 0, 1, "");
+    Add(&out.scores,
+        Str("hand_eye.", calib::HandEyeMethodName(m), ".solved"),
+        solved ? 1 : 0,
+        1,
+        "");
     if (!solved) continue;
     const RigidTransform e = *solved;
     AddPose(&out.scores, Str("hand_eye.", calib::HandEyeMethodName(m)), e, true_FC0);
@@ -541,7 +568,8 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
       out.hand_eye_best = {calib::HandEyeMethodName(m)};
     }
   }
-  POVSCAN_THROW_UNLESS(!out.hand_eye_best.empty(), src,
+  POVSCAN_THROW_UNLESS(!out.hand_eye_best.empty(),
+                       src,
                        "no hand-eye method solved these views; vary the views' rotations");
   // The calibrated probe frame, the cameras in it and the tool.
   const RigidTransform X_PC0 = CalibratedCam0InProbe(fit.plane, truth.cameras[0].X_PC);

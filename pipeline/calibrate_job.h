@@ -33,11 +33,11 @@ namespace povscan::pipeline {
 
 /// The probe poses a target is viewed from.
 struct CalibrationViews {
-  double standoff_mm{155};            ///< Laser origin O to the target's centre along z_P.
+  double standoff_mm{155};                    ///< Laser origin O to the target's centre along z_P.
   std::vector<double> depths_mm{-20, 0, 20};  ///< Added to the standoff.
   std::vector<double> tilts_deg{0, 20};       ///< Angle of z_P from the target's normal.
-  int azimuths{4};                    ///< Tilt directions per non-zero tilt.
-  double roll_deg{15};                ///< The probe turns about z_P by +-roll_deg, alternately.
+  int azimuths{4};                            ///< Tilt directions per non-zero tilt.
+  double roll_deg{15};  ///< The probe turns about z_P by +-roll_deg, alternately.
 };
 
 /// A calibration run's configuration.
@@ -65,7 +65,7 @@ struct CalibrateOptions {
 
 /// One estimated figure against the truth.
 struct Scored {
-  std::string name;     ///< E.g. "cam0.fx".
+  std::string name;  ///< E.g. "cam0.fx".
   double estimate{0}, truth{0};
   std::string unit;     ///< "px", "mm", "deg", "um", "" (coefficients).
   double error{0};      ///< |estimate - truth| in `unit` (or the figure's own error measure).
@@ -74,9 +74,9 @@ struct Scored {
 
 /// What a calibration run found.
 struct CalibrateSummary {
-  calib::ProbeCalibration calibration;  ///< What was written to calibration.yaml.
-  std::vector<Scored> scores;           ///< Every figure against the truth.
-  int views{0}, images{0};              ///< Views of the first target; images rendered in all.
+  calib::ProbeCalibration calibration;     ///< What was written to calibration.yaml.
+  std::vector<Scored> scores;              ///< Every figure against the truth.
+  int views{0}, images{0};                 ///< Views of the first target; images rendered in all.
   std::vector<std::string> hand_eye_best;  ///< The best hand-eye method (by rotation error).
   /// A few lines for the terminal.
   std::string BriefReport() const;

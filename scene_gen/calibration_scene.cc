@@ -27,9 +27,9 @@ std::string PatternFunction(const CalibrationTarget& t) {
     const std::string dx = Str("(x - ", p, " * floor(x / ", p, " + 0.5))");
     const std::string dy = Str("(y - ", p, " * floor(y / ", p, " + 0.5))");
     os << "((x > " << -0.5 * p << ") & (x < " << (t.cols - 0.5) * p << ") & (y > " << -0.5 * p
-       << ") & (y < " << (t.rows - 0.5) * p << ")) * (" << dx << " * " << dx << " + " << dy
-       << " * " << dy << " < pow(select(x * x + y * y - " << 0.25 * p * p << ", " << r0 << ", "
-       << r << "), 2))";
+       << ") & (y < " << (t.rows - 0.5) * p << ")) * (" << dx << " * " << dx << " + " << dy << " * "
+       << dy << " < pow(select(x * x + y * y - " << 0.25 * p * p << ", " << r0 << ", " << r
+       << "), 2))";
   }
   return os.str();
 }

@@ -170,8 +170,8 @@ std::string CameraStatement(const CameraModel& c, const RigidTransform& X_WC) {
   os << std::setprecision(17);
   if (c.distortion.Any()) {
     os << "#include \"" << LensIncludeName(c) << "\"\n";
-    os << "Povscan_Mesh_Camera(Povscan_Lens_" << c.name << ", "
-       << PovTransform(PovFromFrame(X_WC)) << ")\n";
+    os << "Povscan_Mesh_Camera(Povscan_Lens_" << c.name << ", " << PovTransform(PovFromFrame(X_WC))
+       << ")\n";
   } else {
     const PovCamera pc = MakePovCamera(c, X_WC);
     os << "Povscan_Camera(" << RawV(pc.location) << ", " << RawV(pc.direction) << ", "

@@ -52,8 +52,9 @@ TEST(CalibrationFileTest, RoundTripsAndRebuildsTheProbe) {
   ProbeCalibration moved = exact;
   moved.X_FP = p.X_FP * M;
   for (auto& cc : moved.cameras) cc.X_PC = M.inverse() * cc.X_PC;
-  moved.laser_plane_P = Eigen::Hyperplane<double, 3>(M.linear().transpose() * Eigen::Vector3d::UnitY(),
-                                                     (M.linear().transpose() * Eigen::Vector3d::UnitY()).dot(M.inverse().translation()) * -1);
+  moved.laser_plane_P = Eigen::Hyperplane<double, 3>(
+      M.linear().transpose() * Eigen::Vector3d::UnitY(),
+      (M.linear().transpose() * Eigen::Vector3d::UnitY()).dot(M.inverse().translation()) * -1);
   const Probe m = ProbeFromCalibration(p, moved, "test");
   ASSERT_TRUE(m.PixelToLaserPlane(1, 100.3, 222.7, &b));
   EXPECT_TRUE(test::CompareMatrices(a, b, 1e-9));
@@ -62,14 +63,16 @@ TEST(CalibrationFileTest, RoundTripsAndRebuildsTheProbe) {
 TEST(CalibrationFileTest, WrongSchemaOrProbeIsRefused) {
   const Probe p = test::PaperProbe();
   const auto dir = test::TempDir("calfile_bad");
-  std::ofstream(dir / "other.yaml") << "%YAML:1.0\n---\nschema: \"something.else\"\nschema_version: 1\n";
+  std::ofstream(dir / "other.yaml")
+      << "%YAML:1.0\n---\nschema: \"something.else\"\nschema_version: 1\n";
   try {
     ReadCalibration(dir / "other.yaml");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not a povscan probe calibration"), std::string::npos);
   }
-  std::ofstream(dir / "v9.yaml") << "%YAML:1.0\n---\nschema: \"povscan.probe_calibration\"\nschema_version: 9\n";
+  std::ofstream(dir / "v9.yaml")
+      << "%YAML:1.0\n---\nschema: \"povscan.probe_calibration\"\nschema_version: 9\n";
   EXPECT_THROW(ReadCalibration(dir / "v9.yaml"), Error);
   std::ofstream(dir / "junk.yaml") << "not: [yaml";
   EXPECT_THROW(ReadCalibration(dir / "junk.yaml"), Error);

@@ -83,16 +83,18 @@ TEST(HandEyeTest, AllFiveMethodsRecoverTheCameraWithKnownNoise) {
   }
   // Without noise the methods are exact.
   std::vector<RigidTransform> exact;
-  for (size_t i = 0; i < X_BF.size(); ++i) exact.push_back(X_FC.inverse() * X_BF[i].inverse() * X_BT);
+  for (size_t i = 0; i < X_BF.size(); ++i)
+    exact.push_back(X_FC.inverse() * X_BF[i].inverse() * X_BT);
   const auto e = SolveHandEye(X_BF, exact, HandEyeMethod::kPark, "test");
   ASSERT_TRUE(e.has_value());
   EXPECT_TRUE(test::CompareMatrices(e->matrix(), X_FC.matrix(), 1e-6));
 }
 
 TEST(HandEyeTest, TooFewStationsIsAnError) {
-  EXPECT_THROW(SolveHandEye({RigidTransform::Identity()}, {RigidTransform::Identity()},
-                            HandEyeMethod::kTsai, "test"),
-               Error);
+  EXPECT_THROW(
+      SolveHandEye(
+          {RigidTransform::Identity()}, {RigidTransform::Identity()}, HandEyeMethod::kTsai, "test"),
+      Error);
 }
 
 }  // namespace
