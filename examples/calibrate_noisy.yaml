@@ -7,8 +7,8 @@ targets:
   # The main target: every estimate comes from it. 11 x 8 inner corners of 4 mm (cols + rows odd
   # so that a half turn cannot be mistaken for the board).
   - { pattern: chessboard, cols: 11, rows: 8, pitch_mm: 4, pose: { xyz: [-20, -14, 0] } }
-  # (no circle grid here: through industrial_cmos findCirclesGrid's blob detector finds none of
-  # its discs; docs/calibration.md)
+  # (no circle grid here: its detection through industrial_cmos is not measured yet;
+  # docs/calibration.md)
 views:                          # probe poses per target, all checked for reach and collisions
   standoff_mm: 155              # laser origin to the target's centre
   depths_mm: [-25, 0, 25]       # added to the standoff
