@@ -21,17 +21,24 @@ option(POVSCAN_BUILD_BENCH "Build the benchmarks" ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 # Debian splits OpenCV into per-module -dev packages; only libopencv-dev (which drags in VTK and
-# Qt) ships the CMake config, so the four modules we use are imported by hand.
+# Qt) ships the CMake config, so the modules we use are imported by hand (features2d: the blob
+# detector of the circle-grid target, calib/).
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 add_library(povscan_opencv INTERFACE)
 target_include_directories(povscan_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
-foreach(m core imgproc imgcodecs calib3d features2d)
+foreach(m core imgproc calib3d features2d)
   find_library(OPENCV_${m}_LIB opencv_${m} REQUIRED)
   target_link_libraries(povscan_opencv INTERFACE ${OPENCV_${m}_LIB})
 endforeach()
 add_library(povscan::opencv ALIAS povscan_opencv)
+# imgcodecs only for the image-codec plug-in (image_proc/image_file.h) and tests: it pulls in GDAL.
+find_library(OPENCV_imgcodecs_LIB opencv_imgcodecs REQUIRED)
+add_library(povscan_opencv_imgcodecs INTERFACE)
+target_link_libraries(povscan_opencv_imgcodecs INTERFACE ${OPENCV_imgcodecs_LIB})
+add_library(povscan::opencv_imgcodecs ALIAS povscan_opencv_imgcodecs)
 find_package(embree 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Where the POV-Ray templates live when running from the build tree.
@@ -45,6 +52,7 @@ add_subdirectory(scene_gen)
 add_subdirectory(cloud)
 add_subdirectory(sync)
 add_subdirectory(planner)
+add_subdirectory(machining)
 add_subdirectory(calib)
 add_subdirectory(pipeline)
 add_subdirectory(apps)

@@ -5,11 +5,11 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "calib/target_detection.h"
 #include "core/error.h"
+#include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/scan_job.h"
@@ -187,12 +187,7 @@ RigidTransform ReachableView(const CalibrateConfig& c,
                   first->what()));
 }
 
-bool Noisy(const image_proc::SensorParams& s) {
-  const image_proc::SensorParams ideal;
-  return s.psf_sigma_px != ideal.psf_sigma_px || s.ambient != ideal.ambient ||
-         s.full_well_e != ideal.full_well_e || s.dark_offset_dn != ideal.dark_offset_dn ||
-         s.speckle_contrast != ideal.speckle_contrast || s.bit_depth != ideal.bit_depth;
-}
+bool Noisy(const image_proc::SensorParams& s) { return !image_proc::IsIdeal(s); }
 
 std::string ImageName(size_t target, size_t view, int cam, scene_gen::CalibrationLight light) {
   char buf[64];
@@ -217,7 +212,7 @@ cv::Mat Digital(const CalibrateConfig& c,
                 const std::string& name,
                 uint64_t seed) {
   const fs::path png = dir / "images" / (name + ".png");
-  const cv::Mat raw = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = fs::exists(png) ? image_proc::ReadImageFile(png) : cv::Mat();
   POVSCAN_THROW_UNLESS(!raw.empty(), png.string(), "missing or unreadable image");
   cv::Mat f = image_proc::ToFloatImage(raw);
   if (!Noisy(c.scene.sensor)) return f;

@@ -31,6 +31,12 @@ struct PovCamera {
 /// parallel to the OpenCV ray through pixel (u, v).
 PovCamera MakePovCamera(const CameraModel& camera, const RigidTransform& X_WC);
 
+/// The distance from O below which the sheet pigment's 1/r fall-off is capped at 1, mm.
+double LaserPigmentRMin(const Probe& probe);
+/// The laser light's colour (its power): the pigment times this is the irradiance on a surface
+/// facing O, peak_irradiance at reference_distance_mm.
+double LaserSourcePower(const Probe& probe);
+
 /// The name of camera `camera`'s lens include, "lens_<name>.inc" (see LensMeshInclude).
 std::string LensIncludeName(const CameraModel& camera);
 

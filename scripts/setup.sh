@@ -12,7 +12,9 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   libopencv-features2d-dev                # the circle-grid target's blob detector (calib/)
   libfcl-dev                              # collision and clearance checks (robot/)
-  nlohmann-json3-dev                      # calibration.json (pipeline/calibrate_job.cc)
+  nlohmann-json3-dev                      # session.json, the reports, calibration.json (a real JSON lib)
+  linuxcnc-uspace                         # LinuxCNC's standalone rs274 interpreter: every G-code
+                                          # program povscan writes is checked by it (machining/)
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()
