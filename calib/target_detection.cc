@@ -26,8 +26,15 @@ Vector2d Map(const cv::Mat& H, double x, double y) {
 
 }  // namespace
 
+const EnumNames<CornerRefinement>& CornerRefinementNames() {
+  static const EnumNames<CornerRefinement> names = {{"none", CornerRefinement::kNone},
+                                                    {"subpix", CornerRefinement::kSubPix}};
+  return names;
+}
+
 std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
-                                                  const CalibrationTarget& t) {
+                                                  const CalibrationTarget& t,
+                                                  CornerRefinement refinement) {
   double max_v = 0;
   cv::minMaxLoc(image, nullptr, &max_v);
   if (!(max_v > 0)) return std::nullopt;
@@ -53,6 +60,23 @@ std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
         smooth, size, found, cv::CALIB_CB_SYMMETRIC_GRID, cv::SimpleBlobDetector::create(bp));
   }
   if (!ok || found.size() != static_cast<size_t>(t.cols * t.rows)) return std::nullopt;
+  if (t.pattern == TargetPattern::kChessboard && refinement == CornerRefinement::kSubPix) {
+    // A window of a third of the closest corner spacing: the corner's own four squares only.
+    double spacing = 1e300;
+    for (int r = 0; r < t.rows; ++r)
+      for (int c = 0; c + 1 < t.cols; ++c)
+        spacing = std::min(
+            spacing,
+            static_cast<double>(cv::norm(found[r * t.cols + c + 1] - found[r * t.cols + c])));
+    const int half = std::clamp(static_cast<int>(spacing / 3), 2, 12);
+    cv::Mat f;
+    image.convertTo(f, CV_32F);
+    cv::cornerSubPix(f,
+                     found,
+                     cv::Size(half, half),
+                     cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-5));
+  }
   // The four walks of the grid: feature (r, c) of the target is found[index(r, c)].
   const std::vector<Eigen::Vector3d> f_T = t.Features_T();
   std::vector<cv::Point2f> plane(f_T.size());

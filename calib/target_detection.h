@@ -9,15 +9,27 @@
 #include <vector>
 
 #include "core/calibration_target.h"
+#include "core/yaml_reader.h"
 
 namespace povscan::calib {
+
+/// What refines a chessboard's corners after findChessboardCornersSB.
+enum class CornerRefinement {
+  kNone,    ///< findChessboardCornersSB's own (accuracy flag) on the 8-bit image it is given.
+  kSubPix,  ///< cv::cornerSubPix (Forstner and Gulch 1987) on the float image, window from the
+            ///< corner spacing.
+};
+/// Names: none, subpix.
+const EnumNames<CornerRefinement>& CornerRefinementNames();
 
 /// The features of `target` in `image` (CV_32FC1, 1 = full scale), subpixel, in Features_T order;
 /// nullopt if the target is not found whole. The grid's orientation is resolved from the view:
 /// of the four ways to walk it, the ones seen from behind (mirrored) are dropped, and of the two
 /// left a half turn apart the chessboard's square colours (cols + rows odd) or the circle grid's
 /// small first disc pick one.
-std::optional<std::vector<Eigen::Vector2d>> DetectTarget(const cv::Mat& image,
-                                                         const CalibrationTarget& target);
+std::optional<std::vector<Eigen::Vector2d>> DetectTarget(
+    const cv::Mat& image,
+    const CalibrationTarget& target,
+    CornerRefinement refinement = CornerRefinement::kNone);
 
 }  // namespace povscan::calib

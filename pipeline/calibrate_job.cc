@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "calib/robot_bundle.h"
 #include "calib/target_detection.h"
 #include "core/error.h"
 #include "image_proc/image_file.h"
@@ -51,6 +52,7 @@ CalibrateConfig LoadCalibrateConfig(const fs::path& file) {
     }
     v.Get("azimuths", &c.views.azimuths, Between(1, 36));
     v.Get("roll_deg", &c.views.roll_deg, Between(0, 90));
+    v.Get("golden_rolls", &c.views.golden_rolls);
     v.Finish();
   }
   if (auto n = m.Maybe("laser_plane")) {
@@ -59,7 +61,15 @@ CalibrateConfig LoadCalibrateConfig(const fs::path& file) {
     v.Get("iterations", &c.plane.iterations, Between(1, 1e6));
     v.Finish();
   }
+  if (auto n = m.Maybe("bundle")) {
+    YamlMap v(*n);
+    v.Get("refine_intrinsics", &c.bundle.refine_intrinsics);
+    v.Get("fix_k3", &c.bundle.fix_k3);
+    v.Get("max_iterations", &c.bundle.max_iterations, Between(1, 10000));
+    v.Finish();
+  }
   m.Get("flood_irradiance", &c.flood_irradiance, Positive());
+  m.GetEnum("corner_refinement", &c.corner_refinement, calib::CornerRefinementNames());
   if (auto n = m.Maybe("render")) c.scene.render = scene_gen::LoadRenderParams(*n);
   if (auto n = m.Maybe("sensor")) c.scene.sensor = image_proc::LoadSensorParams(*n);
   m.Finish();
@@ -96,7 +106,12 @@ std::vector<RigidTransform> PlanCalibrationViews(const CalibrationViews& v,
         const double th = DegToRad(tilt);
         const Vector3d up =
             std::cos(th) * n + std::sin(th) * (std::cos(phi) * a1 + std::sin(phi) * a2);
-        const double roll = DegToRad(k % 2 ? v.roll_deg : -v.roll_deg);
+        // +-roll_deg alternately, or spread over [-roll_deg, roll_deg] by the golden ratio: varied
+        // turns about the optical axis separate the principal point from the camera's rotation
+        // on the flange.
+        const double golden = k * 0.6180339887498949 - std::floor(k * 0.6180339887498949);
+        const double roll = DegToRad(v.golden_rolls ? v.roll_deg * (2 * golden - 1)
+                                                    : (k % 2 ? 1 : -1) * v.roll_deg);
         const Vector3d x0 = std::cos(roll) * a1 + std::sin(roll) * n.cross(a1);
         const Vector3d z = -up;
         const Vector3d x = (x0 - x0.dot(z) * z).normalized();
@@ -313,10 +328,29 @@ Detections Detect(const CalibrateConfig& c,
     const std::string name =
         ImageName(target, stations[i].view, cam, scene_gen::CalibrationLight::kFlood);
     const cv::Mat img = Digital(c, dir, name, 1000003 * (i + 1) + cam);
-    const auto uv = calib::DetectTarget(img, c.targets[target]);
+    const auto uv = calib::DetectTarget(img, c.targets[target], c.corner_refinement);
     if (uv) out[i] = calib::TargetView{f_T, *uv};
   }
   return out;
+}
+
+// The RMS distance of camera `cam`'s detected features from the true projections of the features
+// (the scene's exact camera and target poses): the corner localisation error, for the report.
+double CornerErrorRms(const CalibrateConfig& c,
+                      const std::vector<Station>& stations,
+                      const Detections& det,
+                      int cam) {
+  const CameraModel& tc = c.scene.probe.cameras[cam];
+  double ss = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < stations.size(); ++i) {
+    if (!det[i]) continue;
+    const RigidTransform X_CT =
+        (stations[i].X_WP * tc.X_PC).inverse() * c.targets[stations[i].target].X_WT;
+    for (size_t f = 0; f < det[i]->p_T.size(); ++f, ++n)
+      ss += (tc.ProjectCamera(X_CT * det[i]->p_T[f]) - det[i]->uv[f]).squaredNorm();
+  }
+  return n ? std::sqrt(ss / static_cast<double>(n)) : 0;
 }
 
 std::vector<calib::TargetView> Found(const Detections& d) {
@@ -324,34 +358,6 @@ std::vector<calib::TargetView> Found(const Detections& d) {
   for (const auto& x : d)
     if (x) v.push_back(*x);
   return v;
-}
-
-// The laser points camera 0 saw at every first-target station, in its frame. (Camera 1's points
-// mapped through the stereo pose would add its error, 0.06 deg measured, to the plane.)
-std::vector<Vector3d> LaserPoints(const CalibrateConfig& c,
-                                  const std::vector<Station>& stations,
-                                  const std::vector<Detections>& det,
-                                  const std::vector<CameraModel>& cams,
-                                  const RigidTransform& X_C0C1,
-                                  const fs::path& dir) {
-  image_proc::ExtractorParams ep = c.scene.extractor;
-  if (Noisy(c.scene.sensor) && !ep.background) ep.background = -1;
-  std::vector<Vector3d> pts;
-  for (size_t i = 0; i < stations.size(); ++i)
-    for (int k = 0; k < 1; ++k) {
-      if (stations[i].target != 0 || !det[k][i]) continue;
-      const RigidTransform X_CT = calib::TargetPose(cams[k], *det[k][i]);
-      const std::string name =
-          ImageName(0, stations[i].view, k, scene_gen::CalibrationLight::kLaser);
-      const cv::Mat img = Digital(c, dir, name, 2000003 * (i + 1) + k);
-      std::vector<Vector2d> samples;
-      const auto profile = image_proc::ExtractStripe(img, ep);
-      for (size_t u = 0; u < profile.size(); ++u)
-        if (profile[u].valid) samples.emplace_back(static_cast<double>(u), profile[u].v);
-      for (const Vector3d& p : calib::StripeOnTarget(cams[k], samples, X_CT))
-        pts.push_back(k == 0 ? p : Vector3d(X_C0C1 * p));
-    }
-  return pts;
 }
 
 // The calibrated probe frame: the designed camera-0 pose corrected by the least rotation that
@@ -376,7 +382,9 @@ std::string TargetOf(const Scored& s) {
     return s.name.size() >= tail.size() &&
            s.name.compare(s.name.size() - tail.size(), tail.size(), tail) == 0;
   };
-  if (s.name.rfind("target", 0) == 0) return "";
+  if (s.name.rfind("target", 0) == 0 || s.name.find(".zhang.") != std::string::npos) return "";
+  if (s.name == "hand_eye.refined.rotation") return "<= 0.02 deg";
+  if (s.name == "hand_eye.refined.translation") return "<= 0.05 mm";
   if (ends(".reprojection_rms") && s.name.rfind("stereo", 0) != 0) return "<= 0.05 px";
   if (ends(".fx") || ends(".fy")) return "<= 0.05 %";
   if (ends(".cx") || ends(".cy")) return "<= 0.3 px";
@@ -436,13 +444,10 @@ std::string CalibrateSummary::BriefReport() const {
   return os.str();
 }
 
-CalibrateSummary RunCalibration(const CalibrateConfig& c,
-                                const fs::path& dir,
-                                const CalibrateOptions& opt) {
-  const Probe& truth = c.scene.probe;
-  const int n_cam = static_cast<int>(truth.cameras.size());
-  const std::string src = c.file.string();
-  // Stations, checked for reach and collisions before anything renders.
+namespace {
+
+// Every station of every target, checked for reach and collisions before anything renders.
+std::vector<Station> PlanStations(const CalibrateConfig& c) {
   std::vector<Station> stations;
   for (size_t t = 0; t < c.targets.size(); ++t) {
     const auto poses = PlanCalibrationViews(c.views, c.targets[t]);
@@ -452,50 +457,168 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   std::vector<RigidTransform> poses;
   for (const auto& s : stations) poses.push_back(s.X_WP);
   const robot::ScanPlan plan = ViewPlan(poses);
-  const SceneConfig targets_scene = TargetScene(c);
   std::optional<robot::ArmPlan> arm;
-  if (c.scene.robot) arm = robot::PlanArm(*c.scene.robot, truth.X_FP, plan);
-  CheckScanClearance(targets_scene, plan, arm ? &*arm : nullptr);
-  fs::create_directories(dir / "images");
-  if (Noisy(c.scene.sensor)) fs::create_directories(dir / "sensor");
+  if (c.scene.robot) arm = robot::PlanArm(*c.scene.robot, c.scene.probe.X_FP, plan);
+  CheckScanClearance(TargetScene(c), plan, arm ? &*arm : nullptr);
+  return stations;
+}
 
-  CalibrateSummary out;
-  out.images = RenderStations(c, stations, dir, opt);
-  // Intrinsics per target and camera; the first target's go on.
-  std::vector<std::vector<Detections>> det(c.targets.size());
-  std::vector<CameraModel> cams(n_cam);
+void AddIntrinsics(std::vector<Scored>* scores,
+                   const std::string& prefix,
+                   const CameraModel& est,
+                   const CameraModel& truth,
+                   double rms_px) {
+  Add(scores, prefix + "fx", est.fx, truth.fx, "px");
+  Add(scores, prefix + "fy", est.fy, truth.fy, "px");
+  Add(scores, prefix + "cx", est.cx, truth.cx, "px");
+  Add(scores, prefix + "cy", est.cy, truth.cy, "px");
+  const auto ek = est.distortion.Coefficients(), tk = truth.distortion.Coefficients();
+  const char* names[5] = {"k1", "k2", "p1", "p2", "k3"};
+  for (int i = 0; i < 5; ++i) Add(scores, prefix + names[i], ek[i], tk[i], "");
+  Add(scores, prefix + "reprojection_rms", rms_px, 0, "px");
+}
+
+// Zhang's intrinsics of every camera from every target; the first target's are returned (they
+// start the robot-pose refinement), the others are only scored.
+std::vector<calib::IntrinsicsResult> ZhangIntrinsics(const CalibrateConfig& c,
+                                                     const std::vector<Station>& stations,
+                                                     const fs::path& dir,
+                                                     std::vector<std::vector<Detections>>* det,
+                                                     std::vector<Scored>* scores) {
+  const Probe& truth = c.scene.probe;
+  const int n_cam = static_cast<int>(truth.cameras.size());
   std::vector<calib::IntrinsicsResult> intr(n_cam);
+  det->assign(c.targets.size(), {});
   for (size_t t = 0; t < c.targets.size(); ++t)
     for (int k = 0; k < n_cam; ++k) {
-      det[t].push_back(Detect(c, stations, t, k, dir));
-      const std::string where = Str(src,
+      (*det)[t].push_back(Detect(c, stations, t, k, dir));
+      const CameraModel& tc = truth.cameras[k];
+      const std::string where = Str(c.file.string(),
                                     " key 'targets[",
                                     t,
                                     "]' (",
                                     c.targets[t].Describe(),
                                     ", camera ",
-                                    truth.cameras[k].name,
+                                    tc.name,
                                     ")");
-      const auto r = calib::CalibrateIntrinsics(
-          Found(det[t][k]), truth.cameras[k].width, truth.cameras[k].height, where);
-      const std::string p = Str(t == 0 ? "" : Str("target", t, "."), truth.cameras[k].name, ".");
-      const CameraModel& tc = truth.cameras[k];
-      Add(&out.scores, p + "fx", r.K(0, 0), tc.fx, "px");
-      Add(&out.scores, p + "fy", r.K(1, 1), tc.fy, "px");
-      Add(&out.scores, p + "cx", r.K(0, 2), tc.cx, "px");
-      Add(&out.scores, p + "cy", r.K(1, 2), tc.cy, "px");
-      const auto ek = r.distortion.Coefficients(), tk = tc.distortion.Coefficients();
-      const char* names[5] = {"k1", "k2", "p1", "p2", "k3"};
-      for (int i = 0; i < 5; ++i) Add(&out.scores, p + names[i], ek[i], tk[i], "");
-      Add(&out.scores, p + "reprojection_rms", r.rms_px, 0, "px");
-      Add(&out.scores, p + "views", static_cast<double>(r.X_CT.size()), 0, "");
-      if (t == 0) {
-        intr[k] = r;
-        cams[k] = calib::ModelOf(r, tc);
-      }
+      const auto r = calib::CalibrateIntrinsics(Found((*det)[t][k]), tc.width, tc.height, where);
+      const std::string p = Str(t == 0 ? "" : Str("target", t, "."), tc.name, ".zhang.");
+      AddIntrinsics(scores, p, calib::ModelOf(r, tc), tc, r.rms_px);
+      Add(scores, p + "views", static_cast<double>(r.X_CT.size()), 0, "");
+      Add(scores, p + "corner_error_rms", CornerErrorRms(c, stations, (*det)[t][k], k), 0, "px");
+      if (t == 0) intr[k] = r;
     }
+  return intr;
+}
+
+// The five closed-form hand-eye solutions of camera 0 (scored); returns the one whose chain
+// X_BF_i X_FC X_CT_i puts the fixed target at the most consistent place over the stations (the
+// spread of its position, no truth involved), and writes that target pose.
+RigidTransform ClosedFormHandEye(const std::vector<RigidTransform>& X_BF,
+                                 const std::vector<RigidTransform>& X_CT,
+                                 const RigidTransform& true_FC0,
+                                 const std::string& src,
+                                 CalibrateSummary* out,
+                                 RigidTransform* X_BT) {
+  double best_spread = 1e300;
+  RigidTransform best = RigidTransform::Identity();
+  for (auto m : calib::kHandEyeMethods) {
+    const std::string name = calib::HandEyeMethodName(m);
+    const auto solved = calib::SolveHandEye(X_BF, X_CT, m, src);
+    Add(&out->scores, "hand_eye." + name + ".solved", solved ? 1 : 0, 1, "");
+    if (!solved) continue;
+    AddPose(&out->scores, "hand_eye." + name, *solved, true_FC0);
+    std::vector<Vector3d> p;
+    Vector3d mean = Vector3d::Zero();
+    for (size_t i = 0; i < X_BF.size(); ++i) {
+      p.push_back((X_BF[i] * *solved * X_CT[i]).translation());
+      mean += p.back() / static_cast<double>(X_BF.size());
+    }
+    double spread = 0;
+    for (const auto& q : p) spread += (q - mean).squaredNorm();
+    Add(&out->scores, "hand_eye." + name + ".target_spread", std::sqrt(spread / p.size()), 0, "mm");
+    if (spread < best_spread) {
+      best_spread = spread;
+      best = *solved;
+      *X_BT = X_BF[0] * *solved * X_CT[0];
+      out->hand_eye_best = {name};
+    }
+  }
+  POVSCAN_THROW_UNLESS(!out->hand_eye_best.empty(),
+                       src,
+                       "no hand-eye method solved these views; vary the views' rotations");
+  return best;
+}
+
+// The laser points camera 0 saw at every first-target station, in its frame, on the target plane
+// the refined robot chain places at that station.
+std::vector<Vector3d> LaserPointsOnChain(const CalibrateConfig& c,
+                                         const std::vector<Station>& stations,
+                                         const std::vector<RigidTransform>& X_BF,
+                                         const calib::RobotBundleResult& chain,
+                                         const fs::path& dir) {
+  image_proc::ExtractorParams ep = c.scene.extractor;
+  if (Noisy(c.scene.sensor) && !ep.background) ep.background = -1;
+  std::vector<Vector3d> pts;
+  for (size_t i = 0; i < stations.size(); ++i) {
+    if (stations[i].target != 0) continue;
+    const RigidTransform X_CT = chain.TargetInCamera(0, X_BF[i]);
+    const std::string name = ImageName(0, stations[i].view, 0, scene_gen::CalibrationLight::kLaser);
+    const cv::Mat img = Digital(c, dir, name, 2000003 * (i + 1));
+    std::vector<Vector2d> samples;
+    const auto profile = image_proc::ExtractStripe(img, ep);
+    for (size_t u = 0; u < profile.size(); ++u)
+      if (profile[u].valid) samples.emplace_back(static_cast<double>(u), profile[u].v);
+    for (const Vector3d& p : calib::StripeOnTarget(chain.cameras[0], samples, X_CT))
+      pts.push_back(p);
+  }
+  return pts;
+}
+
+void ScorePlane(const calib::PlaneFit& fit,
+                const Probe& truth,
+                size_t points,
+                std::vector<Scored>* scores) {
+  const RigidTransform X_C0P = truth.cameras[0].X_PC.inverse();
+  const calib::Plane true_plane(X_C0P.linear() * Vector3d::UnitY(), X_C0P.translation());
+  const double normal_err =
+      std::acos(std::min(1.0, std::abs(fit.plane.normal().dot(true_plane.normal())))) * 180 / M_PI;
+  Add(scores, "laser_plane.normal", 0, 0, "deg", normal_err);
+  const Vector3d at150 = X_C0P * Vector3d(0, 0, 150);  // on the true plane, 150 mm from O
+  Add(scores,
+      "laser_plane.offset_at_150mm",
+      0,
+      0,
+      "um",
+      1000 * std::abs(fit.plane.signedDistance(at150)));
+  Add(scores,
+      "laser_plane.points",
+      static_cast<double>(fit.inliers),
+      static_cast<double>(points),
+      "");
+  Add(scores, "laser_plane.fit_rms", 1000 * fit.rms_mm, 0, "um");
+}
+
+}  // namespace
+
+CalibrateSummary RunCalibration(const CalibrateConfig& c,
+                                const fs::path& dir,
+                                const CalibrateOptions& opt) {
+  const Probe& truth = c.scene.probe;
+  const int n_cam = static_cast<int>(truth.cameras.size());
+  const std::string src = c.file.string();
+  const std::vector<Station> stations = PlanStations(c);
+  fs::create_directories(dir / "images");
+  if (Noisy(c.scene.sensor)) fs::create_directories(dir / "sensor");
+
+  CalibrateSummary out;
+  out.images = RenderStations(c, stations, dir, opt);
+  std::vector<std::vector<Detections>> det;
+  const auto intr = ZhangIntrinsics(c, stations, dir, &det, &out.scores);
+  std::vector<CameraModel> cams;
+  for (int k = 0; k < n_cam; ++k) cams.push_back(calib::ModelOf(intr[k], truth.cameras[k]));
   out.views = static_cast<int>(Found(det[0][0]).size());
-  // Stereo: views of the first target both cameras found.
+  // Stereo from the views of the first target both cameras found (the refinement's start).
   std::vector<calib::TargetView> v0, v1;
   for (size_t i = 0; i < stations.size(); ++i)
     if (det[0][0][i] && det[0][1][i]) {
@@ -508,70 +631,58 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
                        v0.size(),
                        ", at least 3 needed");
   double stereo_rms = 0;
-  const RigidTransform X_C0C1 = calib::StereoPose(cams[0], cams[1], v0, v1, &stereo_rms);
+  const RigidTransform X_C0C1_pnp = calib::StereoPose(cams[0], cams[1], v0, v1, &stereo_rms);
   const RigidTransform true_C0C1 = truth.cameras[0].X_PC.inverse() * truth.cameras[1].X_PC;
-  AddPose(&out.scores, "stereo.X_C0C1", X_C0C1, true_C0C1);
-  Add(&out.scores, "stereo.reprojection_rms", stereo_rms, 0, "px");
-  // The laser plane in camera 0.
-  const auto pts = LaserPoints(c, stations, det[0], cams, X_C0C1, dir);
-  const calib::PlaneFit fit = calib::FitPlane(pts, c.plane, src + " key 'laser_plane'");
-  const RigidTransform X_C0P = truth.cameras[0].X_PC.inverse();
-  const calib::Plane true_plane(X_C0P.linear() * Vector3d::UnitY(), X_C0P.translation());
-  const double normal_err =
-      std::acos(std::min(1.0, std::abs(fit.plane.normal().dot(true_plane.normal())))) * 180 / M_PI;
-  Add(&out.scores, "laser_plane.normal", 0, 0, "deg", normal_err);
-  const Vector3d at150 = X_C0P * Vector3d(0, 0, 150);  // on the true plane, 150 mm from O
-  Add(&out.scores,
-      "laser_plane.offset_at_150mm",
-      0,
-      0,
-      "um",
-      1000 * std::abs(fit.plane.signedDistance(at150)));
-  Add(&out.scores,
-      "laser_plane.points",
-      static_cast<double>(fit.inliers),
-      static_cast<double>(pts.size()),
-      "");
-  Add(&out.scores, "laser_plane.fit_rms", 1000 * fit.rms_mm, 0, "um");
-  // Hand-eye: camera 0 on the flange, from the first target's stations.
-  std::vector<RigidTransform> X_BF, X_CT;
+  AddPose(&out.scores, "stereo.pnp.X_C0C1", X_C0C1_pnp, true_C0C1);
+  // Hand-eye in closed form from camera 0's PnP poses of the first target.
   const RigidTransform X_BW =
       c.scene.robot ? c.scene.robot->X_WB.inverse() : RigidTransform::Identity();
-  for (size_t i = 0; i < stations.size(); ++i)
-    if (det[0][0][i]) {
-      X_BF.push_back(X_BW * stations[i].X_WP * truth.X_FP.inverse());
-      X_CT.push_back(calib::TargetPose(cams[0], *det[0][0][i]));
-    }
-  const RigidTransform true_FC0 = truth.X_FP * truth.cameras[0].X_PC;
-  double best_deg = 1e300;
-  RigidTransform X_FC0 = RigidTransform::Identity();
-  for (auto m : calib::kHandEyeMethods) {
-    const auto solved = calib::SolveHandEye(X_BF, X_CT, m, src);
-    Add(&out.scores,
-        Str("hand_eye.", calib::HandEyeMethodName(m), ".solved"),
-        solved ? 1 : 0,
-        1,
-        "");
-    if (!solved) continue;
-    const RigidTransform e = *solved;
-    AddPose(&out.scores, Str("hand_eye.", calib::HandEyeMethodName(m)), e, true_FC0);
-    const double deg = calib::AngleBetweenDeg(e.linear(), true_FC0.linear()) +
-                       (e.translation() - true_FC0.translation()).norm();  // deg + mm
-    if (deg < best_deg) {
-      best_deg = deg;
-      X_FC0 = e;
-      out.hand_eye_best = {calib::HandEyeMethodName(m)};
+  std::vector<RigidTransform> X_BF(stations.size()), X_BF0, X_CT0;
+  for (size_t i = 0; i < stations.size(); ++i) {
+    X_BF[i] = X_BW * stations[i].X_WP * truth.X_FP.inverse();
+    if (stations[i].target == 0 && det[0][0][i]) {
+      X_BF0.push_back(X_BF[i]);
+      X_CT0.push_back(calib::TargetPose(cams[0], *det[0][0][i]));
     }
   }
-  POVSCAN_THROW_UNLESS(!out.hand_eye_best.empty(),
-                       src,
-                       "no hand-eye method solved these views; vary the views' rotations");
+  const RigidTransform true_FC0 = truth.X_FP * truth.cameras[0].X_PC;
+  calib::RobotBundleProblem problem;
+  problem.X_FC0 = ClosedFormHandEye(X_BF0, X_CT0, true_FC0, src, &out, &problem.X_BT);
+  // Everything together with the robot's poses in the loop (calib/robot_bundle.h).
+  problem.X_BF = X_BF;
+  problem.cameras = cams;
+  problem.X_C0C = {RigidTransform::Identity(), X_C0C1_pnp};
+  for (int k = 0; k < n_cam; ++k) {
+    problem.views.emplace_back(stations.size());
+    for (size_t i = 0; i < stations.size(); ++i)
+      if (stations[i].target == 0) problem.views[k][i] = det[0][k][i];
+  }
+  const calib::RobotBundleResult chain =
+      calib::RefineWithRobotPoses(problem, c.bundle, src + " key 'bundle'");
+  for (int k = 0; k < n_cam; ++k) {
+    Add(&out.scores,
+        Str("chain.", truth.cameras[k].name, ".reprojection_rms"),
+        chain.rms_px[k],
+        0,
+        "px");
+    // Without bundle.refine_intrinsics the intrinsics are Zhang's, with their own RMS.
+    const double rms = c.bundle.refine_intrinsics ? chain.rms_px[k] : intr[k].rms_px;
+    AddIntrinsics(
+        &out.scores, truth.cameras[k].name + ".", chain.cameras[k], truth.cameras[k], rms);
+  }
+  const RigidTransform X_C0C1 = chain.X_C0C[1];
+  AddPose(&out.scores, "stereo.X_C0C1", X_C0C1, true_C0C1);
+  AddPose(&out.scores, "hand_eye.refined", chain.X_FC0, true_FC0);
+  // The laser plane in camera 0.
+  const auto pts = LaserPointsOnChain(c, stations, X_BF, chain, dir);
+  const calib::PlaneFit fit = calib::FitPlane(pts, c.plane, src + " key 'laser_plane'");
+  ScorePlane(fit, truth, pts.size(), &out.scores);
   // The calibrated probe frame, the cameras in it and the tool.
   const RigidTransform X_PC0 = CalibratedCam0InProbe(fit.plane, truth.cameras[0].X_PC);
   const RigidTransform X_PC1 = X_PC0 * X_C0C1;
   AddPose(&out.scores, truth.cameras[0].name + ".X_PC", X_PC0, truth.cameras[0].X_PC);
   AddPose(&out.scores, truth.cameras[1].name + ".X_PC", X_PC1, truth.cameras[1].X_PC);
-  const RigidTransform X_FP = X_FC0 * X_PC0.inverse();
+  const RigidTransform X_FP = chain.X_FC0 * X_PC0.inverse();
   AddPose(&out.scores, "tool.X_FP", X_FP, truth.X_FP);
   calib::ProbeCalibration& cal = out.calibration;
   cal.probe_id = ProbeIdentity(truth);
@@ -581,10 +692,10 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
     cc.name = truth.cameras[k].name;
     cc.width = truth.cameras[k].width;
     cc.height = truth.cameras[k].height;
-    cc.K = intr[k].K;
-    cc.distortion = intr[k].distortion;
+    cc.K = chain.cameras[k].K();
+    cc.distortion = chain.cameras[k].distortion;
     cc.X_PC = k == 0 ? X_PC0 : X_PC1;
-    cc.reprojection_rms_px = intr[k].rms_px;
+    cc.reprojection_rms_px = c.bundle.refine_intrinsics ? chain.rms_px[k] : intr[k].rms_px;
     cal.cameras.push_back(cc);
   }
   calib::WriteCalibration(cal, dir / "calibration.yaml");

@@ -16,7 +16,9 @@
 //   views: { standoff_mm: 155, depths_mm: [-20, 0, 20], tilts_deg: [0, 20], azimuths: 4,
 //            roll_deg: 15 }
 //   laser_plane: { inlier_mm: 0.05, iterations: 500 }
+//   bundle: { refine_intrinsics: true, fix_k3: true, max_iterations: 100 }
 //   flood_irradiance: 0.9
+//   corner_refinement: none        # or subpix (cv::cornerSubPix on the float image)
 //   render: {...}, sensor: {...}   # optional: replace the scene's for the calibration images
 
 #include <filesystem>
@@ -26,6 +28,8 @@
 
 #include "calib/calibration_file.h"
 #include "calib/estimation.h"
+#include "calib/robot_bundle.h"
+#include "calib/target_detection.h"
 #include "core/calibration_target.h"
 #include "pipeline/scene_config.h"
 
@@ -37,7 +41,8 @@ struct CalibrationViews {
   std::vector<double> depths_mm{-20, 0, 20};  ///< Added to the standoff.
   std::vector<double> tilts_deg{0, 20};       ///< Angle of z_P from the target's normal.
   int azimuths{4};                            ///< Tilt directions per non-zero tilt.
-  double roll_deg{15};  ///< The probe turns about z_P by +-roll_deg, alternately.
+  double roll_deg{15};       ///< The probe turns about z_P by +-roll_deg, alternately...
+  bool golden_rolls{false};  ///< ...or by rolls spread over [-roll_deg, roll_deg] (golden ratio).
 };
 
 /// A calibration run's configuration.
@@ -47,7 +52,10 @@ struct CalibrateConfig {
   std::vector<CalibrationTarget> targets;  ///< `targets:` at least one.
   CalibrationViews views;                  ///< `views:`
   calib::PlaneFitParams plane;             ///< `laser_plane:`
+  calib::RobotBundleParams bundle;         ///< `bundle:` the refinement with the robot's poses
   double flood_irradiance{0.9};            ///< `flood_irradiance:`
+  /// `corner_refinement:` none | subpix (calib/target_detection.h).
+  calib::CornerRefinement corner_refinement{calib::CornerRefinement::kNone};
 };
 
 /// Loads and checks a calibration config. Throws Error for bad input.

@@ -54,6 +54,11 @@ TEST(CalibrateJobTest, CalibratesFromRendersAndScoresAgainstTheTruth) {
   EXPECT_LT(s.Score("laser_plane.normal").error, 0.1);
   EXPECT_LT(s.Score("laser_plane.offset_at_150mm").error, 100);  // um
   EXPECT_LT(s.Score("hand_eye." + s.hand_eye_best[0] + ".rotation").error, 0.2);
+  EXPECT_LT(s.Score("hand_eye.refined.rotation").error, 0.2);
+  EXPECT_LT(s.Score("hand_eye.refined.translation").error, 0.5);
+  // The corners' distance from the truth's projections: what bounds the estimates.
+  EXPECT_GT(s.Score("cam0.zhang.corner_error_rms").error, 0);
+  EXPECT_LT(s.Score("cam0.zhang.corner_error_rms").error, 0.2);
   EXPECT_LT(s.Score("tool.X_FP.translation").error, 0.5);
   // The file reads back as the scene probe's calibration; another probe is refused.
   const Probe p = CalibratedProbe(c.scene, dir / "calibration.yaml");

@@ -1,0 +1,22 @@
+# povscan calibrate examples/calibrate_rolls.yaml -o out/calib_rolls  (docs/calibration.md)
+# The chessboard alone, 21 views with rolls over +-90 deg, intrinsics refined with the robot's poses.
+# Calibrates the scanner of the step-block scene (the paper's probe on the Viper s650) from
+# rendered images of two target plates on the floor, as a user calibrates the real one, and
+# scores every estimate against the truth (docs/calibration.md).
+scene: step_block.yaml          # the scanner: probe, robot, sensor, render settings
+targets:
+  # The main target: every estimate comes from it. 11 x 8 inner corners of 4 mm (cols + rows odd
+  # so that a half turn cannot be mistaken for the board).
+  - { pattern: chessboard, cols: 11, rows: 8, pitch_mm: 4, pose: { xyz: [-20, -14, 0] } }
+views:                          # probe poses per target, all checked for reach and collisions
+  standoff_mm: 155              # laser origin to the target's centre
+  depths_mm: [-25, 0, 25]       # added to the standoff
+  tilts_deg: [0, 20]            # the probe's axis from the target's normal
+  azimuths: 6                   # tilt directions per non-zero tilt
+  roll_deg: 90                  # turns about the probe axis spread over +-90 deg...
+  golden_rolls: true            # ...by the golden ratio (separates the principal point from
+                                # the camera's rotation on the flange)
+laser_plane: { inlier_mm: 0.05, iterations: 500 }
+bundle: { refine_intrinsics: true }   # intrinsics refined with the robot poses in the loop
+flood_irradiance: 0.9           # the flood light's image value on a white normal face
+render: { supersample: 3, timeout_s: 900 }   # 3 x 3 samples per pixel; a loaded machine is slow
