@@ -2,8 +2,10 @@
 // Internal to image_proc: the C entry point of the image-codec plug-in (image_codecs_plugin.cc),
 // resolved with dlsym by image_file.cc. Each function returns false with *error set on failure.
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 namespace povscan::image_proc::internal {
 
@@ -22,10 +24,14 @@ struct ImageCodecs {
                          cv::Mat* image,
                          std::string* description,
                          std::string* error);
+  bool (*encode)(const char* ext,
+                 const cv::Mat& image,
+                 std::vector<uint8_t>* bytes,
+                 std::string* error);
 };
 
 /// Bumped whenever ImageCodecs changes, so that a stale plug-in is refused.
-constexpr int kImageCodecsVersion = 2;
+constexpr int kImageCodecsVersion = 3;
 
 /// The plug-in; image_file.cc calls it through.
 const ImageCodecs& Codecs();

@@ -33,6 +33,19 @@ bool Write(const char* path, const cv::Mat& image, std::string* error) {
   return false;
 }
 
+bool Encode(const char* ext,
+            const cv::Mat& image,
+            std::vector<uint8_t>* bytes,
+            std::string* error) {
+  try {
+    if (cv::imencode(ext, image, *bytes)) return true;
+    *error = std::string("cannot encode as ") + ext;
+  } catch (const std::exception& e) {
+    *error = e.what();
+  }
+  return false;
+}
+
 bool WriteDigital(const char* path, const cv::Mat& dn, int bit_depth, std::string* error) {
   auto out = OIIO::ImageOutput::create(path);
   if (!out) {
@@ -139,7 +152,8 @@ const ImageCodecs kCodecs = {povscan::image_proc::internal::kImageCodecsVersion,
                              WriteDigital,
                              ReadDigital,
                              WriteDescribed,
-                             ReadDescribed};
+                             ReadDescribed,
+                             Encode};
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 namespace povscan::image_proc {
 
@@ -18,6 +19,12 @@ cv::Mat ReadImageFile(const std::filesystem::path& file);
 /// Writes `image` in the format the extension names (.png: 8- or 16-bit). Throws Error naming
 /// the file if it cannot be written.
 void WriteImageFile(const std::filesystem::path& file, const cv::Mat& image);
+
+/// Encodes `image` in memory in the format `ext` names (".png"), as WriteImageFile would write it.
+/// Throws Error naming `what` if it cannot be encoded.
+std::vector<uint8_t> EncodeImage(const std::string& ext,
+                                 const cv::Mat& image,
+                                 const std::string& what);
 
 /// Writes a one-channel float (CV_32FC1, as a float TIFF) or 16-bit (CV_16UC1) image with
 /// `description` in its ImageDescription tag, which TIFF and PNG both keep. Throws Error naming the

@@ -17,6 +17,9 @@
 //   DIR/cloud.ply        the cloud
 //   DIR/report.json      figures and ground-truth errors
 //   DIR/outliers.csv     every point further than 0.5 mm from the truth
+//   DIR/profiles.csv     every column of every image: extracted row and the truth
+//   (cloud/scan_files.h) DIR/point_errors.f32 with the truth: each point's error, float32 in cloud
+//   order DIR/report.html      everything above in one page that opens from file:// (report/)
 //   DIR/coverage.png     covered / missed / unscannable surface, top view, axes in mm
 //   DIR/sensor/*.tif     with a sensor model: the digital images the extractor saw
 
@@ -46,6 +49,9 @@ struct ScanOptions {
   std::optional<int> overview_every;  ///< Overrides `overview.every`: an overview per N frames.
   bool coverage{true};  ///< With ground_truth: coverage of the scannable surface (coverage.png).
   std::vector<ScanObserver*> observers;  ///< More observers of the scan's events (not owned).
+  bool html_report{true};  ///< Write DIR/report.html at the end (pipeline/html_report.h).
+  /// `povscan render --shard K/N`: plan the whole scan, render only shard K's frames.
+  std::optional<scene_gen::ShardSpec> shard;
   /// Reconstruct with this calibration file's probe (CalibratedProbe) instead of the true one;
   /// the images are still rendered with the true probe (issue #13).
   std::optional<std::filesystem::path> calibration;
@@ -121,7 +127,8 @@ struct ScanSummary {
   ReconstructSummary reconstruct;
 };
 
-/// Plans the raster or spiral of `config` and renders every image into `dir` (`povscan render`).
+/// Plans the raster or spiral of `config` and renders every image into `dir` (`povscan render`);
+/// with options.shard only that shard's images (the session lists the whole plan).
 RenderSummary RenderScan(const SceneConfig& config,
                          const std::filesystem::path& dir,
                          const ScanOptions& options);
@@ -141,7 +148,8 @@ ScanSummary RunPlannedScan(const SceneConfig& config,
                            const ScanOptions& options,
                            const std::string& name = "scan");
 
-/// Streams the images already in `dir` into the cloud and report (`povscan reconstruct`).
+/// Streams the images already in `dir` into the cloud and report (`povscan reconstruct`). Throws
+/// Error for a shard folder (pipeline/shard_merge.h merges shards).
 ReconstructSummary ReconstructScan(const std::filesystem::path& dir, const ScanOptions& options);
 
 /// The coverage of `cloud` (table frame) over the scan region of `config`; writes `png` if set.

@@ -28,6 +28,7 @@ povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan
 povscan_test(scene_gen povray_runner povscan::scene_gen povscan::core povscan::opencv)
 povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv)
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv)
+povscan_test(scene_gen shard povscan::scene_gen)
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
 povscan_test(cloud ground_truth povscan::cloud)
@@ -38,6 +39,7 @@ povscan_test(robot collision povscan::robot)
 povscan_test(pipeline scene_config povscan::pipeline)
 povscan_test(pipeline scan_session povscan::pipeline)
 povscan_test(pipeline scan_job povscan::pipeline povscan::opencv)
+povscan_test(pipeline shard_merge povscan::pipeline)
 povscan_test(pipeline adaptive_job povscan::pipeline)
 povscan_test(sync loc_packet povscan::sync)
 povscan_test(sync latching_server povscan::sync)
@@ -80,3 +82,23 @@ povscan_test(calib estimation povscan::calib)
 povscan_test(calib calibration_file povscan::calib)
 povscan_test(calib robot_bundle povscan::calib)
 povscan_test(pipeline calibrate_job povscan::pipeline)
+
+# The plots, the files beside the cloud, the page's data, the HTML report and the live server.
+povscan_test(plot map_plot povscan::plot povscan::opencv)
+povscan_test(cloud scan_files povscan::cloud)
+povscan_test(web page_data povscan::web povscan::opencv)
+povscan_test(report html_report povscan::report povscan::opencv)
+povscan_test(live live_server povscan::live)
+povscan_test(live live_scan povscan::live povscan::opencv)
+# The pages in a real browser (headless Chromium with SwiftShader WebGL, Selenium): the live view
+# of a small scan, `povscan view`, report.html from file://. Screenshots in build/web_artifacts.
+add_test(NAME browser_pages COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py
+  $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/web_artifacts)
+set_tests_properties(browser_pages PROPERTIES LABELS web TIMEOUT 600)
+add_test(NAME live_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/live_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(live_cli PROPERTIES LABELS apps)
+# Shards on real engines (#16 s.4): a one-node Slurm (a 4-task job array and the merge as a
+# dependent job) and GNU parallel, each merged cloud byte-identical to a local scan. Needs root
+# for the Slurm daemons (exit 77: skipped otherwise).
+add_test(NAME cluster_end_to_end COMMAND ${PROJECT_SOURCE_DIR}/scripts/cluster_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_end_to_end PROPERTIES LABELS apps SKIP_RETURN_CODE 77)
