@@ -101,6 +101,13 @@ RobotBundleProblem Observe(const Scene& s, double noise_px, uint64_t seed) {
   return p;
 }
 
+// The intrinsics refined too (bundle.refine_intrinsics).
+RobotBundleParams WithIntrinsics() {
+  RobotBundleParams p;
+  p.refine_intrinsics = true;
+  return p;
+}
+
 double Deg(const RigidTransform& a, const RigidTransform& b) {
   return AngleBetweenDeg(a.linear(), b.linear());
 }
@@ -110,7 +117,7 @@ double Mm(const RigidTransform& a, const RigidTransform& b) {
 
 TEST(RobotBundleTest, NoiseFreeViewsGiveTheTruthBack) {
   const Scene s = MakeScene();
-  const auto r = RefineWithRobotPoses(Observe(s, 0, 1), {}, "test");
+  const auto r = RefineWithRobotPoses(Observe(s, 0, 1), WithIntrinsics(), "test");
   for (int k = 0; k < 2; ++k) {
     EXPECT_NEAR(r.cameras[k].fx, s.cameras[k].fx, 1e-5);
     EXPECT_NEAR(r.cameras[k].cx, s.cameras[k].cx, 1e-5);
@@ -127,7 +134,7 @@ TEST(RobotBundleTest, CornerNoiseOfANoiseFreeRenderStaysWithinTheTargets) {
   // findChessboardCornersSB leaves on a noise-free render (docs/calibration.md). The issue's
   // targets: fx 0.05 %, principal point 0.3 px, k1 2 %, hand-eye 0.02 deg and 0.05 mm.
   const Scene s = MakeScene();
-  const auto r = RefineWithRobotPoses(Observe(s, 0.02, 7), {}, "test");
+  const auto r = RefineWithRobotPoses(Observe(s, 0.02, 7), WithIntrinsics(), "test");
   for (int k = 0; k < 2; ++k) {
     const CameraModel &e = r.cameras[k], &t = s.cameras[k];
     std::cerr << "[ measured ] cam" << k << ": fx " << 100 * std::abs(e.fx / t.fx - 1) << " %, cx "
