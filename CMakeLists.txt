@@ -21,11 +21,12 @@ option(POVSCAN_BUILD_BENCH "Build the benchmarks" ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 # Debian splits OpenCV into per-module -dev packages; only libopencv-dev (which drags in VTK and
-# Qt) ships the CMake config, so the four modules we use are imported by hand.
+# Qt) ships the CMake config, so the modules we use are imported by hand (features2d: the blob
+# detector of the circle-grid target, calib/).
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 add_library(povscan_opencv INTERFACE)
 target_include_directories(povscan_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
-foreach(m core imgproc calib3d)
+foreach(m core imgproc calib3d features2d)
   find_library(OPENCV_${m}_LIB opencv_${m} REQUIRED)
   target_link_libraries(povscan_opencv INTERFACE ${OPENCV_${m}_LIB})
 endforeach()
@@ -55,6 +56,7 @@ add_subdirectory(planner)
 add_subdirectory(machining)
 add_subdirectory(web)
 add_subdirectory(report)
+add_subdirectory(calib)
 add_subdirectory(pipeline)
 add_subdirectory(live)
 add_subdirectory(apps)

@@ -26,6 +26,10 @@ void AddAnalysisFlags(CLI::App* sub, ScanFlags* f) {
                   f->extractor,
                   "Stripe extractor: " + ListNames(image_proc::MethodNames()) +
                       " (default: the scene's extractor.method)");
+  sub->add_option("--calibration",
+                  f->calibration,
+                  "Reconstruct with this calibration.yaml (povscan calibrate) instead of the true "
+                  "probe; images are still rendered with the true one");
   sub->add_flag("--no-truth", f->no_truth, "Skip the ground-truth comparison");
   sub->add_flag("-q,--quiet", f->quiet, "No progress bar");
 }
@@ -47,6 +51,7 @@ pipeline::ScanOptions ToScanOptions(const ScanFlags& f, const CLI::App& sub) {
   o.ground_truth = !f.no_truth;
   o.full_frame = f.full_frame;
   if (!f.extractor.empty()) o.extractor = image_proc::ParseMethod(f.extractor, "--extractor");
+  if (!f.calibration.empty()) o.calibration = f.calibration;
   if (f.processes < 0) throw Error("--processes", Str("must be >= 0, got ", f.processes));
   if (f.processes > 0) o.processes = f.processes;
   if (f.max_frames < 0) throw Error("--max-frames", Str("must be >= 0, got ", f.max_frames));

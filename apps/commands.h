@@ -50,6 +50,7 @@ struct ScanFlags {
   int overview{-1};              ///< --overview N (-1 = the scene's)
   std::string sync, latch_mode;  ///< --sync planned|tcp, --latch-mode M
   bool no_interpolation{false};  ///< --no-interpolation
+  std::string calibration;       ///< --calibration FILE ("" = the true probe).
   std::string shard;             ///< render --shard K/N ("" = the whole scan).
 };
 
@@ -60,7 +61,7 @@ struct LiveFlags {
   double linger{-1};                 ///< --live-linger S (-1: until Ctrl-C)
 };
 
-/// Adds --extractor, --no-truth and -q to `sub`, stored in `flags`.
+/// Adds --extractor, --calibration, --no-truth and -q to `sub`, stored in `flags`.
 void AddAnalysisFlags(CLI::App* sub, ScanFlags* flags);
 /// Adds -j, --max-frames, --full-frame and --overview to `sub`.
 void AddRenderFlags(CLI::App* sub, ScanFlags* flags);
@@ -86,5 +87,7 @@ void AddMachineCommands(Commands& commands);
 void AddLiveCommands(Commands& commands);
 /// slurm (a scan as a Slurm job array plus its merge).
 void AddClusterCommands(Commands& commands);
+/// calibrate.
+void AddCalibCommands(Commands& commands);
 
 }  // namespace povscan::apps

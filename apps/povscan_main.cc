@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   apps::AddMachineCommands(commands);
   apps::AddLiveCommands(commands);
   apps::AddClusterCommands(commands);
+  apps::AddCalibCommands(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

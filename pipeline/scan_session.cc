@@ -110,7 +110,8 @@ void to_json(json& j, const UsedSettings& u) {
        {"full_frame", u.full_frame},
        {"ground_truth", u.ground_truth},
        {"coverage", u.coverage},
-       {"overview_every", u.overview_every}};
+       {"overview_every", u.overview_every},
+       {"calibration", u.calibration.string()}};
 }
 void from_json(const json& j, UsedSettings& u) {
   u.extractor = EnumFrom(image_proc::MethodNames(), j.at("extractor"));
@@ -120,6 +121,8 @@ void from_json(const json& j, UsedSettings& u) {
   j.at("ground_truth").get_to(u.ground_truth);
   j.at("coverage").get_to(u.coverage);
   j.at("overview_every").get_to(u.overview_every);
+  // Absent in folders written before calibration existed: the true probe.
+  u.calibration = j.contains("calibration") ? j.at("calibration").get<std::string>() : "";
 }
 
 void to_json(json& j, const SessionFrame& f) {

@@ -20,6 +20,7 @@
 #include "plot/line_plot.h"
 #include "report/html_report.h"
 #include "scene_gen/frame_job.h"
+#include "scene_gen/pov_writer.h"
 #include "scene_gen/povray_runner.h"
 
 namespace povscan::pipeline {
@@ -264,7 +265,14 @@ Geometry PrepareGeometry(const Spec& s,
   g.first_row = std::max(0, static_cast<int>(vmin) - 20);
   g.last_row = std::min(H - 1, static_cast<int>(vmax) + 20);
   const fs::path sub = dir / "renders" / scene_gen::HashText(key).substr(0, 12);
-  const std::string dep_key = scene_gen::WriteWorkpieceInclude(g.workpiece, sub / "workpiece.inc");
+  std::string dep_key = scene_gen::WriteWorkpieceInclude(g.workpiece, sub / "workpiece.inc");
+  const std::string lens_key = scene_gen::WriteLensIncludes(  // a distorted probe's mesh camera
+      g.probe,
+      std::vector<std::array<int, 2>>(g.probe.cameras.size(), {g.first_row, g.last_row}),
+      1,
+      "none",
+      sub);
+  if (!lens_key.empty()) dep_key = scene_gen::HashText(dep_key + lens_key);
   jobs->push_back(scene_gen::FrameJob(g.probe,
                                       0,
                                       X_WP,

@@ -1,5 +1,5 @@
 # scene_gen: scene + pose -> POV-Ray text, and the POV-Ray process runner.
-add_library(povscan_scene_gen frame_job.cc light_band.cc overview.cc pov_writer.cc povray_process.cc
+add_library(povscan_scene_gen calibration_scene.cc frame_job.cc light_band.cc overview.cc pov_writer.cc povray_process.cc
   povray_runner.cc provenance.cc shard.cc)
 target_link_libraries(povscan_scene_gen PUBLIC povscan::core povscan::robot
   PRIVATE povscan::image_proc povscan::opencv)

@@ -40,7 +40,10 @@ class LightSampler {
     if (std::abs(p_P.y()) <= w_ && p_P.z() > 0 && std::abs(p_P.x()) <= p_P.z() * tan_fan_ + 1e-9) {
       const Vector3d p_C = X_CW_ * hit->p_W;
       if (p_C.z() > 0) {
-        const double v = c_.fy * p_C.y() / p_C.z() + c_.cy;
+        // With lens distortion the point lands where cv::projectPoints puts it (the render's
+        // mesh camera agrees with it, docs/lens_distortion.md).
+        const double v =
+            c_.distortion.Any() ? c_.ProjectCamera(p_C).y() : c_.fy * p_C.y() / p_C.z() + c_.cy;
         v_min_ = std::min(v_min_, v);
         v_max_ = std::max(v_max_, v);
       }
