@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
+#include "pipeline/calibrate_job.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -57,6 +58,8 @@ ImageContext MakeImageContext(const SceneConfig& config,
   ctx.sensor_model = !image_proc::IsIdeal(config.sensor);
   ctx.truth = session.used.ground_truth ? truth : nullptr;
   for (const auto& f : session.frames) ctx.true_poses.push_back(f.X_TP());
+  ctx.probe = session.used.calibration.empty() ? config.probe
+                                               : CalibratedProbe(config, session.used.calibration);
   return ctx;
 }
 
@@ -79,7 +82,7 @@ ImageResult ProcessImage(const ImageContext& ctx, int i) {
   if (ctx.keep_pixels) r.pixels = f;
   if (s.Usable(info.frame))
     cloud::AddProfile(
-        c.probe, info.camera, s.UsedPose(info.frame), info.frame, r.profile, &r.points);
+        ctx.probe, info.camera, s.UsedPose(info.frame), info.frame, r.profile, &r.points);
   if (ctx.truth) {
     const RigidTransform X_TP = s.frames[info.frame].X_TP();
     r.truth =

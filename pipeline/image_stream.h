@@ -28,10 +28,14 @@ struct ImageContext {
   const RayCaster* truth{nullptr};  ///< The exact geometry; null: no ground truth.
   bool keep_pixels{false};          ///< Keep each image's pixels for ProfileExtractedEvent.pixels.
   std::vector<RigidTransform> true_poses;  ///< X_TP of every frame (the truth's poses).
+  /// The probe the points are triangulated with: the scene's true probe, or the estimate of the
+  /// session's calibration file (UsedSettings::calibration, CalibratedProbe).
+  Probe probe;
 };
 
 /// The context for the images of `session` in `dir`: its extractor, its sensor model, the truth
-/// (kept only if the session compares with it) and the frames' true poses.
+/// (kept only if the session compares with it), the frames' true poses and the probe to
+/// triangulate with (read and checked from the session's calibration file, if it has one).
 ImageContext MakeImageContext(const SceneConfig& config,
                               const ScanSession& session,
                               const std::filesystem::path& dir,

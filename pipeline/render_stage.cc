@@ -9,6 +9,7 @@
 #include "scene_gen/frame_job.h"
 #include "scene_gen/light_band.h"
 #include "scene_gen/overview.h"
+#include "scene_gen/pov_writer.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -87,8 +88,21 @@ std::vector<scene_gen::RenderJob> RenderJobs(const SceneConfig& c,
                                              const fs::path& dir) {
   fs::create_directories(dir / "scenes");
   fs::create_directories(dir / "images");
-  const std::string dep_key =
+  std::string dep_key =
       scene_gen::WriteWorkpieceInclude(c.workpiece, dir / "scenes" / "workpiece.inc");
+  // Cameras with lens distortion render through a mesh camera (scene_gen/pov_writer.h) whose
+  // include covers every row the session renders for that camera.
+  std::vector<std::array<int, 2>> lens_rows(c.probe.cameras.size(), {0, -1});
+  for (const SessionImage& im : scan.session.images) {
+    auto& r = lens_rows.at(im.camera);
+    r = r[1] < r[0] ? std::array<int, 2>{im.first_row, im.last_row}
+                    : std::array<int, 2>{std::min(r[0], im.first_row), std::max(r[1], im.last_row)};
+  }
+  for (size_t k = 0; k < lens_rows.size(); ++k)
+    if (lens_rows[k][1] < lens_rows[k][0]) lens_rows[k] = {0, c.probe.cameras[k].height - 1};
+  const std::string lens_key = scene_gen::WriteLensIncludes(
+      c.probe, lens_rows, c.render.supersample, c.render.antialias, dir / "scenes");
+  if (!lens_key.empty()) dep_key = scene_gen::HashText(dep_key + lens_key);
   std::vector<scene_gen::RenderJob> jobs;
   jobs.reserve(scan.session.images.size());
   // Each image is rendered over the rows its light can reach (scene_gen/light_band.h) within the

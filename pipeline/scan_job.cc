@@ -91,6 +91,7 @@ UsedSettings Settings(const SceneConfig& c,
   u.ground_truth = o.ground_truth;
   u.coverage = o.ground_truth && o.coverage;
   u.overview_every = o.overview_every.value_or(c.overview.every);
+  if (o.calibration) u.calibration = fs::absolute(*o.calibration);
   auto add = [&](std::string key, std::string given, std::string used, std::string note = "") {
     uses->push_back({std::move(key), std::move(given), std::move(used), std::move(note)});
   };
@@ -110,6 +111,9 @@ UsedSettings Settings(const SceneConfig& c,
       o.coverage ? "" : "off",
       OnOff(u.coverage),
       o.coverage && !u.coverage ? "coverage needs the ground truth" : "");
+  add("calibration",
+      o.calibration ? o.calibration->string() : "",
+      u.calibration.empty() ? "true probe" : u.calibration.string());
   return u;
 }
 
@@ -454,6 +458,12 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
   }
   s.used.ground_truth = o.ground_truth;
   s.used.coverage = o.ground_truth && o.coverage;
+  if (o.calibration) {  // else the calibration the scan used, if any
+    s.used.calibration = fs::absolute(*o.calibration);
+    for (auto& u : s.settings)
+      if (u.key == "calibration")
+        u = {"calibration", o.calibration->string(), s.used.calibration.string(), ""};
+  }
   POVSCAN_THROW_UNLESS(s.window.rows.size() == c.probe.cameras.size(),
                        SessionFile(dir).string(),
                        "the session has ",

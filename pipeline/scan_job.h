@@ -55,6 +55,9 @@ struct ScanOptions {
   bool html_report{true};  ///< Write DIR/report.html at the end (pipeline/html_report.h).
   /// `povscan render --shard K/N`: plan the whole scan, render only shard K's frames.
   std::optional<scene_gen::ShardSpec> shard;
+  /// Reconstruct with this calibration file's probe (CalibratedProbe) instead of the true one;
+  /// the images are still rendered with the true probe (issue #13).
+  std::optional<std::filesystem::path> calibration;
 };
 
 /// Highest and lowest surface seen from above inside the scan region of `config`.

@@ -41,6 +41,7 @@ RenderJob FrameJob(const Probe& probe,
   j.first_row = rows[0];
   j.last_row = rows[1];
   j.dependency_key = dependency_key;
+  j.mesh_camera = probe.cameras.at(cam).distortion.Any();  // its lens include: WriteLensIncludes
   return j;
 }
 

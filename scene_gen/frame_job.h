@@ -19,7 +19,8 @@ std::string WriteWorkpieceInclude(const Workpiece& workpiece, const std::filesys
 
 /// The job rendering camera `cam` of `probe` at pose X_TP (the probe relative to the part) into
 /// `image_file`, rows [rows[0], rows[1]] only; the scene (written as `scene_file`) includes
-/// "workpiece.inc" from its own folder.
+/// "workpiece.inc" from its own folder (and, for a camera with distortion, its lens include:
+/// WriteLensIncludes, whose hash belongs in `dependency_key`).
 RenderJob FrameJob(const Probe& probe,
                    int cam,
                    const RigidTransform& X_TP,

@@ -126,8 +126,9 @@ std::vector<std::string> SettingArgs(const RenderJob& job, const RenderParams& p
     return a;
   }
   const int k = p.supersample;
+  const int pad = job.mesh_camera ? 1 : 0;  // the mesh camera's extra top row
   std::vector<std::string> a = {"+W" + std::to_string(k * job.width),
-                                "+H" + std::to_string(k * job.height),
+                                "+H" + std::to_string(k * job.height + pad),
                                 "+FN16",
                                 "Grayscale_Output=on",
                                 "File_Gamma=1.0",
@@ -149,11 +150,13 @@ std::vector<std::string> SettingArgs(const RenderJob& job, const RenderParams& p
 
 int LastRow(const RenderJob& j) { return j.last_row < 0 ? j.height - 1 : j.last_row; }
 
-// +SR/+ER for rows [first, last] (0-based) of the job's sensor; none for display pictures.
+// +SR/+ER for rows [first, last] (0-based) of the job's sensor, below a mesh camera's padding row;
+// none for display pictures.
 std::vector<std::string> RowArgs(const RenderJob& j, const RenderParams& p, int first, int last) {
   if (j.display) return {};
-  const int k = p.supersample;
-  return {"+SR" + std::to_string(k * first + 1), "+ER" + std::to_string(k * (last + 1))};
+  const int k = p.supersample, pad = j.mesh_camera ? 1 : 0;
+  return {"+SR" + std::to_string(k * first + 1 + pad),
+          "+ER" + std::to_string(k * (last + 1) + pad)};
 }
 
 std::string Join(const std::vector<std::string>& v) {
@@ -458,12 +461,17 @@ bool Renderer::Take(Batch& b, size_t k) {
   const int s = j.display ? 1 : p_.supersample;
   if (!EndsWithPngTrailer(tmp)) return false;  // missing or cut short (decoding it would warn)
   cv::Mat img = image_proc::ReadImageFile(tmp);
-  if (img.empty() || img.cols != s * j.width || img.rows != s * j.height ||
+  const int pad = (j.mesh_camera && !j.display) ? 1 : 0;
+  if (img.empty() || img.cols != s * j.width || img.rows != s * j.height + pad ||
       img.type() != (j.display ? CV_8UC3 : CV_16UC1))
     return false;
+  bool changed = false;
+  if (pad) {  // the mesh camera's padding row on top
+    img = img.rowRange(pad, img.rows).clone();
+    changed = true;
+  }
   // The batch rendered the union of its jobs' rows: rows outside this job's own are blacked out
   // (they are black already where the rows bound the light, the window of interest or the band).
-  bool changed = false;
   if (!j.display) {
     const int first = s * j.first_row, end = s * (LastRow(j) + 1);
     for (const cv::Range r :

@@ -13,8 +13,9 @@ PACKAGES=(
   povray                                  # the renderer, run as a separate process
   libeigen3-dev libyaml-cpp-dev libcli11-dev libembree-dev libopenimageio-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
+  libopencv-features2d-dev                # the circle-grid target's blob detector (calib/)
   libfcl-dev                              # collision and clearance checks (robot/)
-  nlohmann-json3-dev                      # session.json and the reports (a real JSON library)
+  nlohmann-json3-dev                      # session.json, the reports, calibration.json (a real JSON lib)
   linuxcnc-uspace                         # LinuxCNC's standalone rs274 interpreter: every G-code
                                           # program povscan writes is checked by it (machining/)
   libcpp-httplib-dev                      # the live view's HTTP server and Server-Sent Events (live/)

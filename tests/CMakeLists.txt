@@ -126,6 +126,10 @@ povscan_test(pipeline machine_job povscan::pipeline povscan::opencv nlohmann_jso
 add_test(NAME faults_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/faults_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(faults_end_to_end PROPERTIES LABELS renders)
 povscan_test(pipeline light_band povscan::pipeline povscan::opencv RENDERS "*")
+povscan_test(calib estimation povscan::calib)
+povscan_test(calib calibration_file povscan::calib)
+povscan_test(calib robot_bundle povscan::calib)
+povscan_test(pipeline calibrate_job povscan::pipeline RENDERS "*")
 
 # The plots, the files beside the cloud, the page's data, the HTML report and the live server.
 povscan_test(plot map_plot povscan::plot povscan::opencv)

@@ -1,0 +1,45 @@
+// calibrate.
+
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "core/error.h"
+#include "pipeline/calibrate_job.h"
+
+namespace povscan::apps {
+
+namespace {
+
+struct CalibArgs {
+  std::string config, dir;
+  int processes{0};
+  bool quiet{false};
+};
+
+}  // namespace
+
+void AddCalibCommands(Commands& commands) {
+  auto a = std::make_shared<CalibArgs>();
+  CLI::App* calibrate = commands.Add(
+      "calibrate",
+      "Calibrate CONFIG's scanner from rendered target images, scored against the truth",
+      [a] {
+        if (a->processes < 0) throw Error("--processes", Str("must be >= 0, got ", a->processes));
+        pipeline::CalibrateOptions o;
+        o.progress = !a->quiet;
+        if (a->processes > 0) o.processes = a->processes;
+        const auto s =
+            pipeline::RunCalibration(pipeline::LoadCalibrateConfig(a->config), a->dir, o);
+        std::cout << s.BriefReport() << "wrote " << a->dir
+                  << "/calibration.yaml, calibration.json and calibration.md\n";
+        return 0;
+      });
+  calibrate->add_option("CONFIG", a->config, "Calibration config (YAML, examples/calibrate.yaml)")
+      ->required();
+  calibrate->add_option("-o,--out", a->dir, "Output folder")->required();
+  calibrate->add_option("-j,--processes", a->processes, "povray processes at once");
+  calibrate->add_flag("-q,--quiet", a->quiet, "No progress");
+}
+
+}  // namespace povscan::apps
