@@ -1,5 +1,6 @@
 #include "cloud/ply_io.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <charconv>
@@ -209,8 +210,23 @@ bool Finite(const CloudPoint& q) {
   return q.p_W.allFinite() && std::isfinite(q.row) && std::isfinite(q.intensity);
 }
 
-PointCloud ParseBinary(const std::string& data, const PlyHeader& h, const std::string& name) {
-  const size_t bytes = data.size() - h.body;
+// Vertex i of a binary body at p (kVertexBytes).
+CloudPoint DecodeBinary(const char* p, size_t i, const std::string& name) {
+  CloudPoint q;
+  float xyz[3];
+  std::memcpy(xyz, p, sizeof(xyz));
+  std::memcpy(&q.frame, p + 12, 4);
+  std::memcpy(&q.camera, p + 16, 1);
+  std::memcpy(&q.column, p + 17, 2);
+  std::memcpy(&q.row, p + 19, 4);
+  std::memcpy(&q.intensity, p + 23, 4);
+  q.p_W = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
+  return q;
+}
+
+// A binary body must hold exactly the header's vertices.
+void CheckBinarySize(size_t bytes, const PlyHeader& h, const std::string& name) {
   POVSCAN_THROW_UNLESS(bytes / kVertexBytes >= h.vertices,
                        name,
                        "PLY file ends after ",
@@ -225,21 +241,45 @@ PointCloud ParseBinary(const std::string& data, const PlyHeader& h, const std::s
                        " bytes after its ",
                        h.vertices,
                        " vertices");
+}
+
+PointCloud ParseBinary(const std::string& data, const PlyHeader& h, const std::string& name) {
+  CheckBinarySize(data.size() - h.body, h, name);
   PointCloud cloud(h.vertices);
   const char* p = data.data() + h.body;
-  for (size_t i = 0; i < h.vertices; ++i, p += kVertexBytes) {
-    CloudPoint& q = cloud[i];
-    float xyz[3];
-    std::memcpy(xyz, p, sizeof(xyz));
-    std::memcpy(&q.frame, p + 12, 4);
-    std::memcpy(&q.camera, p + 16, 1);
-    std::memcpy(&q.column, p + 17, 2);
-    std::memcpy(&q.row, p + 19, 4);
-    std::memcpy(&q.intensity, p + 23, 4);
-    q.p_W = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
-    POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
-  }
+  for (size_t i = 0; i < h.vertices; ++i, p += kVertexBytes) cloud[i] = DecodeBinary(p, i, name);
   return cloud;
+}
+
+// Vertex i of an ASCII body from `in`.
+CloudPoint ReadAscii(std::istream& in, size_t i, const PlyHeader& h, const std::string& name) {
+  double x, y, z, row, intensity;
+  unsigned long frame, cam, column;
+  in >> x >> y >> z >> frame >> cam >> column >> row >> intensity;
+  POVSCAN_THROW_UNLESS(!in.fail(),
+                       name,
+                       "PLY file ends after ",
+                       i,
+                       " of ",
+                       h.vertices,
+                       " vertices (or a value is not a number)");
+  constexpr double kFloat = std::numeric_limits<float>::max();
+  POVSCAN_THROW_UNLESS(frame <= std::numeric_limits<uint32_t>::max() && cam <= 255 &&
+                           column <= 65535 && std::abs(row) <= kFloat &&
+                           std::abs(intensity) <= kFloat,
+                       name,
+                       "PLY vertex ",
+                       i,
+                       " has a value out of its property's range");
+  CloudPoint q;
+  q.p_W = Eigen::Vector3d(x, y, z);
+  q.frame = static_cast<uint32_t>(frame);
+  q.camera = static_cast<uint8_t>(cam);
+  q.column = static_cast<uint16_t>(column);
+  q.row = static_cast<float>(row);
+  q.intensity = static_cast<float>(intensity);
+  POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
+  return q;
 }
 
 PointCloud ParseAscii(const std::string& data, const PlyHeader& h, const std::string& name) {
@@ -251,35 +291,19 @@ PointCloud ParseAscii(const std::string& data, const PlyHeader& h, const std::st
                        " vertices");
   std::istringstream in(data.substr(h.body));
   PointCloud cloud(h.vertices);
-  for (size_t i = 0; i < h.vertices; ++i) {
-    CloudPoint& q = cloud[i];
-    double x, y, z, row, intensity;
-    unsigned long frame, cam, column;
-    in >> x >> y >> z >> frame >> cam >> column >> row >> intensity;
-    POVSCAN_THROW_UNLESS(!in.fail(),
-                         name,
-                         "PLY file ends after ",
-                         i,
-                         " of ",
-                         h.vertices,
-                         " vertices (or a value is not a number)");
-    constexpr double kFloat = std::numeric_limits<float>::max();
-    POVSCAN_THROW_UNLESS(frame <= std::numeric_limits<uint32_t>::max() && cam <= 255 &&
-                             column <= 65535 && std::abs(row) <= kFloat &&
-                             std::abs(intensity) <= kFloat,
-                         name,
-                         "PLY vertex ",
-                         i,
-                         " has a value out of its property's range");
-    q.p_W = Eigen::Vector3d(x, y, z);
-    q.frame = static_cast<uint32_t>(frame);
-    q.camera = static_cast<uint8_t>(cam);
-    q.column = static_cast<uint16_t>(column);
-    q.row = static_cast<float>(row);
-    q.intensity = static_cast<float>(intensity);
-    POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
-  }
+  for (size_t i = 0; i < h.vertices; ++i) cloud[i] = ReadAscii(in, i, h, name);
   return cloud;
+}
+
+// The header of `file` (read up to its end_header line, at most 64 KiB), with `in` left at the
+// first vertex.
+PlyHeader ReadHeader(std::ifstream& in, const std::string& name) {
+  std::string head, line;
+  while (head.size() < (64 << 10) && std::getline(in, line)) {
+    head += line + "\n";
+    if (line == "end_header") return ParseHeader(head, name);
+  }
+  throw Error(name, "PLY header has no end_header");
 }
 
 }  // namespace
@@ -298,6 +322,43 @@ PointCloud ReadPly(const std::filesystem::path& file) {
   POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot open PLY file");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return ParsePly(data, file.string());
+}
+
+PointCloud ReadPlyEvery(const std::filesystem::path& file,
+                        size_t max_points,
+                        size_t* total,
+                        size_t* stride) {
+  const std::string name = file.string();
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(
+      std::filesystem::is_regular_file(file, ec), name, "no such PLY file (or not a regular file)");
+  std::ifstream in(file, std::ios::binary);
+  POVSCAN_THROW_UNLESS(in.good(), name, "cannot open PLY file");
+  const PlyHeader h = ReadHeader(in, name);
+  const size_t k =
+      std::max<size_t>(1, (h.vertices + max_points - 1) / std::max<size_t>(1, max_points));
+  if (total) *total = h.vertices;
+  if (stride) *stride = k;
+  PointCloud out;
+  if (!h.binary) {
+    for (size_t i = 0; i < h.vertices; ++i) {
+      const CloudPoint q = ReadAscii(in, i, h, name);
+      if (i % k == 0) out.push_back(q);
+    }
+    return out;
+  }
+  const auto body = std::filesystem::file_size(file, ec) - static_cast<uint64_t>(in.tellg());
+  CheckBinarySize(ec ? 0 : body, h, name);
+  out.reserve(h.vertices / k + 1);
+  std::vector<char> chunk(kVertexBytes * 65536);
+  for (size_t i = 0; i < h.vertices;) {
+    const size_t n = std::min<size_t>(65536, h.vertices - i);
+    in.read(chunk.data(), static_cast<std::streamsize>(n * kVertexBytes));
+    POVSCAN_THROW_UNLESS(in.good(), name, "cannot read PLY vertices ", i, "..", i + n);
+    for (size_t m = 0; m < n; ++m, ++i)
+      if (i % k == 0) out.push_back(DecodeBinary(chunk.data() + m * kVertexBytes, i, name));
+  }
+  return out;
 }
 
 }  // namespace povscan::cloud

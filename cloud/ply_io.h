@@ -43,6 +43,14 @@ class PlyWriter {
 /// bytes, a value out of its property's range, a non-finite value.
 PointCloud ReadPly(const std::filesystem::path& file);
 
+/// Every stride-th point of a PLY (as ReadPly checks it), stride the least that keeps at most
+/// `max_points`, read in pieces so that memory stays flat for any cloud size. Sets the file's
+/// vertex count and the stride when given.
+PointCloud ReadPlyEvery(const std::filesystem::path& file,
+                        size_t max_points,
+                        size_t* total,
+                        size_t* stride);
+
 /// As ReadPly, from the file's bytes; `name` stands for the file in messages.
 PointCloud ParsePly(const std::string& data, const std::string& name);
 

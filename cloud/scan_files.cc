@@ -1,5 +1,6 @@
 #include "cloud/scan_files.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <charconv>
@@ -188,7 +189,7 @@ void PointErrorWriter::Close() {
   CloseAndRename(&out_, tmp_, file_);
 }
 
-std::vector<float> ReadPointErrors(const fs::path& file) {
+std::vector<float> ReadPointErrors(const fs::path& file, size_t stride) {
   std::error_code ec;
   if (!fs::exists(file, ec)) return {};
   const auto bytes = fs::file_size(file, ec);
@@ -197,10 +198,18 @@ std::vector<float> ReadPointErrors(const fs::path& file) {
                        "not a point-error file (size ",
                        bytes,
                        " is not a multiple of 4)");
-  std::vector<float> out(bytes / sizeof(float));
+  const size_t n = bytes / sizeof(float), k = std::max<size_t>(1, stride);
+  std::vector<float> out;
+  out.reserve(n / k + 1);
   std::ifstream in(file, std::ios::binary);
-  in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(bytes));
-  POVSCAN_THROW_UNLESS(in.good() || in.eof(), file.string(), "cannot read file");
+  std::vector<float> chunk(1 << 16);
+  for (size_t i = 0; i < n;) {
+    const size_t m = std::min(chunk.size(), n - i);
+    in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(m * sizeof(float)));
+    POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read file");
+    for (size_t j = 0; j < m; ++j, ++i)
+      if (i % k == 0) out.push_back(chunk[j]);
+  }
   return out;
 }
 

@@ -87,7 +87,8 @@ class PointErrorWriter {
   std::FILE* out_{nullptr};
 };
 
-/// Reads a point-error file (empty if it does not exist). Throws Error for a truncated file.
-std::vector<float> ReadPointErrors(const std::filesystem::path& file);
+/// Reads a point-error file (empty if it does not exist), every `stride`-th value (the points a
+/// decimated cloud kept: ReadPlyEvery), in pieces. Throws Error for a truncated file.
+std::vector<float> ReadPointErrors(const std::filesystem::path& file, size_t stride = 1);
 
 }  // namespace povscan::cloud

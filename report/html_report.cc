@@ -1,5 +1,6 @@
 #include "report/html_report.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -148,20 +149,24 @@ std::string Script(std::string_view name) {
 std::string CloudSection(const ReportInput& in, Json* data) {
   const fs::path ply = In(in.dir, in.cloud);
   if (in.cloud.empty() || !Exists(ply)) return "";
-  const cloud::PointCloud cloud = cloud::ReadPly(ply);
+  // Read decimated: the cloud of a long scan never sits in memory whole.
+  size_t total = 0, stride = 1;
+  const cloud::PointCloud cloud = cloud::ReadPlyEvery(ply, in.max_points, &total, &stride);
   const fs::path err_file = In(in.dir, in.point_errors);
-  std::vector<float> errors =
-      in.point_errors.empty() ? std::vector<float>{} : cloud::ReadPointErrors(err_file);
+  std::vector<float> errors = in.point_errors.empty() || !Exists(err_file) ||
+                                      fs::file_size(err_file) != total * sizeof(float)
+                                  ? std::vector<float>{}
+                                  : cloud::ReadPointErrors(err_file, stride);
   if (errors.size() != cloud.size()) errors.clear();
-  size_t stride = 1;
-  const auto records = web::DecimatedRecords(cloud, errors, in.max_points, &stride);
+  const auto records =
+      web::DecimatedRecords(cloud, errors, std::max<size_t>(1, cloud.size()), nullptr);
   (*data)["points"] = web::Base64(std::string_view(reinterpret_cast<const char*>(records.data()),
                                                    records.size() * sizeof(web::PointRecord)));
-  (*data)["total"] = cloud.size();
+  (*data)["total"] = total;
   (*data)["shown"] = records.size();
   (*data)["stride"] = stride;
   std::ostringstream h;
-  h << "<h2>Point cloud</h2>\n<p>" << records.size() << " of " << cloud.size() << " points of "
+  h << "<h2>Point cloud</h2>\n<p>" << records.size() << " of " << total << " points of "
     << HtmlEscape(in.cloud.filename().string())
     << (stride > 1 ? " (every " + std::to_string(stride) + "th)" : "")
     << "; drag to turn, scroll to zoom, right-drag to pan. "

@@ -36,6 +36,37 @@ TEST(PlyIoTest, BinaryRoundTrip) {
   }
 }
 
+TEST(PlyIoTest, ReadEveryKeepsEveryStrideThPointOfBothFormats) {
+  PointCloud c;
+  for (int i = 0; i < 200003; ++i) {  // more than one 65 536-vertex piece
+    CloudPoint q;
+    q.p_W = Eigen::Vector3d(i, -0.5 * i, 3);
+    q.frame = i;
+    c.push_back(q);
+  }
+  const auto dir = test::TempDir("ply_every");
+  WritePly(c, dir / "c.ply");
+  size_t total = 0, stride = 0;
+  const PointCloud d = ReadPlyEvery(dir / "c.ply", 1000, &total, &stride);
+  EXPECT_EQ(total, c.size());
+  EXPECT_EQ(stride, 201u);  // the least stride that keeps at most 1000
+  ASSERT_EQ(d.size(), (c.size() + stride - 1) / stride);
+  for (size_t k = 0; k < d.size(); ++k) EXPECT_EQ(d[k].frame, c[k * stride].frame);
+  EXPECT_EQ(ReadPlyEvery(dir / "c.ply", c.size(), &total, &stride).size(), c.size());
+  EXPECT_EQ(stride, 1u);
+  // ASCII, and a file cut short, as ReadPly refuses it.
+  std::ofstream(dir / "a.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                  "property float y\nproperty float z\nproperty uint frame\n"
+                                  "property uchar camera\nproperty ushort column\nproperty float "
+                                  "row\nproperty float intensity\nend_header\n"
+                                  "1 2 3 7 0 5 1.5 0.5\n4 5 6 8 1 6 2.5 0.5\n7 8 9 9 0 7 3.5 0.5\n";
+  const PointCloud a = ReadPlyEvery(dir / "a.ply", 2, &total, &stride);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[1].frame, 9u);
+  std::filesystem::resize_file(dir / "c.ply", std::filesystem::file_size(dir / "c.ply") - 5);
+  EXPECT_THROW(ReadPlyEvery(dir / "c.ply", 1000, nullptr, nullptr), Error);
+}
+
 TEST(PlyIoTest, HeaderIsStandardBinaryLittleEndian) {
   const auto dir = test::TempDir("ply");
   WritePly(PointCloud(3), dir / "c.ply");

@@ -115,6 +115,10 @@ TEST_F(ScanFilesTest, PointErrorsRoundTripAsFloat32) {
   EXPECT_FLOAT_EQ(e[0], 0.001f);
   EXPECT_FLOAT_EQ(e[1], -0.25f);
   EXPECT_TRUE(std::isnan(e[2]));
+  const auto every_2nd = ReadPointErrors(file, 2);  // the points ReadPlyEvery keeps at stride 2
+  ASSERT_EQ(every_2nd.size(), 2u);
+  EXPECT_FLOAT_EQ(every_2nd[0], 0.001f);
+  EXPECT_TRUE(std::isnan(every_2nd[1]));
   EXPECT_TRUE(ReadPointErrors(dir_ / "none.f32").empty());
   std::ofstream(dir_ / "cut.f32") << "abcde";
   EXPECT_THROW(ReadPointErrors(dir_ / "cut.f32"), Error);
