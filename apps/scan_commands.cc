@@ -28,7 +28,7 @@ void AddScanCommands(Commands& commands) {
       commands.Add("scan", "Render every pose of CONFIG and reconstruct the cloud", [a] {
         const auto options = ToScanOptions(a->flags, *a->sub);
         const auto live = ToLiveOptions(a->live, *a->sub);
-        const auto config = pipeline::LoadSceneConfig(a->config);
+        const auto config = pipeline::LoadSceneConfig(a->config, options.limits);
         if (live) {
           live::LiveScan(config, a->dir, options, *live, std::cout, std::cerr);
         } else {
@@ -41,6 +41,7 @@ void AddScanCommands(Commands& commands) {
   scan->add_option("-o,--out", a->dir, "Output folder")->required();
   AddRenderFlags(scan, &a->flags);
   AddAnalysisFlags(scan, &a->flags);
+  AddLimitFlag(scan, &a->flags.limits);
   scan->add_option(
       "--sync",
       a->flags.sync,
@@ -52,8 +53,9 @@ void AddScanCommands(Commands& commands) {
 
   auto r = std::make_shared<ScanArgs>();
   CLI::App* render = commands.Add("render", "Render every pose of CONFIG into DIR", [r] {
-    const auto summary = pipeline::RenderScan(
-        pipeline::LoadSceneConfig(r->config), r->dir, ToScanOptions(r->flags, *r->sub));
+    const auto options = ToScanOptions(r->flags, *r->sub);
+    const auto summary =
+        pipeline::RenderScan(pipeline::LoadSceneConfig(r->config, options.limits), r->dir, options);
     std::cout << pipeline::RenderBrief(summary, r->dir);
     return 0;
   });
@@ -62,6 +64,7 @@ void AddScanCommands(Commands& commands) {
   render->add_option("-o,--out", r->dir, "Output folder")->required();
   AddRenderFlags(render, &r->flags);
   render->add_flag("-q,--quiet", r->flags.quiet, "No progress bar");
+  AddLimitFlag(render, &r->flags.limits);
   render->add_option("--shard",
                      r->flags.shard,
                      "K/N: render only shard K (0-based) of N, the frames f with f mod N = K "
@@ -93,6 +96,7 @@ void AddScanCommands(Commands& commands) {
   recon->add_option(
       "-o,--out", c->dir, "Merge the shard folders DIR... into this folder and reconstruct it");
   AddAnalysisFlags(recon, &c->flags);
+  AddLimitFlag(recon, &c->flags.limits);
 }
 
 }  // namespace povscan::apps

@@ -1,9 +1,13 @@
 #include "cloud/ply_io.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -114,58 +118,247 @@ void PlyWriter::Close() {
   std::filesystem::remove(body_);
 }
 
+namespace {
+
+constexpr size_t kVertexBytes = 27;  // float x3, uint, uchar, ushort, float, float
+
+// The properties WritePly writes, each with the type names PLY allows for it.
+struct Property {
+  const char* name;
+  const char* type;
+  const char* alias;
+};
+constexpr Property kProperties[] = {{"x", "float", "float32"},
+                                    {"y", "float", "float32"},
+                                    {"z", "float", "float32"},
+                                    {"frame", "uint", "uint32"},
+                                    {"camera", "uchar", "uint8"},
+                                    {"column", "ushort", "uint16"},
+                                    {"row", "float", "float32"},
+                                    {"intensity", "float", "float32"}};
+constexpr size_t kPropertyCount = sizeof(kProperties) / sizeof(kProperties[0]);
+
+struct PlyHeader {
+  bool binary{false};
+  size_t vertices{0};
+  size_t body{0};  // offset of the first vertex
+};
+
+// Reads the header: "ply", one format, one `vertex` element with exactly kProperties.
+PlyHeader ParseHeader(const std::string& data, const std::string& name) {
+  PlyHeader h;
+  size_t pos = 0, line_no = 0, props = 0;
+  bool format = false, element = false;
+  for (;;) {
+    const size_t end = data.find('\n', pos);
+    POVSCAN_THROW_UNLESS(end != std::string::npos, name, "PLY header has no end_header");
+    const std::string line = data.substr(pos, end - pos);
+    pos = end + 1;
+    const std::string where = Str(name, ":", ++line_no);
+    if (line_no == 1) {
+      POVSCAN_THROW_UNLESS(line == "ply", name, "not a PLY file");
+      continue;
+    }
+    if (line == "end_header") break;
+    std::istringstream ls(line);
+    std::string w, a, b, extra;
+    ls >> w;
+    if (w == "comment" || w == "obj_info") continue;
+    ls >> a >> b;
+    POVSCAN_THROW_UNLESS(!(ls >> extra), where, "unexpected PLY header line '", line, "'");
+    if (w == "format") {
+      POVSCAN_THROW_UNLESS(!format && (a == "binary_little_endian" || a == "ascii") && b == "1.0",
+                           where,
+                           "unsupported PLY format '",
+                           line,
+                           "'; expected ascii or binary_little_endian 1.0");
+      format = true;
+      h.binary = a == "binary_little_endian";
+    } else if (w == "element") {
+      POVSCAN_THROW_UNLESS(!element && a == "vertex",
+                           where,
+                           "unexpected PLY element '",
+                           line,
+                           "'; a povscan cloud has one element, vertex");
+      element = true;
+      const auto r = std::from_chars(b.data(), b.data() + b.size(), h.vertices);
+      POVSCAN_THROW_UNLESS(r.ec == std::errc() && r.ptr == b.data() + b.size(),
+                           where,
+                           "vertex count '",
+                           b,
+                           "' is not a whole number");
+    } else if (w == "property") {
+      POVSCAN_THROW_UNLESS(element && props < kPropertyCount && b == kProperties[props].name &&
+                               (a == kProperties[props].type || a == kProperties[props].alias),
+                           where,
+                           "unexpected PLY vertex property '",
+                           line,
+                           "'");
+      ++props;
+    } else {
+      throw Error(where, Str("unexpected PLY header line '", line, "'"));
+    }
+  }
+  POVSCAN_THROW_UNLESS(format && element && props == kPropertyCount,
+                       name,
+                       "unexpected PLY vertex properties (or no format or vertex element)");
+  h.body = pos;
+  return h;
+}
+
+bool Finite(const CloudPoint& q) {
+  return q.p_W.allFinite() && std::isfinite(q.row) && std::isfinite(q.intensity);
+}
+
+// Vertex i of a binary body at p (kVertexBytes).
+CloudPoint DecodeBinary(const char* p, size_t i, const std::string& name) {
+  CloudPoint q;
+  float xyz[3];
+  std::memcpy(xyz, p, sizeof(xyz));
+  std::memcpy(&q.frame, p + 12, 4);
+  std::memcpy(&q.camera, p + 16, 1);
+  std::memcpy(&q.column, p + 17, 2);
+  std::memcpy(&q.row, p + 19, 4);
+  std::memcpy(&q.intensity, p + 23, 4);
+  q.p_W = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
+  return q;
+}
+
+// A binary body must hold exactly the header's vertices.
+void CheckBinarySize(size_t bytes, const PlyHeader& h, const std::string& name) {
+  POVSCAN_THROW_UNLESS(bytes / kVertexBytes >= h.vertices,
+                       name,
+                       "PLY file ends after ",
+                       bytes / kVertexBytes,
+                       " of ",
+                       h.vertices,
+                       " vertices");
+  POVSCAN_THROW_UNLESS(bytes == h.vertices * kVertexBytes,
+                       name,
+                       "PLY file has ",
+                       bytes - h.vertices * kVertexBytes,
+                       " bytes after its ",
+                       h.vertices,
+                       " vertices");
+}
+
+PointCloud ParseBinary(const std::string& data, const PlyHeader& h, const std::string& name) {
+  CheckBinarySize(data.size() - h.body, h, name);
+  PointCloud cloud(h.vertices);
+  const char* p = data.data() + h.body;
+  for (size_t i = 0; i < h.vertices; ++i, p += kVertexBytes) cloud[i] = DecodeBinary(p, i, name);
+  return cloud;
+}
+
+// Vertex i of an ASCII body from `in`.
+CloudPoint ReadAscii(std::istream& in, size_t i, const PlyHeader& h, const std::string& name) {
+  double x, y, z, row, intensity;
+  unsigned long frame, cam, column;
+  in >> x >> y >> z >> frame >> cam >> column >> row >> intensity;
+  POVSCAN_THROW_UNLESS(!in.fail(),
+                       name,
+                       "PLY file ends after ",
+                       i,
+                       " of ",
+                       h.vertices,
+                       " vertices (or a value is not a number)");
+  constexpr double kFloat = std::numeric_limits<float>::max();
+  POVSCAN_THROW_UNLESS(frame <= std::numeric_limits<uint32_t>::max() && cam <= 255 &&
+                           column <= 65535 && std::abs(row) <= kFloat &&
+                           std::abs(intensity) <= kFloat,
+                       name,
+                       "PLY vertex ",
+                       i,
+                       " has a value out of its property's range");
+  CloudPoint q;
+  q.p_W = Eigen::Vector3d(x, y, z);
+  q.frame = static_cast<uint32_t>(frame);
+  q.camera = static_cast<uint8_t>(cam);
+  q.column = static_cast<uint16_t>(column);
+  q.row = static_cast<float>(row);
+  q.intensity = static_cast<float>(intensity);
+  POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
+  return q;
+}
+
+PointCloud ParseAscii(const std::string& data, const PlyHeader& h, const std::string& name) {
+  // Eight numbers and their separators: at least 16 bytes a vertex (this bounds the allocation).
+  POVSCAN_THROW_UNLESS(h.vertices <= (data.size() - h.body) / 16,
+                       name,
+                       "PLY file is too short for ",
+                       h.vertices,
+                       " vertices");
+  std::istringstream in(data.substr(h.body));
+  PointCloud cloud(h.vertices);
+  for (size_t i = 0; i < h.vertices; ++i) cloud[i] = ReadAscii(in, i, h, name);
+  return cloud;
+}
+
+// The header of `file` (read up to its end_header line, at most 64 KiB), with `in` left at the
+// first vertex.
+PlyHeader ReadHeader(std::ifstream& in, const std::string& name) {
+  std::string head, line;
+  while (head.size() < (64 << 10) && std::getline(in, line)) {
+    head += line + "\n";
+    if (line == "end_header") return ParseHeader(head, name);
+  }
+  throw Error(name, "PLY header has no end_header");
+}
+
+}  // namespace
+
+PointCloud ParsePly(const std::string& data, const std::string& name) {
+  const PlyHeader h = ParseHeader(data, name);
+  return h.binary ? ParseBinary(data, h, name) : ParseAscii(data, h, name);
+}
+
 PointCloud ReadPly(const std::filesystem::path& file) {
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
+                       file.string(),
+                       "no such PLY file (or not a regular file)");
   std::ifstream in(file, std::ios::binary);
   POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot open PLY file");
-  std::string line;
-  std::getline(in, line);
-  POVSCAN_THROW_UNLESS(line == "ply", file.string(), "not a PLY file");
-  size_t n = 0;
-  bool binary = false;
-  std::vector<std::string> props;
-  while (std::getline(in, line) && line != "end_header") {
-    std::istringstream ls(line);
-    std::string w;
-    ls >> w;
-    if (w == "format") {
-      std::string f;
-      ls >> f;
-      binary = f == "binary_little_endian";
-      POVSCAN_THROW_UNLESS(binary || f == "ascii", file.string(), "unsupported PLY format ", f);
-    } else if (w == "element") {
-      std::string name;
-      ls >> name >> n;
-    } else if (w == "property") {
-      std::string type, name;
-      ls >> type >> name;
-      props.push_back(name);
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParsePly(data, file.string());
+}
+
+PointCloud ReadPlyEvery(const std::filesystem::path& file,
+                        size_t max_points,
+                        size_t* total,
+                        size_t* stride) {
+  const std::string name = file.string();
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(
+      std::filesystem::is_regular_file(file, ec), name, "no such PLY file (or not a regular file)");
+  std::ifstream in(file, std::ios::binary);
+  POVSCAN_THROW_UNLESS(in.good(), name, "cannot open PLY file");
+  const PlyHeader h = ReadHeader(in, name);
+  const size_t k =
+      std::max<size_t>(1, (h.vertices + max_points - 1) / std::max<size_t>(1, max_points));
+  if (total) *total = h.vertices;
+  if (stride) *stride = k;
+  PointCloud out;
+  if (!h.binary) {
+    for (size_t i = 0; i < h.vertices; ++i) {
+      const CloudPoint q = ReadAscii(in, i, h, name);
+      if (i % k == 0) out.push_back(q);
     }
+    return out;
   }
-  const std::vector<std::string> expected = {
-      "x", "y", "z", "frame", "camera", "column", "row", "intensity"};
-  POVSCAN_THROW_UNLESS(props == expected, file.string(), "unexpected PLY vertex properties");
-  PointCloud cloud(n);
-  for (size_t i = 0; i < n; ++i) {
-    CloudPoint& q = cloud[i];
-    if (binary) {
-      float xyz[3];
-      in.read(reinterpret_cast<char*>(xyz), sizeof(xyz));
-      in.read(reinterpret_cast<char*>(&q.frame), 4);
-      in.read(reinterpret_cast<char*>(&q.camera), 1);
-      in.read(reinterpret_cast<char*>(&q.column), 2);
-      in.read(reinterpret_cast<char*>(&q.row), 4);
-      in.read(reinterpret_cast<char*>(&q.intensity), 4);
-      q.p_W = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
-    } else {
-      unsigned cam = 0;
-      in >> q.p_W.x() >> q.p_W.y() >> q.p_W.z() >> q.frame >> cam >> q.column >> q.row >>
-          q.intensity;
-      q.camera = static_cast<uint8_t>(cam);
-    }
-    POVSCAN_THROW_UNLESS(
-        in.good(), file.string(), "PLY file ends after ", i, " of ", n, " vertices");
+  const auto body = std::filesystem::file_size(file, ec) - static_cast<uint64_t>(in.tellg());
+  CheckBinarySize(ec ? 0 : body, h, name);
+  out.reserve(h.vertices / k + 1);
+  std::vector<char> chunk(kVertexBytes * 65536);
+  for (size_t i = 0; i < h.vertices;) {
+    const size_t n = std::min<size_t>(65536, h.vertices - i);
+    in.read(chunk.data(), static_cast<std::streamsize>(n * kVertexBytes));
+    POVSCAN_THROW_UNLESS(in.good(), name, "cannot read PLY vertices ", i, "..", i + n);
+    for (size_t m = 0; m < n; ++m, ++i)
+      if (i % k == 0) out.push_back(DecodeBinary(chunk.data() + m * kVertexBytes, i, name));
   }
-  return cloud;
+  return out;
 }
 
 }  // namespace povscan::cloud

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "cloud/point_cloud.h"
 
@@ -37,7 +38,20 @@ class PlyWriter {
   size_t count_{0};
 };
 
-/// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties).
+/// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties). Throws
+/// Error for anything else: another element or property, a count the file cannot hold, trailing
+/// bytes, a value out of its property's range, a non-finite value.
 PointCloud ReadPly(const std::filesystem::path& file);
+
+/// Every stride-th point of a PLY (as ReadPly checks it), stride the least that keeps at most
+/// `max_points`, read in pieces so that memory stays flat for any cloud size. Sets the file's
+/// vertex count and the stride when given.
+PointCloud ReadPlyEvery(const std::filesystem::path& file,
+                        size_t max_points,
+                        size_t* total,
+                        size_t* stride);
+
+/// As ReadPly, from the file's bytes; `name` stands for the file in messages.
+PointCloud ParsePly(const std::string& data, const std::string& name);
 
 }  // namespace povscan::cloud

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "pipeline/render_stage.h"
 #include "pipeline/scan_report.h"
 #include "pipeline/sync_run.h"
+#include "pipeline/work_checks.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -22,7 +24,8 @@ std::array<double, 2> RegionHeights(const SceneConfig& c, const RayCaster& truth
                                 c.workpiece.Bounds(),
                                 c.scan.region_min,
                                 c.scan.region_max,
-                                Str(c.file.string(), " key 'scan.region'"));
+                                Str(c.file.string(), " key 'scan.region'"),
+                                c.scan.budget);
 }
 
 std::vector<std::string> ScanNotes(const SceneConfig& c, double z_top, double z_low) {
@@ -195,6 +198,11 @@ PlannedScan Plan(const SceneConfig& c,
   POVSCAN_THROW_UNLESS(!p.plan.frames.empty(), c.file.string(), "the scan has no frames");
   if (o.shard)
     scene_gen::CheckShardHasFrames(*o.shard, static_cast<int>(p.plan.frames.size()), "--shard");
+  {
+    const double frames = static_cast<double>(p.plan.frames.size());
+    const int every = o.overview_every.value_or(c.overview.every);
+    CheckRenderSize(c, frames, every > 0 ? std::ceil(frames / every) : 0);  // before any job
+  }
   p.session = SessionOf(c, p.plan, window, o);
   const ScanSession& s = p.session;
   POVSCAN_THROW_UNLESS(s.frame_rate_hz <= window.max_frame_rate_hz + 1e-9,
@@ -438,7 +446,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
       s.shard ? s.shard->Name() : "",
       " of a scan only; merge every shard: povscan reconstruct SHARD_DIR... -o DIR");
   CheckInputsUnchanged(s);
-  const SceneConfig c = LoadSceneConfig(s.config);
+  const SceneConfig c = LoadSceneConfig(s.config, o.limits);
   if (o.extractor) {
     s.used.extractor = *o.extractor;
     for (auto& u : s.settings)
@@ -480,8 +488,13 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
 }
 
 std::vector<planner::SurfaceSample> CoverageSamples(const SceneConfig& c, const RayCaster& truth) {
-  return planner::SampleScannableSurface(
-      truth, c.probe, c.scan.region_min, c.scan.region_max, c.scan.standoff_mm, c.coverage);
+  return planner::SampleScannableSurface(truth,
+                                         c.probe,
+                                         c.scan.region_min,
+                                         c.scan.region_max,
+                                         c.scan.standoff_mm,
+                                         c.coverage,
+                                         c.scan.budget);
 }
 
 planner::CoverageResult MeasureScanCoverage(const SceneConfig& c,

@@ -21,6 +21,7 @@ PACKAGES=(
   libcpp-httplib-dev                      # the live view's HTTP server and Server-Sent Events (live/)
   libjs-three                             # three.js r111 + OrbitControls, embedded in the binary (web/)
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev llvm-14        # the sanitizer build and libFuzzer (docs/reliability.md)
   slurm-wlm munge                         # a one-node Slurm for the cluster test
                                           # (scripts/slurm_local.sh, scripts/cluster_test.sh)
   parallel                                # GNU parallel: the light alternative to Slurm (README)

@@ -54,10 +54,7 @@ TEST(ShardTest, BadValuesNameTheFlagAndValue) {
 }
 
 TEST(ShardTest, CoverNamesMissingDuplicateAndMixedShards) {
-  EXPECT_EQ(ErrorOf([] {
-              CheckShardCover({{2, 3}, {0, 3}, {1, 3}}, {"c", "a", "b"});
-            }),
-            "no error");
+  EXPECT_NO_THROW(CheckShardCover({{2, 3}, {0, 3}, {1, 3}}, {"c", "a", "b"}));
   EXPECT_THAT(ErrorOf([] {
                 CheckShardCover({{0, 3}, {2, 3}}, {"a", "c"});
               }),

@@ -1,21 +1,24 @@
 #pragma once
-// The message of the povscan::Error a call throws, for tests that check what bad input is told.
+// The message of the povscan::Error a call throws, for tests of refusals.
 
-#include <functional>
+#include <gtest/gtest.h>
+
 #include <string>
 
 #include "core/error.h"
 
 namespace povscan::test {
 
-/// The what() of the Error `f` throws, or "no error" if it throws none.
-inline std::string ErrorOf(const std::function<void()>& f) {
+/// Runs `f` and returns the Error's what(); fails the test (and returns "") if nothing is thrown.
+template <typename F>
+std::string ErrorOf(F f) {
   try {
     f();
   } catch (const Error& e) {
     return e.what();
   }
-  return "no error";
+  ADD_FAILURE() << "no povscan::Error thrown";
+  return "";
 }
 
 }  // namespace povscan::test
