@@ -167,6 +167,13 @@ RayCaster::RayCaster(const Workpiece& workpiece) : impl_(std::make_unique<Impl>(
       rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
     }
     const MeshSolid& mesh = std::get<MeshSolid>(workpiece.parts[i]);
+    // Embree's BVH asserts on coordinates far beyond any part (found by the stl fuzz target).
+    for (size_t v = 0; v < mesh.vertices.size(); ++v)
+      POVSCAN_THROW_UNLESS(mesh.vertices[v].cwiseAbs().maxCoeff() <= kWorldLimitMm,
+                           Str("part ", i, " vertex ", v),
+                           "coordinate beyond the +-",
+                           kWorldLimitMm,
+                           " mm world (core/scene.h)");
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));

@@ -30,9 +30,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Workpiece w;
   w.parts.push_back(mesh);
   const auto box = w.Bounds();
-  const RayCaster caster(w);
-  const Eigen::Vector3d c = box.center();
-  if (c.allFinite() && (c.array().abs() < 1e30).all())
+  try {
+    // A mesh beyond the +-1 km world is refused (core/scene.h): Embree's BVH asserts on it.
+    const RayCaster caster(w);
+    const Eigen::Vector3d c = box.center();
     (void)caster.Cast(Eigen::Vector3d(c.x(), c.y(), box.max().z() + 1), Eigen::Vector3d(0, 0, -1));
+  } catch (const Error&) {
+  }
   return 0;
 }
