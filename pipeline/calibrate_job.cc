@@ -599,6 +599,50 @@ void ScorePlane(const calib::PlaneFit& fit,
   Add(scores, "laser_plane.fit_rms", 1000 * fit.rms_mm, 0, "um");
 }
 
+// Camera 1 in camera 0 from the views of the first target both cameras found: the
+// refinement's start. Throws Error (source) with fewer than 3 such views.
+RigidTransform StereoStart(const std::vector<CameraModel>& cams,
+                           const std::vector<std::vector<Detections>>& det,
+                           size_t stations,
+                           const std::string& src) {
+  std::vector<calib::TargetView> v0, v1;
+  for (size_t i = 0; i < stations; ++i)
+    if (det[0][0][i] && det[0][1][i]) {
+      v0.push_back(*det[0][0][i]);
+      v1.push_back(*det[0][1][i]);
+    }
+  POVSCAN_THROW_UNLESS(v0.size() >= 3,
+                       src,
+                       "too few views where both cameras see the target: ",
+                       v0.size(),
+                       ", at least 3 needed");
+  double stereo_rms = 0;
+  return calib::StereoPose(cams[0], cams[1], v0, v1, &stereo_rms);
+}
+
+// The calibration file's contents: each camera's model, pose in the probe and RMS, and the tool.
+calib::ProbeCalibration CalibrationOf(const Probe& truth,
+                                      const std::vector<CameraModel>& cams,
+                                      const std::vector<RigidTransform>& X_PC,
+                                      const std::vector<double>& rms_px,
+                                      const RigidTransform& X_FP) {
+  calib::ProbeCalibration cal;
+  cal.probe_id = ProbeIdentity(truth);
+  cal.X_FP = X_FP;
+  for (size_t k = 0; k < cams.size(); ++k) {
+    calib::CameraCalibration cc;
+    cc.name = truth.cameras[k].name;
+    cc.width = truth.cameras[k].width;
+    cc.height = truth.cameras[k].height;
+    cc.K = cams[k].K();
+    cc.distortion = cams[k].distortion;
+    cc.X_PC = X_PC[k];
+    cc.reprojection_rms_px = rms_px[k];
+    cal.cameras.push_back(cc);
+  }
+  return cal;
+}
+
 }  // namespace
 
 CalibrateSummary RunCalibration(const CalibrateConfig& c,
@@ -618,20 +662,7 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   std::vector<CameraModel> cams;
   for (int k = 0; k < n_cam; ++k) cams.push_back(calib::ModelOf(intr[k], truth.cameras[k]));
   out.views = static_cast<int>(Found(det[0][0]).size());
-  // Stereo from the views of the first target both cameras found (the refinement's start).
-  std::vector<calib::TargetView> v0, v1;
-  for (size_t i = 0; i < stations.size(); ++i)
-    if (det[0][0][i] && det[0][1][i]) {
-      v0.push_back(*det[0][0][i]);
-      v1.push_back(*det[0][1][i]);
-    }
-  POVSCAN_THROW_UNLESS(v0.size() >= 3,
-                       src,
-                       "too few views where both cameras see the target: ",
-                       v0.size(),
-                       ", at least 3 needed");
-  double stereo_rms = 0;
-  const RigidTransform X_C0C1_pnp = calib::StereoPose(cams[0], cams[1], v0, v1, &stereo_rms);
+  const RigidTransform X_C0C1_pnp = StereoStart(cams, det, stations.size(), src);
   const RigidTransform true_C0C1 = truth.cameras[0].X_PC.inverse() * truth.cameras[1].X_PC;
   AddPose(&out.scores, "stereo.pnp.X_C0C1", X_C0C1_pnp, true_C0C1);
   // Hand-eye in closed form from camera 0's PnP poses of the first target.
@@ -684,21 +715,11 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   AddPose(&out.scores, truth.cameras[1].name + ".X_PC", X_PC1, truth.cameras[1].X_PC);
   const RigidTransform X_FP = chain.X_FC0 * X_PC0.inverse();
   AddPose(&out.scores, "tool.X_FP", X_FP, truth.X_FP);
-  calib::ProbeCalibration& cal = out.calibration;
-  cal.probe_id = ProbeIdentity(truth);
-  cal.X_FP = X_FP;
-  for (int k = 0; k < n_cam; ++k) {
-    calib::CameraCalibration cc;
-    cc.name = truth.cameras[k].name;
-    cc.width = truth.cameras[k].width;
-    cc.height = truth.cameras[k].height;
-    cc.K = chain.cameras[k].K();
-    cc.distortion = chain.cameras[k].distortion;
-    cc.X_PC = k == 0 ? X_PC0 : X_PC1;
-    cc.reprojection_rms_px = c.bundle.refine_intrinsics ? chain.rms_px[k] : intr[k].rms_px;
-    cal.cameras.push_back(cc);
-  }
-  calib::WriteCalibration(cal, dir / "calibration.yaml");
+  std::vector<double> rms_px;
+  for (int k = 0; k < n_cam; ++k)
+    rms_px.push_back(c.bundle.refine_intrinsics ? chain.rms_px[k] : intr[k].rms_px);
+  out.calibration = CalibrationOf(truth, chain.cameras, {X_PC0, X_PC1}, rms_px, X_FP);
+  calib::WriteCalibration(out.calibration, dir / "calibration.yaml");
   WriteReports(c, out, dir);
   return out;
 }
