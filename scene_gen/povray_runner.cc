@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -299,6 +301,40 @@ bool EndsWithPngTrailer(const fs::path& p) {
   return in.read(tail, 12) && std::equal(tail, tail + 12, kIend);
 }
 
+// Removes a folder when it goes out of scope, also while an exception unwinds.
+struct RemoveOnExit {
+  explicit RemoveOnExit(fs::path d) : dir(std::move(d)) {}
+  RemoveOnExit(const RemoveOnExit&) = delete;
+  RemoveOnExit& operator=(const RemoveOnExit&) = delete;
+  ~RemoveOnExit() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  fs::path dir;
+};
+
+// The process id in a temporary's name: ".tmp-batch-PID-N" or ".tmp-NAME-PID"; -1 if none.
+pid_t TemporaryOwner(const std::string& name) {
+  std::smatch m;
+  static const std::regex batch(R"(^\.tmp-batch-([0-9]+)-[0-9]+$)"), file(R"(^\.tmp-.*-([0-9]+)$)");
+  if (std::regex_match(name, m, batch) || std::regex_match(name, m, file)) {
+    const long pid = std::strtol(m[1].str().c_str(), nullptr, 10);
+    return pid > 0 && pid < (1L << 30) ? static_cast<pid_t>(pid) : -1;
+  }
+  return -1;
+}
+
+// Removes the temporaries in `dir` that a process no longer running left behind (povscan killed by
+// SIGKILL, or a machine that lost power), so that a resumed render leaves the folder clean.
+void RemoveDeadTemporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const pid_t owner = TemporaryOwner(e.path().filename().string());
+    if (owner > 0 && owner != getpid() && kill(owner, 0) != 0 && errno == ESRCH)
+      fs::remove_all(e.path(), ec);
+  }
+}
+
 // One povray process rendering `jobs` as frames 1..n of an animation.
 struct Batch {
   std::vector<size_t> jobs;
@@ -363,10 +399,14 @@ class Renderer {
 
 std::vector<size_t> Renderer::Prepare() {
   std::vector<size_t> todo;
+  std::set<fs::path> swept;
   for (size_t i = 0; i < jobs_.size(); ++i) {
     const RenderJob& j = jobs_[i];
-    fs::create_directories(j.scene_file.parent_path());
-    fs::create_directories(j.image_file.parent_path());
+    for (const fs::path& dir : {j.scene_file.parent_path(), j.image_file.parent_path()})
+      if (swept.insert(dir).second) {
+        fs::create_directories(dir);
+        RemoveDeadTemporaries(dir);
+      }
     if (!fs::exists(j.scene_file) || ReadFile(j.scene_file) != j.scene_text)
       WriteFileAtomically(j.scene_file, j.scene_text);
     provenance_[i] = Provenance(j, p_);
@@ -540,6 +580,9 @@ void Renderer::Poll(Batch& b) {
 void Renderer::Finish(Batch& b, int status, bool timed_out) {
   Batch batch = std::move(b);
   running_.erase(batch.pid);
+  // No longer in running_, so StopAll would not see it: its folder goes however this ends (a full
+  // disk or a failing callback can throw out of Take).
+  const RemoveOnExit remove_dir{batch.dir};
   stats_.child_wall_s += std::chrono::duration<double>(Clock::now() - batch.start).count();
   const fs::path log_file = batch.dir / "log.txt";
   const std::string log = fs::exists(log_file) ? ReadFile(log_file) : "";
@@ -549,11 +592,7 @@ void Renderer::Finish(Batch& b, int status, bool timed_out) {
   stats_.povray_parse_cpu_s += parse[1];
   stats_.povray_trace_cpu_s += trace[1];
   while (batch.taken < batch.jobs.size() && Take(batch, batch.taken)) ++batch.taken;
-  std::error_code ec;
-  if (batch.taken == batch.jobs.size()) {
-    fs::remove_all(batch.dir, ec);
-    return;
-  }
+  if (batch.taken == batch.jobs.size()) return;
   const size_t failed = batch.jobs[batch.taken];
   const bool exited_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   Failure f{failed, "", log.find(kTransientFailure) != std::string::npos};
@@ -571,7 +610,6 @@ void Renderer::Finish(Batch& b, int status, bool timed_out) {
                               : Str("signal ", WTERMSIG(status), ", ", strsignal(WTERMSIG(status))),
             "); its output ends:",
             Tail(log, 12));
-  fs::remove_all(batch.dir, ec);
   for (size_t k = batch.taken + 1; k < batch.jobs.size(); ++k) --attempts_[batch.jobs[k]];
   // The failed image alone first, so that its retry says what is wrong with it; then the rest.
   if (batch.taken + 1 < batch.jobs.size())

@@ -2,8 +2,9 @@
 # Hostile and mistyped inputs against the povscan program (issue #19): every value that would
 # make the work huge, every non-number, non-finite, denormal or extreme value of a key that
 # drives the size of a plan, and files that are not what they claim. Each must end in exit 2 with
-# ONE line on stderr that names the key, within a generous 5 s (the measured times are printed;
-# speed belongs in docs/reliability.md, not in this bound). A second list of extreme but valid
+# ONE line on stderr that names the key, within a generous 5 s of CPU (the wall and CPU times are
+# printed; speed belongs in docs/reliability.md, not in this bound: a wall bound failed in CI
+# beside a loaded build). A second list of extreme but valid
 # values must plan, quickly, with exit 0.
 # Usage: bad_input_test.sh POVSCAN SOURCE_DIR
 set -uo pipefail
@@ -44,36 +45,47 @@ scene() {
   echo "$TMP/$name.yaml"
 }
 
-# refused LABEL KEY COMMAND...: exit 2, one line, the key named, under 5 s.
-refused() {
-  local label=$1 key=$2
-  shift 2
-  local t0 t1 rc lines ms
-  t0=$(date +%s%N)
-  "$@" >"$TMP/out" 2>"$TMP/err"
+# timed COMMAND...: runs it with stdout/stderr to $TMP/out and $TMP/err; sets rc, ms (wall) and
+# cpu_ms (user + sys, children included). The bound is on CPU, the work spent: wall time also
+# counts the other jobs of a loaded machine. A generous wall bound still catches a hang.
+timed() {
+  local TIMEFORMAT='%R %U %S' wall user sys
+  { time "$@" >"$TMP/out" 2>"$TMP/err"; } 2>"$TMP/time"
   rc=$?
-  t1=$(date +%s%N)
-  ms=$(((t1 - t0) / 1000000))
+  read -r wall user sys <"$TMP/time"
+  ms=$(awk -v w="$wall" 'BEGIN { printf "%d", 1000 * w }')
+  cpu_ms=$(awk -v u="$user" -v s="$sys" 'BEGIN { printf "%d", 1000 * (u + s) }')
+}
+
+# within LABEL: the last timed command spent under 5 s of CPU (the sanitizer build runs this too)
+# and ended within 60 s.
+within() {
+  [ "$cpu_ms" -lt 5000 ] || fail "$1: spent $cpu_ms ms of CPU"
+  [ "$ms" -lt 60000 ] || fail "$1: took $ms ms"
+}
+
+# refused LABEL KEY COMMAND...: exit 2, one line, the key named, under 5 s of CPU.
+refused() {
+  local label=$1 key=$2 lines
+  shift 2
+  timed "$@"
   lines=$(wc -l <"$TMP/err")
-  printf '%6d ms  %-34s %s\n' "$ms" "$label" "$(head -c 300 "$TMP/err")"
+  printf '%6d ms %6d ms CPU  %-34s %s\n' "$ms" "$cpu_ms" "$label" "$(head -c 300 "$TMP/err")"
   [ $rc -eq 2 ] || fail "$label: exit $rc (expected 2): $(head -c 400 "$TMP/err")"
   [ "$lines" -eq 1 ] || fail "$label: $lines lines on stderr (expected 1)"
   grep -qF -- "$key" "$TMP/err" || fail "$label: the message does not name $key"
-  [ $ms -lt 5000 ] || fail "$label: took $ms ms"
+  within "$label"
 }
 
-# planned LABEL FILE STRATEGY [FLAGS...]: an extreme but valid value plans (exit 0) within 5 s.
+# planned LABEL FILE STRATEGY [FLAGS...]: an extreme but valid value plans (exit 0), under 5 s of
+# CPU.
 planned() {
-  local label=$1 file=$2 strategy=$3 t0 t1 rc ms
+  local label=$1 file=$2 strategy=$3
   shift 3
-  t0=$(date +%s%N)
-  "$POVSCAN" plan "$file" --strategy "$strategy" -o "$TMP/plan" "$@" >"$TMP/out" 2>"$TMP/err"
-  rc=$?
-  t1=$(date +%s%N)
-  ms=$(((t1 - t0) / 1000000))
-  printf '%6d ms  %-34s plans (exit %d)\n' "$ms" "$label" $rc
+  timed "$POVSCAN" plan "$file" --strategy "$strategy" -o "$TMP/plan" "$@"
+  printf '%6d ms %6d ms CPU  %-34s plans (exit %d)\n' "$ms" "$cpu_ms" "$label" $rc
   [ $rc -eq 0 ] || fail "$label: exit $rc: $(head -c 400 "$TMP/err")"
-  [ $ms -lt 5000 ] || fail "$label: took $ms ms"
+  within "$label"
 }
 
 scan_q() { "$POVSCAN" scan "$1" -o "$TMP/o" --max-frames 2 -q; }

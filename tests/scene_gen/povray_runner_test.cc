@@ -88,6 +88,33 @@ TEST(PovrayRunnerTest, AnImageWithoutItsKeyIsNotTrusted) {
   EXPECT_EQ(RenderAll(jobs, RenderParams{}).rendered, 1);
 }
 
+TEST(PovrayRunnerTest, AFailureAfterPovrayExitedLeavesNoTemporaries) {
+  // The last frame of a batch is taken after povray has exited; a full disk or a failing callback
+  // there must not leave the batch's private folder behind (it did: CI, faults_end_to_end).
+  const auto dir = test::TempDir("r");
+  const std::vector<RenderJob> jobs = {Job(dir, "a", 0.3)};
+  EXPECT_THROW(RenderAll(jobs, RenderParams{}, {}, [](size_t, bool) { throw Error("cb", "no"); }),
+               Error);
+  EXPECT_EQ(LeftoverTemporaries(dir), 0);
+}
+
+TEST(PovrayRunnerTest, ARenderRemovesTemporariesOfDeadProcessesOnly) {
+  // povscan killed by SIGKILL cannot clean up; the next render into the folder does. A temporary
+  // of a live process (pid 1 stands in for one) is left alone.
+  const auto dir = test::TempDir("r");
+  fs::create_directories(dir / "images/.tmp-batch-999999999-3");
+  fs::create_directories(dir / "scenes");
+  std::ofstream(dir / "images/.tmp-batch-999999999-3/f.png") << "x";
+  std::ofstream(dir / "images/.tmp-a.png.key-999999998") << "x";
+  std::ofstream(dir / "scenes/.tmp-a.pov-999999997") << "x";
+  fs::create_directories(dir / "images/.tmp-batch-1-0");
+  RenderAll({Job(dir, "a", 0.3)}, RenderParams{});
+  EXPECT_FALSE(fs::exists(dir / "images/.tmp-batch-999999999-3"));
+  EXPECT_FALSE(fs::exists(dir / "images/.tmp-a.png.key-999999998"));
+  EXPECT_FALSE(fs::exists(dir / "scenes/.tmp-a.pov-999999997"));
+  EXPECT_TRUE(fs::exists(dir / "images/.tmp-batch-1-0"));
+}
+
 TEST(PovrayRunnerTest, WindowOfInterestLeavesOtherRowsBlack) {
   const auto dir = test::TempDir("r");
   RenderJob j = Job(dir, "w", 0.5);
