@@ -14,7 +14,8 @@ namespace povscan::apps {
 namespace {
 
 struct StudyArgs {
-  std::string config, dir, strategy;
+  std::string config, dir, strategy, only;
+  bool tabulate{false};
   ScanFlags flags;
   CLI::App* sub{nullptr};
 };
@@ -44,8 +45,15 @@ int RunPlan(const StudyArgs& a) {
 
 int RunCompare(const StudyArgs& a) {
   const auto options = ToScanOptions(a.flags, *a.sub);
-  std::cout << pipeline::CompareStrategies(
-      pipeline::LoadSceneConfig(a.config, options.limits), a.dir, options);
+  const auto config = pipeline::LoadSceneConfig(a.config, options.limits);
+  if (!a.only.empty()) {
+    const auto row = pipeline::RunStrategy(config, a.only, a.dir, options);
+    std::cout << "wrote " << a.dir << "/" << row.name << " (coverage " << row.coverage << ", time "
+              << row.time_s << " s); tabulate with --tabulate\n";
+    return 0;
+  }
+  std::cout << (a.tabulate ? pipeline::TabulateStrategies(config, a.dir, options)
+                           : pipeline::CompareStrategies(config, a.dir, options));
   return 0;
 }
 
@@ -81,6 +89,10 @@ void AddStudyCommands(Commands& commands) {
   compare->add_option("-o,--out", c->dir, "Output folder")->required();
   compare->add_option("-j,--processes", c->flags.processes, "povray processes at once");
   compare->add_flag("-q,--quiet", c->flags.quiet, "No progress");
+  auto* only = compare->add_option(
+      "--only", c->only, "Run only this strategy into DIR/NAME (one Slurm task; see --tabulate)");
+  compare->add_flag("--tabulate", c->tabulate, "Only tabulate the strategies already run in DIR")
+      ->excludes(only);
   AddLimitFlag(compare, &c->flags.limits);
 }
 

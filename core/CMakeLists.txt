@@ -7,6 +7,7 @@ add_library(povscan_core
   ray_caster.cc
   scene.cc
   stl_io.cc
+  stop_signals.cc
   work_limits.cc
   yaml_reader.cc
 )

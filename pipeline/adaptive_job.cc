@@ -1,5 +1,6 @@
 #include "pipeline/adaptive_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -643,19 +644,19 @@ StrategyRow ScanStrategy(const SceneConfig& c,
 
 }  // namespace
 
-std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
-  fs::create_directories(dir);
-  std::vector<StrategyRow> rows;
-  ScanOptions o = opt;
-  o.max_frames.reset();
-  // Rasters along the scene's pass direction and across it: the adaptive planner may choose
-  // either, so the cheapest raster is taken over both.
-  struct Strategy {
-    std::string name;
-    robot::ScanPattern pattern;
-    double overlap;
-    robot::PassAxis axis;
-  };
+namespace {
+
+// One strategy of the comparison.
+struct Strategy {
+  std::string name;
+  robot::ScanPattern pattern;
+  double overlap;
+  robot::PassAxis axis;
+};
+
+// Rasters along the scene's pass direction and across it (the adaptive planner may choose either,
+// so the cheapest raster is taken over both), the spiral; the adaptive strategy comes last.
+std::vector<Strategy> FixedStrategies(const SceneConfig& c) {
   std::vector<Strategy> strategies;
   for (const robot::PassAxis axis :
        {c.scan.pass_direction, robot::OtherAxis(c.scan.pass_direction)})
@@ -669,33 +670,127 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
                             axis});
   strategies.push_back(
       {"spiral", robot::ScanPattern::kSpiral, c.scan.pass_overlap, c.scan.pass_direction});
-  {
-    // Every strategy's size (the adaptive one's too) before the first one renders.
-    std::vector<robot::ScanParams> scans;
-    for (const Strategy& s : strategies) {
-      scans.push_back(c.scan);
-      scans.back().pattern = s.pattern;
-      scans.back().pass_overlap = s.overlap;
-      scans.back().pass_direction = s.axis;
-    }
-    CheckCompareSize(c, scans);
-  }
+  return strategies;
+}
+
+// Every strategy's size (the adaptive one's too), before the first one renders.
+void CheckStrategiesSize(const SceneConfig& c, const std::vector<Strategy>& strategies) {
+  std::vector<robot::ScanParams> scans;
   for (const Strategy& s : strategies) {
-    rows.push_back(ScanStrategy(c, s.name, s.pattern, s.overlap, s.axis, dir, o));
-    if (opt.progress) std::cerr << "compare: " << s.name << " done\n";
+    scans.push_back(c.scan);
+    scans.back().pattern = s.pattern;
+    scans.back().pass_overlap = s.overlap;
+    scans.back().pass_direction = s.axis;
   }
-  const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", o);
-  rows.push_back({"adaptive",
-                  static_cast<int>(a.passes.size()),
-                  a.frames,
-                  a.points,
-                  a.path_length_mm,
-                  a.scan_time_s,
-                  a.coverage.Fraction(),
-                  a.errors.rms_mm});
-  fs::copy_file(dir / "adaptive" / "coverage.png",
-                dir / "coverage_adaptive.png",
-                fs::copy_options::overwrite_existing);
+  CheckCompareSize(c, scans);
+}
+
+constexpr const char* kRowFile = "strategy_row.json";
+
+void WriteRow(const StrategyRow& r, const fs::path& file) {
+  Json j;
+  j["name"] = r.name;
+  j["passes"] = r.passes;
+  j["frames"] = r.frames;
+  j["points"] = r.points;
+  j["path_mm"] = r.path_mm;
+  j["time_s"] = r.time_s;
+  j["coverage"] = r.coverage;
+  j["rms_mm"] = r.rms;
+  WriteJson(j, file);
+}
+
+StrategyRow ReadRow(const fs::path& file, const std::string& name) {
+  POVSCAN_THROW_UNLESS(fs::exists(file),
+                       file.string(),
+                       "strategy '",
+                       name,
+                       "' has not been run (compare-strategies --only ",
+                       name,
+                       ")");
+  try {
+    const Json j = Json::parse(ReadText(file));
+    StrategyRow r{j.at("name").get<std::string>(),
+                  j.at("passes").get<int>(),
+                  j.at("frames").get<int>(),
+                  j.at("points").get<size_t>(),
+                  j.at("path_mm").get<double>(),
+                  j.at("time_s").get<double>(),
+                  j.at("coverage").get<double>(),
+                  j.at("rms_mm").get<double>()};
+    POVSCAN_THROW_UNLESS(
+        r.name == name, file.string(), "holds strategy '", r.name, "', not '", name, "'");
+    return r;
+  } catch (const Json::exception& e) {
+    throw Error(file.string(), Str("not a strategy row: ", e.what()));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> StrategyNames(const SceneConfig& config) {
+  std::vector<std::string> names;
+  for (const Strategy& s : FixedStrategies(config)) names.push_back(s.name);
+  names.push_back("adaptive");
+  return names;
+}
+
+namespace {
+
+// RunStrategy once the sizes are checked.
+StrategyRow RunCheckedStrategy(const SceneConfig& c,
+                               const std::vector<Strategy>& fixed,
+                               const std::string& name,
+                               const fs::path& dir,
+                               const ScanOptions& opt) {
+  const auto it =
+      std::find_if(fixed.begin(), fixed.end(), [&](const Strategy& s) { return s.name == name; });
+  fs::create_directories(dir);
+  ScanOptions o = opt;
+  o.max_frames.reset();
+  StrategyRow row;
+  if (it != fixed.end()) {
+    row = ScanStrategy(c, it->name, it->pattern, it->overlap, it->axis, dir, o);
+  } else {
+    const AdaptiveSummary a = RunAdaptiveScan(c, dir / "adaptive", o);
+    row = {"adaptive",
+           static_cast<int>(a.passes.size()),
+           a.frames,
+           a.points,
+           a.path_length_mm,
+           a.scan_time_s,
+           a.coverage.Fraction(),
+           a.errors.rms_mm};
+    fs::copy_file(dir / "adaptive" / "coverage.png",
+                  dir / "coverage_adaptive.png",
+                  fs::copy_options::overwrite_existing);
+  }
+  WriteRow(row, dir / name / kRowFile);
+  if (opt.progress) std::cerr << "compare: " << name << " done\n";
+  return row;
+}
+
+}  // namespace
+
+StrategyRow RunStrategy(const SceneConfig& c,
+                        const std::string& name,
+                        const fs::path& dir,
+                        const ScanOptions& opt) {
+  const std::vector<std::string> names = StrategyNames(c);
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string all;
+    for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+    throw Error("--only", Str("no strategy '", name, "': the strategies are ", all));
+  }
+  const std::vector<Strategy> fixed = FixedStrategies(c);
+  CheckStrategiesSize(c, fixed);
+  return RunCheckedStrategy(c, fixed, name, dir, opt);
+}
+
+std::string TabulateStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
+  std::vector<StrategyRow> rows;
+  for (const std::string& name : StrategyNames(c))
+    rows.push_back(ReadRow(dir / name / kRowFile, name));
   const StrategyTables t = TabulateStrategies(rows, c.scan.pass_direction);
   WriteText(dir / "strategies.csv", t.csv);
   WriteText(dir / "strategies.md", t.markdown);
@@ -708,6 +803,13 @@ std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const S
     WriteCompareHtml(c, dir, names, verdicts);
   }
   return t.markdown;
+}
+
+std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
+  const std::vector<Strategy> fixed = FixedStrategies(c);
+  CheckStrategiesSize(c, fixed);
+  for (const std::string& name : StrategyNames(c)) RunCheckedStrategy(c, fixed, name, dir, opt);
+  return TabulateStrategies(c, dir, opt);
 }
 
 }  // namespace povscan::pipeline

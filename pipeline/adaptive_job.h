@@ -84,9 +84,27 @@ struct StrategyTables {
 StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
                                   robot::PassAxis pass_direction);
 
-/// `povscan compare-strategies`: scans the part with rasters (pass overlaps 0.2, 0.4, 0.6, along
-/// the scene's pass direction and across it), the spiral and the adaptive strategy; writes
-/// DIR/strategies.csv, DIR/strategies.md and DIR/coverage_<name>.png. Returns the Markdown.
+/// The strategies `compare-strategies` runs, in the table's order: rasters at pass overlaps 0.2,
+/// 0.4 and 0.6 along the scene's pass direction and across it, the spiral, then adaptive.
+std::vector<std::string> StrategyNames(const SceneConfig& config);
+
+/// One strategy of the comparison (`compare-strategies --only NAME`: one Slurm task): scans into
+/// DIR/NAME and writes its row to DIR/NAME/strategy_row.json. Throws Error("--only") for an
+/// unknown name, listing the names.
+StrategyRow RunStrategy(const SceneConfig& config,
+                        const std::string& name,
+                        const std::filesystem::path& dir,
+                        const ScanOptions& options);
+
+/// The comparison from the rows RunStrategy wrote (`compare-strategies --tabulate`): writes
+/// DIR/strategies.csv, DIR/strategies.md (and report.html). Throws Error naming the first strategy
+/// that has not been run. Returns the Markdown.
+std::string TabulateStrategies(const SceneConfig& config,
+                               const std::filesystem::path& dir,
+                               const ScanOptions& options);
+
+/// `povscan compare-strategies`: every strategy of StrategyNames in turn (RunStrategy), then the
+/// tables (TabulateStrategies), with DIR/coverage_<name>.png. Returns the Markdown.
 std::string CompareStrategies(const SceneConfig& config,
                               const std::filesystem::path& dir,
                               const ScanOptions& options);

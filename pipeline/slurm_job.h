@@ -1,9 +1,12 @@
 #pragma once
-// A scan rendered on a Slurm cluster (`povscan slurm CONFIG -o DIR --tasks N`): a job array with
-// one task per shard (`povscan render CONFIG -o DIR/shards/K --shard K/N`), then the merge
-// (`povscan reconstruct DIR/shards/0 ... -o DIR`) as a job that starts only when every task
-// succeeded (--dependency=afterok). The scripts are written to DIR/slurm; with --submit povscan
-// submits them, waits for the merge (sbatch --wait) and checks every job's final state.
+// Work on a Slurm cluster as a job array, then a merge as a job that starts only when every task
+// succeeded (--dependency=afterok):
+// - a scan (`povscan slurm CONFIG -o DIR --tasks N`): one shard a task (`povscan render CONFIG
+//   -o DIR/shards/K --shard K/N`), merged by `povscan reconstruct DIR/shards/0 ... -o DIR`;
+// - a comparison of strategies (`--job compare-strategies`): one strategy a task
+//   (`povscan compare-strategies CONFIG -o DIR --only NAME`), tabulated by `--tabulate`.
+// The scripts are written to DIR/slurm; with --submit povscan submits them, waits for the merge
+// (sbatch --wait) and checks every job's final state.
 
 #include <filesystem>
 #include <string>
@@ -13,17 +16,28 @@
 
 namespace povscan::pipeline {
 
+/// The work a Slurm job does.
+enum class SlurmWork {
+  kScan,               ///< A scan's renders in shards, merged by `reconstruct`.
+  kCompareStrategies,  ///< `compare-strategies`, one strategy a task, then `--tabulate`.
+};
+
+/// The works' names for --job: scan, compare-strategies.
+const EnumNames<SlurmWork>& SlurmWorkNames();
+
 /// How the jobs are written.
 struct SlurmJobOptions {
+  SlurmWork work{SlurmWork::kScan};  ///< What the array's tasks do.
   std::filesystem::path config;  ///< The scene file (written into the scripts as an absolute path).
   std::filesystem::path dir;     ///< The merged scan folder; shards in DIR/shards/K, scripts in
                                  ///< DIR/slurm.
-  int tasks{4};                  ///< N: array tasks, one shard each (at most the scan's frames).
-  int throttle{0};               ///< At most this many tasks at once (--array=...%M); 0: no limit.
+  int tasks{4};  ///< N: array tasks, one shard each (at most the scan's frames); a comparison has
+                 ///< one task per strategy, and 0 here means that.
+  int throttle{0};  ///< At most this many tasks at once (--array=...%M); 0: no limit.
   std::optional<int>
       max_frames;  ///< The scan's --max-frames (also in render_args), to count frames.
-  std::vector<std::string> render_args;  ///< More arguments for every task's `povscan render`.
-  std::vector<std::string> merge_args;   ///< More arguments for the merge's `povscan reconstruct`.
+  std::vector<std::string> render_args;  ///< More arguments for every task's command.
+  std::vector<std::string> merge_args;   ///< More arguments for the merge's command.
   std::vector<std::string> sbatch;  ///< More `#SBATCH` options for both jobs (--partition=p, ...).
   std::filesystem::path program;    ///< The povscan binary the jobs run (absolute).
 };
@@ -40,7 +54,7 @@ struct SlurmJob {
 
 /// Plans `config` (to count its frames: N may not exceed them) and writes the scripts. Throws
 /// Error naming --tasks or --throttle for a bad value, or the scene file for a scene that cannot
-/// be rendered in shards (adaptive).
+/// be rendered in shards (adaptive). A comparison takes no --tasks: it has one per strategy.
 SlurmJob WriteSlurmJob(const SceneConfig& config, const SlurmJobOptions& options);
 
 /// What a submitted job did.
@@ -50,8 +64,8 @@ struct SlurmRun {
 };
 
 /// Submits `job` (sbatch), says the array's job id on stderr, waits for the merge (sbatch --wait)
-/// and checks with scontrol that every task and the merge completed. Throws Error naming the failed task and its log file, or saying
-/// that sbatch cannot be run.
+/// and checks with scontrol that every task and the merge completed. Throws Error naming the failed
+/// task and its log file, or saying that sbatch cannot be run.
 SlurmRun SubmitSlurmJob(const SlurmJob& job);
 
 /// `arg` quoted for a POSIX shell ('...'), so that scripts pass it through unchanged.

@@ -4,7 +4,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -89,30 +88,5 @@ void KillAndReap(pid_t pid) {
   while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
   }
 }
-
-namespace {
-std::atomic<int> g_received{0};
-struct sigaction g_old_int, g_old_term;
-void OnStopSignal(int sig) { g_received.store(sig); }
-}  // namespace
-
-StopSignals::StopSignals() {
-  g_received.store(0);
-  struct sigaction sa {};
-  sa.sa_handler = OnStopSignal;
-  sigemptyset(&sa.sa_mask);
-  // A SIGINT ignored by whoever started povscan (a background job without job control, nohup)
-  // stays ignored.
-  sigaction(SIGINT, nullptr, &g_old_int);
-  if (g_old_int.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, &g_old_term);
-}
-
-StopSignals::~StopSignals() {
-  sigaction(SIGINT, &g_old_int, nullptr);
-  sigaction(SIGTERM, &g_old_term, nullptr);
-}
-
-int StopSignals::Received() { return g_received.load(); }
 
 }  // namespace povscan::scene_gen::internal

@@ -1,6 +1,5 @@
 #pragma once
-// Internal to scene_gen/povray_runner.cc: starting povray processes that die with povscan, and
-// catching SIGINT/SIGTERM while rendering.
+// Internal to scene_gen/povray_runner.cc: starting povray processes that die with povscan.
 
 #include <sys/types.h>
 
@@ -21,17 +20,5 @@ pid_t SpawnInOwnGroup(const std::vector<std::string>& argv, const std::filesyste
 
 /// Kills process group `pid` with SIGKILL and reaps `pid`.
 void KillAndReap(pid_t pid);
-
-/// While alive, SIGINT and SIGTERM set a flag instead of ending the process (the previous
-/// handlers come back on destruction).
-class StopSignals {
- public:
-  StopSignals();
-  ~StopSignals();
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-  /// The signal received since construction, or 0.
-  static int Received();
-};
 
 }  // namespace povscan::scene_gen::internal

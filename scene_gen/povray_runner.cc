@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/stop_signals.h"
 #include "image_proc/image_file.h"
 #include "scene_gen/povray_process_internal.h"
 
@@ -669,9 +670,9 @@ RenderStats Renderer::Run() {
     }
   Plan(todo);
   const int max_procs = p_.processes > 0 ? p_.processes : DefaultProcesses();
-  internal::StopSignals signals;
+  StopSignals signals;
   while (!queue_.empty() || !running_.empty()) {
-    if (const int sig = internal::StopSignals::Received()) {
+    if (const int sig = StopSignals::Received()) {
       StopAll();
       throw Interrupted(sig,
                         Str("interrupted by ",
@@ -694,7 +695,7 @@ RenderStats Renderer::Run() {
       if (auto it = running_.find(pid); it != running_.end()) Poll(it->second);
   }
   // A signal during the last poll is honoured too: the caller asked to stop.
-  if (const int sig = internal::StopSignals::Received())
+  if (const int sig = StopSignals::Received())
     throw Interrupted(sig,
                       Str("interrupted by ",
                           sig == SIGINT ? "SIGINT" : "SIGTERM",

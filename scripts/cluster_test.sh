@@ -3,7 +3,8 @@
 # munged, slurmctld -i, slurmd on 127.0.0.1), runs `povscan slurm --tasks 4 --submit` on a small
 # scan (a 4-task job array and the merge as a dependent job), checks that the merged cloud and the
 # other deterministic outputs are byte-identical to a local `povscan scan`, checks that a failing
-# task makes --submit fail naming it (no hang), and shuts the cluster down. Then the same shards
+# task makes --submit fail naming it (no hang), that Ctrl-C cancels the jobs, runs compare-strategies as one strategy a task and
+# checks its tables and clouds against a local run, and shuts the cluster down. Then the same shards
 # through GNU parallel with --joblog and --resume (the README's recipe).
 # Usage: scripts/cluster_test.sh POVSCAN [SOURCE_DIR]      (root: the Slurm daemons run as root)
 # Exit 77 (ctest: skipped) when not root.
@@ -67,6 +68,45 @@ POVSCAN_POVRAY=/bin/false timeout 300 "$POVSCAN" slurm "$CONFIG" -o "$TMP/slurm_
 [ $rc -eq 2 ] || fail "a failing task: exit $rc: $(cat "$TMP/bad.out")"
 grep -q "the render array task [01] (job [0-9]*) ended FAILED" "$TMP/bad.out" ||
   fail "a failing task: $(cat "$TMP/bad.out")"
+
+# Ctrl-C while --submit waits cancels the array and the merge (scancel): nothing stays queued.
+set -m  # povscan in its own process group, SIGINT not ignored (as in a terminal)
+"$POVSCAN" slurm "$CONFIG" -o "$TMP/slurm_int" --tasks 4 --throttle 1 --submit >"$TMP/int.out" 2>&1 &
+pid=$!
+for _ in $(seq 300); do
+  [ -n "$(squeue -h -o %i 2>/dev/null)" ] && break
+  sleep 0.1
+done
+[ -n "$(squeue -h -o %i)" ] || fail "Ctrl-C: no job was queued: $(cat "$TMP/int.out")"
+kill -INT $pid
+for _ in $(seq 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+kill -0 $pid 2>/dev/null && { kill -KILL $pid; fail "Ctrl-C: povscan slurm --submit did not stop within 10 s"; }
+wait $pid; rc=$?
+set +m
+[ $rc -eq 130 ] || fail "Ctrl-C: exit $rc: $(cat "$TMP/int.out")"
+grep -q "interrupted by SIGINT: cancelled job [0-9]* and [0-9]*;" "$TMP/int.out" ||
+  fail "Ctrl-C: $(cat "$TMP/int.out")"
+for _ in $(seq 100); do [ -z "$(squeue -h -o %i)" ] && break; sleep 0.1; done
+[ -z "$(squeue -h -o %i)" ] || fail "Ctrl-C: jobs still queued: $(squeue)"
+echo "cluster_test: Slurm: Ctrl-C during --submit cancelled both jobs ($(grep -o 'cancelled job [0-9]* and [0-9]*' "$TMP/int.out"))"
+
+# compare-strategies, one strategy a task, tabulated by the merge: the same table as a local run.
+CMP=$SRC/tests/pipeline/data/tiny_compare.yaml
+"$POVSCAN" compare-strategies "$CMP" -o "$TMP/cmp_local" -q >/dev/null 2>"$TMP/cmp.err" ||
+  fail "local compare-strategies: $(cat "$TMP/cmp.err")"
+t0=$(date +%s.%N)
+timeout 600 "$POVSCAN" slurm "$CMP" -o "$TMP/cmp_slurm" --job compare-strategies --submit \
+  >"$TMP/cmp_slurm.out" 2>&1 || fail "povscan slurm --job compare-strategies: $(cat "$TMP/cmp_slurm.out")"
+t1=$(date +%s.%N)
+grep -q -- "--array=0-7$" "$TMP/cmp_slurm/slurm/render.sbatch" || fail "compare: not 8 tasks"
+for f in strategies.csv strategies.md; do
+  cmp -s "$TMP/cmp_slurm/$f" "$TMP/cmp_local/$f" || fail "compare on Slurm: $f differs from the local one"
+done
+for s in $(cut -d, -f1 "$TMP/cmp_local/strategies.csv" | tail -n +2); do
+  cmp -s "$TMP/cmp_slurm/$s/cloud.ply" "$TMP/cmp_local/$s/cloud.ply" || fail "compare on Slurm: $s/cloud.ply differs"
+done
+printf 'cluster_test: Slurm: compare-strategies as 8 tasks + tabulation, wall %.1f s, tables and clouds byte-identical\n' \
+  "$(awk "BEGIN { print $t1 - $t0 }")"
 "$SRC/scripts/slurm_local.sh" stop >/dev/null
 
 # --- GNU parallel: the README's recipe ---------------------------------------------------------

@@ -93,6 +93,20 @@ for s in raster_y_o20 raster_y_o40 raster_y_o60 raster_x_o20 raster_x_o40 raster
 done
 grep -q "<th>strategy</th>" "$TMP/cmp/report.html" || fail "report.html: no strategies table"
 grep -q "Rasters in either direction" "$TMP/cmp/report.html" || fail "report.html: no verdicts"
+# --tabulate alone rebuilds the same tables from the strategies' rows (what a Slurm merge does);
+# --only refuses an unknown strategy, --tabulate one that has not been run, each with exit 2.
+cp "$TMP/cmp/strategies.csv" "$TMP/cmp_first.csv"
+"$POVSCAN" compare-strategies "$SRC/tests/pipeline/data/tiny_compare.yaml" -o "$TMP/cmp" --tabulate \
+  >/dev/null 2>"$TMP/err" || fail "--tabulate: $(cat "$TMP/err")"
+cmp -s "$TMP/cmp/strategies.csv" "$TMP/cmp_first.csv" || fail "--tabulate: another table"
+"$POVSCAN" compare-strategies "$SRC/tests/pipeline/data/tiny_compare.yaml" -o "$TMP/cmp" --only nope \
+  2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--only: no strategy 'nope': the strategies are raster_y_o20, " "$TMP/err" \
+  || fail "--only nope: exit $rc: $(cat "$TMP/err")"
+"$POVSCAN" compare-strategies "$SRC/tests/pipeline/data/tiny_compare.yaml" -o "$TMP/cmp_none" --tabulate \
+  2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "strategy 'raster_y_o20' has not been run" "$TMP/err" \
+  || fail "--tabulate of nothing: exit $rc: $(cat "$TMP/err")"
 # machine: bad flags, an empty scan, and a tool too large for the slot (exit 2, left unmachined).
 "$POVSCAN" machine "$TMP/none" -o "$TMP/m0" --step-over -0.5 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "negative step-over: exit $rc"
@@ -155,4 +169,20 @@ grep -q "reconstruct '$TMP/sl/shards/0' '$TMP/sl/shards/1' '$TMP/sl/shards/2' -o
   "$TMP/sl/slurm/merge.sbatch" || fail "merge.sbatch: $(cat "$TMP/sl/slurm/merge.sbatch")"
 grep -q "dependency=afterok" "$TMP/sl/slurm/submit.sh" || fail "submit.sh"
 bash -n "$TMP/sl/slurm/render.sbatch" && bash -n "$TMP/sl/slurm/merge.sbatch" || fail "scripts do not parse"
+expect_error "--tasks: is required for a scan" slurm "$SMALL" -o "$TMP/sl"
+expect_error "--job: unknown work 'nope'; expected scan | compare-strategies" slurm "$SMALL" -o "$TMP/sl" --job nope
+TINY=$SRC/tests/pipeline/data/tiny_compare.yaml
+expect_error "--tasks: 3: a comparison has one task per strategy, 8" slurm "$TINY" -o "$TMP/sc" \
+  --job compare-strategies --tasks 3
+expect_error "--job: compare-strategies takes only" slurm "$TINY" -o "$TMP/sc" --job compare-strategies --max-frames 2
+"$POVSCAN" slurm "$TINY" -o "$TMP/sc" --job compare-strategies -j 2 --throttle 3 >"$TMP/sc.out" \
+  || fail "slurm --job compare-strategies: $(cat "$TMP/sc.out")"
+grep -q "^#SBATCH --array=0-7%3$" "$TMP/sc/slurm/render.sbatch" || fail "compare render.sbatch: $(cat "$TMP/sc/slurm/render.sbatch")"
+grep -q "^NAMES=( 'raster_y_o20' .* 'spiral' 'adaptive' )$" "$TMP/sc/slurm/render.sbatch" \
+  || fail "compare render.sbatch: $(cat "$TMP/sc/slurm/render.sbatch")"
+grep -q -- "compare-strategies '$TINY' -o '$TMP/sc' --only \"\${NAMES\[\$K\]}\" -q '-j' '2'$" \
+  "$TMP/sc/slurm/render.sbatch" || fail "compare render.sbatch: $(cat "$TMP/sc/slurm/render.sbatch")"
+grep -q -- "compare-strategies '$TINY' -o '$TMP/sc' --tabulate -q$" "$TMP/sc/slurm/merge.sbatch" \
+  || fail "compare merge.sbatch: $(cat "$TMP/sc/slurm/merge.sbatch")"
+bash -n "$TMP/sc/slurm/render.sbatch" && bash -n "$TMP/sc/slurm/merge.sbatch" || fail "compare scripts do not parse"
 echo "cli_test: all checks passed"
