@@ -94,5 +94,7 @@ void AddLiveCommands(Commands& commands);
 void AddClusterCommands(Commands& commands);
 /// calibrate.
 void AddCalibCommands(Commands& commands);
+/// dataset, score.
+void AddDatasetCommands(Commands& commands);
 
 }  // namespace povscan::apps

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   apps::AddLiveCommands(commands);
   apps::AddClusterCommands(commands);
   apps::AddCalibCommands(commands);
+  apps::AddDatasetCommands(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -209,6 +209,7 @@ std::vector<std::vector<TruthCrossing>> TrueStripe(const Probe& probe,
       TruthCrossing c;
       c.v = uv.y();
       c.p_W = p;
+      c.n_W = hit.n_W;
       const Vector3d p_P = X_PW * p;
       const Vector3d to_laser = (O_W - p).normalized();
       const double cos_inc = to_laser.dot(hit.n_W) * (hit.n_W.dot(C_W - p) > 0 ? 1 : -1);

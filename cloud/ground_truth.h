@@ -54,6 +54,7 @@ struct TruthCrossing {
   TruthFlag flag{TruthFlag::kValid};
   Eigen::Vector3d p_W;   ///< The surface point.
   double irradiance{0};  ///< Expected stripe peak relative to the laser's peak_irradiance.
+  Eigen::Vector3d n_W{Eigen::Vector3d::Zero()};  ///< The unit outward surface normal there.
 };
 
 /// The true stripe of one image. The laser-plane points that sensor column u can image form a line

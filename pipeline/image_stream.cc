@@ -73,7 +73,7 @@ ImageResult ProcessImage(const ImageContext& ctx, int i) {
   cv::Mat f = image_proc::ToFloatImage(ReadRender(file, c.probe.cameras.at(info.camera)));
   if (ctx.sensor_model) {
     // The sensor model, seeded per image; the digital image is kept with its bit depth.
-    const cv::Mat dn = image_proc::ApplySensor(f, c.sensor, static_cast<uint64_t>(i) + 1);
+    const cv::Mat dn = image_proc::ApplySensor(f, c.sensor, SensorImageSeed(i));
     image_proc::WriteDigitalImage(
         dn, c.sensor.bit_depth, ctx.dir / "sensor" / (file.stem().string() + ".tif"));
     f = image_proc::NormalizeDigital(dn, c.sensor.bit_depth);

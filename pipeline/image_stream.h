@@ -46,6 +46,9 @@ ImageContext MakeImageContext(const SceneConfig& config,
 image_proc::ExtractorParams ExtractorFor(const SceneConfig& config,
                                          image_proc::ExtractorMethod method);
 
+/// The per-image seed image `image` of a scan gives the sensor model (ApplySensor's image_seed).
+inline uint64_t SensorImageSeed(int image) { return static_cast<uint64_t>(image) + 1; }
+
 /// One processed image.
 struct ImageResult {
   int image{0};                       ///< Index in session.images.

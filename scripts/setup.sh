@@ -27,8 +27,11 @@ PACKAGES=(
   parallel                                # GNU parallel: the light alternative to Slurm (README)
   jq                                      # the cluster test compares report.json without timings
 )
-# The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/).
-if [ $TEST_TOOLS -eq 1 ]; then PACKAGES+=(chromium chromium-driver python3-selenium); fi
+# The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/); the
+# Python example reads a dataset with OpenCV and numpy alone (examples/python/, docs/dataset.md).
+if [ $TEST_TOOLS -eq 1 ]; then
+  PACKAGES+=(chromium chromium-driver python3-selenium python3-opencv python3-numpy)
+fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -130,6 +130,19 @@ povscan_test(calib estimation povscan::calib)
 povscan_test(calib calibration_file povscan::calib)
 povscan_test(calib robot_bundle povscan::calib)
 povscan_test(pipeline calibrate_job povscan::pipeline RENDERS "*")
+povscan_test(dataset truth_files povscan::dataset povscan::opencv)
+povscan_test(dataset score povscan::dataset)
+povscan_test(pipeline dataset_job povscan::pipeline povscan::opencv RENDERS "*")
+# povscan dataset and score end to end: a tiny dataset, both scorings, every bad input (#12).
+add_test(NAME dataset_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/dataset_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(dataset_cli PROPERTIES LABELS renders)
+# The Python example on a tiny noisy dataset: OpenCV and numpy alone read it, its own extractor is
+# scored by povscan score, one image's true stripe triangulates onto the truth within 1 um.
+add_test(NAME python_dataset_example COMMAND /usr/bin/python3
+  ${PROJECT_SOURCE_DIR}/examples/python/score_example.py ${CMAKE_BINARY_DIR}/python_example_dataset
+  --povscan $<TARGET_FILE:povscan> --make ${PROJECT_SOURCE_DIR}/tests/pipeline/data/small_step_noisy.yaml
+  --check)
+set_tests_properties(python_dataset_example PROPERTIES LABELS renders)
 
 # The plots, the files beside the cloud, the page's data, the HTML report and the live server.
 povscan_test(plot map_plot povscan::plot povscan::opencv)

@@ -1,0 +1,84 @@
+// dataset, score.
+
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "core/error.h"
+#include "pipeline/dataset_job.h"
+
+namespace povscan::apps {
+
+namespace {
+
+struct DatasetArgs {
+  std::string config, dir;
+  ScanFlags flags;
+  CLI::App* sub{nullptr};
+};
+
+struct ScoreArgs {
+  std::string dir, profiles, cloud, out;
+  double outlier_mm{0.5}, coverage_mm{0.5};
+};
+
+int RunScore(const ScoreArgs& a) {
+  if (a.profiles.empty() == a.cloud.empty())
+    throw Error("--profiles", "give exactly one of --profiles FILE.csv and --cloud FILE.ply");
+  if (!(a.outlier_mm > 0)) throw Error("--outlier-mm", Str("must be > 0, got ", a.outlier_mm));
+  if (!(a.coverage_mm > 0)) throw Error("--coverage-mm", Str("must be > 0, got ", a.coverage_mm));
+  const std::string out = a.out.empty() ? a.dir : a.out;
+  std::cout.precision(6);
+  if (!a.profiles.empty()) {
+    const auto s = pipeline::ScoreProfileFile(a.dir, a.profiles, out);
+    std::cout << s.images << " images, " << s.columns << " columns: bias " << s.all.BiasPx()
+              << " px, RMS " << s.all.RmsPx() << " px, p99 " << s.all.P99Px() << " px, RMS "
+              << s.all.RmsMm() << " mm, false rate " << s.all.FalseRate() << ", dropout rate "
+              << s.all.DropoutRate() << "\n";
+  } else {
+    const auto s = pipeline::ScoreCloudFile(a.dir, a.cloud, out, {a.outlier_mm, a.coverage_mm});
+    std::cout << s.points << " points: RMS " << s.errors.rms_mm << " mm, p95 " << s.errors.p95_mm
+              << " mm, max " << s.errors.max_mm << " mm, " << s.errors.outliers
+              << " outliers, coverage " << s.Coverage() << "\n";
+  }
+  std::cout << "wrote " << out << "/score.json and " << out << "/score.md\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddDatasetCommands(Commands& commands) {
+  auto a = std::make_shared<DatasetArgs>();
+  CLI::App* ds = commands.Add(
+      "dataset", "Render CONFIG as scan does and write a labelled dataset (docs/dataset.md)", [a] {
+        const auto options = ToScanOptions(a->flags, *a->sub);
+        const auto config = pipeline::LoadSceneConfig(a->config, options.limits);
+        const auto s = pipeline::RunDataset(config, a->dir, options);
+        std::cout << s.scan.reconstruct.BriefReport() << "dataset: " << s.manifest.images
+                  << " images, " << s.columns << " truth rows, " << s.crossings << " crossings -> "
+                  << a->dir << "/dataset.yaml\n";
+        return 0;
+      });
+  a->sub = ds;
+  ds->add_option("CONFIG", a->config, "Scene file (YAML)")->required();
+  ds->add_option(
+        "-o,--out", a->dir, "Output folder (a scan folder of CONFIG: its images are reused)")
+      ->required();
+  AddRenderFlags(ds, &a->flags);
+  AddAnalysisFlags(ds, &a->flags);
+  AddLimitFlag(ds, &a->flags.limits);
+
+  auto s = std::make_shared<ScoreArgs>();
+  CLI::App* sc = commands.Add("score",
+                              "Score stripe profiles or a cloud against a dataset's truth",
+                              [s] { return RunScore(*s); });
+  sc->add_option("DIR", s->dir, "A folder written by povscan dataset")->required();
+  sc->add_option(
+      "--profiles", s->profiles, "CSV: image,column,row[,valid][,confidence] (docs/dataset.md)");
+  sc->add_option("--cloud", s->cloud, "PLY with x, y, z in the dataset's frame W");
+  sc->add_option("-o,--out", s->out, "Where score.json and score.md go (default: DIR)");
+  sc->add_option("--outlier-mm", s->outlier_mm, "Cloud: outlier threshold (default 0.5)");
+  sc->add_option("--coverage-mm", s->coverage_mm, "Cloud: coverage radius (default 0.5)");
+}
+
+}  // namespace povscan::apps

@@ -1,0 +1,116 @@
+// WriteProfileScore and WriteCloudScore (dataset/score.h): score.json and score.md.
+
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.h"
+#include "dataset/score.h"
+#include "dataset/text_file.h"
+
+namespace povscan::dataset {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json Figures(const cloud::StripeScore& s) {
+  return {{"truth_valid", s.truth_valid},
+          {"detected", s.detected},
+          {"false_detections", s.false_detections},
+          {"missed", s.missed},
+          {"samples", s.err_px.size()},
+          {"bias_px", s.BiasPx()},
+          {"rms_px", s.RmsPx()},
+          {"p99_px", s.P99Px()},
+          {"rms_mm", s.RmsMm()},
+          {"false_rate", s.FalseRate()},
+          {"dropout_rate", s.DropoutRate()}};
+}
+
+std::string Row(const std::string& name, size_t columns, const cloud::StripeScore& s) {
+  std::ostringstream os;
+  os << std::setprecision(6) << "| " << name << " | " << columns << " | " << s.detected << " | "
+     << s.BiasPx() << " | " << s.RmsPx() << " | " << s.P99Px() << " | " << s.RmsMm() << " | "
+     << s.FalseRate() << " | " << s.DropoutRate() << " |\n";
+  return os.str();
+}
+
+// Writes both files under temporary names, then renames them.
+void WriteBoth(const fs::path& out, const json& j, const std::string& md) {
+  fs::create_directories(out);
+  StagedFile js(out / "score.json"), m(out / "score.md");
+  js.Write(j.dump(2) + "\n");
+  m.Write(md);
+  js.Close();
+  m.Close();
+}
+
+}  // namespace
+
+void WriteProfileScore(const ProfileScore& s, const fs::path& input, const fs::path& out) {
+  json j{{"input", input.string()},
+         {"kind", "profiles"},
+         {"images", s.images},
+         {"columns", s.columns},
+         {"all", Figures(s.all)}};
+  for (int k = 0; k < kFlagClasses; ++k) {
+    json f = Figures(s.by_flag[k]);
+    f["columns"] = s.columns_by_flag[k];
+    j["by_flag"][FlagClassName(k)] = f;
+  }
+  const auto& c = s.comparison;
+  j["scan"] = {{"truth_valid", c.truth_valid},
+               {"detected", c.detected},
+               {"matched", c.matched},
+               {"false_detections", c.false_detections},
+               {"wrong", c.wrong},
+               {"missed", c.missed},
+               {"rms_px", c.RmsPx()},
+               {"bias_px", c.BiasPx()}};
+  std::ostringstream md;
+  md << "# Score of " << input.string() << "\n\n"
+     << s.images << " images, " << s.columns << " sensor columns. Metrics of `povscan validate` "
+     << "(px: detected minus true row; mm: 3D distance after triangulation with the dataset's "
+     << "calibration). Columns by their truth flag (none: no crossing).\n\n"
+     << "| columns | n | detected | bias px | RMS px | p99 px | RMS mm | false rate | dropout "
+        "rate |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
+     << Row("all", s.columns, s.all);
+  for (int k = 0; k < kFlagClasses; ++k)
+    md << Row(FlagClassName(k), s.columns_by_flag[k], s.by_flag[k]);
+  md << "\nAs `povscan scan` reports it: " << c.matched << " matched, " << c.false_detections
+     << " false detections, " << c.wrong << " wrong, " << c.missed << " missed of " << c.truth_valid
+     << " measurable columns; RMS " << c.RmsPx() << " px, bias " << c.BiasPx() << " px.\n";
+  WriteBoth(out, j, md.str());
+}
+
+void WriteCloudScore(const CloudScore& s, const fs::path& input, const fs::path& out) {
+  const auto& e = s.errors;
+  json j{{"input", input.string()},
+         {"kind", "cloud"},
+         {"points", s.points},
+         {"truth_points", s.truth_points},
+         {"covered", s.covered},
+         {"coverage", s.Coverage()},
+         {"coverage_mm", s.params.coverage_mm},
+         {"rms_mm", e.rms_mm},
+         {"mean_mm", e.mean_mm},
+         {"p95_mm", e.p95_mm},
+         {"max_mm", e.max_mm},
+         {"outliers", e.outliers},
+         {"no_truth", e.no_surface},
+         {"outlier_mm", e.outlier_threshold_mm}};
+  std::ostringstream md;
+  md << std::setprecision(6) << "# Score of " << input.string() << "\n\n"
+     << "| figure | value |\n| --- | --- |\n"
+     << "| points | " << s.points << " |\n| RMS mm | " << e.rms_mm << " |\n| mean mm | "
+     << e.mean_mm << " |\n| p95 mm | " << e.p95_mm << " |\n| max mm | " << e.max_mm
+     << " |\n| outliers (> " << e.outlier_threshold_mm << " mm or no truth within reach) | "
+     << e.outliers << " |\n| coverage (valid true points with a point within "
+     << s.params.coverage_mm << " mm) | " << s.Coverage() << " (" << s.covered << " of "
+     << s.truth_points << ") |\n\nError: distance to the plane of the nearest valid true "
+     << "stripe point (its normal n_W), + outside the part.\n";
+  WriteBoth(out, j, md.str());
+}
+
+}  // namespace povscan::dataset

@@ -1,0 +1,58 @@
+#pragma once
+// The answer key of a dataset: the exact stripe of every sensor column of every image
+// (cloud/ground_truth.h's TrueStripe), for readers in any language.
+//
+// DIR/truth.csv: one row per sensor column of every image, in image order, then column:
+//   image,frame,camera,column,crossings,row,flag,x_P,y_P,z_P,x_W,y_W,z_W,nx_W,ny_W,nz_W,
+//   laser_incidence_deg,camera_incidence_deg,irradiance
+// for the column's primary crossing: the first valid one, else the first; `crossings` counts
+// them all, flag -1 and NaN everywhere without one. DIR/crossings.csv has the same fields with
+// `crossing` (0-based, nearest the laser first) instead of `crossings`, one row per crossing, so
+// that a method reporting several peaks per column can be matched with each. Flags: 0 valid,
+// 1 out_of_range, 2 camera_occluded, 3 laser_shadowed, 4 grazing. All cells are numbers:
+// `numpy.loadtxt(f, delimiter=",", skiprows=1)` or `pandas.read_csv(f)`.
+
+#include <filesystem>
+#include <vector>
+
+#include "cloud/ground_truth.h"
+#include "core/probe.h"
+#include "dataset/dataset_files.h"
+#include "dataset/text_file.h"
+
+namespace povscan::dataset {
+
+/// The code of `flag` in the files (TruthFlag's value; -1 stands for no crossing).
+int FlagCode(cloud::TruthFlag flag);
+
+/// The laser's and the camera's incidence angles at `c`, degrees from the outward normal: the
+/// angle between n_W and the direction to the laser origin O (resp. the camera centre) of
+/// camera `cam` with the probe at X_WP. Above 90: the point faces away.
+std::array<double, 2> IncidenceDeg(const cloud::TruthCrossing& c,
+                                   const Probe& probe,
+                                   int cam,
+                                   const RigidTransform& X_WP);
+
+/// Writes truth.csv and crossings.csv as images arrive; both appear only at Close().
+class TruthWriter {
+ public:
+  /// Starts DIR/truth.csv and DIR/crossings.csv.
+  explicit TruthWriter(const std::filesystem::path& dir);
+  /// Appends image `image`'s truth: `crossings` per column, the probe at X_WP.
+  void Append(const ImageEntry& image,
+              const std::vector<std::vector<cloud::TruthCrossing>>& crossings,
+              const Probe& probe,
+              const RigidTransform& X_WP);
+  /// Finishes both files. Throws Error naming a file that cannot be written.
+  void Close();
+
+ private:
+  StagedFile truth_, crossings_;
+};
+
+/// Reads crossings.csv: for every image of `images`, per column, its crossings (row, flag, p_W,
+/// n_W). Throws Error naming file:line for a malformed row, an unknown image or column.
+std::vector<std::vector<std::vector<cloud::TruthCrossing>>> ReadCrossings(
+    const std::filesystem::path& file, const std::vector<ImageEntry>& images);
+
+}  // namespace povscan::dataset
