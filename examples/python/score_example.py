@@ -6,7 +6,8 @@ check it against the truth (docs/dataset.md). Only Debian's python3-opencv and p
     score_example.py DATASET_DIR [--povscan PATH] [--make CONFIG] [--check]
 
 --make CONFIG first writes the dataset (povscan dataset CONFIG -o DATASET_DIR -q); --check exits
-1 unless the triangulation matches the truth to 1 um and the extractor's figures are sane.
+1 unless the triangulation matches the truth to 1 um and the pixel figures povscan score gives
+for this extractor equal the ones computed here from the truth files to 1e-9.
 """
 import argparse
 import csv
@@ -113,6 +114,7 @@ def main():
     out = os.path.join(d, "python_example")
     os.makedirs(out, exist_ok=True)
     profiles = os.path.join(out, "profiles.csv")
+    found = {}
     with open(profiles, "w") as f:
         f.write("image,column,row,valid\n")
         for i in range(len(images["image"])):
@@ -121,12 +123,31 @@ def main():
             rows = extract(img, int(images["first_row"][i]), int(images["last_row"][i]), 0.05)
             for u, v in enumerate(rows):
                 f.write(f"{i},{u},{v!r},{0 if np.isnan(v) else 1}\n")
+                found[(i, u)] = v
     subprocess.run([a.povscan, "score", d, "--profiles", profiles, "-o", out], check=True,
                    stdout=subprocess.DEVNULL)
     score = json.load(open(os.path.join(out, "score.json")))["all"]
     print("extractor: bias %.4f px, RMS %.4f px, p99 %.4f px, RMS %.5f mm, false %.4f, "
           "dropout %.4f" % (score["bias_px"], score["rms_px"], score["p99_px"], score["rms_mm"],
                             score["false_rate"], score["dropout_rate"]))
+
+    # The same pixel figures from the truth files in numpy (validate's rule: a detection within
+    # 2 px of the column's valid crossing, the last if several, is matched; else it is false).
+    true_row = {(int(r[0]), int(r[3])): r[5] for r in truth if r[6] == 0}
+    err, false, missed = [], 0, 0
+    for key, v in found.items():
+        t = true_row.get(key)
+        if np.isnan(v):
+            missed += t is not None
+        elif t is None or abs(v - t) > 2:
+            false += 1
+        else:
+            err.append(v - t)
+    detected = sum(not np.isnan(v) for v in found.values())
+    mine = {"bias_px": np.mean(err), "rms_px": np.sqrt(np.mean(np.square(err))),
+            "false_rate": false / detected, "dropout_rate": missed / len(true_row)}
+    agree = all(abs(mine[k] - score[k]) < 1e-9 for k in mine)
+    print("numpy's own figures agree with povscan score's to 1e-9: %s" % agree)
 
     # 2. One image's true stripe triangulated with the calibration, against the true points.
     valid = truth[truth[:, 6] == 0]
@@ -141,9 +162,8 @@ def main():
     print("image %d: %d true stripe points triangulated, max error %.3g um" %
           (i, len(t), np.nanmax(err_um)))
     ok = len(t) > 0 and not np.isnan(err_um).any() and err_um.max() < 1.0
-    sane = score["rms_px"] < 0.5 and score["dropout_rate"] < 0.5 and score["false_rate"] < 0.1
-    if a.check and not (ok and sane):
-        print("FAIL: triangulation within 1 um: %s; extractor figures sane: %s" % (ok, sane))
+    if a.check and not (ok and agree):
+        print("FAIL: triangulation within 1 um: %s; figures agree: %s" % (ok, agree))
         return 1
     return 0
 
