@@ -28,8 +28,8 @@ namespace povscan::dataset {
 
 /// A dataset opened for scoring: its images, truth and the probe of its calibration.
 struct DatasetTruth {
-  Manifest manifest;
-  std::vector<ImageEntry> images;
+  Manifest manifest;                                                      ///< dataset.yaml.
+  std::vector<ImageEntry> images;                                         ///< images.csv, by index.
   std::vector<std::vector<std::vector<cloud::TruthCrossing>>> crossings;  ///< Image, column.
   Probe probe;  ///< From calibration.yaml and the manifest's range.
 };
@@ -61,8 +61,8 @@ const char* FlagClassName(int flag_class);
 
 /// Every figure of a profile scoring.
 struct ProfileScore {
-  size_t images{0}, columns{0};
-  cloud::StripeScore all;                                ///< validate's metrics, every column.
+  size_t images{0}, columns{0};  ///< Images scored and their sensor columns.
+  cloud::StripeScore all;        ///< validate's metrics, every column.
   std::array<cloud::StripeScore, kFlagClasses> by_flag;  ///< The same per column class.
   std::array<size_t, kFlagClasses> columns_by_flag{};    ///< Columns per class.
   cloud::StripeComparison comparison;                    ///< scan's stripe figures.

@@ -17,7 +17,10 @@ class DatasetWriter : public ScanObserver {
  public:
   DatasetWriter(const SceneConfig& c, fs::path dir) : config_(c), dir_(std::move(dir)) {}
 
+  // The plan has passed its checks: an earlier dataset in the folder stops being one until this
+  // one is complete.
   void OnScanStarted(const ScanStartedEvent& e) override {
+    fs::remove(dir_ / "dataset.yaml");
     const ScanSession& s = e.session;
     const bool sensor = !image_proc::IsIdeal(config_.sensor);
     for (size_t i = 0; i < s.images.size(); ++i) {
@@ -100,8 +103,6 @@ DatasetSummary RunDataset(const SceneConfig& c, const fs::path& dir, const ScanO
   POVSCAN_THROW_UNLESS(c.scan.pattern != robot::ScanPattern::kAdaptive,
                        Str(c.file.string(), " key 'scan.pattern'"),
                        "a dataset is rendered from a raster or spiral scan, not adaptive");
-  // Nothing of the dataset appears before the scan's plan has passed its checks.
-  fs::remove(dir / "dataset.yaml");
   DatasetWriter writer(c, dir);
   ScanOptions o = options;
   o.observers.push_back(&writer);

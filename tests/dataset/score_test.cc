@@ -125,7 +125,9 @@ TEST_F(ScoreTest, ProfileFileRoundTripsExactly) {
   for (int i = 0; i < 2; ++i)
     for (size_t u = 0; u < p[i].size(); ++u) {
       ASSERT_EQ(q[i][u].valid, p[i][u].valid);
-      if (p[i][u].valid) EXPECT_EQ(q[i][u].v, p[i][u].v);
+      if (p[i][u].valid) {
+        EXPECT_EQ(q[i][u].v, p[i][u].v);
+      }
     }
 }
 
