@@ -57,6 +57,9 @@ refused "bad header" "bad.csv:1: unknown column 'depth'" \
 refused "no profiles file" "nothing.csv: cannot read" "$POVSCAN" score "$D" -o "$TMP/bad" --profiles "$TMP/nothing.csv"
 refused "not a dataset" "no such dataset folder" "$POVSCAN" score "$TMP/none" -o "$TMP/bad" --profiles "$TMP/bad.csv"
 refused "neither input" "--profiles" "$POVSCAN" score "$D" -o "$TMP/bad"
+mkdir "$TMP/part" && cp "$D"/{dataset.yaml,images.csv,calibration.yaml} "$TMP/part/"
+refused "incomplete dataset" "crossings.csv: cannot read the truth" \
+  "$POVSCAN" score "$TMP/part" -o "$TMP/bad" --profiles "$D/extractor_profiles.csv"
 printf 'solid x\n' >"$TMP/bad.ply"
 refused "not a PLY" "bad.ply:1: not a PLY file" "$POVSCAN" score "$D" -o "$TMP/bad" --cloud "$TMP/bad.ply"
 printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n' >"$TMP/short.ply"

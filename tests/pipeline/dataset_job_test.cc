@@ -114,6 +114,8 @@ TEST_F(DatasetJobTest, WritesEveryFileOfTheDataset) {
   EXPECT_EQ(summary_->columns, 12u * 96);
   EXPECT_EQ(Lines(*dir_ / "truth.csv"), 1 + 12u * 96);
   EXPECT_EQ(Lines(*dir_ / "crossings.csv"), 1 + summary_->crossings);
+  // Columns that meet the surface more than once (about the step) list every crossing.
+  EXPECT_GT(summary_->crossings, summary_->columns);
   EXPECT_EQ(Lines(*dir_ / "poses.csv"), 7u);
   EXPECT_EQ(Lines(*dir_ / "extractor_profiles.csv"), 1 + 12u * 96);
   const auto images = dataset::ReadImages(*dir_ / "images.csv");
