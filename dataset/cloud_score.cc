@@ -306,6 +306,7 @@ std::vector<Vector3d> ReadPlyPoints(const fs::path& file) {
   const PlyHeader h = ParsePlyHeader(data, f);
   std::vector<Vector3d> points;
   ReadPlyBody(data, h, f, &points);
+  POVSCAN_THROW_UNLESS(!points.empty(), f, "has no vertices: nothing to score");
   return points;
 }
 

@@ -32,18 +32,25 @@ void WriteManifest(const Manifest& m, const fs::path& file) {
   y << YAML::Key << "sensor_model" << YAML::Value << m.sensor_model;
   y << YAML::Key << "bit_depth" << YAML::Value << m.bit_depth;
   y << YAML::Key << "sensor_seed" << YAML::Value << m.sensor_seed;
+  y << YAML::Key << "columns" << YAML::Value << m.columns;
+  y << YAML::Key << "crossings" << YAML::Value << m.crossings;
   y << YAML::Key << "files" << YAML::Value << YAML::BeginMap;
-  for (const char* f : {"images.csv",
-                        "poses.csv",
-                        "calibration.yaml",
-                        "truth.csv",
-                        "crossings.csv",
-                        "extractor_profiles.csv"})
+  for (const std::string& f : DatasetFiles())
     y << YAML::Key << fs::path(f).stem().string() << YAML::Value << f;
   y << YAML::EndMap << YAML::EndMap;
   WriteAtomically(
       file,
       Str("# povscan labelled dataset; every file and field: docs/dataset.md\n", y.c_str(), "\n"));
+}
+
+const std::vector<std::string>& DatasetFiles() {
+  static const std::vector<std::string> files = {"images.csv",
+                                                 "poses.csv",
+                                                 "calibration.yaml",
+                                                 "truth.csv",
+                                                 "crossings.csv",
+                                                 "extractor_profiles.csv"};
+  return files;
 }
 
 Manifest ReadManifest(const fs::path& file) {
@@ -78,6 +85,11 @@ Manifest ReadManifest(const fs::path& file) {
   y.Get("sensor_model", &m.sensor_model);
   y.Get("bit_depth", &m.bit_depth, Between(1, 16));
   m.sensor_seed = static_cast<uint64_t>(y.Need("sensor_seed").AsInt());
+  double columns = 0, crossings = 0;
+  y.Require("columns", &columns, NonNegative());
+  y.Require("crossings", &crossings, NonNegative());
+  m.columns = static_cast<size_t>(columns);
+  m.crossings = static_cast<size_t>(crossings);
   y.Need("files");
   y.Finish();
   return m;

@@ -62,7 +62,12 @@ struct Manifest {
   bool sensor_model{false};      ///< True if images.csv lists digital images.
   int bit_depth{16};             ///< Digital images' bit depth (with a sensor model).
   uint64_t sensor_seed{0};       ///< The sensor model's base seed (`sensor.seed`).
+  size_t columns{0};             ///< Rows of truth.csv: every sensor column of every image.
+  size_t crossings{0};           ///< Rows of crossings.csv: every crossing of every column.
 };
+
+/// The files of a dataset besides dataset.yaml, as its `files:` block lists them.
+const std::vector<std::string>& DatasetFiles();
 
 /// Writes `m` to `file` as YAML. Throws Error naming the file.
 void WriteManifest(const Manifest& m, const std::filesystem::path& file);

@@ -13,6 +13,26 @@
 namespace povscan::dataset {
 namespace fs = std::filesystem;
 
+namespace {
+
+// Throws Error unless `file` has `lines` lines (what `source` says it has).
+void CheckLineCount(const fs::path& file, size_t lines, const std::string& source) {
+  std::ifstream in(file, std::ios::binary);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  POVSCAN_THROW_UNLESS(n == lines,
+                       file.string(),
+                       "has ",
+                       n,
+                       " lines; ",
+                       source,
+                       " says ",
+                       lines,
+                       ": the dataset is not complete");
+}
+
+}  // namespace
+
 DatasetTruth OpenDataset(const fs::path& dir) {
   POVSCAN_THROW_UNLESS(fs::is_directory(dir), dir.string(), "no such dataset folder");
   DatasetTruth t;
@@ -44,7 +64,22 @@ DatasetTruth OpenDataset(const fs::path& dir) {
                          im.camera,
                          " in calibration.yaml");
   }
+  for (const std::string& f : DatasetFiles())
+    POVSCAN_THROW_UNLESS(fs::is_regular_file(dir / f),
+                         (dir / f).string(),
+                         "missing: the dataset is not complete (dataset.yaml lists it)");
+  CheckLineCount(dir / "truth.csv", t.manifest.columns + 1, "dataset.yaml key 'columns'");
   t.crossings = ReadCrossings(dir / "crossings.csv", t.images);
+  size_t crossings = 0;
+  for (const auto& image : t.crossings)
+    for (const auto& column : image) crossings += column.size();
+  POVSCAN_THROW_UNLESS(crossings == t.manifest.crossings,
+                       (dir / "crossings.csv").string(),
+                       "holds ",
+                       crossings,
+                       " crossings; dataset.yaml says ",
+                       t.manifest.crossings,
+                       ": the dataset is not complete");
   return t;
 }
 

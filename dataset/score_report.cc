@@ -14,30 +14,52 @@ using nlohmann::json;
 
 namespace {
 
+// `value`, or null when it was measured over no sample (an error of 0 would read as perfect).
+json OrNull(double value, size_t samples) { return samples > 0 ? json(value) : json(nullptr); }
+
+// `value` for a Markdown table, or "n/a" when it was measured over no sample.
+std::string Cell(double value, size_t samples) {
+  std::ostringstream os;
+  os << std::setprecision(6);
+  if (samples > 0)
+    os << value;
+  else
+    os << "n/a";
+  return os.str();
+}
+
 json Figures(const cloud::StripeScore& s) {
+  const size_t n = s.err_px.size(), mm = s.err_mm.size();
   return {{"truth_valid", s.truth_valid},
           {"detected", s.detected},
           {"false_detections", s.false_detections},
           {"missed", s.missed},
-          {"samples", s.err_px.size()},
-          {"bias_px", s.BiasPx()},
-          {"rms_px", s.RmsPx()},
-          {"p99_px", s.P99Px()},
-          {"rms_mm", s.RmsMm()},
-          {"false_rate", s.FalseRate()},
-          {"dropout_rate", s.DropoutRate()}};
+          {"samples", n},
+          {"bias_px", OrNull(s.BiasPx(), n)},
+          {"rms_px", OrNull(s.RmsPx(), n)},
+          {"p99_px", OrNull(s.P99Px(), n)},
+          {"rms_mm", OrNull(s.RmsMm(), mm)},
+          {"false_rate", OrNull(s.FalseRate(), s.detected)},
+          {"dropout_rate", OrNull(s.DropoutRate(), s.truth_valid)}};
 }
 
 std::string Row(const std::string& name, size_t columns, const cloud::StripeScore& s) {
+  const size_t n = s.err_px.size();
   std::ostringstream os;
-  os << std::setprecision(6) << "| " << name << " | " << columns << " | " << s.detected << " | "
-     << s.BiasPx() << " | " << s.RmsPx() << " | " << s.P99Px() << " | " << s.RmsMm() << " | "
-     << s.FalseRate() << " | " << s.DropoutRate() << " |\n";
+  os << "| " << name << " | " << columns << " | " << s.detected << " | " << Cell(s.BiasPx(), n)
+     << " | " << Cell(s.RmsPx(), n) << " | " << Cell(s.P99Px(), n) << " | "
+     << Cell(s.RmsMm(), s.err_mm.size()) << " | " << Cell(s.FalseRate(), s.detected) << " | "
+     << Cell(s.DropoutRate(), s.truth_valid) << " |\n";
   return os.str();
 }
 
 // Writes both files under temporary names, then renames them.
 void WriteBoth(const fs::path& out, const json& j, const std::string& md) {
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(!fs::exists(out, ec) || fs::is_directory(out, ec),
+                       "--out",
+                       out.string(),
+                       " is a file, not a folder for score.json and score.md");
   fs::create_directories(out);
   StagedFile js(out / "score.json"), m(out / "score.md");
   js.Write(j.dump(2) + "\n");
@@ -86,6 +108,7 @@ void WriteProfileScore(const ProfileScore& s, const fs::path& input, const fs::p
 
 void WriteCloudScore(const CloudScore& s, const fs::path& input, const fs::path& out) {
   const auto& e = s.errors;
+  const size_t n = s.points - e.no_surface;  // the points with a true point within reach
   json j{{"input", input.string()},
          {"kind", "cloud"},
          {"points", s.points},
@@ -93,22 +116,24 @@ void WriteCloudScore(const CloudScore& s, const fs::path& input, const fs::path&
          {"covered", s.covered},
          {"coverage", s.Coverage()},
          {"coverage_mm", s.params.coverage_mm},
-         {"rms_mm", e.rms_mm},
-         {"mean_mm", e.mean_mm},
-         {"p95_mm", e.p95_mm},
-         {"max_mm", e.max_mm},
+         {"rms_mm", OrNull(e.rms_mm, n)},
+         {"mean_mm", OrNull(e.mean_mm, n)},
+         {"p95_mm", OrNull(e.p95_mm, n)},
+         {"max_mm", OrNull(e.max_mm, n)},
          {"outliers", e.outliers},
          {"no_truth", e.no_surface},
          {"outlier_mm", e.outlier_threshold_mm}};
   std::ostringstream md;
   md << std::setprecision(6) << "# Score of " << input.string() << "\n\n"
      << "| figure | value |\n| --- | --- |\n"
-     << "| points | " << s.points << " |\n| RMS mm | " << e.rms_mm << " |\n| mean mm | "
-     << e.mean_mm << " |\n| p95 mm | " << e.p95_mm << " |\n| max mm | " << e.max_mm
-     << " |\n| outliers (> " << e.outlier_threshold_mm << " mm or no truth within reach) | "
-     << e.outliers << " |\n| coverage (valid true points with a point within "
-     << s.params.coverage_mm << " mm) | " << s.Coverage() << " (" << s.covered << " of "
-     << s.truth_points << ") |\n\nError: distance to the plane of the nearest valid true "
+     << "| points | " << s.points << " |\n| points with no true point within reach | "
+     << e.no_surface << " |\n| RMS mm | " << Cell(e.rms_mm, n) << " |\n| mean mm | "
+     << Cell(e.mean_mm, n) << " |\n| p95 mm | " << Cell(e.p95_mm, n) << " |\n| max mm | "
+     << Cell(e.max_mm, n) << " |\n| outliers (> " << e.outlier_threshold_mm
+     << " mm or no truth within reach) | " << e.outliers
+     << " |\n| coverage (valid true points with a point within " << s.params.coverage_mm
+     << " mm) | " << s.Coverage() << " (" << s.covered << " of " << s.truth_points
+     << ") |\n\nError: distance to the plane of the nearest valid true "
      << "stripe point (its normal n_W), + outside the part.\n";
   WriteBoth(out, j, md.str());
 }

@@ -73,6 +73,8 @@ class DatasetWriter : public ScanObserver {
   void OnDone(const DoneEvent&) override {
     truth_->Close();
     profiles_->Close();
+    manifest_.columns = columns_;
+    manifest_.crossings = crossings_;
     dataset::WriteManifest(manifest_, dir_ / "dataset.yaml");
   }
 

@@ -58,8 +58,29 @@ refused "no profiles file" "nothing.csv: cannot read" "$POVSCAN" score "$D" -o "
 refused "not a dataset" "no such dataset folder" "$POVSCAN" score "$TMP/none" -o "$TMP/bad" --profiles "$TMP/bad.csv"
 refused "neither input" "--profiles" "$POVSCAN" score "$D" -o "$TMP/bad"
 mkdir "$TMP/part" && cp "$D"/{dataset.yaml,images.csv,calibration.yaml} "$TMP/part/"
-refused "incomplete dataset" "crossings.csv: cannot read the truth" \
+refused "incomplete dataset" "poses.csv: missing: the dataset is not complete" \
   "$POVSCAN" score "$TMP/part" -o "$TMP/bad" --profiles "$D/extractor_profiles.csv"
+# A dataset cut short: truth.csv missing, or crossings.csv cut at a line boundary.
+cp -r "$D" "$TMP/cut" && rm "$TMP/cut/truth.csv"
+refused "no truth.csv" "truth.csv: missing: the dataset is not complete" \
+  "$POVSCAN" score "$TMP/cut" -o "$TMP/bad" --profiles "$D/extractor_profiles.csv"
+cp "$D/truth.csv" "$TMP/cut/" && head -n 100 "$D/crossings.csv" >"$TMP/cut/crossings.csv"
+refused "crossings.csv cut short" "crossings; dataset.yaml says" \
+  "$POVSCAN" score "$TMP/cut" -o "$TMP/bad" --profiles "$D/extractor_profiles.csv"
+head -n 100 "$D/truth.csv" >"$TMP/cut/truth.csv" && cp "$D/crossings.csv" "$TMP/cut/"
+refused "truth.csv cut short" "truth.csv: has 100 lines; dataset.yaml key 'columns' says" \
+  "$POVSCAN" score "$TMP/cut" -o "$TMP/bad" --profiles "$D/extractor_profiles.csv"
+touch "$TMP/a_file"
+refused "-o a file" "--out: $TMP/a_file is a file" \
+  "$POVSCAN" score "$D" -o "$TMP/a_file" --profiles "$D/extractor_profiles.csv"
+printf 'ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n' >"$TMP/empty.ply"
+refused "a PLY of no points" "empty.ply: has no vertices" "$POVSCAN" score "$D" -o "$TMP/bad" --cloud "$TMP/empty.ply"
+# A cloud with no true point within reach scores no error at all (null), never a perfect 0.
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n5000 5000 5000\n' >"$TMP/far.ply"
+"$POVSCAN" score "$D" --cloud "$TMP/far.ply" -o "$TMP/s3" >/dev/null 2>"$TMP/err" || fail "score far.ply: $(cat "$TMP/err")"
+grep -q '"rms_mm": null' "$TMP/s3/score.json" && grep -q '"no_truth": 1' "$TMP/s3/score.json" ||
+  fail "far.ply: $(cat "$TMP/s3/score.json")"
+grep -q "| RMS mm | n/a |" "$TMP/s3/score.md" || fail "far.ply score.md: $(cat "$TMP/s3/score.md")"
 printf 'solid x\n' >"$TMP/bad.ply"
 refused "not a PLY" "bad.ply:1: not a PLY file" "$POVSCAN" score "$D" -o "$TMP/bad" --cloud "$TMP/bad.ply"
 printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n' >"$TMP/short.ply"
