@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(povscan VERSION 0.1.0 LANGUAGES CXX)
+project(povscan VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -76,6 +76,8 @@ add_subdirectory(calib)
 add_subdirectory(pipeline)
 add_subdirectory(live)
 add_subdirectory(apps)
+# Example plug-ins (stripe extractors behind image_proc/povscan_extractor_abi.h).
+add_subdirectory(examples/plugins)
 
 if(POVSCAN_BUILD_TESTS)
   enable_testing()

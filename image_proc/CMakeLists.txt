@@ -11,9 +11,16 @@ target_include_directories(povscan_image_codecs SYSTEM PRIVATE ${OIIO_INCLUDE_DI
 target_include_directories(povscan_image_codecs PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(povscan_image_codecs PRIVATE povscan::opencv povscan::opencv_imgcodecs
   ${OIIO_LIB} ${OIIO_UTIL_LIB})
-add_library(povscan_image_proc image_file.cc sensor_model.cc stripe_extractor.cc)
+# Stripe-extractor plug-ins run in a host process of their own (extractor_plugin.h,
+# docs/plugins.md): it needs only the C library and libdl.
+add_executable(povscan_extractor_host extractor_host_main.cc)
+target_include_directories(povscan_extractor_host PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(povscan_extractor_host PRIVATE ${CMAKE_DL_LIBS})
+add_library(povscan_image_proc extractor_plugin.cc image_file.cc sensor_model.cc
+  stripe_extractor.cc)
 target_link_libraries(povscan_image_proc PUBLIC povscan::core povscan::opencv PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(povscan_image_proc
-  PRIVATE POVSCAN_IMAGE_CODECS_MODULE="$<TARGET_FILE:povscan_image_codecs>")
-add_dependencies(povscan_image_proc povscan_image_codecs)
+  PRIVATE POVSCAN_IMAGE_CODECS_MODULE="$<TARGET_FILE:povscan_image_codecs>"
+          POVSCAN_EXTRACTOR_HOST="$<TARGET_FILE:povscan_extractor_host>")
+add_dependencies(povscan_image_proc povscan_image_codecs povscan_extractor_host)
 add_library(povscan::image_proc ALIAS povscan_image_proc)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "image_proc/extractor_plugin.h"
 
 namespace povscan::image_proc {
 
@@ -25,7 +26,8 @@ const EnumNames<ExtractorMethod>& MethodNames() {
                                                    {"gaussian", ExtractorMethod::kGaussian3},
                                                    {"blais_rioux", ExtractorMethod::kBlaisRioux},
                                                    {"steger", ExtractorMethod::kSteger},
-                                                   {"ogorman", ExtractorMethod::kOGorman}};
+                                                   {"ogorman", ExtractorMethod::kOGorman},
+                                                   {"plugin", ExtractorMethod::kPlugin}};
   return names;
 }
 
@@ -38,10 +40,59 @@ ExtractorMethod ParseMethod(const std::string& name, const std::string& source) 
   return m;
 }
 
+ExtractorChoice ParseExtractor(const std::string& text,
+                               const std::string& source,
+                               const std::filesystem::path& base_dir) {
+  static const std::string kPrefix = "plugin:";
+  ExtractorChoice c;
+  if (text.rfind(kPrefix, 0) != 0) {
+    c.method = ParseMethod(text, source);
+    POVSCAN_THROW_UNLESS(c.method != ExtractorMethod::kPlugin,
+                         source,
+                         "extractor 'plugin' needs its library: plugin:PATH.so");
+    return c;
+  }
+  std::filesystem::path lib = text.substr(kPrefix.size());
+  POVSCAN_THROW_UNLESS(
+      !lib.empty(), source, "extractor 'plugin:' needs its library: plugin:PATH.so");
+  if (lib.is_relative()) lib = base_dir.empty() ? std::filesystem::absolute(lib) : base_dir / lib;
+  c.method = ExtractorMethod::kPlugin;
+  c.plugin = lib.lexically_normal().string();
+  POVSCAN_THROW_UNLESS(
+      std::filesystem::is_regular_file(c.plugin), source, "plug-in ", c.plugin, ": no such file");
+  LoadPlugin(c.plugin);  // refuses a library that does not load or has another ABI version
+  return c;
+}
+
+std::string ExtractorName(ExtractorMethod m, const std::string& plugin) {
+  if (m != ExtractorMethod::kPlugin) return MethodName(m);
+  std::string stem = std::filesystem::path(plugin).filename().string();
+  stem = stem.substr(0, stem.find('.'));
+  if (stem.rfind("lib", 0) == 0 && stem.size() > 3) stem = stem.substr(3);
+  return "plugin:" + stem;
+}
+
+std::string ExtractorName(const ExtractorChoice& c) { return ExtractorName(c.method, c.plugin); }
+
 ExtractorParams LoadExtractorParams(const YamlNode& node) {
   ExtractorParams p;
   YamlMap m(node);
-  if (auto n = m.Maybe("method")) p.method = ParseMethod(n->AsString(), n->Source());
+  if (auto n = m.Maybe("method")) {
+    p.method = ParseMethod(n->AsString(), n->Source());
+    if (p.method == ExtractorMethod::kPlugin && !node.Child("plugin").Defined())
+      throw Error(n->Source(), "method 'plugin' needs the key 'plugin: PATH.so'");
+  }
+  if (auto n = m.Maybe("plugin")) {
+    POVSCAN_THROW_UNLESS(!node.Child("method").Defined() || p.method == ExtractorMethod::kPlugin,
+                         n->Source(),
+                         "a plug-in and method '",
+                         MethodName(p.method),
+                         "' are both given; drop one");
+    const ExtractorChoice c = ParseExtractor("plugin:" + n->AsPath().string(), n->Source());
+    p.method = c.method;
+    p.plugin = c.plugin;
+  }
+  m.Get("plugin_timeout_s", &p.plugin_timeout_s, {0, 86400, false, true});
   m.Get("min_peak", &p.min_peak, {0, 1, false, true});
   if (auto n = m.Maybe("background")) {
     if (n->IsScalar() && n->AsString() == "auto") {
@@ -218,6 +269,8 @@ StripeSample ExtractLine(const float* x, int n, int first, int last, const Extra
     case ExtractorMethod::kOGorman:
       ok = OGorman(x, a, b, k, p.background, peak, p, &v);
       break;
+    case ExtractorMethod::kPlugin:  // a plug-in sees whole bands (ExtractStripe), not lines
+      break;
   }
   if (!ok) return s;
   s.v = v;
@@ -306,8 +359,11 @@ void StegerRefine2D(const cv::Mat& img, double sigma, StripeProfile* profile) {
 StripeProfile ExtractStripe(const cv::Mat& image,
                             const ExtractorParams& params,
                             int first_row,
-                            int last_row) {
+                            int last_row,
+                            const std::string& image_name) {
   POVSCAN_THROW_UNLESS(image.type() == CV_32FC1, "ExtractStripe", "expected a CV_32FC1 image");
+  if (params.method == ExtractorMethod::kPlugin)
+    return LoadPlugin(params.plugin).Extract(image, params, first_row, last_row, image_name);
   if (last_row < 0) last_row = image.rows - 1;
   first_row = std::max(0, first_row);
   last_row = std::min(last_row, image.rows - 1);

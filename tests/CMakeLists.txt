@@ -38,6 +38,25 @@ povscan_test(core probe povscan::core povscan::opencv)
 povscan_test(core work_limits povscan::core)
 povscan_test(image_proc stripe_extractor povscan::image_proc)
 povscan_test(image_proc sensor_model povscan::image_proc)
+# Test-only broken plug-ins (tests/image_proc/plugins/bad_plugin.c), one library per fault, and the
+# plug-in tests against the example plug-in and them.
+set(POVSCAN_BAD_PLUGINS wrong_abi no_entry nan out_of_range crash hang fail)
+foreach(kind ${POVSCAN_BAD_PLUGINS})
+  add_library(bad_plugin_${kind} MODULE image_proc/plugins/bad_plugin.c)
+  string(TOUPPER ${kind} upper)
+  target_compile_definitions(bad_plugin_${kind} PRIVATE BAD_${upper})
+  target_include_directories(bad_plugin_${kind} PRIVATE ${PROJECT_SOURCE_DIR}/image_proc)
+  set_target_properties(bad_plugin_${kind} PROPERTIES PREFIX "" OUTPUT_NAME bad_${kind}
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+endforeach()
+povscan_test(image_proc extractor_plugin povscan::image_proc)
+target_compile_definitions(image_proc_extractor_plugin_test PRIVATE
+  POVSCAN_WCOG_PLUGIN="$<TARGET_FILE:povscan_plugin_wcog>"
+  POVSCAN_BAD_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+add_dependencies(image_proc_extractor_plugin_test povscan_plugin_wcog)
+foreach(kind ${POVSCAN_BAD_PLUGINS})
+  add_dependencies(image_proc_extractor_plugin_test bad_plugin_${kind})
+endforeach()
 povscan_test(scene_gen projection povscan::scene_gen povscan::image_proc povscan::opencv
   RENDERS "*")
 povscan_test(scene_gen povray_runner povscan::scene_gen povscan::core povscan::opencv RENDERS "*")
@@ -102,6 +121,12 @@ set_tests_properties(cli_end_to_end PROPERTIES LABELS renders)
 # Hostile inputs (#19): every size-driving key refused in one line, extreme valid values planned.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES LABELS apps)
+# Plug-in extractors (#12 s.3): the example plug-in against its built-in twin in validate and scan,
+# and every broken plug-in refused in one line.
+add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/plugin_test.sh
+  $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:povscan_plugin_wcog>
+  ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+set_tests_properties(cli_plugins PROPERTIES LABELS renders)
 povscan_test(pipeline validate_job povscan::pipeline
   RENDERS "ValidateJobTest.SmallSweep*:ValidateJobTest.ReportNames*")
 povscan_test(planner transform_t povscan::planner)
