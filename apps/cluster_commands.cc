@@ -5,6 +5,7 @@
 
 #include "apps/commands.h"
 #include "core/error.h"
+#include "image_proc/stripe_extractor.h"
 #include "pipeline/slurm_job.h"
 
 namespace povscan::apps {
@@ -33,7 +34,10 @@ std::vector<std::string> RenderArgs(const ScanFlags& f) {
 // The analysis flags as given, for the merge's `povscan reconstruct`.
 std::vector<std::string> MergeArgs(const ScanFlags& f) {
   std::vector<std::string> a;
-  if (!f.extractor.empty()) a.insert(a.end(), {"--extractor", f.extractor});
+  if (!f.extractor.empty()) {  // a plug-in by its absolute path: the job runs in another folder
+    const auto e = image_proc::ParseExtractor(f.extractor, "--extractor");
+    a.insert(a.end(), {"--extractor", e.plugin.empty() ? f.extractor : "plugin:" + e.plugin});
+  }
   if (f.no_truth) a.push_back("--no-truth");
   return a;
 }

@@ -25,7 +25,7 @@ void AddAnalysisFlags(CLI::App* sub, ScanFlags* f) {
   sub->add_option("--extractor",
                   f->extractor,
                   "Stripe extractor: " + ListNames(image_proc::MethodNames()) +
-                      " (default: the scene's extractor.method)");
+                      ":PATH.so (a plug-in, docs/plugins.md) (default: the scene's extractor)");
   sub->add_option("--calibration",
                   f->calibration,
                   "Reconstruct with this calibration.yaml (povscan calibrate) instead of the true "
@@ -68,7 +68,11 @@ pipeline::ScanOptions ToScanOptions(const ScanFlags& f, const CLI::App& sub) {
   o.progress = !f.quiet;
   o.ground_truth = !f.no_truth;
   o.full_frame = f.full_frame;
-  if (!f.extractor.empty()) o.extractor = image_proc::ParseMethod(f.extractor, "--extractor");
+  if (!f.extractor.empty()) {
+    const auto choice = image_proc::ParseExtractor(f.extractor, "--extractor");
+    o.extractor = choice.method;
+    o.extractor_plugin = choice.plugin;
+  }
   if (!f.calibration.empty()) o.calibration = f.calibration;
   if (f.processes < 0) throw Error("--processes", Str("must be >= 0, got ", f.processes));
   if (f.processes > 0) o.processes = f.processes;

@@ -15,13 +15,16 @@ namespace {
 
 struct StudyArgs {
   std::string config, dir, strategy;
+  std::vector<std::string> extractors;  ///< validate --extractor, repeatable
   ScanFlags flags;
   CLI::App* sub{nullptr};
 };
 
 int RunValidate(const StudyArgs& a) {
+  std::vector<image_proc::ExtractorChoice> extra;
+  for (const auto& e : a.extractors) extra.push_back(image_proc::ParseExtractor(e, "--extractor"));
   const auto rows =
-      pipeline::RunValidation(a.config, a.dir, !a.flags.quiet, ToWorkLimits(a.flags.limits));
+      pipeline::RunValidation(a.config, a.dir, !a.flags.quiet, ToWorkLimits(a.flags.limits), extra);
   std::ifstream md(std::filesystem::path(a.dir) / "validation.md");
   std::string line;
   for (int i = 0; i < 12 && std::getline(md, line); ++i) std::cout << line << "\n";
@@ -60,6 +63,12 @@ void AddStudyCommands(Commands& commands) {
       ->required();
   validate->add_option("-o,--out", v->dir, "Output folder")->required();
   validate->add_flag("-q,--quiet", v->flags.quiet, "No progress lines");
+  validate
+      ->add_option("--extractor",
+                   v->extractors,
+                   "Also score this extractor (a name, or plugin:PATH.so, docs/plugins.md) "
+                   "beside the file's validate.extractors; repeatable")
+      ->allow_extra_args(false);  // one value each time: `--extractor X CONFIG` keeps CONFIG
   AddLimitFlag(validate, &v->flags.limits);
 
   auto p = std::make_shared<StudyArgs>();

@@ -11,6 +11,9 @@ target_compile_definitions(render_bench PRIVATE POVSCAN_SOURCE_DIR="${PROJECT_SO
 find_package(benchmark REQUIRED)
 add_executable(extractor_bench extractor_bench.cc)
 target_link_libraries(extractor_bench PRIVATE povscan::image_proc benchmark::benchmark)
+target_compile_definitions(extractor_bench PRIVATE
+  POVSCAN_WCOG_PLUGIN="$<TARGET_FILE:povscan_plugin_wcog>")
+add_dependencies(extractor_bench povscan_plugin_wcog)
 
 add_executable(plan_bench plan_bench.cc)
 target_link_libraries(plan_bench PRIVATE povscan::pipeline)

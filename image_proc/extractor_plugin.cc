@@ -166,12 +166,24 @@ void ExtractorPlugin::Host::Receive(void* msg,
 }
 
 std::string ExtractorPlugin::Host::Death() {
+  // The socket closed: the host has ended or is ending. One that closed it and lives on is
+  // killed after 2 s, so this never waits for ever.
   int status = 0;
-  pid_t r;
-  do r = waitpid(pid_, &status, 0);
-  while (r < 0 && errno == EINTR);
+  pid_t r = 0;
+  for (int i = 0; i < 200 && r == 0; ++i) {
+    r = waitpid(pid_, &status, WNOHANG);
+    if (r < 0 && errno == EINTR) r = 0;
+    if (r == 0) usleep(10000);
+  }
+  const bool lived_on = r == 0;
+  if (lived_on) {
+    kill(pid_, SIGKILL);
+    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
   pid_ = -1;
   Stop(false);
+  if (lived_on) return "closed its connection to povscan (killed)";
   if (r > 0 && WIFSIGNALED(status))
     return Str("crashed (signal ", WTERMSIG(status), ", ", strsignal(WTERMSIG(status)), ")");
   if (r > 0 && WIFEXITED(status)) return Str("exited (status ", WEXITSTATUS(status), ")");

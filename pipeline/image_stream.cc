@@ -55,6 +55,7 @@ ImageContext MakeImageContext(const SceneConfig& config,
   ctx.session = &session;
   ctx.dir = dir;
   ctx.extractor = ExtractorFor(config, session.used.extractor);
+  ctx.extractor.plugin = session.used.extractor_plugin;  // with kPlugin, the library it names
   ctx.sensor_model = !image_proc::IsIdeal(config.sensor);
   ctx.truth = session.used.ground_truth ? truth : nullptr;
   for (const auto& f : session.frames) ctx.true_poses.push_back(f.X_TP());
@@ -78,7 +79,8 @@ ImageResult ProcessImage(const ImageContext& ctx, int i) {
         dn, c.sensor.bit_depth, ctx.dir / "sensor" / (file.stem().string() + ".tif"));
     f = image_proc::NormalizeDigital(dn, c.sensor.bit_depth);
   }
-  r.profile = image_proc::ExtractStripe(f, ctx.extractor, info.first_row, info.last_row);
+  r.profile =
+      image_proc::ExtractStripe(f, ctx.extractor, info.first_row, info.last_row, file.string());
   if (ctx.keep_pixels) r.pixels = f;
   if (s.Usable(info.frame))
     cloud::AddProfile(

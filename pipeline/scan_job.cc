@@ -85,6 +85,7 @@ UsedSettings Settings(const SceneConfig& c,
                       std::vector<SettingUse>* uses) {
   UsedSettings u;
   u.extractor = o.extractor.value_or(c.extractor.method);
+  u.extractor_plugin = o.extractor ? o.extractor_plugin : c.extractor.plugin;
   u.max_frames = o.max_frames.value_or(c.scan.max_frames);
   u.poses = o.sync_tcp ? PoseSource::kLatched : PoseSource::kPlanned;
   u.full_frame = o.full_frame;
@@ -96,8 +97,9 @@ UsedSettings Settings(const SceneConfig& c,
     uses->push_back({std::move(key), std::move(given), std::move(used), std::move(note)});
   };
   add("extractor",
-      o.extractor ? image_proc::MethodName(*o.extractor) : "",
-      image_proc::MethodName(u.extractor));
+      o.extractor ? image_proc::ExtractorName(*o.extractor, o.extractor_plugin) : "",
+      image_proc::ExtractorName(u.extractor, u.extractor_plugin),
+      u.extractor_plugin);
   add("max_frames", o.max_frames ? Str(*o.max_frames) : "", Str(u.max_frames));
   add("poses", o.sync_tcp ? "latched" : "", NameOf(PoseSourceNames(), u.poses));
   add("processes",
@@ -449,12 +451,10 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
   const SceneConfig c = LoadSceneConfig(s.config, o.limits);
   if (o.extractor) {
     s.used.extractor = *o.extractor;
+    s.used.extractor_plugin = o.extractor_plugin;
+    const std::string name = image_proc::ExtractorName(*o.extractor, o.extractor_plugin);
     for (auto& u : s.settings)
-      if (u.key == "extractor")
-        u = {"extractor",
-             image_proc::MethodName(*o.extractor),
-             image_proc::MethodName(*o.extractor),
-             ""};
+      if (u.key == "extractor") u = {"extractor", name, name, o.extractor_plugin};
   }
   s.used.ground_truth = o.ground_truth;
   s.used.coverage = o.ground_truth && o.coverage;

@@ -37,11 +37,12 @@ namespace povscan::pipeline {
 /// Options that override the scene file or control a run.
 struct ScanOptions {
   std::optional<image_proc::ExtractorMethod> extractor;  ///< Overrides `extractor.method`.
-  std::optional<int> processes;                          ///< Overrides `render.processes`.
-  std::optional<int> max_frames;                         ///< Overrides `scan.max_frames`.
-  bool ground_truth{true};                               ///< Compare with the true geometry.
-  bool full_frame{false};  ///< Render every sensor row, not just the window of interest.
-  bool sync_tcp{false};    ///< Take frame poses from the latching chain over loopback TCP.
+  std::string extractor_plugin;   ///< With extractor kPlugin: its library (absolute path).
+  std::optional<int> processes;   ///< Overrides `render.processes`.
+  std::optional<int> max_frames;  ///< Overrides `scan.max_frames`.
+  bool ground_truth{true};        ///< Compare with the true geometry.
+  bool full_frame{false};         ///< Render every sensor row, not just the window of interest.
+  bool sync_tcp{false};           ///< Take frame poses from the latching chain over loopback TCP.
   std::optional<sync::LatchMode> latch_mode;  ///< Overrides `sync.controller.mode`.
   std::optional<bool> interpolate;            ///< Overrides `sync.interpolation.interpolate`.
   std::optional<int> threads;                 ///< Overrides `render.threads` (per povray process).

@@ -161,7 +161,7 @@ void ReportWriter::OnDone(const DoneEvent& e) {
   r.render_seconds = s.render.wall_s;
   r.reconstruct_seconds = e.reconstruct_seconds;
   wall_seconds_ = e.wall_seconds;
-  r.extractor = image_proc::MethodName(s.used.extractor);
+  r.extractor = image_proc::ExtractorName(s.used.extractor, s.used.extractor_plugin);
   r.poses = s.used.poses;
   r.frames_flagged = t.frames_flagged;
   r.notes = notes_;

@@ -105,6 +105,7 @@ void from_json(const json& j, SettingUse& u) {
 
 void to_json(json& j, const UsedSettings& u) {
   j = {{"extractor", EnumJson(image_proc::MethodNames(), u.extractor)},
+       {"extractor_plugin", u.extractor_plugin},
        {"max_frames", u.max_frames},
        {"poses", EnumJson(PoseSourceNames(), u.poses)},
        {"full_frame", u.full_frame},
@@ -115,6 +116,8 @@ void to_json(json& j, const UsedSettings& u) {
 }
 void from_json(const json& j, UsedSettings& u) {
   u.extractor = EnumFrom(image_proc::MethodNames(), j.at("extractor"));
+  // Absent in folders written before plug-ins existed: none.
+  u.extractor_plugin = j.value("extractor_plugin", std::string());
   j.at("max_frames").get_to(u.max_frames);
   u.poses = EnumFrom(PoseSourceNames(), j.at("poses"));
   j.at("full_frame").get_to(u.full_frame);

@@ -52,6 +52,7 @@ struct SettingUse {
 /// The settings a scan's stages really use.
 struct UsedSettings {
   image_proc::ExtractorMethod extractor{image_proc::ExtractorMethod::kGaussian3};
+  std::string extractor_plugin;            ///< With extractor kPlugin: its library (absolute path).
   int max_frames{0};                       ///< 0: every planned frame.
   PoseSource poses{PoseSource::kPlanned};  ///< Which poses triangulate the cloud.
   bool full_frame{false};                  ///< Every sensor row rendered.

@@ -32,6 +32,12 @@ namespace {
 
 const std::vector<std::string> kNoiseLevels = {"none", "low", "industrial_cmos", "high"};
 
+std::vector<image_proc::ExtractorChoice> BuiltIns() {
+  std::vector<image_proc::ExtractorChoice> all;
+  for (auto m : image_proc::AllMethods()) all.push_back({m, ""});
+  return all;
+}
+
 struct Target {
   std::string kind{"plane"};  // plane | sphere
   double depth_mm{150};       // from O to the target (its top for a sphere)
@@ -45,7 +51,7 @@ struct Spec {
   ValidateCondition base;
   std::map<std::string, std::vector<std::string>> sweeps;  // axis -> values (as text)
   std::vector<std::string> grid;                           // two axes swept as a cross product
-  std::vector<image_proc::ExtractorMethod> extractors = image_proc::AllMethods();
+  std::vector<image_proc::ExtractorChoice> extractors = BuiltIns();
   int first_column{40}, last_column{439};
   int repeats{2};
   KeySources sources;  // for size refusals
@@ -129,7 +135,8 @@ Spec LoadSpec(const fs::path& file) {
   if (auto e = m.Maybe("extractors")) {
     s.extractors.clear();
     for (const YamlNode& n : e->Elements())
-      s.extractors.push_back(image_proc::ParseMethod(n.AsString(), n.Source()));
+      s.extractors.push_back(
+          image_proc::ParseExtractor(n.AsString(), n.Source(), s.file.parent_path()));
   }
   if (auto c = m.Maybe("columns")) {
     const auto v2 = c->AsVector2();
@@ -184,6 +191,18 @@ void CheckSweepSize(const Spec& s, const WorkLimits& limits) {
       [](const SweepSize& x) { return x.Extractions(); },
       limits.Of(WorkKind::kExtractions));
   CheckWork({limits, s.sources}, WorkKind::kExtractions, z.Extractions(), key);
+}
+
+// Two extractors of one name (a method twice, two plug-ins of one file name) would share their
+// rows in validation.csv and their plots: refused.
+void CheckDistinctNames(const Spec& s) {
+  std::set<std::string> names;
+  for (const auto& m : s.extractors)
+    POVSCAN_THROW_UNLESS(names.insert(image_proc::ExtractorName(m)).second,
+                         s.file.string() + " key 'validate.extractors'",
+                         "extractor '",
+                         image_proc::ExtractorName(m),
+                         "' is listed twice (with --extractor)");
 }
 
 ValidateCondition With(ValidateCondition c, const std::string& axis, const std::string& value) {
@@ -330,7 +349,7 @@ Geometry PrepareGeometry(const Spec& s,
 ValidateRow ScoreCondition(const Spec& s,
                            const Geometry& g,
                            const ValidateCondition& c,
-                           image_proc::ExtractorMethod m,
+                           const image_proc::ExtractorChoice& m,
                            const cv::Mat& ideal) {
   cloud::StripeScoreParams sp;
   sp.first_column = s.first_column;
@@ -340,7 +359,8 @@ ValidateRow ScoreCondition(const Spec& s,
   for (int rep = 0; rep < (c.noise == "none" ? 1 : s.repeats); ++rep) {
     cv::Mat img = ideal;
     image_proc::ExtractorParams ep;
-    ep.method = m;
+    ep.method = m.method;
+    ep.plugin = m.plugin;
     if (c.noise != "none") {
       image_proc::SensorParams sensor = image_proc::SensorPreset(c.noise);
       sensor.seed = 1000 + rep;
@@ -349,11 +369,16 @@ ValidateRow ScoreCondition(const Spec& s,
           sensor.bit_depth);
       ep.background = -1;
     }
-    const auto prof = image_proc::ExtractStripe(img, ep, g.first_row, g.last_row);
+    const auto prof = image_proc::ExtractStripe(
+        img,
+        ep,
+        g.first_row,
+        g.last_row,
+        Str(g.image.string(), " (noise ", c.noise, ", repeat ", rep, ")"));
     score.Add(cloud::ScoreStripe(prof, g.truth, g.probe, 0, sp));
   }
   ValidateRow r;
-  r.extractor = image_proc::MethodName(m);
+  r.extractor = image_proc::ExtractorName(m);
   r.condition = c;
   r.samples = score.err_px.size();
   r.bias_px = score.BiasPx();
@@ -462,10 +487,10 @@ void PlotAxis(const Spec& s,
               const fs::path& file,
               const std::string& xlabel) {
   std::vector<plot::PlotSeries> series;
-  for (auto m : s.extractors) {
+  for (const auto& m : s.extractors) {
     std::vector<std::pair<double, double>> pts;
     for (const auto& r : rows) {
-      if (r.extractor != image_proc::MethodName(m) || !IsBaseExcept(s, r.condition, axis) ||
+      if (r.extractor != image_proc::ExtractorName(m) || !IsBaseExcept(s, r.condition, axis) ||
           r.samples == 0)
         continue;
       const auto& c = r.condition;
@@ -477,7 +502,7 @@ void PlotAxis(const Spec& s,
     }
     std::stable_sort(
         pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    plot::PlotSeries ps{image_proc::MethodName(m), {}, {}};
+    plot::PlotSeries ps{image_proc::ExtractorName(m), {}, {}};
     for (const auto& [x, y] : pts) ps.x.push_back(x), ps.y.push_back(y);
     series.push_back(ps);
   }
@@ -489,10 +514,17 @@ void PlotAxis(const Spec& s,
   plot::WriteLinePlot(series, spec, file);
 }
 
+// An extractor's grid plot: grid_NAME.png (a plug-in's "plugin:STEM" as plugin_STEM).
+std::string GridPlotName(const image_proc::ExtractorChoice& m) {
+  std::string name = image_proc::ExtractorName(m);
+  std::replace(name.begin(), name.end(), ':', '_');
+  return "grid_" + name + ".png";
+}
+
 // O'Gorman's grid: per extractor, the error against the second grid axis, a curve per value of
 // the first.
 void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::path& dir) {
-  for (auto m : s.extractors) {
+  for (const auto& m : s.extractors) {
     std::vector<plot::PlotSeries> series;
     for (const auto& v1 : s.sweeps.at(s.grid[0])) {
       plot::PlotSeries ps;
@@ -501,7 +533,7 @@ void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::pat
       for (const auto& v2 : s.sweeps.at(s.grid[1])) {
         const ValidateCondition c = With(c1, s.grid[1], v2);
         for (const auto& r : rows)
-          if (r.extractor == image_proc::MethodName(m) && SameCondition(r.condition, c) &&
+          if (r.extractor == image_proc::ExtractorName(m) && SameCondition(r.condition, c) &&
               r.samples > 0) {
             ps.x.push_back(LoadYamlString(v2).AsDouble());
             ps.y.push_back(r.rms_px);
@@ -510,11 +542,11 @@ void PlotGrid(const Spec& s, const std::vector<ValidateRow>& rows, const fs::pat
       series.push_back(ps);
     }
     plot::PlotSpec spec;
-    spec.title = image_proc::MethodName(m) + ": RMS error against " + s.grid[1];
+    spec.title = image_proc::ExtractorName(m) + ": RMS error against " + s.grid[1];
     spec.x_label = s.grid[1];
     spec.y_label = "RMS stripe error (px, log)";
     spec.log_y = true;
-    plot::WriteLinePlot(series, spec, dir / ("grid_" + image_proc::MethodName(m) + ".png"));
+    plot::WriteLinePlot(series, spec, dir / GridPlotName(m));
   }
 }
 
@@ -535,7 +567,7 @@ void WriteValidationHtml(const Spec& s,
                    " renders.");
   in.tables = {"validation.csv"};
   in.plots = {"error_vs_noise.png", "error_vs_skew.png"};
-  for (auto m : s.extractors) in.plots.push_back("grid_" + image_proc::MethodName(m) + ".png");
+  for (const auto& m : s.extractors) in.plots.push_back(GridPlotName(m));
   for (const auto& [key, g] : geoms) {
     if (in.samples.size() >= 3) break;
     const cv::Mat ideal = image_proc::ToFloatImage(image_proc::ReadImageFile(g.image));
@@ -556,11 +588,15 @@ void WriteValidationHtml(const Spec& s,
 
 }  // namespace
 
-std::vector<ValidateRow> RunValidation(const fs::path& config,
-                                       const fs::path& dir,
-                                       bool progress,
-                                       const WorkLimits& limits) {
-  const Spec s = LoadSpec(config);
+std::vector<ValidateRow> RunValidation(
+    const fs::path& config,
+    const fs::path& dir,
+    bool progress,
+    const WorkLimits& limits,
+    const std::vector<image_proc::ExtractorChoice>& extra_extractors) {
+  Spec s = LoadSpec(config);
+  s.extractors.insert(s.extractors.end(), extra_extractors.begin(), extra_extractors.end());
+  CheckDistinctNames(s);
   CheckSweepSize(s, limits);
   fs::create_directories(dir / "renders");
   const std::vector<ValidateCondition> conds = Conditions(s);
@@ -579,7 +615,7 @@ std::vector<ValidateRow> RunValidation(const fs::path& config,
     const Geometry& g = geoms.at(GeometryKey(c));
     const cv::Mat ideal = image_proc::ToFloatImage(image_proc::ReadImageFile(g.image));
     POVSCAN_THROW_UNLESS(!ideal.empty(), g.image.string(), "render missing or unreadable");
-    for (auto m : s.extractors) rows.push_back(ScoreCondition(s, g, c, m, ideal));
+    for (const auto& m : s.extractors) rows.push_back(ScoreCondition(s, g, c, m, ideal));
   }
   WriteText(dir / "validation.csv", CsvTable(rows));
   WriteText(dir / "validation.md", MarkdownReport(s, rows, jobs.size()));

@@ -10,6 +10,7 @@
 
 #include "core/work_limits.h"
 #include "core/yaml_reader.h"
+#include "image_proc/stripe_extractor.h"
 
 namespace povscan::pipeline {
 
@@ -33,11 +34,14 @@ struct ValidateRow {
   double rms_mm{0};
 };
 
-/// Runs the sweep in the `validate:` file; writes DIR/validation.csv, validation.md and plots.
-/// A sweep of more stripe extractions than `limits` allows is refused before anything renders.
-std::vector<ValidateRow> RunValidation(const std::filesystem::path& config,
-                                       const std::filesystem::path& dir,
-                                       bool progress,
-                                       const WorkLimits& limits = {});
+/// Runs the sweep in the `validate:` file with its extractors and `extra_extractors` (e.g.
+/// plug-ins from --extractor); writes DIR/validation.csv, validation.md and plots. A sweep of
+/// more stripe extractions than `limits` allows is refused before anything renders.
+std::vector<ValidateRow> RunValidation(
+    const std::filesystem::path& config,
+    const std::filesystem::path& dir,
+    bool progress,
+    const WorkLimits& limits = {},
+    const std::vector<image_proc::ExtractorChoice>& extra_extractors = {});
 
 }  // namespace povscan::pipeline

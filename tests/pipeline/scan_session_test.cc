@@ -26,7 +26,8 @@ ScanSession Example(const fs::path& dir) {
   WriteText(s.config, "scene\n");
   s.inputs = {{s.config, scene_gen::HashText("scene\n")}};
   s.settings = {{"max_frames", "4", "4", ""}, {"poses", "latched", "latched", "a note"}};
-  s.used.extractor = image_proc::ExtractorMethod::kSteger;
+  s.used.extractor = image_proc::ExtractorMethod::kPlugin;
+  s.used.extractor_plugin = "/opt/extractors/libmyfit.so";
   s.used.max_frames = 4;
   s.used.poses = PoseSource::kLatched;
   s.used.full_frame = true;
@@ -90,6 +91,7 @@ TEST(ScanSessionTest, ReadsBackWhatItWrote) {
   ASSERT_EQ(r.settings.size(), 2u);
   EXPECT_EQ(r.settings[1].note, "a note");
   EXPECT_EQ(r.used.extractor, s.used.extractor);
+  EXPECT_EQ(r.used.extractor_plugin, "/opt/extractors/libmyfit.so");
   EXPECT_EQ(r.used.max_frames, 4);
   EXPECT_EQ(r.used.poses, PoseSource::kLatched);
   EXPECT_TRUE(r.used.full_frame);
