@@ -24,28 +24,37 @@ std::string Header(size_t vertices) {
   h << "ply\nformat binary_little_endian 1.0\ncomment povscan point cloud, mm, world frame\n"
     << "element vertex " << vertices << "\n"
     << "property float x\nproperty float y\nproperty float z\n"
-    << "property uint frame\nproperty uchar camera\nproperty ushort column\n"
-    << "property float row\nproperty float intensity\nend_header\n";
+    << "property int frame\nproperty uchar camera\nproperty int column\n"
+    << "property float row\nproperty float intensity\n"
+    << "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
   return h.str();
 }
 
-// The vertices' binary records, 23 bytes each.
+// The vertices' binary records, 41 bytes each.
 std::vector<char> Body(const PointCloud& cloud) {
   std::vector<char> buf;
-  buf.reserve(cloud.size() * 23);
+  buf.reserve(cloud.size() * 41);
   auto put = [&](const auto& v) {
     const char* p = reinterpret_cast<const char*>(&v);
     buf.insert(buf.end(), p, p + sizeof(v));
   };
   for (const CloudPoint& q : cloud) {
+    POVSCAN_THROW_UNLESS(q.frame <= uint32_t{std::numeric_limits<int32_t>::max()},
+                         "PLY",
+                         "frame ",
+                         q.frame,
+                         " does not fit the cloud's int frame property");
     put(static_cast<float>(q.p_W.x()));
     put(static_cast<float>(q.p_W.y()));
     put(static_cast<float>(q.p_W.z()));
-    put(q.frame);
+    put(static_cast<int32_t>(q.frame));  // int: Open3D's tensor reader drops uint and ushort
     put(q.camera);
-    put(q.column);
+    put(static_cast<int32_t>(q.column));
     put(q.row);
     put(q.intensity);
+    put(q.view_W.x());
+    put(q.view_W.y());
+    put(q.view_W.z());
   }
   return buf;
 }
@@ -120,35 +129,72 @@ void PlyWriter::Close() {
 
 namespace {
 
-constexpr size_t kVertexBytes = 27;  // float x3, uint, uchar, ushort, float, float
-
-// The properties WritePly writes, each with the type names PLY allows for it.
+// A vertex property: its name, its PLY type and the type's other name, its size in a binary body.
 struct Property {
   const char* name;
   const char* type;
   const char* alias;
+  size_t bytes;
 };
-constexpr Property kProperties[] = {{"x", "float", "float32"},
-                                    {"y", "float", "float32"},
-                                    {"z", "float", "float32"},
-                                    {"frame", "uint", "uint32"},
-                                    {"camera", "uchar", "uint8"},
-                                    {"column", "ushort", "uint16"},
-                                    {"row", "float", "float32"},
-                                    {"intensity", "float", "float32"}};
-constexpr size_t kPropertyCount = sizeof(kProperties) / sizeof(kProperties[0]);
+// The layout WritePly writes (types every PLY reader keeps: Open3D's tensor reader drops uint,
+// ushort, short and char), and the one povscan wrote before (uint frame, ushort column, no view
+// direction), still read so that older scan folders open.
+constexpr Property kCurrent[] = {{"x", "float", "float32", 4},
+                                 {"y", "float", "float32", 4},
+                                 {"z", "float", "float32", 4},
+                                 {"frame", "int", "int32", 4},
+                                 {"camera", "uchar", "uint8", 1},
+                                 {"column", "int", "int32", 4},
+                                 {"row", "float", "float32", 4},
+                                 {"intensity", "float", "float32", 4},
+                                 {"nx", "float", "float32", 4},
+                                 {"ny", "float", "float32", 4},
+                                 {"nz", "float", "float32", 4}};
+constexpr Property kLegacy[] = {{"x", "float", "float32", 4},
+                                {"y", "float", "float32", 4},
+                                {"z", "float", "float32", 4},
+                                {"frame", "uint", "uint32", 4},
+                                {"camera", "uchar", "uint8", 1},
+                                {"column", "ushort", "uint16", 2},
+                                {"row", "float", "float32", 4},
+                                {"intensity", "float", "float32", 4}};
+
+// One of the two layouts.
+struct Layout {
+  const Property* properties;
+  size_t count;
+  size_t bytes;  // a binary vertex
+};
+constexpr Layout kLayouts[] = {{kCurrent, std::size(kCurrent), 41},
+                               {kLegacy, std::size(kLegacy), 27}};
 
 struct PlyHeader {
   bool binary{false};
   size_t vertices{0};
-  size_t body{0};  // offset of the first vertex
+  size_t body{0};                 // offset of the first vertex
+  const Layout* layout{nullptr};  // which properties
+  size_t Bytes() const { return layout->bytes; }
 };
 
-// Reads the header: "ply", one format, one `vertex` element with exactly kProperties.
+// The layout whose properties are `props` (type, name), or null.
+const Layout* MatchLayout(const std::vector<std::pair<std::string, std::string>>& props) {
+  for (const Layout& l : kLayouts) {
+    bool same = props.size() == l.count;
+    for (size_t i = 0; same && i < l.count; ++i)
+      same = props[i].second == l.properties[i].name &&
+             (props[i].first == l.properties[i].type || props[i].first == l.properties[i].alias);
+    if (same) return &l;
+  }
+  return nullptr;
+}
+
+// Reads the header: "ply", one format, one `vertex` element with the properties of a Layout.
 PlyHeader ParseHeader(const std::string& data, const std::string& name) {
   PlyHeader h;
-  size_t pos = 0, line_no = 0, props = 0;
+  size_t pos = 0, line_no = 0;
   bool format = false, element = false;
+  std::vector<std::pair<std::string, std::string>> props;
+  std::string where_props;
   for (;;) {
     const size_t end = data.find('\n', pos);
     POVSCAN_THROW_UNLESS(end != std::string::npos, name, "PLY header has no end_header");
@@ -188,56 +234,84 @@ PlyHeader ParseHeader(const std::string& data, const std::string& name) {
                            b,
                            "' is not a whole number");
     } else if (w == "property") {
-      POVSCAN_THROW_UNLESS(element && props < kPropertyCount && b == kProperties[props].name &&
-                               (a == kProperties[props].type || a == kProperties[props].alias),
+      POVSCAN_THROW_UNLESS(element && props.size() < std::size(kCurrent),
                            where,
                            "unexpected PLY vertex property '",
                            line,
                            "'");
-      ++props;
+      props.emplace_back(a, b);
+      if (where_props.empty()) where_props = where;
     } else {
       throw Error(where, Str("unexpected PLY header line '", line, "'"));
     }
   }
-  POVSCAN_THROW_UNLESS(format && element && props == kPropertyCount,
-                       name,
-                       "unexpected PLY vertex properties (or no format or vertex element)");
+  POVSCAN_THROW_UNLESS(format && element, name, "PLY header has no format or no vertex element");
+  h.layout = MatchLayout(props);
+  POVSCAN_THROW_UNLESS(
+      h.layout,
+      where_props.empty() ? name : where_props,
+      "unexpected PLY vertex property list; expected float x, y, z, int frame, uchar "
+      "camera, int column, float row, intensity, nx, ny, nz");
   h.body = pos;
   return h;
 }
 
 bool Finite(const CloudPoint& q) {
-  return q.p_W.allFinite() && std::isfinite(q.row) && std::isfinite(q.intensity);
+  return q.p_W.allFinite() && std::isfinite(q.row) && std::isfinite(q.intensity) &&
+         q.view_W.allFinite();
 }
 
-// Vertex i of a binary body at p (kVertexBytes).
-CloudPoint DecodeBinary(const char* p, size_t i, const std::string& name) {
+// Frame and column as stored (int in the current layout) within CloudPoint's types.
+bool InRange(double frame, double camera, double column) {
+  return frame >= 0 && frame <= std::numeric_limits<uint32_t>::max() && camera >= 0 &&
+         camera <= 255 && column >= 0 && column <= 65535;
+}
+
+template <typename T>
+T Get(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+// Vertex i of a binary body at p (h.Bytes()).
+CloudPoint DecodeBinary(const char* p, size_t i, const PlyHeader& h, const std::string& name) {
   CloudPoint q;
-  float xyz[3];
-  std::memcpy(xyz, p, sizeof(xyz));
-  std::memcpy(&q.frame, p + 12, 4);
-  std::memcpy(&q.camera, p + 16, 1);
-  std::memcpy(&q.column, p + 17, 2);
-  std::memcpy(&q.row, p + 19, 4);
-  std::memcpy(&q.intensity, p + 23, 4);
-  q.p_W = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  const bool current = h.layout == &kLayouts[0];
+  q.p_W = Eigen::Vector3d(Get<float>(p), Get<float>(p + 4), Get<float>(p + 8));
+  const double frame = current ? Get<int32_t>(p + 12) : Get<uint32_t>(p + 12);
+  const double column = current ? Get<int32_t>(p + 17) : Get<uint16_t>(p + 17);
+  const size_t rest = current ? 21 : 19;
+  POVSCAN_THROW_UNLESS(InRange(frame, 0, column),
+                       name,
+                       "PLY vertex ",
+                       i,
+                       " has a value out of its property's range");
+  q.frame = static_cast<uint32_t>(frame);
+  q.camera = Get<uint8_t>(p + 16);
+  q.column = static_cast<uint16_t>(column);
+  q.row = Get<float>(p + rest);
+  q.intensity = Get<float>(p + rest + 4);
+  if (current)
+    q.view_W = Eigen::Vector3f(
+        Get<float>(p + rest + 8), Get<float>(p + rest + 12), Get<float>(p + rest + 16));
   POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
   return q;
 }
 
 // A binary body must hold exactly the header's vertices.
 void CheckBinarySize(size_t bytes, const PlyHeader& h, const std::string& name) {
-  POVSCAN_THROW_UNLESS(bytes / kVertexBytes >= h.vertices,
+  POVSCAN_THROW_UNLESS(bytes / h.Bytes() >= h.vertices,
                        name,
                        "PLY file ends after ",
-                       bytes / kVertexBytes,
+                       bytes / h.Bytes(),
                        " of ",
                        h.vertices,
                        " vertices");
-  POVSCAN_THROW_UNLESS(bytes == h.vertices * kVertexBytes,
+  POVSCAN_THROW_UNLESS(bytes == h.vertices * h.Bytes(),
                        name,
                        "PLY file has ",
-                       bytes - h.vertices * kVertexBytes,
+                       bytes - h.vertices * h.Bytes(),
                        " bytes after its ",
                        h.vertices,
                        " vertices");
@@ -247,15 +321,15 @@ PointCloud ParseBinary(const std::string& data, const PlyHeader& h, const std::s
   CheckBinarySize(data.size() - h.body, h, name);
   PointCloud cloud(h.vertices);
   const char* p = data.data() + h.body;
-  for (size_t i = 0; i < h.vertices; ++i, p += kVertexBytes) cloud[i] = DecodeBinary(p, i, name);
+  for (size_t i = 0; i < h.vertices; ++i, p += h.Bytes()) cloud[i] = DecodeBinary(p, i, h, name);
   return cloud;
 }
 
 // Vertex i of an ASCII body from `in`.
 CloudPoint ReadAscii(std::istream& in, size_t i, const PlyHeader& h, const std::string& name) {
-  double x, y, z, row, intensity;
-  unsigned long frame, cam, column;
+  double x, y, z, frame, cam, column, row, intensity, nx = 0, ny = 0, nz = 0;
   in >> x >> y >> z >> frame >> cam >> column >> row >> intensity;
+  if (h.layout == &kLayouts[0]) in >> nx >> ny >> nz;
   POVSCAN_THROW_UNLESS(!in.fail(),
                        name,
                        "PLY file ends after ",
@@ -264,9 +338,11 @@ CloudPoint ReadAscii(std::istream& in, size_t i, const PlyHeader& h, const std::
                        h.vertices,
                        " vertices (or a value is not a number)");
   constexpr double kFloat = std::numeric_limits<float>::max();
-  POVSCAN_THROW_UNLESS(frame <= std::numeric_limits<uint32_t>::max() && cam <= 255 &&
-                           column <= 65535 && std::abs(row) <= kFloat &&
-                           std::abs(intensity) <= kFloat,
+  const bool whole =
+      frame == std::floor(frame) && cam == std::floor(cam) && column == std::floor(column);
+  POVSCAN_THROW_UNLESS(whole && InRange(frame, cam, column) && std::abs(row) <= kFloat &&
+                           std::abs(intensity) <= kFloat && std::abs(nx) <= kFloat &&
+                           std::abs(ny) <= kFloat && std::abs(nz) <= kFloat,
                        name,
                        "PLY vertex ",
                        i,
@@ -278,12 +354,14 @@ CloudPoint ReadAscii(std::istream& in, size_t i, const PlyHeader& h, const std::
   q.column = static_cast<uint16_t>(column);
   q.row = static_cast<float>(row);
   q.intensity = static_cast<float>(intensity);
+  q.view_W = Eigen::Vector3f(nx, ny, nz);
   POVSCAN_THROW_UNLESS(Finite(q), name, "PLY vertex ", i, " is not finite");
   return q;
 }
 
 PointCloud ParseAscii(const std::string& data, const PlyHeader& h, const std::string& name) {
-  // Eight numbers and their separators: at least 16 bytes a vertex (this bounds the allocation).
+  // Eight (or eleven) numbers and their separators: at least 16 bytes a vertex (this bounds the
+  // allocation).
   POVSCAN_THROW_UNLESS(h.vertices <= (data.size() - h.body) / 16,
                        name,
                        "PLY file is too short for ",
@@ -350,13 +428,13 @@ PointCloud ReadPlyEvery(const std::filesystem::path& file,
   const auto body = std::filesystem::file_size(file, ec) - static_cast<uint64_t>(in.tellg());
   CheckBinarySize(ec ? 0 : body, h, name);
   out.reserve(h.vertices / k + 1);
-  std::vector<char> chunk(kVertexBytes * 65536);
+  std::vector<char> chunk(h.Bytes() * 65536);
   for (size_t i = 0; i < h.vertices;) {
     const size_t n = std::min<size_t>(65536, h.vertices - i);
-    in.read(chunk.data(), static_cast<std::streamsize>(n * kVertexBytes));
+    in.read(chunk.data(), static_cast<std::streamsize>(n * h.Bytes()));
     POVSCAN_THROW_UNLESS(in.good(), name, "cannot read PLY vertices ", i, "..", i + n);
     for (size_t m = 0; m < n; ++m, ++i)
-      if (i % k == 0) out.push_back(DecodeBinary(chunk.data() + m * kVertexBytes, i, name));
+      if (i % k == 0) out.push_back(DecodeBinary(chunk.data() + m * h.Bytes(), i, h, name));
   }
   return out;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // PLY output of point clouds: binary little-endian, readable by Open3D, CloudCompare and MeshLab.
-// Vertex properties: float x, y, z (mm, world frame); uint frame; uchar camera; ushort column;
-// float row; float intensity.
+// Vertex properties: float x, y, z (mm, world frame); int frame; uchar camera; int column;
+// float row; float intensity; float nx, ny, nz (the view direction, CloudPoint::view_W). Only
+// types Open3D's tensor reader keeps (it drops uint, ushort, short and char: issue #12 s.4).
 
 #include <cstdio>
 #include <filesystem>
@@ -38,9 +39,10 @@ class PlyWriter {
   size_t count_{0};
 };
 
-/// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties). Throws
-/// Error for anything else: another element or property, a count the file cannot hold, trailing
-/// bytes, a value out of its property's range, a non-finite value.
+/// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties, or the
+/// layout povscan wrote before: uint frame, ushort column, no nx/ny/nz, read with a zero view).
+/// Throws Error for anything else: another element or property, a count the file cannot hold,
+/// trailing bytes, a value out of its property's range, a non-finite value.
 PointCloud ReadPly(const std::filesystem::path& file);
 
 /// Every stride-th point of a PLY (as ReadPly checks it), stride the least that keeps at most

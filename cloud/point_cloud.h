@@ -15,6 +15,9 @@ struct CloudPoint {
   uint16_t column{0};   ///< Sensor column u the stripe sample came from.
   float row{0};         ///< Subpixel sensor row v of the stripe sample.
   float intensity{0};   ///< Stripe peak intensity, full scale 1.
+  /// Unit vector from the point towards the optical centre of the camera that saw it (world
+  /// frame): the normal orientation Poisson meshing needs (cloud.ply's nx, ny, nz).
+  Eigen::Vector3f view_W{Eigen::Vector3f::Zero()};
 };
 
 /// A point cloud.

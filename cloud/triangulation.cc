@@ -16,6 +16,7 @@ int AddProfile(const Probe& probe,
                const image_proc::StripeProfile& profile,
                PointCloud* cloud) {
   int added = 0;
+  const Eigen::Vector3d c_W = X_WP * probe.cameras.at(cam).X_PC.translation();  // optical centre
   for (size_t u = 0; u < profile.size(); ++u) {
     const auto& s = profile[u];
     if (!s.valid) continue;
@@ -28,6 +29,7 @@ int AddProfile(const Probe& probe,
     q.column = static_cast<uint16_t>(u);
     q.row = static_cast<float>(s.v);
     q.intensity = static_cast<float>(s.peak);
+    q.view_W = (c_W - q.p_W).normalized().cast<float>();
     cloud->push_back(q);
     ++added;
   }

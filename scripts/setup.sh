@@ -28,7 +28,10 @@ PACKAGES=(
   jq                                      # the cluster test compares report.json without timings
 )
 # The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/).
-if [ $TEST_TOOLS -eq 1 ]; then PACKAGES+=(chromium chromium-driver python3-selenium); fi
+# python3-open3d (with python3-numpy): tests/cloud/open3d_test.py reads cloud.ply with Open3D.
+if [ $TEST_TOOLS -eq 1 ]; then
+  PACKAGES+=(chromium chromium-driver python3-selenium python3-open3d python3-numpy)
+fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -66,6 +66,10 @@ povscan_test(scene_gen overview povscan::scene_gen povscan::opencv RENDERS "Over
 povscan_test(scene_gen shard povscan::scene_gen)
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
+# cloud.ply in Open3D's legacy and tensor readers, every attribute, and Poisson meshing (#12 s.4).
+add_test(NAME cloud_open3d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cloud/open3d_test.py
+  $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cloud_open3d PROPERTIES LABELS renders SKIP_RETURN_CODE 77)
 povscan_test(cloud ground_truth povscan::cloud)
 povscan_test(robot scan_path povscan::robot)
 povscan_test(robot kinematics povscan::robot)

@@ -20,8 +20,10 @@ TEST(PlyIoTest, BinaryRoundTrip) {
     q.column = 479 - i;
     q.row = 300.25f + i;
     q.intensity = 0.01f * i;
+    q.view_W = Eigen::Vector3f(0.1f * (i % 3), -0.6f, 0.8f).normalized();
     c.push_back(q);
   }
+  c[7].frame = 2147483647u;  // the largest frame an int property holds
   const auto dir = test::TempDir("ply");
   WritePly(c, dir / "c.ply");
   const PointCloud back = ReadPly(dir / "c.ply");
@@ -33,7 +35,33 @@ TEST(PlyIoTest, BinaryRoundTrip) {
     EXPECT_EQ(back[i].column, c[i].column);
     EXPECT_EQ(back[i].row, c[i].row);
     EXPECT_EQ(back[i].intensity, c[i].intensity);
+    EXPECT_EQ(back[i].view_W, c[i].view_W);
   }
+}
+
+// Clouds written before the int / nx ny nz layout still read (a zero view direction).
+TEST(PlyIoTest, ReadsTheLegacyLayout) {
+  std::string bytes =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float "
+      "y\nproperty float z\nproperty uint frame\nproperty uchar camera\nproperty ushort "
+      "column\nproperty float row\nproperty float intensity\nend_header\n";
+  const float xyz[3] = {1, 2, 3}, row_intensity[2] = {7.5f, 0.25f};
+  const uint32_t frame = 4000000000u;
+  const uint8_t camera = 1;
+  const uint16_t column = 479;
+  bytes.append(reinterpret_cast<const char*>(xyz), 12);
+  bytes.append(reinterpret_cast<const char*>(&frame), 4);
+  bytes.append(reinterpret_cast<const char*>(&camera), 1);
+  bytes.append(reinterpret_cast<const char*>(&column), 2);
+  bytes.append(reinterpret_cast<const char*>(row_intensity), 8);
+  const PointCloud c = ParsePly(bytes, "old.ply");
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].frame, frame);
+  EXPECT_EQ(c[0].camera, 1);
+  EXPECT_EQ(c[0].column, 479);
+  EXPECT_EQ(c[0].row, 7.5f);
+  EXPECT_EQ(c[0].intensity, 0.25f);
+  EXPECT_EQ(c[0].view_W, Eigen::Vector3f::Zero());
 }
 
 TEST(PlyIoTest, ReadEveryKeepsEveryStrideThPointOfBothFormats) {
@@ -77,10 +105,15 @@ TEST(PlyIoTest, HeaderIsStandardBinaryLittleEndian) {
   const std::string header = all.substr(0, end);
   EXPECT_EQ(header.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
   EXPECT_NE(header.find("element vertex 3\n"), std::string::npos);
-  EXPECT_NE(header.find("property float x\nproperty float y\nproperty float z\n"),
-            std::string::npos);
-  // 3 vertices of 4+4+4+4+1+2+4+4 = 27 bytes.
-  EXPECT_EQ(all.size() - end - 11, 3u * 27u);
+  // Only types Open3D's tensor reader keeps (no uint, ushort), and the view direction as normals.
+  EXPECT_NE(header.find("property float x\nproperty float y\nproperty float z\nproperty int "
+                        "frame\nproperty uchar camera\nproperty int column\nproperty float "
+                        "row\nproperty float intensity\nproperty float nx\nproperty float "
+                        "ny\nproperty float nz\n"),
+            std::string::npos)
+      << header;
+  // 3 vertices of 4+4+4+4+1+4+4+4+4+4+4 = 41 bytes.
+  EXPECT_EQ(all.size() - end - 11, 3u * 41u);
 }
 
 std::string Slurp(const std::filesystem::path& p) {
@@ -180,6 +213,17 @@ TEST(PlyIoTest, AnythingButWritePlysLayoutIsRefused) {
   std::memcpy(nan_vertex.data() + 4, &nan, 4);
   EXPECT_NE(ErrorOf(Header("binary_little_endian") + nan_vertex).find("not finite"),
             std::string::npos);
+  // A negative frame or column in the int layout is refused.
+  const std::string current =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty "
+      "float z\nproperty int frame\nproperty uchar camera\nproperty int column\nproperty float "
+      "row\nproperty float intensity\nproperty float nx\nproperty float ny\nproperty float "
+      "nz\nend_header\n";
+  EXPECT_NE(ErrorOf(current + "1 2 3 -4 1 5 6 7 0 0 1\n").find("out of its property"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(current + "1 2 3 4 1 65536 6 7 0 0 1\n").find("out of its property"),
+            std::string::npos);
+  EXPECT_EQ(ParsePly(current + "1 2 3 4 1 5 6 7 0 0.6 0.8\n", "c.ply")[0].view_W.z(), 0.8f);
   // The ascii form WritePly's readers accept still reads.
   const PointCloud c = ParsePly(Header("ascii") + "1.5 2 3 4 1 5 6.25 0.5\n", "c.ply");
   ASSERT_EQ(c.size(), 1u);

@@ -120,12 +120,14 @@ def check_canvas(driver, where):
 
 
 def ply_frames(path):
-    """The frame index of every vertex of a povscan PLY (27-byte records, cloud/ply_io.h)."""
+    """The frame index of every vertex of a povscan PLY (41-byte records, int frame at byte 12:
+    cloud/ply_io.h)."""
     with open(path, "rb") as f:
         data = f.read()
     end = data.index(b"end_header\n") + len(b"end_header\n")
     n = int(re.search(rb"element vertex (\d+)", data[:end]).group(1))
-    return [struct.unpack_from("<I", data, end + 27 * i + 12)[0] for i in range(n)]
+    assert b"property int frame\n" in data[:end], "cloud.ply layout changed (cloud/ply_io.h)"
+    return [struct.unpack_from("<i", data, end + 41 * i + 12)[0] for i in range(n)]
 
 
 def live_page(povscan, src, art, tmp):
