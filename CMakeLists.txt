@@ -33,6 +33,15 @@ if(POVSCAN_SANITIZE)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The stripe-extractor plug-in host and the plug-ins it loads stay uninstrumented in a sanitizer
+# build: the host runs other people's code, whose crash must reach povscan as the signal it is (ASan
+# would catch it and abort), and an instrumented plug-in cannot load into an uninstrumented host.
+function(povscan_unsanitized target)
+  if(POVSCAN_SANITIZE)
+    target_compile_options(${target} PRIVATE -fno-sanitize=all)
+    target_link_options(${target} PRIVATE -fno-sanitize=all)
+  endif()
+endfunction()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

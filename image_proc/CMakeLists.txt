@@ -15,7 +15,8 @@ target_link_libraries(povscan_image_codecs PRIVATE povscan::opencv povscan::open
 # docs/plugins.md): it needs only the C library and libdl.
 add_executable(povscan_extractor_host extractor_host_main.cc)
 target_include_directories(povscan_extractor_host PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(povscan_extractor_host PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(povscan_extractor_host PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+povscan_unsanitized(povscan_extractor_host)
 add_library(povscan_image_proc extractor_plugin.cc image_file.cc sensor_model.cc
   stripe_extractor.cc)
 target_link_libraries(povscan_image_proc PUBLIC povscan::core povscan::opencv PRIVATE ${CMAKE_DL_LIBS})

@@ -6,7 +6,6 @@
 #include <dlfcn.h>
 #include <signal.h>
 #include <sys/mman.h>
-#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -14,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <thread>
 
 #include "image_proc/extractor_host_protocol.h"
 
@@ -91,7 +91,14 @@ int main(int argc, char** argv) {
   }
   signal(SIGINT, SIG_IGN);  // Ctrl-C is povscan's to handle; it then closes the socket
   signal(SIGQUIT, SIG_IGN);
-  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // A host ends when povscan closes the socket; one stuck in a plug-in when povscan dies ends when
+  // its parent is gone (PR_SET_PDEATHSIG would fire when the povscan *thread* that started it
+  // exits, which kills the hosts of a finished worker thread).
+  const pid_t parent = getppid();
+  std::thread([parent] {
+    while (getppid() == parent) sleep(1);
+    _exit(3);
+  }).detach();
   dup2(2, 1);  // a plug-in's printf must not mix into povscan's standard output
   const int sock = std::atoi(argv[1]), shm_fd = std::atoi(argv[2]);
   Hello hello;

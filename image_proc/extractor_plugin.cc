@@ -61,6 +61,8 @@ class ExtractorPlugin::Host {
            host::Reply* reply);
   // The shared file mapped with at least `bytes` (grown when needed).
   char* Shm(size_t bytes);
+  // False once the host process has ended (it is then reaped).
+  bool Alive();
 
  private:
   void Start();
@@ -216,6 +218,11 @@ void ExtractorPlugin::Host::Stop(bool kill_first) {
   shm_fd_ = -1;
 }
 
+bool ExtractorPlugin::Host::Alive() {
+  if (pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == pid_) pid_ = -1;
+  return pid_ > 0;
+}
+
 char* ExtractorPlugin::Host::Shm(size_t bytes) {
   if (bytes <= mapped_) return shm_;
   POVSCAN_THROW_UNLESS(ftruncate(shm_fd_, static_cast<off_t>(bytes)) == 0,
@@ -309,10 +316,10 @@ ExtractorPlugin::~ExtractorPlugin() = default;
 std::unique_ptr<ExtractorPlugin::Host> ExtractorPlugin::Acquire() const {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!idle_.empty()) {
+    while (!idle_.empty()) {
       auto h = std::move(idle_.back());
       idle_.pop_back();
-      return h;
+      if (h->Alive()) return h;  // a host that ended while idle is replaced
     }
   }
   return std::make_unique<Host>(path_);

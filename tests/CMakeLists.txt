@@ -48,6 +48,7 @@ foreach(kind ${POVSCAN_BAD_PLUGINS})
   target_include_directories(bad_plugin_${kind} PRIVATE ${PROJECT_SOURCE_DIR}/image_proc)
   set_target_properties(bad_plugin_${kind} PROPERTIES PREFIX "" OUTPUT_NAME bad_${kind}
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+  povscan_unsanitized(bad_plugin_${kind})
 endforeach()
 povscan_test(image_proc extractor_plugin povscan::image_proc)
 target_compile_definitions(image_proc_extractor_plugin_test PRIVATE

@@ -5,3 +5,4 @@ add_library(povscan_plugin_wcog MODULE wcog.c)
 target_include_directories(povscan_plugin_wcog PRIVATE ${PROJECT_SOURCE_DIR}/image_proc)
 set_target_properties(povscan_plugin_wcog PROPERTIES PREFIX "" OUTPUT_NAME wcog
   C_STANDARD 99 C_STANDARD_REQUIRED ON)
+povscan_unsanitized(povscan_plugin_wcog)

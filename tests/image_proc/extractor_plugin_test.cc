@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -95,6 +96,19 @@ TEST(ExtractorPluginTest, ConcurrentCallsAgree) {
         EXPECT_EQ(p[u].v, ref[u].v);
       }
     }
+}
+
+// A host started by a thread that has since ended still serves (hosts once died with the thread
+// that spawned them: PR_SET_PDEATHSIG is per thread).
+TEST(ExtractorPluginTest, HostsOutliveTheThreadThatStartedThem) {
+  const fs::path copy = fs::path(testing::TempDir()) / "wcog_thread_copy.so";
+  fs::copy_file(kWcog, copy, fs::copy_options::overwrite_existing);
+  const cv::Mat img = TestImage();
+  StripeProfile first;
+  std::thread([&] { first = ExtractStripe(img, Plugin(copy)); }).join();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const StripeProfile again = ExtractStripe(img, Plugin(copy), 0, -1, "after the thread");
+  for (size_t u = 0; u < first.size(); ++u) EXPECT_EQ(again[u].v, first[u].v);
 }
 
 // The error of `lib` on one extraction (or its load), which must name the library.
