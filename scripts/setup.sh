@@ -27,10 +27,11 @@ PACKAGES=(
   parallel                                # GNU parallel: the light alternative to Slurm (README)
   jq                                      # the cluster test compares report.json without timings
 )
-# The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/).
-# python3-open3d (with python3-numpy): tests/cloud/open3d_test.py reads cloud.ply with Open3D.
+# The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/); the
+# Python example reads a dataset with OpenCV and numpy alone (examples/python/, docs/dataset.md);
+# python3-open3d: tests/cloud/open3d_test.py reads cloud.ply with Open3D.
 if [ $TEST_TOOLS -eq 1 ]; then
-  PACKAGES+=(chromium chromium-driver python3-selenium python3-open3d python3-numpy)
+  PACKAGES+=(chromium chromium-driver python3-selenium python3-opencv python3-numpy python3-open3d)
 fi
 missing=()
 for p in "${PACKAGES[@]}"; do
