@@ -47,7 +47,7 @@ class DatasetWriter : public ScanObserver {
     dataset::WriteFrames(frames, dir_ / "poses.csv");
     calib::WriteCalibration(dataset::TrueCalibration(config_.probe), dir_ / "calibration.yaml");
     manifest_.config = fs::absolute(config_.file).string();
-    manifest_.extractor = image_proc::MethodName(s.used.extractor);
+    manifest_.extractor = image_proc::ExtractorName(s.used.extractor, s.used.extractor_plugin);
     manifest_.frames = static_cast<int>(frames.size());
     manifest_.images = static_cast<int>(images_.size());
     for (const auto& cam : config_.probe.cameras) manifest_.cameras.push_back(cam.name);

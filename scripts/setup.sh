@@ -28,9 +28,10 @@ PACKAGES=(
   jq                                      # the cluster test compares report.json without timings
 )
 # The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/); the
-# Python example reads a dataset with OpenCV and numpy alone (examples/python/, docs/dataset.md).
+# Python example reads a dataset with OpenCV and numpy alone (examples/python/, docs/dataset.md);
+# python3-open3d: tests/cloud/open3d_test.py reads cloud.ply with Open3D.
 if [ $TEST_TOOLS -eq 1 ]; then
-  PACKAGES+=(chromium chromium-driver python3-selenium python3-opencv python3-numpy)
+  PACKAGES+=(chromium chromium-driver python3-selenium python3-opencv python3-numpy python3-open3d)
 fi
 missing=()
 for p in "${PACKAGES[@]}"; do
