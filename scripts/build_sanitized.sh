@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Configures and builds povscan with clang, AddressSanitizer, UndefinedBehaviorSanitizer (any UB
+# Configures and builds povscan with clang (C and C++: the C plug-ins get the same flags), AddressSanitizer, UndefinedBehaviorSanitizer (any UB
 # aborts) and libFuzzer's instrumentation (POVSCAN_FUZZ: the tests/fuzz/ targets), at -O1 with line tables
 # (enough for symbolized reports), the
 # benchmarks left out. Usage: scripts/build_sanitized.sh [BUILD_DIR]   (default build-asan)
@@ -12,6 +12,6 @@ if ! command -v clang++ >/dev/null; then
 fi
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None \
+cmake -S . -B "$BUILD" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DPOVSCAN_FUZZ=ON -DPOVSCAN_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"
