@@ -79,6 +79,9 @@ Solid ReadSolid(const YamlNode& entry) {
   POVSCAN_THROW_UNLESS(entry.IsMap() && entry.raw().size() == 1,
                        entry.Source(),
                        "each part is a map with one key: box, sphere, cylinder or mesh");
+  POVSCAN_THROW_UNLESS(entry.raw().begin()->first.IsScalar(),
+                       entry.Source(),
+                       "each part is a map with one key: box, sphere, cylinder or mesh");
   const std::string kind = entry.raw().begin()->first.as<std::string>();
   const YamlNode body = entry.Child(kind);
   YamlMap m(body);

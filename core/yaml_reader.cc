@@ -246,6 +246,11 @@ void YamlMap::Require(const std::string& key, Eigen::Vector3d* out) {
 
 void YamlMap::Finish() const {
   for (const auto& kv : node_.raw()) {
+    // A key that is no plain name (empty, a list, a map: `{ !tag : ...}`, `{[a]: 1}`) cannot be
+    // one of ours.
+    POVSCAN_THROW_UNLESS(kv.first.IsScalar(),
+                         YamlNode(kv.first, node_.file(), node_.key_path()).Source(),
+                         "a key must be a plain name, not empty, a list or a map");
     const std::string key = kv.first.as<std::string>();
     if (known_.count(key)) continue;
     std::string list;

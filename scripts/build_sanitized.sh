@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Configures and builds povscan with clang (C and C++: the C plug-ins get the same flags), AddressSanitizer, UndefinedBehaviorSanitizer (any UB
-# aborts) and libFuzzer's instrumentation (POVSCAN_FUZZ: the tests/fuzz/ targets), at -O1 with line tables
-# (enough for symbolized reports), the
-# benchmarks left out. Usage: scripts/build_sanitized.sh [BUILD_DIR]   (default build-asan)
+# Configures and builds povscan with clang (C and C++, so that the C plug-ins take the same flags;
+# given by absolute path, so that a second run keeps the cache), AddressSanitizer,
+# UndefinedBehaviorSanitizer (any UB aborts) and libFuzzer's instrumentation (POVSCAN_FUZZ: the
+# tests/fuzz/ targets), at -O1 with line tables (enough for symbolized reports), the benchmarks
+# left out. Usage: scripts/build_sanitized.sh [BUILD_DIR]   (default build-asan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build-asan}
@@ -12,6 +13,6 @@ if ! command -v clang++ >/dev/null; then
 fi
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$BUILD" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=None \
+cmake -S . -B "$BUILD" -DCMAKE_C_COMPILER="$(command -v clang)" -DCMAKE_CXX_COMPILER="$(command -v clang++)" -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DPOVSCAN_FUZZ=ON -DPOVSCAN_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"

@@ -3,9 +3,9 @@
 #include <gmock/gmock.h>
 
 #include "core/error.h"
-#include "tests/test_utilities/error_of.h"
 #include "core/scene.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/error_of.h"
 
 namespace povscan {
 namespace {
@@ -49,6 +49,17 @@ TEST(YamlReaderTest, UnknownKeyNamesFileLineAndKey) {
   const std::string msg = ErrorOf([] { Load("speed: 1\nsped: 2\n"); });
   EXPECT_THAT(msg,
               AllOf(HasSubstr("test.yaml:2"), HasSubstr("unknown key 'sped'"), HasSubstr("speed")));
+}
+
+TEST(YamlReaderTest, AKeyThatIsNoNameIsAnError) {
+  // Found by the probe fuzz target: a tagged empty key, a list or a map as key reached yaml-cpp's
+  // string conversion, which threw its own exception past every catch.
+  for (const char* text :
+       {"{ !a:b: [1, 2] }\n", "speed: 1\n? [a, b]\n: 2\n", "{ ? {a: 1} : 2 }\n"}) {
+    const std::string msg = ErrorOf([&] { Load(text); });
+    EXPECT_THAT(msg, HasSubstr("a key must be a plain name")) << text;
+    EXPECT_THAT(msg, HasSubstr("test.yaml:")) << text;
+  }
 }
 
 TEST(YamlReaderTest, OutOfRangeNamesValueAndExpectation) {

@@ -1,0 +1,3 @@
+workpiece:
+  parts:
+    - { ? [a] : 1 }
