@@ -15,5 +15,7 @@ scripts/build_sanitized.sh "$BUILD"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 [ -x /usr/lib/llvm-14/bin/llvm-symbolizer ] && export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
-(cd "$BUILD" && ctest -j"$(nproc)" --output-on-failure --timeout 600 -LE renders)
+# Instrumented at -O1 the stage-2 planning test has taken from 10 s to 9 min (docs/reliability.md):
+# a longer time-out than the plain run's 600 s, so that CI does not fail on its time alone.
+(cd "$BUILD" && ctest -j"$(nproc)" --output-on-failure --timeout 1800 -LE renders)
 tests/fuzz/run.sh "$BUILD" "$FUZZ_SECONDS"
