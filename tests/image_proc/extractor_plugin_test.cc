@@ -1,5 +1,6 @@
 #include "image_proc/extractor_plugin.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -216,6 +217,17 @@ TEST(ExtractorPluginTest, LoadsThePluginKeyRelativeToTheFile) {
   EXPECT_THROW(LoadExtractorParams(LoadYamlFile(yaml).Child("extractor")), Error);
   std::ofstream(yaml) << "extractor: { method: plugin }\n";
   EXPECT_THROW(LoadExtractorParams(LoadYamlFile(yaml).Child("extractor")), Error);
+  // A time-out that is negative, huge or no number is refused naming the key.
+  for (const char* bad : {"-1", "1e308", "nan", "soon"}) {
+    std::ofstream(yaml) << "extractor: { plugin: " << kWcog.filename().string()
+                        << ", plugin_timeout_s: " << bad << " }\n";
+    try {
+      LoadExtractorParams(LoadYamlFile(yaml).Child("extractor"));
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("plugin_timeout_s")) << bad;
+    }
+  }
   fs::remove(yaml);
 }
 
