@@ -22,10 +22,12 @@ struct StudyArgs {
 };
 
 int RunValidate(const StudyArgs& a) {
-  std::vector<image_proc::ExtractorChoice> extra;
-  for (const auto& e : a.extractors) extra.push_back(image_proc::ParseExtractor(e, "--extractor"));
-  const auto rows =
-      pipeline::RunValidation(a.config, a.dir, !a.flags.quiet, ToWorkLimits(a.flags.limits), extra);
+  pipeline::ValidateOptions o;
+  o.progress = !a.flags.quiet;
+  o.limits = ToWorkLimits(a.flags.limits);
+  for (const auto& e : a.extractors)
+    o.extra_extractors.push_back(image_proc::ParseExtractor(e, "--extractor"));
+  const auto rows = pipeline::RunValidation(a.config, a.dir, o);
   std::ifstream md(std::filesystem::path(a.dir) / "validation.md");
   std::string line;
   for (int i = 0; i < 12 && std::getline(md, line); ++i) std::cout << line << "\n";

@@ -51,6 +51,18 @@ double StripeScore::DropoutRate() const {
   return truth_valid ? static_cast<double>(missed) / truth_valid : 0;
 }
 
+StripeFigures FiguresOf(const StripeScore& score) {
+  StripeFigures f;
+  f.samples = score.err_px.size();
+  f.bias_px = score.BiasPx();
+  f.rms_px = score.RmsPx();
+  f.p99_px = score.P99Px();
+  f.false_rate = score.FalseRate();
+  f.dropout_rate = score.DropoutRate();
+  f.rms_mm = score.RmsMm();
+  return f;
+}
+
 StripeScore ScoreStripe(const image_proc::StripeProfile& profile,
                         const std::vector<std::vector<TruthCrossing>>& truth,
                         const Probe& probe,

@@ -42,6 +42,17 @@ struct StripeScore {
   double DropoutRate() const;
 };
 
+/// The figures a score is reported by (validate's rows, the benchmark's leaderboard).
+struct StripeFigures {
+  size_t samples{0};                        ///< Scored (averaged) samples.
+  double bias_px{0}, rms_px{0}, p99_px{0};  ///< Row error against the truth.
+  double false_rate{0}, dropout_rate{0};    ///< StripeScore::FalseRate, DropoutRate.
+  double rms_mm{0};                         ///< 3D error of the triangulated samples.
+};
+
+/// The figures of `score`.
+StripeFigures FiguresOf(const StripeScore& score);
+
 /// Scores `profile` (one sample per column of camera `cam`) against `truth` (TrueStripe's
 /// crossings per column): each detection is paired with the valid crossing, blocks of
 /// average_px matched columns are averaged, and each sample is triangulated with `probe` for the

@@ -378,15 +378,9 @@ ValidateRow ScoreCondition(const Spec& s,
     score.Add(cloud::ScoreStripe(prof, g.truth, g.probe, 0, sp));
   }
   ValidateRow r;
+  static_cast<cloud::StripeFigures&>(r) = cloud::FiguresOf(score);
   r.extractor = image_proc::ExtractorName(m);
   r.condition = c;
-  r.samples = score.err_px.size();
-  r.bias_px = score.BiasPx();
-  r.rms_px = score.RmsPx();
-  r.p99_px = score.P99Px();
-  r.rms_mm = score.RmsMm();
-  r.false_rate = score.FalseRate();
-  r.dropout_rate = score.DropoutRate();
   return r;
 }
 
@@ -588,16 +582,15 @@ void WriteValidationHtml(const Spec& s,
 
 }  // namespace
 
-std::vector<ValidateRow> RunValidation(
-    const fs::path& config,
-    const fs::path& dir,
-    bool progress,
-    const WorkLimits& limits,
-    const std::vector<image_proc::ExtractorChoice>& extra_extractors) {
+std::vector<ValidateRow> RunValidation(const fs::path& config,
+                                       const fs::path& dir,
+                                       const ValidateOptions& options) {
   Spec s = LoadSpec(config);
-  s.extractors.insert(s.extractors.end(), extra_extractors.begin(), extra_extractors.end());
+  if (options.extractors) s.extractors = *options.extractors;
+  s.extractors.insert(
+      s.extractors.end(), options.extra_extractors.begin(), options.extra_extractors.end());
   CheckDistinctNames(s);
-  CheckSweepSize(s, limits);
+  CheckSweepSize(s, options.limits);
   fs::create_directories(dir / "renders");
   const std::vector<ValidateCondition> conds = Conditions(s);
   // One render per geometry.
@@ -607,7 +600,7 @@ std::vector<ValidateRow> RunValidation(
     if (!geoms.count(GeometryKey(c)))
       geoms.emplace(GeometryKey(c), PrepareGeometry(s, c, dir, &jobs));
   const auto stats = scene_gen::RenderAll(jobs, scene_gen::RenderParams{});
-  if (progress)
+  if (options.progress)
     std::cerr << "validate: " << jobs.size() << " renders (" << stats.rendered << " new), "
               << conds.size() << " conditions, " << s.extractors.size() << " extractors\n";
   std::vector<ValidateRow> rows;
@@ -629,6 +622,9 @@ std::vector<ValidateRow> RunValidation(
     PlotAxis(s, rows, "skew_deg", dir / "error_vs_skew.png", "skew of the stripe (deg)");
   if (s.grid.size() == 2) PlotGrid(s, rows, dir);
   WriteValidationHtml(s, geoms, dir);
+  if (options.renders)
+    for (const auto& job : jobs)
+      options.renders->push_back(fs::relative(job.image_file, dir).generic_string());
   return rows;
 }
 

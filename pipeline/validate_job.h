@@ -5,9 +5,11 @@
 // povray binary once per geometric condition; noise and averaging reuse the renders.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "cloud/stripe_score.h"
 #include "core/work_limits.h"
 #include "core/yaml_reader.h"
 #include "image_proc/stripe_extractor.h"
@@ -24,24 +26,27 @@ struct ValidateCondition {
   int average_px{1};            ///< Columns averaged by a straight-line fit (1 = none).
 };
 
-/// One result row: an extractor under a condition.
-struct ValidateRow {
-  std::string extractor;
-  ValidateCondition condition;
-  size_t samples{0};
-  double bias_px{0}, rms_px{0}, p99_px{0};
-  double false_rate{0}, dropout_rate{0};
-  double rms_mm{0};
+/// One result row: an extractor under a condition, with validate's figures.
+struct ValidateRow : cloud::StripeFigures {
+  std::string extractor;        ///< image_proc::ExtractorName.
+  ValidateCondition condition;  ///< What was rendered and how it was scored.
 };
 
-/// Runs the sweep in the `validate:` file with its extractors and `extra_extractors` (e.g.
-/// plug-ins from --extractor); writes DIR/validation.csv, validation.md and plots. A sweep of
-/// more stripe extractions than `limits` allows is refused before anything renders.
-std::vector<ValidateRow> RunValidation(
-    const std::filesystem::path& config,
-    const std::filesystem::path& dir,
-    bool progress,
-    const WorkLimits& limits = {},
-    const std::vector<image_proc::ExtractorChoice>& extra_extractors = {});
+/// How a sweep runs besides its file.
+struct ValidateOptions {
+  bool progress{false};  ///< Progress on stderr.
+  WorkLimits limits;     ///< A sweep of more extractions than this is refused before it renders.
+  /// Extractors scored after the file's (e.g. plug-ins from --extractor).
+  std::vector<image_proc::ExtractorChoice> extra_extractors;
+  /// If set, these instead of the file's `extractors` (povscan benchmark's suite).
+  std::optional<std::vector<image_proc::ExtractorChoice>> extractors;
+  /// If set, the images the sweep used are listed here (paths relative to the output folder).
+  std::vector<std::string>* renders{nullptr};
+};
+/// Runs the sweep in the `validate:` file with its extractors and `options`; writes
+/// DIR/validation.csv, validation.md and plots.
+std::vector<ValidateRow> RunValidation(const std::filesystem::path& config,
+                                       const std::filesystem::path& dir,
+                                       const ValidateOptions& options = {});
 
 }  // namespace povscan::pipeline

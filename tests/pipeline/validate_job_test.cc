@@ -29,7 +29,7 @@ const ValidateRow& Find(const std::vector<ValidateRow>& rows,
 TEST(ValidateJobTest, SmallSweepMeetsTheTargetsAndShowsOGormansEffect) {
   const auto dir = test::TempDir("validate");
   const auto rows =
-      RunValidation(test::SourceDir() / "tests/pipeline/data/validate_small.yaml", dir, false);
+      RunValidation(test::SourceDir() / "tests/pipeline/data/validate_small.yaml", dir);
   // Conditions: base, industrial_cmos, skew 10, average 16, skew 10 x average 16 = 5; 4 extractors.
   ASSERT_EQ(rows.size(), 20u);
   // Noise-free: the best extractor within 0.02 px RMS and 0.01 px bias (issue targets).
@@ -73,7 +73,7 @@ TEST(ValidateJobTest, ReportNamesTheNoiseFreeRowAndOnlyTheSweptAxes) {
       << "validate:\n  probe: " << (test::SourceDir() / "examples/probes/paper_probe.yaml").string()
       << "\n  base: { noise: high }\n  sweeps: { noise: [none], albedo: [0.3] }\n"
          "  extractors: [cog, gaussian]\n  columns: [200, 239]\n  repeats: 1\n";
-  const auto rows = RunValidation(dir / "v.yaml", dir / "out", false);
+  const auto rows = RunValidation(dir / "v.yaml", dir / "out");
   ASSERT_EQ(rows.size(), 6u);  // base (high), noise none, albedo 0.3; two extractors
   const ValidateRow* clean = nullptr;
   for (const auto& r : rows)
@@ -97,7 +97,7 @@ TEST(ValidateJobTest, BadSweepIsRefused) {
                                 << (test::SourceDir() / "examples/probes/paper_probe.yaml").string()
                                 << "\n  sweeps: { noise: [none, loud] }\n";
   try {
-    RunValidation(dir / "v.yaml", dir / "out", false);
+    RunValidation(dir / "v.yaml", dir / "out");
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("noise 'loud'"), std::string::npos) << e.what();
