@@ -64,6 +64,7 @@ add_library(povscan::opencv_imgcodecs ALIAS povscan_opencv_imgcodecs)
 find_package(embree 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of datasets (dataset/checksums.h)
 find_package(Threads REQUIRED)
 
 # Where the POV-Ray templates live when running from the build tree.

@@ -1,10 +1,11 @@
-// dataset, score.
+// dataset, score, benchmark.
 
 #include <iostream>
 #include <memory>
 
 #include "apps/commands.h"
 #include "core/error.h"
+#include "pipeline/benchmark_job.h"
 #include "pipeline/dataset_job.h"
 
 namespace povscan::apps {
@@ -16,6 +17,32 @@ struct DatasetArgs {
   ScanFlags flags;
   CLI::App* sub{nullptr};
 };
+
+struct BenchmarkArgs {
+  std::string suite, dir;
+  std::vector<std::string> plugins, limits;
+  int processes{0};
+  bool quiet{false};
+};
+
+int RunBenchmarkCommand(const BenchmarkArgs& a) {
+  pipeline::BenchmarkOptions o;
+  for (const auto& p : a.plugins) o.plugins.push_back(image_proc::ParseExtractor(p, "--extractor"));
+  o.limits = ToWorkLimits(a.limits);
+  o.progress = !a.quiet;
+  if (a.processes > 0) o.processes = a.processes;
+  const auto s = pipeline::RunBenchmark(a.suite, a.dir, o);
+  for (const auto& e : s.entries)
+    std::cout << e.name << " (" << e.kind << ", " << e.images << " images): sha256 " << e.sha256
+              << "\n";
+  std::cout.precision(4);
+  for (const auto& r : s.rows)
+    if (r.rank == 1)
+      std::cout << "best on " << r.entry << ": " << r.extractor << " (RMS " << r.rms_mm << " mm, "
+                << r.rms_px << " px)\n";
+  std::cout << "wrote " << a.dir << "/leaderboard.{md,csv,json}\n";
+  return 0;
+}
 
 struct ScoreArgs {
   std::string dir, profiles, cloud, out;
@@ -67,6 +94,20 @@ void AddDatasetCommands(Commands& commands) {
   AddRenderFlags(ds, &a->flags);
   AddAnalysisFlags(ds, &a->flags);
   AddLimitFlag(ds, &a->flags.limits);
+
+  auto b = std::make_shared<BenchmarkArgs>();
+  CLI::App* bm = commands.Add("benchmark",
+                              "Score every extractor of a suite file on its datasets: one "
+                              "leaderboard with the datasets' SHA-256 (docs/benchmark.md)",
+                              [b] { return RunBenchmarkCommand(*b); });
+  bm->add_option("SUITE", b->suite, "Suite file (YAML), e.g. examples/benchmark.yaml")->required();
+  bm->add_option("-o,--out", b->dir, "Output folder (a rerun reuses its images)")->required();
+  bm->add_option("--extractor",
+                 b->plugins,
+                 "plugin:PATH.so: score this plug-in beside the suite's extractors (repeatable)");
+  bm->add_option("-j,--processes", b->processes, "povray processes at once (default: the scene's)");
+  bm->add_flag("-q,--quiet", b->quiet, "No progress");
+  AddLimitFlag(bm, &b->limits);
 
   auto s = std::make_shared<ScoreArgs>();
   CLI::App* sc = commands.Add("score",

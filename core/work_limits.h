@@ -30,7 +30,8 @@ enum class WorkKind {
   kCandidates,   ///< Passes the adaptive planner predicts (stage 2 and supplementary).
   kCoverCells,   ///< Stage 2's cover search table: candidates x planning-grid cells (a bit each).
   kRayCasts,     ///< Rays the planner and the coverage measure cast to predict and judge.
-  kExtractions,  ///< Stripe extractions of a validation sweep: conditions x extractors x repeats.
+  kExtractions,  ///< Stripe extractions: validate's conditions x extractors x repeats; a
+                 ///< benchmark dataset's images x extractors.
 };
 
 /// All kinds, in the order above.

@@ -16,6 +16,7 @@ PACKAGES=(
   libopencv-features2d-dev                # the circle-grid target's blob detector (calib/)
   libfcl-dev                              # collision and clearance checks (robot/)
   nlohmann-json3-dev                      # session.json, the reports, calibration.json (a real JSON lib)
+  libssl-dev                              # OpenSSL's libcrypto: the datasets' SHA-256 (dataset/checksums.h)
   linuxcnc-uspace                         # LinuxCNC's standalone rs274 interpreter: every G-code
                                           # program povscan writes is checked by it (machining/)
   libcpp-httplib-dev                      # the live view's HTTP server and Server-Sent Events (live/)

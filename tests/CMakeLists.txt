@@ -132,6 +132,11 @@ add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/plugin_test.s
   $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:povscan_plugin_wcog>
   ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set_tests_properties(cli_plugins PROPERTIES LABELS renders)
+# povscan benchmark (#12 s.5): the plug-in beside its twin, the datasets' hashes, bad input.
+add_test(NAME cli_benchmark COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/benchmark_test.sh
+  $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:povscan_plugin_wcog>
+  ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+set_tests_properties(cli_benchmark PROPERTIES LABELS renders)
 povscan_test(pipeline validate_job povscan::pipeline
   RENDERS "ValidateJobTest.SmallSweep*:ValidateJobTest.ReportNames*")
 povscan_test(planner transform_t povscan::planner)
@@ -162,6 +167,7 @@ povscan_test(calib robot_bundle povscan::calib)
 povscan_test(pipeline calibrate_job povscan::pipeline RENDERS "*")
 povscan_test(dataset truth_files povscan::dataset povscan::opencv)
 povscan_test(dataset score povscan::dataset)
+povscan_test(dataset benchmark povscan::dataset)
 povscan_test(pipeline dataset_job povscan::pipeline povscan::opencv RENDERS "*")
 # povscan dataset and score end to end: a tiny dataset, both scorings, every bad input (#12).
 add_test(NAME dataset_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/dataset_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
