@@ -54,7 +54,7 @@ struct FrameEntry {
 struct Manifest {
   int schema_version{kDatasetSchemaVersion};  ///< kDatasetSchemaVersion when written.
   std::string config;                         ///< The scene file the dataset was rendered from.
-  std::string extractor;                      ///< The built-in extractor of extractor_profiles.csv.
+  std::string extractor;                      ///< The extractor of extractor_profiles.csv.
   int frames{0}, images{0};                   ///< Counts.
   std::vector<std::string> cameras;           ///< Camera names, by index.
   double near_mm{0}, far_mm{0};  ///< The probe's measuring range along z_P (triangulation).

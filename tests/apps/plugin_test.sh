@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Plug-in stripe extractors end to end (issue #12 s.3, docs/plugins.md): the example plug-in
-# (examples/plugins/wcog.c) against its built-in twin `cog` in `validate`, `scan` and
+# (examples/plugins/wcog.c) against its built-in twin `cog` in `validate`, `scan`, `dataset` and
 # `reconstruct`, column by column to 0.001 px; the scene's `extractor: { plugin: ... }` key; and
 # every broken plug-in (tests/image_proc/plugins/bad_plugin.c, a text file) refused with exit 2 and
 # one line naming the plug-in (and the image, once one is being extracted), with no cloud written.
@@ -65,6 +65,29 @@ rm -rf "$TMP/yaml/profiles.csv" "$TMP/yaml/session.json"
 "$POVSCAN" scan "$TMP/scene/scene.yaml" -o "$TMP/yaml" -q >/dev/null 2>"$TMP/err" ||
   fail "scan with extractor.plugin: $(cat "$TMP/err")"
 echo "extractor.plugin: $(same_profiles "$TMP/cog" "$TMP/yaml")"
+
+# 3b. dataset: the plug-in's profiles become the dataset's extractor_profiles.csv, named in
+# dataset.yaml; the same rows as a dataset made with cog, to 0.001 px.
+"$POVSCAN" dataset "$SCENE" -o "$TMP/ds_cog" --extractor cog -q >/dev/null 2>"$TMP/err" ||
+  fail "dataset cog: $(cat "$TMP/err")"
+"$POVSCAN" dataset "$SCENE" -o "$TMP/ds_plug" --extractor "plugin:$WCOG" -q >/dev/null \
+  2>"$TMP/err" || fail "dataset plugin: $(cat "$TMP/err")"
+grep -q "^ *extractor: plugin:wcog$" "$TMP/ds_plug/dataset.yaml" ||
+  fail "dataset.yaml does not name the plug-in: $(grep extractor "$TMP/ds_plug/dataset.yaml")"
+python3 - "$TMP/ds_cog/extractor_profiles.csv" "$TMP/ds_plug/extractor_profiles.csv" <<'PY' ||
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))
+b = list(csv.DictReader(open(sys.argv[2])))
+assert len(a) == len(b) and len(a) > 0, (len(a), len(b))
+valid = sum(x["valid"] == "1" for x in a)
+assert valid > 100, valid
+for x, y in zip(a, b):
+    assert (x["image"], x["column"], x["valid"]) == (y["image"], y["column"], y["valid"]), (x, y)
+    if x["valid"] == "1":
+        assert abs(float(x["row"]) - float(y["row"])) < 0.001, (x, y)
+print(f"dataset: {valid} valid columns of plugin:wcog within 0.001 px of cog")
+PY
+  fail "dataset profiles"
 
 # 4. validate: the plug-in beside the built-in twin, the same figures in validation.csv.
 cat >"$TMP/validate.yaml" <<EOF
