@@ -30,9 +30,11 @@ PACKAGES=(
 )
 # The pages' tests run in a real browser: headless Chromium driven by Selenium (tests/web/); the
 # Python example reads a dataset with OpenCV and numpy alone (examples/python/, docs/dataset.md);
-# python3-open3d: tests/cloud/open3d_test.py reads cloud.ply with Open3D.
+# python3-open3d: tests/cloud/open3d_test.py reads cloud.ply with Open3D; cloudcompare, meshlab
+# and xvfb (meshlabserver needs an X display): tests/cloud/cloudcompare_meshlab_test.py.
 if [ $TEST_TOOLS -eq 1 ]; then
-  PACKAGES+=(chromium chromium-driver python3-selenium python3-opencv python3-numpy python3-open3d)
+  PACKAGES+=(chromium chromium-driver python3-selenium python3-opencv python3-numpy python3-open3d
+    cloudcompare meshlab xvfb xauth)
 fi
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -71,6 +71,10 @@ povscan_test(cloud ply_io povscan::cloud)
 add_test(NAME cloud_open3d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cloud/open3d_test.py
   $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cloud_open3d PROPERTIES LABELS renders SKIP_RETURN_CODE 77)
+# The same cloud in CloudCompare (command-line mode) and MeshLab (meshlabserver, Screened Poisson).
+add_test(NAME cloud_cloudcompare_meshlab COMMAND /usr/bin/python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/cloud/cloudcompare_meshlab_test.py $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cloud_cloudcompare_meshlab PROPERTIES LABELS renders SKIP_RETURN_CODE 77)
 povscan_test(cloud ground_truth povscan::cloud)
 povscan_test(robot scan_path povscan::robot)
 povscan_test(robot kinematics povscan::robot)

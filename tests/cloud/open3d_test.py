@@ -7,9 +7,10 @@ towards the cameras above the part; Poisson reconstruction meshes it.
 Usage: open3d_test.py POVSCAN SOURCE_DIR. Exit 77 (skipped) without open3d.
 """
 import os
-import subprocess
 import sys
-import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ply_records import read_records, small_scan_cloud  # noqa: E402
 
 try:
     import numpy as np
@@ -19,19 +20,11 @@ except ImportError:
     sys.exit(77)
 
 povscan, src = sys.argv[1:3]
-tmp = tempfile.mkdtemp()
-subprocess.run([povscan, "scan", f"{src}/tests/pipeline/data/small_step.yaml", "-o", tmp, "-q"],
-               check=True, stdout=subprocess.DEVNULL)
-ply = os.path.join(tmp, "cloud.ply")
+ply = small_scan_cloud(povscan, src)
 
 # The file's records, read with numpy from the header's layout.
-data = open(ply, "rb").read()
-end = data.index(b"end_header\n") + len(b"end_header\n")
-assert "property int frame\nproperty uchar camera\nproperty int column\n" in data[:end].decode()
-rec = np.frombuffer(data[end:], dtype=np.dtype([
-    ("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("frame", "<i4"), ("camera", "u1"),
-    ("column", "<i4"), ("row", "<f4"), ("intensity", "<f4"),
-    ("nx", "<f4"), ("ny", "<f4"), ("nz", "<f4")]))
+rec, header = read_records(ply)
+assert "property int frame\nproperty uchar camera\nproperty int column\n" in header
 assert len(rec) > 300, len(rec)
 xyz = np.stack([rec["x"], rec["y"], rec["z"]], axis=1)
 normals = np.stack([rec["nx"], rec["ny"], rec["nz"]], axis=1)
