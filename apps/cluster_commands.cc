@@ -1,5 +1,5 @@
-// slurm: a scan (one shard a task) or a comparison of strategies (one strategy a task) as a Slurm
-// job array, and the merge as a dependent job.
+// slurm: a scan or a labelled dataset (one shard a task) or a comparison of strategies (one
+// strategy a task) as a Slurm job array, and the merge as a dependent job.
 
 #include <iostream>
 #include <memory>
@@ -34,7 +34,7 @@ std::vector<std::string> LimitArgs(const ScanFlags& f) {
 std::vector<std::string> RenderArgs(const ScanFlags& f, pipeline::SlurmWork work) {
   std::vector<std::string> a = LimitArgs(f);
   if (f.processes > 0) a.insert(a.end(), {"-j", Str(f.processes)});
-  if (work != pipeline::SlurmWork::kScan) return a;
+  if (work == pipeline::SlurmWork::kCompareStrategies) return a;
   if (f.max_frames > 0) a.insert(a.end(), {"--max-frames", Str(f.max_frames)});
   if (f.full_frame) a.push_back("--full-frame");
   if (f.overview >= 0) a.insert(a.end(), {"--overview", Str(f.overview)});
@@ -60,11 +60,13 @@ int RunSlurm(const SlurmArgs& a) {
     throw Error(
         "--job",
         Str("unknown work '", a.work, "'; expected ", ListNames(pipeline::SlurmWorkNames())));
-  if (o.work == pipeline::SlurmWork::kScan && a.sub->count("--tasks") == 0)
-    throw Error("--tasks", "is required for a scan: N shards of its frames");
-  if (o.work != pipeline::SlurmWork::kScan &&
-      (!a.flags.extractor.empty() || a.flags.no_truth || a.flags.max_frames > 0 ||
-       a.flags.full_frame || a.flags.overview >= 0))
+  const bool shards = o.work != pipeline::SlurmWork::kCompareStrategies;
+  if (shards && a.sub->count("--tasks") == 0)
+    throw Error("--tasks", "is required for a scan or a dataset: N shards of its frames");
+  if (o.work == pipeline::SlurmWork::kDataset && a.flags.no_truth)
+    throw Error("--no-truth", "a dataset is its ground truth");
+  if (!shards && (!a.flags.extractor.empty() || a.flags.no_truth || a.flags.max_frames > 0 ||
+                  a.flags.full_frame || a.flags.overview >= 0))
     throw Error("--job", "compare-strategies takes only -j, --limit, --tasks and the Slurm flags");
   o.config = a.config;
   o.dir = a.dir;
@@ -72,13 +74,18 @@ int RunSlurm(const SlurmArgs& a) {
   o.throttle = a.throttle;
   o.max_frames = checked.max_frames;
   o.render_args = RenderArgs(a.flags, o.work);
-  o.merge_args = o.work == pipeline::SlurmWork::kScan ? MergeArgs(a.flags) : LimitArgs(a.flags);
+  o.merge_args = shards ? MergeArgs(a.flags) : LimitArgs(a.flags);
+  if (o.work == pipeline::SlurmWork::kDataset) {  // the scan's flags again: the same plan
+    o.dataset_args = RenderArgs(a.flags, o.work);
+    const auto m = MergeArgs(a.flags);
+    o.dataset_args.insert(o.dataset_args.end(), m.begin(), m.end());
+  }
   o.sbatch = a.sbatch;
   o.program = std::filesystem::read_symlink("/proc/self/exe");
   const auto job = pipeline::WriteSlurmJob(pipeline::LoadSceneConfig(a.config, checked.limits), o);
   std::cout << "wrote " << job.render_script.string() << " (" << job.tasks << " tasks"
-            << (o.work == pipeline::SlurmWork::kScan ? Str(", ", job.frames, " frames") : "")
-            << "), " << job.merge_script.string() << " and " << job.submit_script.string() << "\n";
+            << (shards ? Str(", ", job.frames, " frames") : "") << "), "
+            << job.merge_script.string() << " and " << job.submit_script.string() << "\n";
   if (!a.submit) {
     std::cout << "submit with: " << job.submit_script.string() << "\n";
     return 0;
@@ -86,8 +93,9 @@ int RunSlurm(const SlurmArgs& a) {
   const auto run = pipeline::SubmitSlurmJob(job);
   std::cout << "render array job " << run.array_id << " and merge job " << run.merge_id
             << " completed in " << run.wall_s << " s; wrote " << a.dir
-            << (o.work == pipeline::SlurmWork::kScan ? "/cloud.ply and report.json\n"
-                                                     : "/strategies.{csv,md}\n");
+            << (o.work == pipeline::SlurmWork::kScan      ? "/cloud.ply and report.json\n"
+                : o.work == pipeline::SlurmWork::kDataset ? "/dataset.yaml and its files\n"
+                                                          : "/strategies.{csv,md}\n");
   return 0;
 }
 
@@ -110,12 +118,12 @@ void AddClusterCommands(Commands& commands) {
       ->required();
   slurm->add_option("--job",
                     a->work,
-                    "The work: scan (N shards of the frames) or compare-strategies (one strategy a "
-                    "task)");
+                    "The work: scan (N shards of the frames), dataset (the same, then povscan "
+                    "dataset on the merge) or compare-strategies (one strategy a task)");
   slurm->add_option("--tasks",
                     a->tasks,
-                    "N: array tasks, one shard of the frames each (a scan needs it; a comparison "
-                    "has one task per strategy)");
+                    "N: array tasks, one shard of the frames each (a scan or dataset needs it; a "
+                    "comparison has one task per strategy)");
   slurm->add_option("--throttle", a->throttle, "At most M tasks at once (--array=0-(N-1)%M)");
   slurm->add_flag("--submit", a->submit, "Submit with sbatch and wait until the merge has ended");
   slurm->add_option("--sbatch",

@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 
 const EnumNames<SlurmWork>& SlurmWorkNames() {
   static const EnumNames<SlurmWork> names = {{"scan", SlurmWork::kScan},
-                                             {"compare-strategies", SlurmWork::kCompareStrategies}};
+                                             {"compare-strategies", SlurmWork::kCompareStrategies},
+                                             {"dataset", SlurmWork::kDataset}};
   return names;
 }
 
@@ -101,14 +102,14 @@ std::string MergeScript(const SlurmJobOptions& o, const fs::path& dir, const fs:
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Written by 'povscan slurm': merges the " << o.tasks
-    << (o.work == SlurmWork::kScan ? " shards into " : " strategies' rows in ") << dir.string()
-    << "\n"
+    << (o.work == SlurmWork::kCompareStrategies ? " strategies' rows in " : " shards into ")
+    << dir.string() << (o.work == SlurmWork::kDataset ? " and writes its dataset" : "") << "\n"
     << "# (submit it with --dependency=afterok:ARRAY_JOB_ID, as submit.sh does).\n"
     << "#SBATCH --job-name=povscan-merge\n"
     << "#SBATCH --output=" << (logs / "merge-%j.out").string() << "\n"
     << "#SBATCH --kill-on-invalid-dep=yes\n"
     << SbatchLines(o.sbatch) << "set -euo pipefail\n"
-    << "exec " << ShellQuote(o.program.string());
+    << (o.work == SlurmWork::kDataset ? "" : "exec ") << ShellQuote(o.program.string());
   if (o.work == SlurmWork::kCompareStrategies) {
     s << " compare-strategies " << ShellQuote(o.config.string()) << " -o "
       << ShellQuote(dir.string()) << " --tabulate";
@@ -118,6 +119,9 @@ std::string MergeScript(const SlurmJobOptions& o, const fs::path& dir, const fs:
     s << " -o " << ShellQuote(dir.string());
   }
   s << " -q" << JoinQuoted(o.merge_args) << "\n";
+  if (o.work == SlurmWork::kDataset)  // reuses every merged image: only the answer key is new
+    s << "exec " << ShellQuote(o.program.string()) << " dataset " << ShellQuote(o.config.string())
+      << " -o " << ShellQuote(dir.string()) << " -q" << JoinQuoted(o.dataset_args) << "\n";
   return s.str();
 }
 

@@ -4,7 +4,9 @@
 // - a scan (`povscan slurm CONFIG -o DIR --tasks N`): one shard a task (`povscan render CONFIG
 //   -o DIR/shards/K --shard K/N`), merged by `povscan reconstruct DIR/shards/0 ... -o DIR`;
 // - a comparison of strategies (`--job compare-strategies`): one strategy a task
-//   (`povscan compare-strategies CONFIG -o DIR --only NAME`), tabulated by `--tabulate`.
+//   (`povscan compare-strategies CONFIG -o DIR --only NAME`), tabulated by `--tabulate`;
+// - a labelled dataset (`--job dataset`): a scan's shards as above, merged, then `povscan dataset
+//   CONFIG -o DIR` on the merged folder, which reuses every image and writes the answer key.
 // The scripts are written to DIR/slurm; with --submit povscan submits them, waits for the merge
 // (sbatch --wait) and checks every job's final state.
 
@@ -20,9 +22,10 @@ namespace povscan::pipeline {
 enum class SlurmWork {
   kScan,               ///< A scan's renders in shards, merged by `reconstruct`.
   kCompareStrategies,  ///< `compare-strategies`, one strategy a task, then `--tabulate`.
+  kDataset,            ///< A scan's renders in shards, merged, then `dataset` on the merge.
 };
 
-/// The works' names for --job: scan, compare-strategies.
+/// The works' names for --job: scan, compare-strategies, dataset.
 const EnumNames<SlurmWork>& SlurmWorkNames();
 
 /// How the jobs are written.
@@ -36,8 +39,9 @@ struct SlurmJobOptions {
   int throttle{0};  ///< At most this many tasks at once (--array=...%M); 0: no limit.
   std::optional<int>
       max_frames;  ///< The scan's --max-frames (also in render_args), to count frames.
-  std::vector<std::string> render_args;  ///< More arguments for every task's command.
-  std::vector<std::string> merge_args;   ///< More arguments for the merge's command.
+  std::vector<std::string> render_args;   ///< More arguments for every task's command.
+  std::vector<std::string> merge_args;    ///< More arguments for the merge's command.
+  std::vector<std::string> dataset_args;  ///< kDataset: more arguments for `povscan dataset`.
   std::vector<std::string> sbatch;  ///< More `#SBATCH` options for both jobs (--partition=p, ...).
   std::filesystem::path program;    ///< The povscan binary the jobs run (absolute).
 };

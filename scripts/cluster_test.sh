@@ -4,7 +4,8 @@
 # scan (a 4-task job array and the merge as a dependent job), checks that the merged cloud and the
 # other deterministic outputs are byte-identical to a local `povscan scan`, checks that a failing
 # task makes --submit fail naming it (no hang), that Ctrl-C cancels the jobs, runs compare-strategies as one strategy a task and
-# checks its tables and clouds against a local run, and shuts the cluster down. Then the same shards
+# checks its tables and clouds against a local run, writes a labelled dataset from shards and
+# checks its files against a local `povscan dataset`, and shuts the cluster down. Then the same shards
 # through GNU parallel with --joblog and --resume (the README's recipe).
 # Usage: scripts/cluster_test.sh POVSCAN [SOURCE_DIR]      (root: the Slurm daemons run as root)
 # Exit 77 (ctest: skipped) when not root.
@@ -106,6 +107,24 @@ for s in $(cut -d, -f1 "$TMP/cmp_local/strategies.csv" | tail -n +2); do
   cmp -s "$TMP/cmp_slurm/$s/cloud.ply" "$TMP/cmp_local/$s/cloud.ply" || fail "compare on Slurm: $s/cloud.ply differs"
 done
 printf 'cluster_test: Slurm: compare-strategies as 8 tasks + tabulation, wall %.1f s, tables and clouds byte-identical\n' \
+  "$(awk "BEGIN { print $t1 - $t0 }")"
+
+# A labelled dataset: the scan's shards, merged, then `povscan dataset` on the merge, which reuses
+# every image: the same answer key, byte for byte, as a local `povscan dataset`.
+"$POVSCAN" dataset "$CONFIG" -o "$TMP/ds_local" -q >/dev/null 2>"$TMP/ds.err" ||
+  fail "local dataset: $(cat "$TMP/ds.err")"
+t0=$(date +%s.%N)
+timeout 600 "$POVSCAN" slurm "$CONFIG" -o "$TMP/ds_slurm" --job dataset --tasks 3 --submit \
+  >"$TMP/ds_slurm.out" 2>&1 || fail "povscan slurm --job dataset: $(cat "$TMP/ds_slurm.out")"
+t1=$(date +%s.%N)
+for f in dataset.yaml images.csv poses.csv calibration.yaml truth.csv crossings.csv \
+  extractor_profiles.csv cloud.ply; do
+  cmp -s "$TMP/ds_slurm/$f" "$TMP/ds_local/$f" || fail "dataset on Slurm: $f differs from the local one"
+done
+[ "$(jq .render.rendered "$TMP/ds_slurm/report.json")" = 0 ] &&
+  [ "$(jq .render.reused "$TMP/ds_slurm/report.json")" = "$(jq .images "$TMP/ds_local/report.json")" ] ||
+  fail "the dataset step rendered again: $(jq -c .render "$TMP/ds_slurm/report.json")"
+printf 'cluster_test: Slurm: dataset as 3 shards + merge + answer key, wall %.1f s, every file byte-identical\n' \
   "$(awk "BEGIN { print $t1 - $t0 }")"
 "$SRC/scripts/slurm_local.sh" stop >/dev/null
 
