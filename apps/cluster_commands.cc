@@ -1,5 +1,5 @@
-// slurm: a scan or a labelled dataset (one shard a task) or a comparison of strategies (one
-// strategy a task) as a Slurm job array, and the merge as a dependent job.
+// slurm: a scan, a labelled dataset or a validation sweep (one shard a task) or a comparison of
+// strategies (one strategy a task) as a Slurm job array, and the merge as a dependent job.
 
 #include <iostream>
 #include <memory>
@@ -52,6 +52,36 @@ std::vector<std::string> MergeArgs(const ScanFlags& f) {
   return a;
 }
 
+// Submits `job` if asked and says what was written or done.
+int Report(const SlurmArgs& a,
+           const pipeline::SlurmJob& job,
+           const std::string& unit,
+           const std::string& outputs) {
+  std::cout << "wrote " << job.render_script.string() << " (" << job.tasks << " tasks"
+            << (unit.empty() ? "" : Str(", ", job.frames, " ", unit)) << "), "
+            << job.merge_script.string() << " and " << job.submit_script.string() << "\n";
+  if (!a.submit) {
+    std::cout << "submit with: " << job.submit_script.string() << "\n";
+    return 0;
+  }
+  const auto run = pipeline::SubmitSlurmJob(job);
+  std::cout << "render array job " << run.array_id << " and merge job " << run.merge_id
+            << " completed in " << run.wall_s << " s; wrote " << a.dir << outputs << "\n";
+  return 0;
+}
+
+// --job validate: CONFIG is a validate file; only --extractor (for the scoring) and --limit.
+int RunSlurmValidate(const SlurmArgs& a, pipeline::SlurmJobOptions o) {
+  if (a.flags.no_truth || a.flags.max_frames > 0 || a.flags.full_frame || a.flags.overview >= 0 ||
+      a.flags.processes > 0)
+    throw Error("--job", "validate takes only --extractor, --limit, --tasks and the Slurm flags");
+  if (a.sub->count("--tasks") == 0)
+    throw Error("--tasks", "is required for a sweep: N shards of its renders");
+  o.render_args = LimitArgs(a.flags);
+  o.merge_args = MergeArgs(a.flags);
+  return Report(a, pipeline::WriteSlurmValidateJob(o), "renders", "/validation.{csv,md}");
+}
+
 int RunSlurm(const SlurmArgs& a) {
   const auto checked =
       ToScanOptions(a.flags, *a.sub);  // refuses bad flag values here, not in a task
@@ -60,6 +90,13 @@ int RunSlurm(const SlurmArgs& a) {
     throw Error(
         "--job",
         Str("unknown work '", a.work, "'; expected ", ListNames(pipeline::SlurmWorkNames())));
+  o.config = a.config;
+  o.dir = a.dir;
+  o.tasks = a.tasks;
+  o.throttle = a.throttle;
+  o.sbatch = a.sbatch;
+  o.program = std::filesystem::read_symlink("/proc/self/exe");
+  if (o.work == pipeline::SlurmWork::kValidate) return RunSlurmValidate(a, o);
   const bool shards = o.work != pipeline::SlurmWork::kCompareStrategies;
   if (shards && a.sub->count("--tasks") == 0)
     throw Error("--tasks", "is required for a scan or a dataset: N shards of its frames");
@@ -68,10 +105,6 @@ int RunSlurm(const SlurmArgs& a) {
   if (!shards && (!a.flags.extractor.empty() || a.flags.no_truth || a.flags.max_frames > 0 ||
                   a.flags.full_frame || a.flags.overview >= 0))
     throw Error("--job", "compare-strategies takes only -j, --limit, --tasks and the Slurm flags");
-  o.config = a.config;
-  o.dir = a.dir;
-  o.tasks = a.tasks;
-  o.throttle = a.throttle;
   o.max_frames = checked.max_frames;
   o.render_args = RenderArgs(a.flags, o.work);
   o.merge_args = shards ? MergeArgs(a.flags) : LimitArgs(a.flags);
@@ -80,23 +113,13 @@ int RunSlurm(const SlurmArgs& a) {
     const auto m = MergeArgs(a.flags);
     o.dataset_args.insert(o.dataset_args.end(), m.begin(), m.end());
   }
-  o.sbatch = a.sbatch;
-  o.program = std::filesystem::read_symlink("/proc/self/exe");
   const auto job = pipeline::WriteSlurmJob(pipeline::LoadSceneConfig(a.config, checked.limits), o);
-  std::cout << "wrote " << job.render_script.string() << " (" << job.tasks << " tasks"
-            << (shards ? Str(", ", job.frames, " frames") : "") << "), "
-            << job.merge_script.string() << " and " << job.submit_script.string() << "\n";
-  if (!a.submit) {
-    std::cout << "submit with: " << job.submit_script.string() << "\n";
-    return 0;
-  }
-  const auto run = pipeline::SubmitSlurmJob(job);
-  std::cout << "render array job " << run.array_id << " and merge job " << run.merge_id
-            << " completed in " << run.wall_s << " s; wrote " << a.dir
-            << (o.work == pipeline::SlurmWork::kScan      ? "/cloud.ply and report.json\n"
-                : o.work == pipeline::SlurmWork::kDataset ? "/dataset.yaml and its files\n"
-                                                          : "/strategies.{csv,md}\n");
-  return 0;
+  return Report(a,
+                job,
+                shards ? "frames" : "",
+                o.work == pipeline::SlurmWork::kScan      ? "/cloud.ply and report.json"
+                : o.work == pipeline::SlurmWork::kDataset ? "/dataset.yaml and its files"
+                                                          : "/strategies.{csv,md}");
 }
 
 }  // namespace
@@ -119,7 +142,8 @@ void AddClusterCommands(Commands& commands) {
   slurm->add_option("--job",
                     a->work,
                     "The work: scan (N shards of the frames), dataset (the same, then povscan "
-                    "dataset on the merge) or compare-strategies (one strategy a task)");
+                    "dataset on the merge), compare-strategies (one strategy a task) or validate "
+                    "(CONFIG a validate file: N shards of its renders)");
   slurm->add_option("--tasks",
                     a->tasks,
                     "N: array tasks, one shard of the frames each (a scan or dataset needs it; a "

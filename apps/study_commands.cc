@@ -27,6 +27,13 @@ int RunValidate(const StudyArgs& a) {
   o.limits = ToWorkLimits(a.flags.limits);
   for (const auto& e : a.extractors)
     o.extra_extractors.push_back(image_proc::ParseExtractor(e, "--extractor"));
+  if (!a.flags.shard.empty()) {
+    o.shard = scene_gen::ParseShard(a.flags.shard, "--shard");
+    pipeline::RunValidation(a.config, a.dir, o);
+    std::cout << "rendered shard " << o.shard->Name() << " into " << a.dir
+              << "/renders; run validate without --shard to score every render\n";
+    return 0;
+  }
   const auto rows = pipeline::RunValidation(a.config, a.dir, o);
   std::ifstream md(std::filesystem::path(a.dir) / "validation.md");
   std::string line;
@@ -79,6 +86,10 @@ void AddStudyCommands(Commands& commands) {
                    "Also score this extractor (a name, or plugin:PATH.so, docs/plugins.md) "
                    "beside the file's validate.extractors; repeatable")
       ->allow_extra_args(false);  // one value each time: `--extractor X CONFIG` keeps CONFIG
+  validate->add_option("--shard",
+                       v->flags.shard,
+                       "K/N: only render shard K (0-based) of N of the sweep's images; a run "
+                       "without --shard then scores them all (povscan slurm --job validate)");
   AddLimitFlag(validate, &v->flags.limits);
 
   auto p = std::make_shared<StudyArgs>();

@@ -17,6 +17,7 @@
 #include "core/stop_signals.h"
 #include "pipeline/adaptive_job.h"
 #include "pipeline/files.h"
+#include "pipeline/validate_job.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -24,7 +25,8 @@ namespace fs = std::filesystem;
 const EnumNames<SlurmWork>& SlurmWorkNames() {
   static const EnumNames<SlurmWork> names = {{"scan", SlurmWork::kScan},
                                              {"compare-strategies", SlurmWork::kCompareStrategies},
-                                             {"dataset", SlurmWork::kDataset}};
+                                             {"dataset", SlurmWork::kDataset},
+                                             {"validate", SlurmWork::kValidate}};
   return names;
 }
 
@@ -78,6 +80,24 @@ std::string RenderScript(const SlurmJobOptions& o, const fs::path& dir, const fs
   return s.str();
 }
 
+// Task K renders shard K of the sweep's renders into DIR/renders.
+std::string ValidateScript(const SlurmJobOptions& o, const fs::path& dir, const fs::path& logs) {
+  std::ostringstream s;
+  s << ArrayHeader(o,
+                   logs,
+                   Str("task K of this array renders shard K/",
+                       o.tasks,
+                       " of the sweep\n# ",
+                       o.config.string(),
+                       " into ",
+                       (dir / "renders").string(),
+                       "."))
+    << "exec " << ShellQuote(o.program.string()) << " validate " << ShellQuote(o.config.string())
+    << " -o " << ShellQuote(dir.string()) << " --shard \"$K/" << o.tasks << "\" -q"
+    << JoinQuoted(o.render_args) << "\n";
+  return s.str();
+}
+
 // Task K runs strategy K of `names` into DIR/NAME.
 std::string CompareScript(const SlurmJobOptions& o,
                           const std::vector<std::string>& names,
@@ -102,7 +122,9 @@ std::string MergeScript(const SlurmJobOptions& o, const fs::path& dir, const fs:
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Written by 'povscan slurm': merges the " << o.tasks
-    << (o.work == SlurmWork::kCompareStrategies ? " strategies' rows in " : " shards into ")
+    << (o.work == SlurmWork::kCompareStrategies ? " strategies' rows in "
+        : o.work == SlurmWork::kValidate        ? " shards of renders in "
+                                                : " shards into ")
     << dir.string() << (o.work == SlurmWork::kDataset ? " and writes its dataset" : "") << "\n"
     << "# (submit it with --dependency=afterok:ARRAY_JOB_ID, as submit.sh does).\n"
     << "#SBATCH --job-name=povscan-merge\n"
@@ -113,6 +135,8 @@ std::string MergeScript(const SlurmJobOptions& o, const fs::path& dir, const fs:
   if (o.work == SlurmWork::kCompareStrategies) {
     s << " compare-strategies " << ShellQuote(o.config.string()) << " -o "
       << ShellQuote(dir.string()) << " --tabulate";
+  } else if (o.work == SlurmWork::kValidate) {
+    s << " validate " << ShellQuote(o.config.string()) << " -o " << ShellQuote(dir.string());
   } else {
     s << " reconstruct";
     for (int k = 0; k < o.tasks; ++k) s << " " << ShellQuote((dir / "shards" / Str(k)).string());
@@ -261,9 +285,34 @@ int ScanTasks(const SceneConfig& c, const SlurmJobOptions& o, int* frames) {
   return o.tasks;
 }
 
+// Writes the three scripts of `job` (its tasks set) into DIR/slurm.
+void WriteScripts(const SlurmJobOptions& o, const std::vector<std::string>& names, SlurmJob* job) {
+  SlurmJobOptions abs = o;
+  abs.tasks = job->tasks;
+  abs.config = fs::absolute(o.config);
+  const fs::path dir = fs::absolute(o.dir);
+  job->log_dir = dir / "slurm";
+  fs::create_directories(job->log_dir);
+  job->render_script = job->log_dir / "render.sbatch";
+  job->merge_script = job->log_dir / "merge.sbatch";
+  job->submit_script = job->log_dir / "submit.sh";
+  if (o.work == SlurmWork::kCompareStrategies) {
+    WriteScript(job->render_script, CompareScript(abs, names, dir, job->log_dir));
+  } else if (o.work == SlurmWork::kValidate) {
+    WriteScript(job->render_script, ValidateScript(abs, dir, job->log_dir));
+  } else {
+    fs::create_directories(dir / "shards");
+    WriteScript(job->render_script, RenderScript(abs, dir, job->log_dir));
+  }
+  WriteScript(job->merge_script, MergeScript(abs, dir, job->log_dir));
+  WriteScript(job->submit_script, SubmitScript());
+}
+
 }  // namespace
 
 SlurmJob WriteSlurmJob(const SceneConfig& c, const SlurmJobOptions& o) {
+  POVSCAN_THROW_UNLESS(
+      o.work != SlurmWork::kValidate, "--job", "a sweep is written by WriteSlurmValidateJob");
   POVSCAN_THROW_UNLESS(
       o.throttle >= 0, "--throttle", "must be >= 0 (0: no limit), got ", o.throttle);
   SlurmJob job;
@@ -279,23 +328,25 @@ SlurmJob WriteSlurmJob(const SceneConfig& c, const SlurmJobOptions& o) {
   } else {
     job.tasks = ScanTasks(c, o, &job.frames);
   }
-  SlurmJobOptions abs = o;
-  abs.tasks = job.tasks;
-  abs.config = fs::absolute(o.config);
-  const fs::path dir = fs::absolute(o.dir);
-  job.log_dir = dir / "slurm";
-  fs::create_directories(job.log_dir);
-  job.render_script = job.log_dir / "render.sbatch";
-  job.merge_script = job.log_dir / "merge.sbatch";
-  job.submit_script = job.log_dir / "submit.sh";
-  if (o.work == SlurmWork::kCompareStrategies) {
-    WriteScript(job.render_script, CompareScript(abs, names, dir, job.log_dir));
-  } else {
-    fs::create_directories(dir / "shards");
-    WriteScript(job.render_script, RenderScript(abs, dir, job.log_dir));
-  }
-  WriteScript(job.merge_script, MergeScript(abs, dir, job.log_dir));
-  WriteScript(job.submit_script, SubmitScript());
+  WriteScripts(o, names, &job);
+  return job;
+}
+
+SlurmJob WriteSlurmValidateJob(const SlurmJobOptions& o) {
+  POVSCAN_THROW_UNLESS(
+      o.throttle >= 0, "--throttle", "must be >= 0 (0: no limit), got ", o.throttle);
+  POVSCAN_THROW_UNLESS(o.tasks >= 1, "--tasks", "must be >= 1, got ", o.tasks);
+  SlurmJob job;
+  job.frames = ValidationRenders(o.config);
+  POVSCAN_THROW_UNLESS(o.tasks <= job.frames,
+                       "--tasks",
+                       o.tasks,
+                       " tasks for a sweep of ",
+                       job.frames,
+                       " renders: a task renders at least one, so use at most ",
+                       job.frames);
+  job.tasks = o.tasks;
+  WriteScripts(o, {}, &job);
   return job;
 }
 

@@ -6,7 +6,10 @@
 // - a comparison of strategies (`--job compare-strategies`): one strategy a task
 //   (`povscan compare-strategies CONFIG -o DIR --only NAME`), tabulated by `--tabulate`;
 // - a labelled dataset (`--job dataset`): a scan's shards as above, merged, then `povscan dataset
-//   CONFIG -o DIR` on the merged folder, which reuses every image and writes the answer key.
+//   CONFIG -o DIR` on the merged folder, which reuses every image and writes the answer key;
+// - a validation sweep (`--job validate`, CONFIG a `validate:` file): shard K of the sweep's
+//   renders a task (`povscan validate CONFIG -o DIR --shard K/N`), scored by `povscan validate
+//   CONFIG -o DIR`, which reuses every render.
 // The scripts are written to DIR/slurm; with --submit povscan submits them, waits for the merge
 // (sbatch --wait) and checks every job's final state.
 
@@ -23,9 +26,10 @@ enum class SlurmWork {
   kScan,               ///< A scan's renders in shards, merged by `reconstruct`.
   kCompareStrategies,  ///< `compare-strategies`, one strategy a task, then `--tabulate`.
   kDataset,            ///< A scan's renders in shards, merged, then `dataset` on the merge.
+  kValidate,           ///< A validation sweep's renders in shards, then `validate` scores them.
 };
 
-/// The works' names for --job: scan, compare-strategies, dataset.
+/// The works' names for --job: scan, compare-strategies, dataset, validate.
 const EnumNames<SlurmWork>& SlurmWorkNames();
 
 /// How the jobs are written.
@@ -53,7 +57,7 @@ struct SlurmJob {
   std::filesystem::path submit_script;  ///< DIR/slurm/submit.sh: both sbatch calls, by hand.
   std::filesystem::path log_dir;        ///< DIR/slurm: every job's output (render-A_K.out, ...).
   int tasks{0};                         ///< Array tasks.
-  int frames{0};                        ///< Frames of the scan.
+  int frames{0};                        ///< Frames of the scan (renders of a sweep).
 };
 
 /// Plans `config` (to count its frames: N may not exceed them) and writes the scripts. Throws
@@ -61,6 +65,9 @@ struct SlurmJob {
 /// be rendered in shards (adaptive). A comparison takes no --tasks: it has one per strategy.
 SlurmJob WriteSlurmJob(const SceneConfig& config, const SlurmJobOptions& options);
 
+/// Writes the scripts of a validation sweep (options.work kValidate, options.config the
+/// `validate:` file): N may not exceed its renders. Throws Error naming --tasks or --throttle.
+SlurmJob WriteSlurmValidateJob(const SlurmJobOptions& options);
 /// What a submitted job did.
 struct SlurmRun {
   std::string array_id, merge_id;  ///< Slurm's job ids.

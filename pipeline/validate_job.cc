@@ -580,7 +580,36 @@ void WriteValidationHtml(const Spec& s,
   report::WriteHtmlReport(in);
 }
 
+// Renders shard `shard` of `jobs` (job i when i mod N = K).
+void RenderShard(const std::vector<scene_gen::RenderJob>& jobs,
+                 const scene_gen::ShardSpec& shard,
+                 bool progress) {
+  const int n = static_cast<int>(jobs.size());
+  POVSCAN_THROW_UNLESS(shard.FramesOf(n) > 0,
+                       "--shard",
+                       "shard ",
+                       shard.Name(),
+                       " has no render: the sweep has only ",
+                       n,
+                       ", so use at most ",
+                       n,
+                       " shards");
+  std::vector<scene_gen::RenderJob> mine;
+  for (size_t i = 0; i < jobs.size(); ++i)
+    if (shard.Owns(static_cast<int>(i))) mine.push_back(jobs[i]);
+  const auto stats = scene_gen::RenderAll(mine, scene_gen::RenderParams{});
+  if (progress)
+    std::cerr << "validate: shard " << shard.Name() << ": " << mine.size() << " of " << jobs.size()
+              << " renders (" << stats.rendered << " new)\n";
+}
+
 }  // namespace
+
+int ValidationRenders(const fs::path& config) {
+  std::set<std::string> geometries;
+  for (const auto& c : Conditions(LoadSpec(config))) geometries.insert(GeometryKey(c));
+  return static_cast<int>(geometries.size());
+}
 
 std::vector<ValidateRow> RunValidation(const fs::path& config,
                                        const fs::path& dir,
@@ -599,6 +628,13 @@ std::vector<ValidateRow> RunValidation(const fs::path& config,
   for (const auto& c : conds)
     if (!geoms.count(GeometryKey(c)))
       geoms.emplace(GeometryKey(c), PrepareGeometry(s, c, dir, &jobs));
+  if (options.renders)
+    for (const auto& job : jobs)
+      options.renders->push_back(fs::relative(job.image_file, dir).generic_string());
+  if (options.shard) {
+    RenderShard(jobs, *options.shard, options.progress);
+    return {};
+  }
   const auto stats = scene_gen::RenderAll(jobs, scene_gen::RenderParams{});
   if (options.progress)
     std::cerr << "validate: " << jobs.size() << " renders (" << stats.rendered << " new), "
@@ -622,9 +658,6 @@ std::vector<ValidateRow> RunValidation(const fs::path& config,
     PlotAxis(s, rows, "skew_deg", dir / "error_vs_skew.png", "skew of the stripe (deg)");
   if (s.grid.size() == 2) PlotGrid(s, rows, dir);
   WriteValidationHtml(s, geoms, dir);
-  if (options.renders)
-    for (const auto& job : jobs)
-      options.renders->push_back(fs::relative(job.image_file, dir).generic_string());
   return rows;
 }
 

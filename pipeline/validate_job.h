@@ -13,6 +13,7 @@
 #include "core/work_limits.h"
 #include "core/yaml_reader.h"
 #include "image_proc/stripe_extractor.h"
+#include "scene_gen/shard.h"
 
 namespace povscan::pipeline {
 
@@ -40,11 +41,20 @@ struct ValidateOptions {
   std::vector<image_proc::ExtractorChoice> extra_extractors;
   /// If set, these instead of the file's `extractors` (povscan benchmark's suite).
   std::optional<std::vector<image_proc::ExtractorChoice>> extractors;
-  /// If set, the images the sweep used are listed here (paths relative to the output folder).
+  /// If set, the images the sweep uses are listed here (paths relative to the output folder; with
+  /// a shard, every shard's).
   std::vector<std::string>* renders{nullptr};
+  /// `validate --shard K/N`: render only the K-th of N shards of the sweep's images (image i
+  /// when i mod N = K) into DIR/renders, score nothing; a run without it then reuses them.
+  std::optional<scene_gen::ShardSpec> shard;
 };
+/// The renders of the sweep in the `validate:` file: one per geometric condition. Throws Error
+/// naming file:line:key for a bad file.
+int ValidationRenders(const std::filesystem::path& config);
+
 /// Runs the sweep in the `validate:` file with its extractors and `options`; writes
-/// DIR/validation.csv, validation.md and plots.
+/// DIR/validation.csv, validation.md and plots (a shard: only its renders; no rows). Throws
+/// Error naming --shard for a shard that would render nothing.
 std::vector<ValidateRow> RunValidation(const std::filesystem::path& config,
                                        const std::filesystem::path& dir,
                                        const ValidateOptions& options = {});

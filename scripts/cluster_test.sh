@@ -5,7 +5,8 @@
 # other deterministic outputs are byte-identical to a local `povscan scan`, checks that a failing
 # task makes --submit fail naming it (no hang), that Ctrl-C cancels the jobs, runs compare-strategies as one strategy a task and
 # checks its tables and clouds against a local run, writes a labelled dataset from shards and
-# checks its files against a local `povscan dataset`, and shuts the cluster down. Then the same shards
+# checks its files against a local `povscan dataset`, runs a validation sweep as shards of its
+# renders and checks its table, and shuts the cluster down. Then the same shards
 # through GNU parallel with --joblog and --resume (the README's recipe).
 # Usage: scripts/cluster_test.sh POVSCAN [SOURCE_DIR]      (root: the Slurm daemons run as root)
 # Exit 77 (ctest: skipped) when not root.
@@ -125,6 +126,21 @@ done
   [ "$(jq .render.reused "$TMP/ds_slurm/report.json")" = "$(jq .images "$TMP/ds_local/report.json")" ] ||
   fail "the dataset step rendered again: $(jq -c .render "$TMP/ds_slurm/report.json")"
 printf 'cluster_test: Slurm: dataset as 3 shards + merge + answer key, wall %.1f s, every file byte-identical\n' \
+  "$(awk "BEGIN { print $t1 - $t0 }")"
+
+# A validation sweep: shards of its renders, then the scoring: the same table as a local run.
+VAL=$SRC/tests/pipeline/data/validate_small.yaml
+"$POVSCAN" validate "$VAL" -o "$TMP/val_local" -q >/dev/null 2>"$TMP/val.err" ||
+  fail "local validate: $(cat "$TMP/val.err")"
+t0=$(date +%s.%N)
+timeout 600 "$POVSCAN" slurm "$VAL" -o "$TMP/val_slurm" --job validate --tasks 2 --submit \
+  >"$TMP/val_slurm.out" 2>&1 || fail "povscan slurm --job validate: $(cat "$TMP/val_slurm.out")"
+t1=$(date +%s.%N)
+cmp -s "$TMP/val_slurm/validation.csv" "$TMP/val_local/validation.csv" ||
+  fail "validate on Slurm: validation.csv differs from the local one"
+grep -q -- '--shard "$K/2"' "$TMP/val_slurm/slurm/render.sbatch" || fail "validate: no --shard in the array"
+[ "$(ls "$TMP"/val_slurm/renders/*/frame.png | wc -l)" -eq 2 ] || fail "validate: not 2 renders"
+printf 'cluster_test: Slurm: validate as 2 shards of renders + scoring, wall %.1f s, validation.csv byte-identical\n' \
   "$(awk "BEGIN { print $t1 - $t0 }")"
 "$SRC/scripts/slurm_local.sh" stop >/dev/null
 

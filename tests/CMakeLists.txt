@@ -142,7 +142,7 @@ add_test(NAME cli_benchmark COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/benchmark_t
   ${CMAKE_CURRENT_BINARY_DIR}/plugins)
 set_tests_properties(cli_benchmark PROPERTIES LABELS renders)
 povscan_test(pipeline validate_job povscan::pipeline
-  RENDERS "ValidateJobTest.SmallSweep*:ValidateJobTest.ReportNames*")
+  RENDERS "ValidateJobTest.SmallSweep*:ValidateJobTest.ReportNames*:ValidateJobTest.Shards*")
 povscan_test(planner transform_t povscan::planner)
 povscan_test(planner fov_model povscan::planner)
 povscan_test(planner coverage povscan::planner)

@@ -105,5 +105,37 @@ TEST(ValidateJobTest, BadSweepIsRefused) {
   }
 }
 
+TEST(ValidateJobTest, ShardsRenderTheirOwnImagesAndTheScoringReusesThem) {
+  const auto dir = test::TempDir("validate_shards");
+  const fs::path config = test::SourceDir() / "tests/pipeline/data/validate_small.yaml";
+  ASSERT_EQ(ValidationRenders(config), 2);  // skew 0 and skew 10
+  ValidateOptions o;
+  std::vector<std::string> renders;
+  o.renders = &renders;
+  o.shard = scene_gen::ShardSpec{1, 2};
+  EXPECT_TRUE(RunValidation(config, dir, o).empty());
+  ASSERT_EQ(renders.size(), 2u);  // the whole sweep's renders, shard 1 owns the second
+  EXPECT_FALSE(fs::exists(dir / renders[0]));
+  EXPECT_TRUE(fs::exists(dir / renders[1]));
+  EXPECT_FALSE(fs::exists(dir / "validation.csv"));
+  o.shard = scene_gen::ShardSpec{0, 2};
+  RunValidation(config, dir, o);
+  EXPECT_TRUE(fs::exists(dir / renders[0]));
+  // Every render is there: the scoring run renders nothing and gives the rows of a local run.
+  const auto before = fs::last_write_time(dir / renders[0]);
+  const auto rows = RunValidation(config, dir);
+  EXPECT_EQ(rows.size(), 20u);
+  EXPECT_EQ(fs::last_write_time(dir / renders[0]), before);
+  // A shard that would render nothing is refused, naming the flag.
+  o.shard = scene_gen::ShardSpec{2, 3};
+  try {
+    RunValidation(config, dir, o);
+    ADD_FAILURE() << "shard 2/3 of 2 renders was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--shard"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 2 shards"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace povscan::pipeline
