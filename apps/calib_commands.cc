@@ -12,7 +12,7 @@ namespace povscan::apps {
 namespace {
 
 struct CalibArgs {
-  std::string config, dir;
+  std::string config, dir, shard;
   int processes{0};
   bool quiet{false};
 };
@@ -29,8 +29,14 @@ void AddCalibCommands(Commands& commands) {
         pipeline::CalibrateOptions o;
         o.progress = !a->quiet;
         if (a->processes > 0) o.processes = a->processes;
+        if (!a->shard.empty()) o.shard = scene_gen::ParseShard(a->shard, "--shard");
         const auto s =
             pipeline::RunCalibration(pipeline::LoadCalibrateConfig(a->config), a->dir, o);
+        if (o.shard) {
+          std::cout << "rendered shard " << o.shard->Name() << " (" << s.images << " images) into "
+                    << a->dir << "; run calibrate without --shard to estimate\n";
+          return 0;
+        }
         std::cout << s.BriefReport() << "wrote " << a->dir
                   << "/calibration.yaml, calibration.json and calibration.md\n";
         return 0;
@@ -40,6 +46,10 @@ void AddCalibCommands(Commands& commands) {
   calibrate->add_option("-o,--out", a->dir, "Output folder")->required();
   calibrate->add_option("-j,--processes", a->processes, "povray processes at once");
   calibrate->add_flag("-q,--quiet", a->quiet, "No progress");
+  calibrate->add_option("--shard",
+                        a->shard,
+                        "K/N: only render shard K (0-based) of N of the images; a run without "
+                        "--shard then estimates from them all (povscan slurm --job calibrate)");
 }
 
 }  // namespace povscan::apps

@@ -1,5 +1,6 @@
-// slurm: a scan, a labelled dataset or a validation sweep (one shard a task) or a comparison of
-// strategies (one strategy a task) as a Slurm job array, and the merge as a dependent job.
+// slurm: a scan, a labelled dataset, a validation sweep or a calibration (one shard a task) or a
+// comparison of strategies (one strategy a task) as a Slurm job array, and the merge as a
+// dependent job.
 
 #include <iostream>
 #include <memory>
@@ -7,7 +8,9 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "image_proc/stripe_extractor.h"
+#include "pipeline/calibrate_job.h"
 #include "pipeline/slurm_job.h"
+#include "pipeline/validate_job.h"
 
 namespace povscan::apps {
 
@@ -70,16 +73,29 @@ int Report(const SlurmArgs& a,
   return 0;
 }
 
-// --job validate: CONFIG is a validate file; only --extractor (for the scoring) and --limit.
-int RunSlurmValidate(const SlurmArgs& a, pipeline::SlurmJobOptions o) {
+// --job validate or calibrate: CONFIG is a validate file or a calibration config; only
+// --extractor (validate's scoring), -j (calibrate's renders) and --limit.
+int RunSlurmRenderShards(const SlurmArgs& a, pipeline::SlurmJobOptions o) {
+  const bool validate = o.work == pipeline::SlurmWork::kValidate;
   if (a.flags.no_truth || a.flags.max_frames > 0 || a.flags.full_frame || a.flags.overview >= 0 ||
-      a.flags.processes > 0)
-    throw Error("--job", "validate takes only --extractor, --limit, --tasks and the Slurm flags");
-  if (a.sub->count("--tasks") == 0)
-    throw Error("--tasks", "is required for a sweep: N shards of its renders");
-  o.render_args = LimitArgs(a.flags);
-  o.merge_args = MergeArgs(a.flags);
-  return Report(a, pipeline::WriteSlurmValidateJob(o), "renders", "/validation.{csv,md}");
+      (validate ? a.flags.processes > 0 : !a.flags.extractor.empty()))
+    throw Error("--job",
+                validate ? "validate takes only --extractor, --limit, --tasks and the Slurm flags"
+                         : "calibrate takes only -j, --tasks and the Slurm flags");
+  if (a.sub->count("--tasks") == 0) throw Error("--tasks", "is required: N shards of the renders");
+  if (validate) {
+    o.render_args = LimitArgs(a.flags);
+    o.merge_args = MergeArgs(a.flags);
+    return Report(a,
+                  pipeline::WriteSlurmRenderShardsJob(o, pipeline::ValidationRenders(a.config)),
+                  "renders",
+                  "/validation.{csv,md}");
+  }
+  if (!a.flags.limits.empty()) throw Error("--limit", "calibrate takes no --limit");
+  if (a.flags.processes > 0) o.render_args = {"-j", Str(a.flags.processes)};
+  const int renders = pipeline::CalibrationRenders(pipeline::LoadCalibrateConfig(a.config));
+  return Report(
+      a, pipeline::WriteSlurmRenderShardsJob(o, renders), "renders", "/calibration.{yaml,json,md}");
 }
 
 int RunSlurm(const SlurmArgs& a) {
@@ -96,7 +112,8 @@ int RunSlurm(const SlurmArgs& a) {
   o.throttle = a.throttle;
   o.sbatch = a.sbatch;
   o.program = std::filesystem::read_symlink("/proc/self/exe");
-  if (o.work == pipeline::SlurmWork::kValidate) return RunSlurmValidate(a, o);
+  if (o.work == pipeline::SlurmWork::kValidate || o.work == pipeline::SlurmWork::kCalibrate)
+    return RunSlurmRenderShards(a, o);
   const bool shards = o.work != pipeline::SlurmWork::kCompareStrategies;
   if (shards && a.sub->count("--tasks") == 0)
     throw Error("--tasks", "is required for a scan or a dataset: N shards of its frames");
@@ -142,8 +159,9 @@ void AddClusterCommands(Commands& commands) {
   slurm->add_option("--job",
                     a->work,
                     "The work: scan (N shards of the frames), dataset (the same, then povscan "
-                    "dataset on the merge), compare-strategies (one strategy a task) or validate "
-                    "(CONFIG a validate file: N shards of its renders)");
+                    "dataset on the merge), compare-strategies (one strategy a task), validate "
+                    "(CONFIG a validate file) or calibrate (CONFIG a calibration config): N "
+                    "shards of its renders");
   slurm->add_option("--tasks",
                     a->tasks,
                     "N: array tasks, one shard of the frames each (a scan or dataset needs it; a "

@@ -275,6 +275,32 @@ const Scored& CalibrateSummary::Score(const std::string& name) const {
 
 namespace {
 
+// The images of `stations` per camera: flood light for every target, the laser on the first.
+int StationImages(const std::vector<Station>& stations, int cameras) {
+  int n = 0;
+  for (const Station& s : stations) n += cameras * (s.target == 0 ? 2 : 1);
+  return n;
+}
+
+// Job i of `jobs` when i mod N = K; throws Error naming --shard when that is none.
+std::vector<scene_gen::RenderJob> ShardOf(const std::vector<scene_gen::RenderJob>& jobs,
+                                          const scene_gen::ShardSpec& shard) {
+  const int n = static_cast<int>(jobs.size());
+  POVSCAN_THROW_UNLESS(shard.FramesOf(n) > 0,
+                       "--shard",
+                       "shard ",
+                       shard.Name(),
+                       " has no image: the calibration renders only ",
+                       n,
+                       ", so use at most ",
+                       n,
+                       " shards");
+  std::vector<scene_gen::RenderJob> mine;
+  for (int i = 0; i < n; ++i)
+    if (shard.Owns(i)) mine.push_back(jobs[i]);
+  return mine;
+}
+
 // Renders every station's images (flood for all targets, laser for the first): returns how many.
 int RenderStations(const CalibrateConfig& c,
                    const std::vector<Station>& stations,
@@ -304,12 +330,14 @@ int RenderStations(const CalibrateConfig& c,
         j.mesh_camera = probe.cameras[k].distortion.Any();
         jobs.push_back(std::move(j));
       }
+  if (opt.shard) jobs = ShardOf(jobs, *opt.shard);
   scene_gen::RenderParams rp = c.scene.render;
   if (opt.processes) rp.processes = *opt.processes;
   const auto stats = scene_gen::RenderAll(jobs, rp);
   if (opt.progress)
-    std::cerr << "calibrate: " << jobs.size() << " images (" << stats.rendered << " rendered, "
-              << stats.reused << " reused) in " << std::setprecision(3) << stats.wall_s << " s\n";
+    std::cerr << "calibrate: " << (opt.shard ? Str("shard ", opt.shard->Name(), ": ") : "")
+              << jobs.size() << " images (" << stats.rendered << " rendered, " << stats.reused
+              << " reused) in " << std::setprecision(3) << stats.wall_s << " s\n";
   return static_cast<int>(jobs.size());
 }
 
@@ -645,6 +673,10 @@ calib::ProbeCalibration CalibrationOf(const Probe& truth,
 
 }  // namespace
 
+int CalibrationRenders(const CalibrateConfig& c) {
+  return StationImages(PlanStations(c), static_cast<int>(c.scene.probe.cameras.size()));
+}
+
 CalibrateSummary RunCalibration(const CalibrateConfig& c,
                                 const fs::path& dir,
                                 const CalibrateOptions& opt) {
@@ -657,6 +689,7 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
 
   CalibrateSummary out;
   out.images = RenderStations(c, stations, dir, opt);
+  if (opt.shard) return out;
   std::vector<std::vector<Detections>> det;
   const auto intr = ZhangIntrinsics(c, stations, dir, &det, &out.scores);
   std::vector<CameraModel> cams;

@@ -32,6 +32,7 @@
 #include "calib/target_detection.h"
 #include "core/calibration_target.h"
 #include "pipeline/scene_config.h"
+#include "scene_gen/shard.h"
 
 namespace povscan::pipeline {
 
@@ -69,6 +70,9 @@ std::vector<RigidTransform> PlanCalibrationViews(const CalibrationViews& views,
 struct CalibrateOptions {
   std::optional<int> processes;  ///< Overrides `render.processes`.
   bool progress{true};           ///< Progress on stderr.
+  /// `calibrate --shard K/N`: render only the K-th of N shards of the images (image i when
+  /// i mod N = K) and estimate nothing; a run without it then reuses them.
+  std::optional<scene_gen::ShardSpec> shard;
 };
 
 /// One estimated figure against the truth.
@@ -92,7 +96,13 @@ struct CalibrateSummary {
   const Scored& Score(const std::string& name) const;
 };
 
-/// Renders, detects, estimates, scores and writes the calibration into `dir`.
+/// The images a calibration of `config` renders (every view of every target, flood light, and
+/// the laser on the first target's views, per camera).
+int CalibrationRenders(const CalibrateConfig& config);
+
+/// Renders, detects, estimates, scores and writes the calibration into `dir`. With a shard, only
+/// renders it (the summary's `images` counts them). Throws Error naming --shard for a shard that
+/// would render nothing.
 CalibrateSummary RunCalibration(const CalibrateConfig& config,
                                 const std::filesystem::path& dir,
                                 const CalibrateOptions& options);

@@ -17,7 +17,6 @@
 #include "core/stop_signals.h"
 #include "pipeline/adaptive_job.h"
 #include "pipeline/files.h"
-#include "pipeline/validate_job.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -26,7 +25,8 @@ const EnumNames<SlurmWork>& SlurmWorkNames() {
   static const EnumNames<SlurmWork> names = {{"scan", SlurmWork::kScan},
                                              {"compare-strategies", SlurmWork::kCompareStrategies},
                                              {"dataset", SlurmWork::kDataset},
-                                             {"validate", SlurmWork::kValidate}};
+                                             {"validate", SlurmWork::kValidate},
+                                             {"calibrate", SlurmWork::kCalibrate}};
   return names;
 }
 
@@ -80,21 +80,28 @@ std::string RenderScript(const SlurmJobOptions& o, const fs::path& dir, const fs
   return s.str();
 }
 
-// Task K renders shard K of the sweep's renders into DIR/renders.
-std::string ValidateScript(const SlurmJobOptions& o, const fs::path& dir, const fs::path& logs) {
+// `povscan validate` or `calibrate` for a job of those works.
+const char* ShardedCommand(SlurmWork work) {
+  return work == SlurmWork::kValidate ? "validate" : "calibrate";
+}
+
+// Task K renders shard K of a sweep's or a calibration's images into DIR.
+std::string RenderShardsScript(const SlurmJobOptions& o,
+                               const fs::path& dir,
+                               const fs::path& logs) {
   std::ostringstream s;
   s << ArrayHeader(o,
                    logs,
                    Str("task K of this array renders shard K/",
                        o.tasks,
-                       " of the sweep\n# ",
+                       " of the images of\n# ",
                        o.config.string(),
                        " into ",
-                       (dir / "renders").string(),
+                       dir.string(),
                        "."))
-    << "exec " << ShellQuote(o.program.string()) << " validate " << ShellQuote(o.config.string())
-    << " -o " << ShellQuote(dir.string()) << " --shard \"$K/" << o.tasks << "\" -q"
-    << JoinQuoted(o.render_args) << "\n";
+    << "exec " << ShellQuote(o.program.string()) << " " << ShardedCommand(o.work) << " "
+    << ShellQuote(o.config.string()) << " -o " << ShellQuote(dir.string()) << " --shard \"$K/"
+    << o.tasks << "\" -q" << JoinQuoted(o.render_args) << "\n";
   return s.str();
 }
 
@@ -123,8 +130,9 @@ std::string MergeScript(const SlurmJobOptions& o, const fs::path& dir, const fs:
   s << "#!/bin/bash\n"
     << "# Written by 'povscan slurm': merges the " << o.tasks
     << (o.work == SlurmWork::kCompareStrategies ? " strategies' rows in "
-        : o.work == SlurmWork::kValidate        ? " shards of renders in "
-                                                : " shards into ")
+        : o.work == SlurmWork::kValidate || o.work == SlurmWork::kCalibrate
+            ? " shards of renders in "
+            : " shards into ")
     << dir.string() << (o.work == SlurmWork::kDataset ? " and writes its dataset" : "") << "\n"
     << "# (submit it with --dependency=afterok:ARRAY_JOB_ID, as submit.sh does).\n"
     << "#SBATCH --job-name=povscan-merge\n"
@@ -135,8 +143,9 @@ std::string MergeScript(const SlurmJobOptions& o, const fs::path& dir, const fs:
   if (o.work == SlurmWork::kCompareStrategies) {
     s << " compare-strategies " << ShellQuote(o.config.string()) << " -o "
       << ShellQuote(dir.string()) << " --tabulate";
-  } else if (o.work == SlurmWork::kValidate) {
-    s << " validate " << ShellQuote(o.config.string()) << " -o " << ShellQuote(dir.string());
+  } else if (o.work == SlurmWork::kValidate || o.work == SlurmWork::kCalibrate) {
+    s << " " << ShardedCommand(o.work) << " " << ShellQuote(o.config.string()) << " -o "
+      << ShellQuote(dir.string());
   } else {
     s << " reconstruct";
     for (int k = 0; k < o.tasks; ++k) s << " " << ShellQuote((dir / "shards" / Str(k)).string());
@@ -298,8 +307,8 @@ void WriteScripts(const SlurmJobOptions& o, const std::vector<std::string>& name
   job->submit_script = job->log_dir / "submit.sh";
   if (o.work == SlurmWork::kCompareStrategies) {
     WriteScript(job->render_script, CompareScript(abs, names, dir, job->log_dir));
-  } else if (o.work == SlurmWork::kValidate) {
-    WriteScript(job->render_script, ValidateScript(abs, dir, job->log_dir));
+  } else if (o.work == SlurmWork::kValidate || o.work == SlurmWork::kCalibrate) {
+    WriteScript(job->render_script, RenderShardsScript(abs, dir, job->log_dir));
   } else {
     fs::create_directories(dir / "shards");
     WriteScript(job->render_script, RenderScript(abs, dir, job->log_dir));
@@ -311,8 +320,9 @@ void WriteScripts(const SlurmJobOptions& o, const std::vector<std::string>& name
 }  // namespace
 
 SlurmJob WriteSlurmJob(const SceneConfig& c, const SlurmJobOptions& o) {
-  POVSCAN_THROW_UNLESS(
-      o.work != SlurmWork::kValidate, "--job", "a sweep is written by WriteSlurmValidateJob");
+  POVSCAN_THROW_UNLESS(o.work != SlurmWork::kValidate && o.work != SlurmWork::kCalibrate,
+                       "--job",
+                       "a sweep or a calibration is written by WriteSlurmRenderShardsJob");
   POVSCAN_THROW_UNLESS(
       o.throttle >= 0, "--throttle", "must be >= 0 (0: no limit), got ", o.throttle);
   SlurmJob job;
@@ -332,19 +342,22 @@ SlurmJob WriteSlurmJob(const SceneConfig& c, const SlurmJobOptions& o) {
   return job;
 }
 
-SlurmJob WriteSlurmValidateJob(const SlurmJobOptions& o) {
+SlurmJob WriteSlurmRenderShardsJob(const SlurmJobOptions& o, int renders) {
+  POVSCAN_THROW_UNLESS(o.work == SlurmWork::kValidate || o.work == SlurmWork::kCalibrate,
+                       "--job",
+                       "only a sweep or a calibration is sharded by its renders");
   POVSCAN_THROW_UNLESS(
       o.throttle >= 0, "--throttle", "must be >= 0 (0: no limit), got ", o.throttle);
   POVSCAN_THROW_UNLESS(o.tasks >= 1, "--tasks", "must be >= 1, got ", o.tasks);
   SlurmJob job;
-  job.frames = ValidationRenders(o.config);
-  POVSCAN_THROW_UNLESS(o.tasks <= job.frames,
+  job.frames = renders;
+  POVSCAN_THROW_UNLESS(o.tasks <= renders,
                        "--tasks",
                        o.tasks,
-                       " tasks for a sweep of ",
-                       job.frames,
+                       " tasks for ",
+                       renders,
                        " renders: a task renders at least one, so use at most ",
-                       job.frames);
+                       renders);
   job.tasks = o.tasks;
   WriteScripts(o, {}, &job);
   return job;

@@ -9,7 +9,9 @@
 //   CONFIG -o DIR` on the merged folder, which reuses every image and writes the answer key;
 // - a validation sweep (`--job validate`, CONFIG a `validate:` file): shard K of the sweep's
 //   renders a task (`povscan validate CONFIG -o DIR --shard K/N`), scored by `povscan validate
-//   CONFIG -o DIR`, which reuses every render.
+//   CONFIG -o DIR`, which reuses every render;
+// - a calibration (`--job calibrate`, CONFIG a calibration config): the same with `povscan
+//   calibrate CONFIG -o DIR --shard K/N` and `povscan calibrate CONFIG -o DIR`.
 // The scripts are written to DIR/slurm; with --submit povscan submits them, waits for the merge
 // (sbatch --wait) and checks every job's final state.
 
@@ -27,9 +29,10 @@ enum class SlurmWork {
   kCompareStrategies,  ///< `compare-strategies`, one strategy a task, then `--tabulate`.
   kDataset,            ///< A scan's renders in shards, merged, then `dataset` on the merge.
   kValidate,           ///< A validation sweep's renders in shards, then `validate` scores them.
+  kCalibrate,          ///< A calibration's renders in shards, then `calibrate` estimates.
 };
 
-/// The works' names for --job: scan, compare-strategies, dataset, validate.
+/// The works' names for --job: scan, compare-strategies, dataset, validate, calibrate.
 const EnumNames<SlurmWork>& SlurmWorkNames();
 
 /// How the jobs are written.
@@ -65,9 +68,10 @@ struct SlurmJob {
 /// be rendered in shards (adaptive). A comparison takes no --tasks: it has one per strategy.
 SlurmJob WriteSlurmJob(const SceneConfig& config, const SlurmJobOptions& options);
 
-/// Writes the scripts of a validation sweep (options.work kValidate, options.config the
-/// `validate:` file): N may not exceed its renders. Throws Error naming --tasks or --throttle.
-SlurmJob WriteSlurmValidateJob(const SlurmJobOptions& options);
+/// Writes the scripts of a validation sweep or a calibration (options.work kValidate or
+/// kCalibrate, options.config its file) of `renders` images: N may not exceed them. Throws Error
+/// naming --tasks or --throttle.
+SlurmJob WriteSlurmRenderShardsJob(const SlurmJobOptions& options, int renders);
 /// What a submitted job did.
 struct SlurmRun {
   std::string array_id, merge_id;  ///< Slurm's job ids.

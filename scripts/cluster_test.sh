@@ -6,7 +6,7 @@
 # task makes --submit fail naming it (no hang), that Ctrl-C cancels the jobs, runs compare-strategies as one strategy a task and
 # checks its tables and clouds against a local run, writes a labelled dataset from shards and
 # checks its files against a local `povscan dataset`, runs a validation sweep as shards of its
-# renders and checks its table, and shuts the cluster down. Then the same shards
+# renders and checks its table, does the same for a calibration, and shuts the cluster down. Then the same shards
 # through GNU parallel with --joblog and --resume (the README's recipe).
 # Usage: scripts/cluster_test.sh POVSCAN [SOURCE_DIR]      (root: the Slurm daemons run as root)
 # Exit 77 (ctest: skipped) when not root.
@@ -141,6 +141,21 @@ cmp -s "$TMP/val_slurm/validation.csv" "$TMP/val_local/validation.csv" ||
 grep -q -- '--shard "$K/2"' "$TMP/val_slurm/slurm/render.sbatch" || fail "validate: no --shard in the array"
 [ "$(ls "$TMP"/val_slurm/renders/*/frame.png | wc -l)" -eq 2 ] || fail "validate: not 2 renders"
 printf 'cluster_test: Slurm: validate as 2 shards of renders + scoring, wall %.1f s, validation.csv byte-identical\n' \
+  "$(awk "BEGIN { print $t1 - $t0 }")"
+
+# A calibration: shards of its target images, then the estimation: the same files as a local run.
+printf 'scene: %s\ntargets: [ { pattern: chessboard, cols: 11, rows: 8, pitch_mm: 4, pose: { xyz: [-20, -14, 0] } } ]\nviews: { depths_mm: [-20, 20], tilts_deg: [0, 20], azimuths: 3 }\n' \
+  "$SRC/examples/step_block.yaml" >"$TMP/calibrate.yaml"
+"$POVSCAN" calibrate "$TMP/calibrate.yaml" -o "$TMP/cal_local" -q >/dev/null 2>"$TMP/cal.err" ||
+  fail "local calibrate: $(cat "$TMP/cal.err")"
+t0=$(date +%s.%N)
+timeout 600 "$POVSCAN" slurm "$TMP/calibrate.yaml" -o "$TMP/cal_slurm" --job calibrate --tasks 3 \
+  --submit >"$TMP/cal_slurm.out" 2>&1 || fail "povscan slurm --job calibrate: $(cat "$TMP/cal_slurm.out")"
+t1=$(date +%s.%N)
+for f in calibration.yaml calibration.json calibration.md; do
+  cmp -s "$TMP/cal_slurm/$f" "$TMP/cal_local/$f" || fail "calibrate on Slurm: $f differs from the local one"
+done
+printf 'cluster_test: Slurm: calibrate as 3 shards of 32 images + estimation, wall %.1f s, calibration files byte-identical\n' \
   "$(awk "BEGIN { print $t1 - $t0 }")"
 "$SRC/scripts/slurm_local.sh" stop >/dev/null
 

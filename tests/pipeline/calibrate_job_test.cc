@@ -71,6 +71,34 @@ TEST(CalibrateJobTest, CalibratesFromRendersAndScoresAgainstTheTruth) {
   EXPECT_TRUE(std::filesystem::exists(dir / "calibration.md"));
 }
 
+TEST(CalibrateJobTest, ShardsRenderDisjointImagesThatMakeTheWhole) {
+  const auto file = WriteConfig(
+      "shards",
+      std::string(kTarget) + "views: { depths_mm: [0], tilts_deg: [0, 20], azimuths: 1 }\n");
+  const CalibrateConfig c = LoadCalibrateConfig(file);
+  const int n = CalibrationRenders(c);
+  ASSERT_EQ(n, 2 * 2 * 2);  // 2 views x 2 cameras x (flood + laser on the first target)
+  const auto dir = file.parent_path() / "out";
+  CalibrateOptions opt;
+  opt.progress = false;
+  int rendered = 0;
+  for (int k = 0; k < 3; ++k) {
+    opt.shard = scene_gen::ShardSpec{k, 3};
+    const CalibrateSummary s = RunCalibration(c, dir, opt);
+    EXPECT_EQ(s.images, (n - k + 2) / 3) << "shard " << k;
+    EXPECT_TRUE(s.scores.empty());  // nothing estimated
+    rendered += s.images;
+  }
+  EXPECT_EQ(rendered, n);
+  int files = 0;
+  for (const auto& f : std::filesystem::directory_iterator(dir / "images"))
+    files += f.path().extension() == ".png";
+  EXPECT_EQ(files, n);  // disjoint shards, every image once
+  opt.shard = scene_gen::ShardSpec{8, 9};
+  EXPECT_NE(ErrorOf([&] { RunCalibration(c, dir, opt); }).find("--shard: shard 8/9 has no image"),
+            std::string::npos);
+}
+
 TEST(CalibrateJobTest, BadInputIsRefused) {
   CalibrateOptions opt;
   opt.progress = false;
