@@ -433,7 +433,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   MergedPasses m = Merge(run.data);
   s.points_merged = m.cloud.size();
   s.redundant_removed =
-      planner::RemoveRedundant(c.adaptive.redundancy_cell_mm, m.origins, &m.cloud);
+      planner::RemoveRedundant(c.adaptive.redundancy_cell_mm, c.probe, m.origins, &m.cloud);
   s.points = m.cloud.size();
   s.frames = static_cast<int>(m.poses.size());
   cloud::WritePly(m.cloud, dir / "cloud.ply");

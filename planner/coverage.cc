@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <tuple>
 #include <unordered_map>
 
+#include "cloud/view_error.h"
 #include "core/error.h"
 #include "plot/map_plot.h"
 
@@ -276,13 +278,14 @@ void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
   POVSCAN_THROW_UNLESS(out.good(), png.string(), "cannot write image");
 }
 
-size_t RemoveRedundant(double cell,
-                       const std::vector<Vector3d>& laser_origin,
-                       cloud::PointCloud* cloud) {
-  POVSCAN_THROW_UNLESS(cell > 0, "redundancy cell", "must be positive, got ", cell);
-  std::unordered_map<CellKey, std::vector<size_t>, CellHash> cells;
-  for (size_t i = 0; i < cloud->size(); ++i) cells[KeyOf((*cloud)[i].p_W, cell)].push_back(i);
-  // Local normals per cell from the neighbourhood's scatter.
+namespace {
+
+using Cells = std::unordered_map<CellKey, std::vector<size_t>, CellHash>;
+
+// The local normal of each cell: the smallest principal axis of the points in it and its 26
+// neighbours (+z where they are fewer than 3).
+std::unordered_map<CellKey, Vector3d, CellHash> CellNormals(const Cells& cells,
+                                                            const cloud::PointCloud& cloud) {
   std::unordered_map<CellKey, Vector3d, CellHash> normal;
   for (const auto& [k, idx] : cells) {
     Vector3d mean = Vector3d::Zero();
@@ -294,8 +297,8 @@ size_t RemoveRedundant(double cell,
           auto it = cells.find({k.x + dx, k.y + dy, k.z + dz});
           if (it == cells.end()) continue;
           for (size_t i : it->second) {
-            mean += (*cloud)[i].p_W;
-            S += (*cloud)[i].p_W * (*cloud)[i].p_W.transpose();
+            mean += cloud[i].p_W;
+            S += cloud[i].p_W * cloud[i].p_W.transpose();
             ++n;
           }
         }
@@ -305,10 +308,29 @@ size_t RemoveRedundant(double cell,
     if (n >= 3) nz = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvectors().col(0);
     normal[k] = nz;
   }
+  return normal;
+}
+
+// Strict order of two points of equal expected error, independent of their order in the cloud.
+bool TieBefore(const cloud::CloudPoint& a, const cloud::CloudPoint& b) {
+  return std::tie(a.p_W.x(), a.p_W.y(), a.p_W.z(), a.camera, a.column, a.row) <
+         std::tie(b.p_W.x(), b.p_W.y(), b.p_W.z(), b.camera, b.column, b.row);
+}
+
+}  // namespace
+
+size_t RemoveRedundant(double cell,
+                       const Probe& probe,
+                       const std::vector<Vector3d>& laser_origin,
+                       cloud::PointCloud* cloud) {
+  POVSCAN_THROW_UNLESS(cell > 0, "redundancy cell", "must be positive, got ", cell);
+  Cells cells;
+  for (size_t i = 0; i < cloud->size(); ++i) cells[KeyOf((*cloud)[i].p_W, cell)].push_back(i);
+  const auto normal = CellNormals(cells, *cloud);
   std::vector<char> keep(cloud->size(), 0);
   for (const auto& [k, idx] : cells) {
     size_t best = idx[0];
-    double best_q = -1;
+    double best_e = std::numeric_limits<double>::infinity();
     for (size_t i : idx) {
       const auto& q = (*cloud)[i];
       POVSCAN_THROW_UNLESS(q.frame < laser_origin.size(),
@@ -316,10 +338,9 @@ size_t RemoveRedundant(double cell,
                            "point of frame ",
                            q.frame,
                            " has no laser origin");
-      const Vector3d ray = (q.p_W - laser_origin[q.frame]).normalized();
-      const double quality = q.intensity * std::abs(ray.dot(normal.at(k)));
-      if (quality > best_q) {
-        best_q = quality;
+      const double e = cloud::ExpectedPointError(probe, q, laser_origin[q.frame], normal.at(k));
+      if (e < best_e || (e == best_e && TieBefore(q, (*cloud)[best]))) {
+        best_e = e;
         best = i;
       }
     }

@@ -116,11 +116,13 @@ void WriteCoverageMap(const std::vector<SurfaceSample>& samples,
                       double step_mm,
                       const std::filesystem::path& png);
 
-/// Keeps one point per `cell_mm` cube: the one of best quality, quality = intensity (the
-/// extractor's peak value) times cos(incidence), the angle between the laser ray from the frame's
-/// laser origin (`laser_origin[frame]`) and the local normal (the smallest principal axis of the
-/// points in the cell and its 26 neighbours). Returns the number of points removed.
+/// Keeps one point per `cell_mm` cube: the one from the view with the smallest expected error
+/// (cloud/view_error.h: range through mm per sensor row, stripe peak, and the incidence between
+/// the laser ray from `laser_origin[frame]` and the local normal, the smallest principal axis of
+/// the points in the cell and its 26 neighbours), never by order of arrival: equal errors are
+/// broken by position. Returns the number of points removed.
 size_t RemoveRedundant(double cell_mm,
+                       const Probe& probe,
                        const std::vector<Eigen::Vector3d>& laser_origin,
                        cloud::PointCloud* cloud);
 

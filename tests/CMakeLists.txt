@@ -72,6 +72,7 @@ add_test(NAME cloud_open3d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
   $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cloud_open3d PROPERTIES LABELS renders SKIP_RETURN_CODE 77)
 povscan_test(cloud ground_truth povscan::cloud)
+povscan_test(cloud view_error povscan::cloud)
 povscan_test(robot scan_path povscan::robot)
 povscan_test(robot kinematics povscan::robot)
 povscan_test(robot arm_plan povscan::robot)

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "robot/scan_path.h"
 #include "tests/test_utilities/eigen_matchers.h"
 #include "tests/test_utilities/paper_probe.h"
 
@@ -155,13 +156,76 @@ TEST(RedundancyTest, KeepsTheBestPointPerCell) {
         c.push_back(q);
       }
   const size_t before = c.size();
-  const size_t removed = RemoveRedundant(1.0, origins, &c);
+  const size_t removed = RemoveRedundant(1.0, test::PaperProbe(), origins, &c);
   EXPECT_EQ(c.size(), 100u);
   EXPECT_EQ(removed, before - 100);
   for (const auto& q : c) EXPECT_EQ(q.frame, 0u);
   cloud::PointCloud bad = c;
   bad[0].frame = 7;
-  EXPECT_THROW(RemoveRedundant(1.0, origins, &bad), Error);
+  EXPECT_THROW(RemoveRedundant(1.0, test::PaperProbe(), origins, &bad), Error);
+}
+
+// One view of the point c on the plane z = c.z: camera 0's pixel (240, v) on a probe tilted by
+// `tilt_deg` about its motion, placed so that the pixel's laser-plane point is c; the stripe
+// found `dv` rows off, so the point it reconstructs is off the plane by a known error.
+struct SyntheticView {
+  cloud::CloudPoint q;
+  Vector3d origin;
+  double error{0};  ///< Distance of q from the plane.
+};
+
+SyntheticView ViewOf(const Probe& probe, const Vector3d& c, double v, double tilt_deg, double dv) {
+  Vector3d p_P, p_off;
+  EXPECT_TRUE(probe.PixelToLaserPlane(0, 240, v, &p_P));
+  EXPECT_TRUE(probe.PixelToLaserPlane(0, 240, v + dv, &p_off));
+  RigidTransform X = robot::ProbePoseAlong({0, 0}, {0, 1}, 0, tilt_deg);
+  X.translation() = c - X.linear() * p_P;
+  SyntheticView s;
+  s.q.p_W = X * p_off;
+  s.q.column = 240;
+  s.q.row = static_cast<float>(v + dv);
+  s.q.intensity = 0.5f;
+  s.origin = X.translation();
+  s.error = std::abs(s.q.p_W.z() - c.z());
+  return s;
+}
+
+// Keeps one of the views of the same spot, in the order given; returns the row of the kept one.
+float Kept(const Probe& probe, const std::vector<SyntheticView>& views) {
+  cloud::PointCloud cloud;
+  std::vector<Vector3d> origins;
+  for (const auto& v : views) {
+    cloud.push_back(v.q);
+    cloud.back().frame = static_cast<uint32_t>(origins.size());
+    origins.push_back(v.origin);
+  }
+  EXPECT_EQ(RemoveRedundant(1.0, probe, origins, &cloud), views.size() - 1);
+  return cloud.at(0).row;
+}
+
+TEST(RedundancyTest, KeepsTheViewWithTheSmallerErrorInEitherOrder) {
+  // The same stripe error (0.3 rows) seen from near range and from far range: far range turns it
+  // into about seven times the error. The near view is kept whichever arrives first.
+  const Probe probe = test::PaperProbe();
+  const Vector3d c(0.5, 0.5, 0.5);
+  const SyntheticView near = ViewOf(probe, c, 60, 0, 0.3);
+  const SyntheticView far = ViewOf(probe, c, 600, 0, 0.3);
+  ASSERT_LT(near.error, far.error / 4);
+  EXPECT_EQ(Kept(probe, {near, far}), near.q.row);
+  EXPECT_EQ(Kept(probe, {far, near}), near.q.row);
+  // At the same range the view straight down beats one tilted 50 degrees (its stripe is 1.6 times
+  // wider on the surface), and the brighter stripe beats the dimmer one, in either order.
+  SyntheticView tilted = ViewOf(probe, c, 60.25, 50, 0.3);
+  EXPECT_EQ(Kept(probe, {near, tilted}), near.q.row);
+  EXPECT_EQ(Kept(probe, {tilted, near}), near.q.row);
+  SyntheticView dim = ViewOf(probe, c, 60.25, 0, 0.3);
+  dim.q.intensity = 0.2f;
+  EXPECT_EQ(Kept(probe, {near, dim}), near.q.row);
+  EXPECT_EQ(Kept(probe, {dim, near}), near.q.row);
+  // Two views of nearly the same error: the same one is kept whichever comes first.
+  SyntheticView twin = near;
+  twin.q.p_W.x() += 0.01;
+  EXPECT_EQ(Kept(probe, {near, twin}), Kept(probe, {twin, near}));
 }
 
 }  // namespace
