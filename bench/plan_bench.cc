@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
     const auto cfg = pipeline::LoadSceneConfig(config);
     const RayCaster truth(cfg.workpiece);
     const auto [z_top, z_low] = pipeline::RegionHeights(cfg, truth);
-    const planner::PlanningContext ctx =
-        planner::MakeContext(cfg.probe, cfg.scan, cfg.adaptive, z_top, z_low);
+    const planner::PlanningContext ctx = planner::MakeContext(
+        cfg.probe, cfg.scan, cfg.adaptive, z_top, z_low, cfg.coverage.tolerance_mm);
     const fs::path dir = fs::temp_directory_path() / "povscan_plan_bench";
     double whole = 1e300, search = 1e300;
     planner::CoverPlan plan;

@@ -70,21 +70,6 @@ struct AdaptiveRun {
   std::vector<std::string> notes;  ///< ScanNotes: what the configuration cannot deliver.
 };
 
-// The window of interest a pass needs from its predicted depths; the pass slows down (same
-// spacing between profiles) if the sensor cannot keep its frame rate for that window.
-SensorWindow FitWindow(const SceneConfig& c,
-                       const planner::Prediction& pred,
-                       robot::PassSpec* pass) {
-  const bool known = pred.depth_max > pred.depth_min;
-  const SensorWindow w = known ? WindowForDepths(c, pred.depth_min - 8, pred.depth_max + 8)
-                               : WindowForDepths(c, c.probe.near_mm, c.probe.far_mm);
-  if (pass->frame_rate_hz > w.max_frame_rate_hz) {
-    pass->speed_mm_s *= w.max_frame_rate_hz / pass->frame_rate_hz;
-    pass->frame_rate_hz = w.max_frame_rate_hz;
-  }
-  return w;
-}
-
 // The two stages in order, each pass scanned (for real or by prediction) before the next one is
 // placed: stage 1 by the next-pass rule, a supplementary pass per occlusion, then stage 2's cover.
 class StageRunner {
@@ -99,7 +84,8 @@ class StageRunner {
     const auto heights = RegionHeights(c, truth);
     z_top_ = heights[0];
     z_low_ = heights[1];
-    ctx_ = planner::MakeContext(c.probe, c.scan, c.adaptive, z_top_, z_low_);
+    ctx_ =
+        planner::MakeContext(c.probe, c.scan, c.adaptive, z_top_, z_low_, c.coverage.tolerance_mm);
     planner::CheckAdaptiveSize(ctx_);  // both stages' grids, passes, candidates, before stage 1
     ctx1_ = planner::WithPassAxis(ctx_, planner::Stage1Axis(ctx_));
     run_.notes = ScanNotes(c, z_top_, z_low_);
@@ -118,7 +104,8 @@ class StageRunner {
   // The reach, limit, singularity and collision checks of one pass on its own.
   std::string Accept(const robot::PassSpec& p) const { return Vet(c_, PlanOf(c_, {p})); }
 
-  void Scan(const std::string& name, const robot::PassSpec& p, const SensorWindow& w) {
+  void Scan(const std::string& name, const robot::PassSpec& p, const planner::PassWindow& pw) {
+    const SensorWindow& w = pw.window;
     PassData d = scan_pass_(name, p, w);
     if (name.rfind("stage1/", 0) == 0)
       stage1_.insert(stage1_.end(), d.cloud.begin(), d.cloud.end());
@@ -129,6 +116,7 @@ class StageRunner {
     r.points = d.cloud.size();
     r.predicted_depth_min = w.depth_near_mm;
     r.predicted_depth_max = w.depth_far_mm;
+    r.window = pw;
     if (progress_)
       std::cerr << "adaptive: " << name << ": " << r.frames << " frames, " << r.points
                 << " points\n";
@@ -139,7 +127,7 @@ class StageRunner {
   // Stage 1: coarse passes by the next-pass rule, each placed from the previous one's data.
   void Stage1() {
     const double s1 = ctx_.params.stage1_standoff_mm;
-    const SensorWindow w1 = WindowForDepths(c_, s1 - 1, s1 + (z_top_ - z_low_) + 1);
+
     std::optional<double> last;
     double prev = 0;
     for (int i = 0;; ++i) {
@@ -147,6 +135,9 @@ class StageRunner {
       if (!p) break;
       const std::string why = Accept(*p);
       POVSCAN_THROW_UNLESS(why.empty(), Str("stage-1 pass ", i), "refused: ", why);
+      // The region's whole depth span (1 mm spare): stage 1 knows no more of the part.
+      const planner::PassWindow w1 =
+          planner::FitPassWindow(ctx_, s1 - 1, s1 + (z_top_ - z_low_) + 1, &*p);
       Scan(Str("stage1/", PassName("pass", i)), *p, w1);
       last.reset();
       for (const auto& q : run_.data.back().cloud)
@@ -178,7 +169,8 @@ class StageRunner {
                                 accept,
                                 robot::PassPose(run_.records.back().spec, true));
     for (size_t k = 0; k < supp.size(); ++k) {
-      const SensorWindow w = FitWindow(c_, planner::PredictPass(model, ctx_, supp[k]), &supp[k]);
+      const planner::PassWindow w =
+          planner::FitPassWindow(ctx_, planner::PredictPass(model, ctx_, supp[k]), &supp[k]);
       Scan(Str("stage1/", PassName("supp", static_cast<int>(k))), supp[k], w);
     }
     run_.supplementary = static_cast<int>(supp.size());
@@ -193,8 +185,9 @@ class StageRunner {
     run_.stage2 =
         planner::PlanStage2(model, ctx_, accept, robot::PassPose(run_.records.back().spec, true));
     std::vector<robot::PassSpec> s2 = run_.stage2.passes;
-    std::vector<SensorWindow> w2;
-    for (auto& p : s2) w2.push_back(FitWindow(c_, planner::PredictPass(model, ctx_, p), &p));
+    std::vector<planner::PassWindow> w2;
+    for (auto& p : s2)
+      w2.push_back(planner::FitPassWindow(ctx_, planner::PredictPass(model, ctx_, p), &p));
     std::vector<robot::PassSpec> all;
     for (const auto& r : run_.records) all.push_back(r.spec);
     all.insert(all.end(), s2.begin(), s2.end());
@@ -227,6 +220,18 @@ AdaptiveRun RunStages(const SceneConfig& c,
   return StageRunner(c, truth, scan_pass, progress).Run();
 }
 
+// A pass's window of interest, the rate it allows and the spacing the coverage tolerance allows.
+Json WindowJson(const planner::PassWindow& w) {
+  Json rows = Json::array();
+  for (const auto& r : w.window.rows) rows.push_back({r[0], r[1]});
+  return {{"depth_near_mm", w.window.depth_near_mm},
+          {"depth_far_mm", w.window.depth_far_mm},
+          {"rows", rows},
+          {"max_rows", w.window.max_rows},
+          {"max_frame_rate_hz", w.window.max_frame_rate_hz},
+          {"tolerance_spacing_mm", w.tolerance_spacing_mm}};
+}
+
 Json PassJson(const PassRecord& r) {
   return {{"name", r.name},
           {"stage", r.spec.stage},
@@ -238,6 +243,8 @@ Json PassJson(const PassRecord& r) {
           {"table_deg", r.spec.table_deg},
           {"speed_mm_s", r.spec.speed_mm_s},
           {"frame_rate_hz", r.spec.frame_rate_hz},
+          {"spacing_mm", r.spec.speed_mm_s / r.spec.frame_rate_hz},
+          {"window", WindowJson(r.window)},
           {"frames", r.frames},
           {"points", r.points}};
 }
@@ -526,10 +533,19 @@ PredictedPlan PredictPattern(const SceneConfig& c,
     poses.push_back(f.X_TP);
   }
   out.predictions.push_back(planner::PredictPoses(truth, ctx, poses));
+  // Rasters keep the scene's fixed window, frame rate and speed.
+  const SensorWindow fixed =
+      planner::WindowForHeights(c.probe, c.scan.standoff_mm, ctx.z_top, ctx.z_low);
   for (size_t i = 0; i < out.plan.pass_specs.size(); ++i) {
     PassRecord r;
     r.name = PassName("pass", static_cast<int>(i));
     r.spec = out.plan.pass_specs[i];
+    r.window = {fixed,
+                r.spec.frame_rate_hz,
+                r.spec.speed_mm_s,
+                r.spec.speed_mm_s / r.spec.frame_rate_hz,
+                planner::ToleranceSpacing(ctx.tolerance_mm,
+                                          planner::LineStepAt(c.probe, fixed.depth_far_mm))};
     out.records.push_back(r);
   }
   return out;
@@ -544,7 +560,7 @@ std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const f
   const RayCaster truth(c.workpiece);
   const auto [z_top, z_low] = RegionHeights(c, truth);
   const planner::PlanningContext ctx =
-      planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low);
+      planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low, c.coverage.tolerance_mm);
   const PredictedPlan p = strategy == robot::ScanPattern::kAdaptive ? PredictAdaptive(c, truth, ctx)
                                                                     : PredictPattern(c, truth, ctx);
   WritePlanYaml(strategy, p.records, p.plan, dir / "plan.yaml");
@@ -558,6 +574,9 @@ std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const f
   report["frames"] = p.plan.frames.size();
   report["path_length_mm"] = p.plan.path_length_mm;
   report["scan_time_s"] = p.plan.scan_time_s;
+  Json passes = Json::array();
+  for (const auto& r : p.records) passes.push_back(PassJson(r));
+  report["pass_details"] = passes;
   report["notes"] = ScanNotes(c, z_top, z_low);
   WriteJson(report, dir / "plan_report.json");
   return report.dump(2) + "\n";

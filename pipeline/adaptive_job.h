@@ -19,6 +19,7 @@
 
 #include "pipeline/scan_job.h"
 #include "planner/adaptive.h"
+#include "planner/pass_window.h"
 
 namespace povscan::pipeline {
 
@@ -29,6 +30,7 @@ struct PassRecord {
   int frames{0};                                          ///< Laser frames.
   size_t points{0};                                       ///< Points reconstructed.
   double predicted_depth_min{0}, predicted_depth_max{0};  ///< From the model (window of interest).
+  planner::PassWindow window;  ///< Its window of interest, frame rate, speed and spacing.
 };
 
 /// What an adaptive scan did.

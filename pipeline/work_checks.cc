@@ -51,7 +51,8 @@ void CheckCompareSize(const SceneConfig& c, const std::vector<robot::ScanParams>
   CheckCoverageWork(c);
   const RayCaster truth(c.workpiece);
   const auto [z_top, z_low] = RegionHeights(c, truth);
-  planner::CheckAdaptiveSize(planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low));
+  planner::CheckAdaptiveSize(
+      planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low, c.coverage.tolerance_mm));
 }
 
 }  // namespace povscan::pipeline

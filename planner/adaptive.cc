@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "planner/adaptive_size.h"
+#include "planner/pass_window.h"
 
 namespace povscan::planner {
 
@@ -38,6 +39,8 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   m.Get("redundancy_cell_mm", &p.redundancy_cell_mm, Positive());
   m.Get("min_hole_cells", &p.min_hole_cells, {1, 1e9});
   m.Get("transit_overhead_s", &p.transit_overhead_s, NonNegative());
+  m.Get("window_margin_mm", &p.window_margin_mm, NonNegative());
+  m.GetEnum("pass_timing", &p.pass_timing, PassTimingNames());
   m.GetEnum("stage1_direction", &p.stage1_direction, Stage1DirectionNames());
   m.GetEnum("stage2_directions", &p.stage2_directions, Stage2DirectionsNames());
   m.Finish();
@@ -49,6 +52,12 @@ const EnumNames<Stage1Direction>& Stage1DirectionNames() {
                                                    {"scan", Stage1Direction::kScan},
                                                    {"x", Stage1Direction::kX},
                                                    {"y", Stage1Direction::kY}};
+  return names;
+}
+
+const EnumNames<PassTiming>& PassTimingNames() {
+  static const EnumNames<PassTiming> names = {{"window", PassTiming::kWindow},
+                                              {"fixed", PassTiming::kFixed}};
   return names;
 }
 
@@ -95,9 +104,11 @@ PlanningContext MakeContext(const Probe& probe,
                             const robot::ScanParams& scan,
                             const AdaptiveParams& params,
                             double z_top,
-                            double z_low) {
+                            double z_low,
+                            double tolerance_mm) {
   PlanningContext c;
   c.probe = &probe;
+  c.tolerance_mm = tolerance_mm;
   c.fov = MakeFovTrapezoid(probe);
   c.scan = scan;
   c.params = params;
@@ -854,6 +865,9 @@ CoverPlan PlanStage2(const RayCaster& model,
                                     2));
   }
   std::vector<Prediction> pred = PredictAll(model, ctx, cands);
+  // Each candidate at the rate and speed its own window allows, so that the cover weighs the
+  // time it will really take.
+  for (size_t i = 0; i < cands.size(); ++i) FitPassWindow(ctx, pred[i], &cands[i]);
   CoverPlan plan;
   CoverSearch search(ctx, std::move(cands), std::move(pred), accept, start, &plan);
   search.Greedy();

@@ -43,6 +43,14 @@ enum class Stage2Directions {
 /// Names: both, scan.
 const EnumNames<Stage2Directions>& Stage2DirectionsNames();
 
+/// How an adaptive stage-2 pass sets its frame rate and speed (planner/pass_window.h).
+enum class PassTiming {
+  kWindow,  ///< The highest rate its own window of interest allows, at the same spacing.
+  kFixed,   ///< stage2_speed and stage2_frame_rate, slowed where the window cannot keep them.
+};
+/// Names: window, fixed.
+const EnumNames<PassTiming>& PassTimingNames();
+
 /// `adaptive:` in a scene file.
 struct AdaptiveParams {
   double stage1_speed_mm_s{150};    ///< Stage 1 flies fast...
@@ -62,6 +70,8 @@ struct AdaptiveParams {
   double redundancy_cell_mm{0.2};   ///< Merged cloud: one point per cube of this size.
   int min_hole_cells{2};            ///< Smaller unmeasured areas are not occlusions.
   double transit_overhead_s{0.5};   ///< Per pass, for the set cover's cost.
+  double window_margin_mm{8};       ///< A pass's window: its predicted depths +- this much.
+  PassTiming pass_timing{PassTiming::kWindow};  ///< Stage 2's frame rate and speed per pass.
   /// Stage 1's passes run along x, y, scan (scan.pass_direction) or auto: the region's longer
   /// side, for fewer passes and turns.
   Stage1Direction stage1_direction{Stage1Direction::kAuto};
@@ -82,6 +92,7 @@ struct PlanningContext {
   double z_top{0};  ///< Highest surface in the region (the part's known bounding box).
   double z_low{0};  ///< Lowest surface in the region.
   double max_incidence_deg{80};
+  double tolerance_mm{0.3};  ///< coverage.tolerance_mm: bounds stage 2's profile spacing.
 };
 
 /// The stage-1 height map's grid: `cell_mm` across the passes, and along them at least the
@@ -100,12 +111,13 @@ int Stage1Axis(const PlanningContext& ctx);
 /// The axes stage-2 and supplementary candidates run along (`stage2_directions`).
 std::vector<int> CandidateAxes(const PlanningContext& ctx);
 
-/// Builds the context for `scan` over its region.
+/// Builds the context for `scan` over its region; `tolerance_mm` is coverage.tolerance_mm.
 PlanningContext MakeContext(const Probe& probe,
                             const robot::ScanParams& scan,
                             const AdaptiveParams& params,
                             double z_top,
-                            double z_low);
+                            double z_low,
+                            double tolerance_mm = 0.3);
 
 /// A pass aimed at `aim` (across-axis coordinate on the surface at z_top) from `standoff_mm`,
 /// leaning `lean_deg` about the pass direction (positive: the laser comes from the -across side),

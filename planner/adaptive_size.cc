@@ -130,9 +130,18 @@ AdaptiveSize PredictAdaptiveSize(const PlanningContext& c) {
   s.stage1_frames = s.stage1_passes * (std::floor(s1_pass_s * p.stage1_frame_rate_hz) + 1);
   s.ray_casts = s.stage1_passes * RaysPerPass(c, extent[s1_along]);
   // A stage-2 pass is cut to the cells it adds, with two cells to spare at each end.
+  // With `pass_timing: window` a pass flies at its window's rate, at least the full sensor's, at
+  // most the planned spacing apart (planner/pass_window.h): fewest frames at that rate.
+  double s2_rate = p.stage2_frame_rate_hz, s2_speed = p.stage2_speed_mm_s;
+  if (p.pass_timing == PassTiming::kWindow && c.probe && !c.probe->cameras.empty()) {
+    int rows = 0;
+    for (const auto& cam : c.probe->cameras) rows = std::max(rows, cam.height);
+    s2_rate = c.probe->timing.MaxFrameRate(rows);
+    s2_speed = p.stage2_speed_mm_s / p.stage2_frame_rate_hz * s2_rate;
+  }
   const double s2_pass_s =
-      robot::Trapezoid{4 * p.cell_mm, p.stage2_speed_mm_s, c.scan.acceleration_mm_s2}.Duration();
-  s.stage2_pass_frames = std::floor(s2_pass_s * p.stage2_frame_rate_hz) + 1;
+      robot::Trapezoid{4 * p.cell_mm, s2_speed, c.scan.acceleration_mm_s2}.Duration();
+  s.stage2_pass_frames = std::floor(s2_pass_s * s2_rate) + 1;
   // Supplementary passes (12 occlusions at most) and stage 2, along each candidate axis.
   constexpr double kHoles = 12, kOffsets = 7;
   for (int along : CandidateAxes(c)) {

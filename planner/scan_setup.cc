@@ -10,21 +10,6 @@ namespace povscan::planner {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-SensorWindow WindowForDepths(const Probe& probe, double depth_near, double depth_far) {
-  SensorWindow w;
-  w.depth_near_mm = std::clamp(depth_near, probe.near_mm, probe.far_mm);
-  w.depth_far_mm = std::clamp(depth_far, probe.near_mm, probe.far_mm);
-  if (w.depth_far_mm < w.depth_near_mm) w.depth_far_mm = w.depth_near_mm;
-  for (size_t k = 0; k < probe.cameras.size(); ++k) {
-    const auto rows =
-        probe.RowWindow(static_cast<int>(k), w.depth_near_mm, w.depth_far_mm, kWindowMarginPx);
-    w.rows.push_back(rows);
-    w.max_rows = std::max(w.max_rows, rows[1] - rows[0] + 1);
-  }
-  w.max_frame_rate_hz = probe.timing.MaxFrameRate(w.max_rows);
-  return w;
-}
-
 SensorWindow WindowForHeights(const Probe& probe, double standoff_mm, double z_top, double z_low) {
   const double z_probe = z_top + standoff_mm;
   return WindowForDepths(probe, standoff_mm - 1.0, z_probe - z_low + 1.0);
@@ -88,9 +73,14 @@ std::vector<std::string> ScanNotes(const Probe& probe,
     speed = params.stage2_speed_mm_s;
     rate = params.stage2_frame_rate_hz;
   }
-  const double dx = speed / rate;
+  double dx = speed / rate;
   const double depth = std::min(z_probe - z_low, probe.far_mm);
-  const double dy = LineWidthAt(probe, depth) / probe.cameras.at(0).width;
+  const double dy = LineStepAt(probe, depth);
+  // Stage-2 passes with their own windows hold the spacing the tolerance needs (pass_window.h).
+  const double held = ToleranceSpacing(coverage.tolerance_mm, dy);
+  if (scan.pattern == robot::ScanPattern::kAdaptive &&
+      adaptive.pass_timing == PassTiming::kWindow && held > 0)
+    dx = std::min(dx, held);
   const double gap = std::hypot(dx / 2, dy / 2);
   auto r2 = [](double v) { return std::round(v * 100) / 100; };  // for the text
   if (gap > coverage.tolerance_mm)

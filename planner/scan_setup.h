@@ -13,23 +13,10 @@
 #include "core/work_limits.h"
 #include "planner/adaptive.h"
 #include "planner/coverage.h"
+#include "planner/pass_window.h"
 #include "robot/scan_path.h"
 
 namespace povscan::planner {
-
-/// The window of interest and frame-rate figures of a planned scan.
-struct SensorWindow {
-  double depth_near_mm{0}, depth_far_mm{0};  ///< Depth range the scan can meet, along z_P.
-  std::vector<std::array<int, 2>> rows;      ///< Per camera: first and last row rendered.
-  int max_rows{0};                           ///< The widest window, in rows.
-  double max_frame_rate_hz{0};               ///< The sensor's rate for that window.
-};
-
-/// Rows above and below the depth band left for the stripe's flanks.
-constexpr double kWindowMarginPx = 12;
-
-/// The window of interest for depths [near, far] along z_P (clamped to the probe's range).
-SensorWindow WindowForDepths(const Probe& probe, double depth_near_mm, double depth_far_mm);
 
 /// The window a scan at `standoff_mm` above surface heights [z_low, z_top] needs (1 mm spare).
 SensorWindow WindowForHeights(const Probe& probe, double standoff_mm, double z_top, double z_low);
