@@ -323,6 +323,12 @@ TEST(ScanNotesTest, SaysWhatTheConfigurationCannotDeliver) {
   c.scan.pattern = robot::ScanPattern::kAdaptive;
   c.adaptive.stage2_speed_mm_s = 50;
   EXPECT_TRUE(ScanNotes(c, z_top, z_low).empty());
+  // Stage-2 passes with their own windows hold the spacing the tolerance needs; fixed ones not.
+  c.adaptive.stage2_speed_mm_s = 125;
+  EXPECT_TRUE(ScanNotes(c, z_top, z_low).empty());
+  c.adaptive.pass_timing = planner::PassTiming::kFixed;
+  EXPECT_EQ(ScanNotes(c, z_top, z_low).size(), 1u);
+  c.adaptive.stage2_speed_mm_s = 50;
 
   // At standoff 220 mm the range (242 mm) ends at z = 50 + 220 - 242 = 28: the floor is lost.
   c.scan.standoff_mm = 220;
