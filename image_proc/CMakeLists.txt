@@ -18,7 +18,7 @@ target_include_directories(povscan_extractor_host PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(povscan_extractor_host PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
 povscan_unsanitized(povscan_extractor_host)
 add_library(povscan_image_proc extractor_plugin.cc image_file.cc sensor_model.cc
-  stripe_extractor.cc)
+  stripe_extractor.cc stripe_quality.cc)
 target_link_libraries(povscan_image_proc PUBLIC povscan::core povscan::opencv PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(povscan_image_proc
   PRIVATE POVSCAN_IMAGE_CODECS_MODULE="$<TARGET_FILE:povscan_image_codecs>"

@@ -1,0 +1,282 @@
+#include "image_proc/stripe_quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+
+namespace povscan::image_proc {
+
+const char* RejectReasonName(RejectReason r) {
+  switch (r) {
+    case RejectReason::kKept:
+      return "kept";
+    case RejectReason::kFlank:
+      return "flank";
+    case RejectReason::kContrast:
+      return "contrast";
+    case RejectReason::kWidth:
+      return "width";
+    case RejectReason::kSymmetry:
+      return "symmetry";
+    case RejectReason::kSaturation:
+      return "saturation";
+    case RejectReason::kNotSelected:
+      return "not_selected";
+    case RejectReason::kSegmentEnd:
+      return "segment_end";
+    case RejectReason::kTwoCamera:
+      return "two_camera";
+  }
+  return "?";
+}
+
+StripeQualityParams LoadStripeQualityParams(const YamlNode& node) {
+  StripeQualityParams q;
+  YamlMap m(node);
+  m.Get("min_snr", &q.min_snr, NonNegative());
+  m.Get("min_sigma_px", &q.min_sigma_px, NonNegative());
+  m.Get("max_sigma_px", &q.max_sigma_px, {0, 256, false, true});
+  m.Get("max_asymmetry", &q.max_asymmetry, {0, 1, false, true});
+  m.Get("saturation_level", &q.saturation_level, {0, 1, false, true});
+  m.Get("max_saturated_px", &q.max_saturated_px, Between(0, 256));
+  m.Get("max_candidates", &q.max_candidates, Between(1, 16));
+  m.Get("continuity_px", &q.continuity_px, {0, 256, false, true});
+  m.Get("min_end_ratio", &q.min_end_ratio, Between(0, 1));
+  m.Finish();
+  POVSCAN_THROW_UNLESS(q.min_sigma_px < q.max_sigma_px,
+                       node.Source(),
+                       "min_sigma_px ",
+                       q.min_sigma_px,
+                       " must be below max_sigma_px ",
+                       q.max_sigma_px);
+  return q;
+}
+
+namespace {
+
+// Where the line crosses `level` walking from peak sample k in direction `step` (-1 or +1),
+// interpolated linearly between the two samples that straddle it; NaN if it never does.
+double HalfCrossing(const float* x, int n, int k, int step, double level) {
+  int i = k;
+  while (i + step >= 0 && i + step < n && x[i + step] >= level) i += step;
+  const int j = i + step;
+  if (j < 0 || j >= n) return std::numeric_limits<double>::quiet_NaN();
+  return i + step * (x[i] - level) / (x[i] - x[j]);
+}
+
+// The vertex of the parabola through the peak sample and its neighbours (k on a plateau's edge).
+double PeakVertex(const float* x, int n, int k) {
+  if (k <= 0 || k >= n - 1) return k;
+  const double a = x[k - 1], b = x[k], c = x[k + 1], den = a - 2 * b + c;
+  if (den >= 0) return k;
+  return k + std::clamp(0.5 * (a - c) / den, -0.5, 0.5);
+}
+
+}  // namespace
+
+StripeMeasures MeasureStripe(
+    const float* x, int n, int k, double bg, double noise, const StripeQualityParams& q) {
+  StripeMeasures m;
+  m.background = bg;
+  m.noise = noise;
+  const double height = x[k] - bg;
+  m.snr = noise > 0 ? height / noise : std::numeric_limits<double>::infinity();
+  for (int i = k; i >= 0 && x[i] >= q.saturation_level; --i) ++m.saturated;
+  for (int i = k + 1; i < n && x[i] >= q.saturation_level; ++i) ++m.saturated;
+  const double half = bg + 0.5 * height;
+  const double left = HalfCrossing(x, n, k, -1, half), right = HalfCrossing(x, n, k, +1, half);
+  if (std::isnan(left) || std::isnan(right)) return m;  // sigma 0: no width
+  m.sigma_px = (right - left) / 2.3548;                 // FWHM = 2 sqrt(2 ln 2) sigma
+  const double c = PeakVertex(x, n, k);
+  const double l = c - left, r = right - c;
+  m.asymmetry = l + r > 0 ? std::abs(r - l) / (l + r) : 1;
+  return m;
+}
+
+RejectReason JudgeStripe(const StripeMeasures& m, const StripeQualityParams& q) {
+  if (m.saturated > q.max_saturated_px) return RejectReason::kSaturation;
+  if (m.snr < q.min_snr) return RejectReason::kContrast;
+  if (m.sigma_px < q.min_sigma_px || m.sigma_px > q.max_sigma_px) return RejectReason::kWidth;
+  if (m.asymmetry > q.max_asymmetry) return RejectReason::kSymmetry;
+  return RejectReason::kKept;
+}
+
+namespace {
+
+// The background and its noise sigma in one column line: the median of 15 samples spread over
+// it (the stripe covers only a few) and 1.4826 x their median absolute deviation.
+void BackgroundOf(const float* x, int n, const ExtractorParams& p, double* bg, double* noise) {
+  float s[15];
+  for (int i = 0; i < 15; ++i) s[i] = x[(n - 1) * i / 14];
+  std::nth_element(s, s + 7, s + 15);
+  const double median = s[7];
+  *bg = p.background < 0 ? median : p.background;
+  for (float& v : s) v = std::abs(v - static_cast<float>(median));
+  std::nth_element(s, s + 7, s + 15);
+  *noise = 1.4826 * s[7];
+}
+
+// The candidates' peak samples: local maxima at least min_peak above the background, brightest
+// first, each at least 2 window_px from a brighter one, at most q.max_candidates.
+std::vector<int> CandidatePeaks(
+    const float* x, int n, double bg, const ExtractorParams& p, const StripeQualityParams& q) {
+  std::vector<int> maxima;
+  for (int i = 1; i + 1 < n; ++i)
+    if (x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] - bg >= p.min_peak) maxima.push_back(i);
+  std::stable_sort(maxima.begin(), maxima.end(), [&](int a, int b) { return x[a] > x[b]; });
+  std::vector<int> peaks;
+  for (int k : maxima) {
+    if (static_cast<int>(peaks.size()) >= q.max_candidates) break;
+    const bool apart = std::all_of(
+        peaks.begin(), peaks.end(), [&](int j) { return std::abs(j - k) >= 2 * p.window_px; });
+    if (apart) peaks.push_back(k);
+  }
+  return peaks;
+}
+
+// The candidates of one column line, located by p.method (not kSteger or kPlugin).
+std::vector<StripeCandidate> LineCandidates(const float* x,
+                                            int n,
+                                            const ExtractorParams& p,
+                                            const StripeQualityParams& q) {
+  std::vector<StripeCandidate> out;
+  if (n < 3) return out;
+  double bg = 0, noise = 0;
+  BackgroundOf(x, n, p, &bg, &noise);
+  ExtractorParams fixed = p;
+  fixed.background = bg;
+  for (int k : CandidatePeaks(x, n, bg, p, q)) {
+    StripeCandidate c;
+    c.measures = MeasureStripe(x, n, k, bg, noise, q);
+    const double flank = p.min_flank_ratio * (x[k] - bg);
+    if (x[k - 1] - bg < flank || x[k + 1] - bg < flank) {
+      c.sample.v = k;
+      c.sample.peak = x[k];
+      c.reason = RejectReason::kFlank;
+      out.push_back(c);
+      continue;
+    }
+    c.sample = ExtractLine(x, n, k - p.window_px, k + p.window_px, fixed);
+    if (!c.sample.valid || c.sample.peak != x[k]) continue;  // the method found no stripe here
+    c.reason = JudgeStripe(c.measures, q);
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace
+
+CandidateImage ExtractCandidates(const cv::Mat& image,
+                                 const ExtractorParams& params,
+                                 const StripeQualityParams& q,
+                                 int first_row,
+                                 int last_row,
+                                 const std::string& image_name) {
+  POVSCAN_THROW_UNLESS(image.type() == CV_32FC1, "ExtractCandidates", "expected a CV_32FC1 image");
+  if (last_row < 0) last_row = image.rows - 1;
+  first_row = std::max(0, first_row);
+  last_row = std::min(last_row, image.rows - 1);
+  CandidateImage out(image.cols);
+  const int n = last_row - first_row + 1;
+  if (n < 3) return out;
+  const bool single =
+      params.method == ExtractorMethod::kSteger || params.method == ExtractorMethod::kPlugin;
+  StripeProfile located;  // Steger's 2D refinement and plug-ins: one row per column
+  if (single) located = ExtractStripe(image, params, first_row, last_row, image_name);
+  std::vector<float> line(n);
+  for (int u = 0; u < image.cols; ++u) {
+    for (int r = 0; r < n; ++r) line[r] = image.at<float>(first_row + r, u);
+    if (!single) {
+      out[u] = LineCandidates(line.data(), n, params, q);
+    } else if (located[u].valid) {
+      double bg = 0, noise = 0;
+      BackgroundOf(line.data(), n, params, &bg, &noise);
+      const int k = std::clamp(static_cast<int>(std::lround(located[u].v)) - first_row, 0, n - 1);
+      StripeCandidate c;
+      c.sample = located[u];
+      c.sample.v -= first_row;
+      c.measures = MeasureStripe(line.data(), n, k, bg, noise, q);
+      c.reason = JudgeStripe(c.measures, q);
+      out[u].push_back(c);
+    }
+    for (auto& c : out[u]) c.sample.v += first_row;
+  }
+  return out;
+}
+
+namespace {
+
+// How many of the columns u-2 .. u+2 (not u) hold a candidate that passed within continuity_px
+// of row v.
+int Continuing(const CandidateImage& cands, int u, double v, const StripeQualityParams& q) {
+  int count = 0;
+  const int w = static_cast<int>(cands.size());
+  for (int d : {-2, -1, 1, 2}) {
+    if (u + d < 0 || u + d >= w) continue;
+    for (const auto& c : cands[u + d])
+      if (c.reason == RejectReason::kKept && std::abs(c.sample.v - v) <= q.continuity_px) {
+        ++count;
+        break;
+      }
+  }
+  return count;
+}
+
+// The brightest light above the background in column u+d that continues row v: any candidate
+// there, kept or rejected (the segment-end test compares light, not accepted stripes); else -1.
+double ContinuingHeight(
+    const CandidateImage& cands, int u, int d, double v, const StripeQualityParams& q) {
+  const int j = u + d;
+  if (j < 0 || j >= static_cast<int>(cands.size())) return -1;
+  double best = -1;
+  for (const auto& c : cands[j])
+    if (std::abs(c.sample.v - v) <= q.continuity_px)
+      best = std::max(best, c.sample.peak - c.measures.background);
+  return best;
+}
+
+}  // namespace
+
+StripeProfile SelectCandidates(CandidateImage* candidates, const StripeQualityParams& q) {
+  CandidateImage& cands = *candidates;
+  const int w = static_cast<int>(cands.size());
+  std::vector<int> chosen(w, -1);
+  for (int u = 0; u < w; ++u) {
+    int best_count = -1;
+    for (int i = 0; i < static_cast<int>(cands[u].size()); ++i) {
+      const StripeCandidate& c = cands[u][i];
+      if (c.reason != RejectReason::kKept) continue;
+      const int count = Continuing(cands, u, c.sample.v, q);  // brightest first: ties keep it
+      if (count > best_count) best_count = count, chosen[u] = i;
+    }
+  }
+  StripeProfile profile(w);
+  std::vector<int> ends;
+  for (int u = 0; u < w; ++u) {
+    if (chosen[u] < 0) continue;
+    const StripeCandidate& c = cands[u][chosen[u]];
+    // A segment end: its stripe continues on one side only. The fully lit reference is the
+    // brighter of the next two columns along the segment (the first may be dimmed too).
+    const double h = c.sample.peak - c.measures.background;
+    const double left = ContinuingHeight(cands, u, -1, c.sample.v, q);
+    const double right = ContinuingHeight(cands, u, +1, c.sample.v, q);
+    if ((left < 0) != (right < 0)) {
+      const int d = left >= 0 ? -1 : 1;
+      const double ref =
+          std::max(std::max(left, right), ContinuingHeight(cands, u, 2 * d, c.sample.v, q));
+      if (h < q.min_end_ratio * ref) ends.push_back(u);
+    }
+    profile[u] = c.sample;
+  }
+  for (int u : ends)
+    profile[u] = StripeSample{}, cands[u][chosen[u]].reason = RejectReason::kSegmentEnd;
+  for (int u = 0; u < w; ++u)
+    for (int i = 0; i < static_cast<int>(cands[u].size()); ++i)
+      if (i != chosen[u] && cands[u][i].reason == RejectReason::kKept)
+        cands[u][i].reason = RejectReason::kNotSelected;
+  return profile;
+}
+
+}  // namespace povscan::image_proc

@@ -1,0 +1,114 @@
+#pragma once
+// Robust stripe extraction: several stripe candidates per sensor column, each judged by quality
+// checks (flank, width, symmetry, contrast against the background noise, saturation), and the
+// selection of one candidate per column by its consistency with the neighbouring columns, with a
+// check of the columns where a stripe segment ends. Every rejected candidate keeps its reason.
+// docs/robust.md derives each check's default from the sensor and the laser sheet.
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/yaml_reader.h"
+#include "image_proc/stripe_extractor.h"
+
+namespace povscan::image_proc {
+
+/// Why a stripe candidate or point was rejected (kKept: it was not).
+enum class RejectReason : uint8_t {
+  kKept,         ///< Not rejected.
+  kFlank,        ///< A neighbour of the peak pixel drops to the background: cut by an edge.
+  kContrast,     ///< The peak is too few noise sigmas above the background.
+  kWidth,        ///< Narrower or wider than any image of the laser sheet.
+  kSymmetry,     ///< The half widths on the two sides differ: truncated or two stripes merged.
+  kSaturation,   ///< Samples at the peak reach the sensor's full scale: the fit is biased.
+  kNotSelected,  ///< Another candidate in the column fits the neighbouring columns better.
+  kSegmentEnd,   ///< The last column of a segment lit over less than half its width.
+  kTwoCamera,    ///< The other camera sees the same laser line elsewhere (cloud/two_camera.h).
+};
+
+/// The number of RejectReason values.
+constexpr int kRejectReasons = 9;
+
+/// The reasons' report names: kept, flank, contrast, width, symmetry, saturation, not_selected,
+/// segment_end, two_camera.
+const char* RejectReasonName(RejectReason reason);
+
+/// The parameters of the quality checks and the selection; docs/robust.md justifies the defaults.
+struct StripeQualityParams {
+  /// Contrast: the peak must stand this many background-noise sigmas above the background (the
+  /// noise from the median absolute deviation of the column's background samples). 6 sigma: a
+  /// Gaussian false alarm below 1e-9 per sample.
+  double min_snr{6};
+  /// Width: the stripe's sigma (FWHM / 2.355) must lie in [min_sigma_px, max_sigma_px]. A sheet of
+  /// sigma 0.2 mm is 1.2 px at the default probe's far limit, about 4 px at its near limit. A
+  /// one-pixel event (hot pixel, noise spike) measures a FWHM of at most 1 px, sigma <= 0.425:
+  /// 0.5 refuses it; 8 px is twice the widest imaged sheet.
+  double min_sigma_px{0.5};
+  double max_sigma_px{8};  ///< See min_sigma_px.
+  /// Symmetry: |R - L| / (R + L) of the half widths at half maximum on either side of the peak.
+  /// 0.15: five times the spread 5 % speckle gives a clean stripe's asymmetry (docs/robust.md).
+  double max_asymmetry{0.15};
+  /// Saturation: a sample at or above this fraction of full scale is clipped...
+  double saturation_level{0.999};
+  int max_saturated_px{0};  ///< ...and a candidate with more clipped samples at its peak fails.
+  /// Candidates per column: the brightest local maxima at least 2 window_px apart.
+  int max_candidates{3};
+  /// Selection: a candidate continues a neighbouring column's stripe when their rows differ by
+  /// at most this (px); the one with the most continuing neighbours is chosen.
+  double continuity_px{2};
+  /// Segment end: a stripe with a continuing neighbour on one side only whose peak is below this
+  /// fraction of that neighbour's is lit over less than half the pixel (area sampling): its pixel
+  /// centre is off the lit surface.
+  double min_end_ratio{0.5};
+};
+
+/// Loads `quality:` parameters from YAML (unknown keys are errors).
+StripeQualityParams LoadStripeQualityParams(const YamlNode& node);
+
+/// What the checks measure of one candidate.
+struct StripeMeasures {
+  double background{0};  ///< The column's background level.
+  double noise{0};       ///< The background noise sigma (0 on a noise-free image).
+  double snr{0};         ///< (peak - background) / noise (infinite when noise is 0).
+  double sigma_px{0};    ///< FWHM / 2.355 (0 when a half maximum is not crossed in the window).
+  double asymmetry{0};   ///< |R - L| / (R + L) of the half widths at half maximum.
+  int saturated{0};      ///< Clipped samples in the peak's run.
+};
+
+/// One stripe candidate of a column.
+struct StripeCandidate {
+  StripeSample sample;                       ///< Row and peak; valid if the method found it.
+  StripeMeasures measures;                   ///< What the checks measured.
+  RejectReason reason{RejectReason::kKept};  ///< The first check it failed (kKept: none).
+};
+
+/// The candidates of every sensor column, brightest first.
+using CandidateImage = std::vector<std::vector<StripeCandidate>>;
+
+/// Measures a candidate whose peak is sample `k` of `line` (n samples) against `background`
+/// and `noise`; samples >= q.saturation_level count as clipped.
+StripeMeasures MeasureStripe(
+    const float* line, int n, int k, double background, double noise, const StripeQualityParams& q);
+
+/// The first check that `m` fails, in the order saturation, contrast, width, symmetry (kKept:
+/// none).
+RejectReason JudgeStripe(const StripeMeasures& m, const StripeQualityParams& q);
+
+/// Up to q.max_candidates candidates in every column of `image` (CV_32FC1) within rows
+/// [first_row, last_row], each located by params.method (a plug-in: its one row per column)
+/// and judged by JudgeStripe; the existing flank test's refusals become kFlank.
+CandidateImage ExtractCandidates(const cv::Mat& image,
+                                 const ExtractorParams& params,
+                                 const StripeQualityParams& q,
+                                 int first_row = 0,
+                                 int last_row = -1,
+                                 const std::string& image_name = "");
+
+/// Picks at most one candidate per column: among those that passed, the one continuing most
+/// neighbouring columns (within two columns, rows within q.continuity_px; ties: the brighter),
+/// then rejects segment ends (RejectReason::kSegmentEnd). The others get kNotSelected. Returns
+/// the profile; `candidates` keeps every decision.
+StripeProfile SelectCandidates(CandidateImage* candidates, const StripeQualityParams& q);
+
+}  // namespace povscan::image_proc

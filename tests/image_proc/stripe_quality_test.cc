@@ -1,0 +1,178 @@
+#include "image_proc/stripe_quality.h"
+
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::image_proc {
+namespace {
+
+constexpr int kRows = 160;
+constexpr double kBackground = 0.01;
+
+// Area-sampled Gaussian stripe of sigma `left` before its centre `c` and `right` after it (the
+// same sigma on both sides: a clean stripe), peak `a` above the background, added to `x`.
+void AddStripe(std::vector<float>* x, double c, double left, double right, double a) {
+  for (int k = 0; k < static_cast<int>(x->size()); ++k) {
+    const double s = k < c ? left : right;
+    (*x)[k] += static_cast<float>(a * std::exp(-(k - c) * (k - c) / (2 * s * s)));
+  }
+}
+
+std::vector<float> Line(double noise = 0, unsigned seed = 1) {
+  std::vector<float> x(kRows, static_cast<float>(kBackground));
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  if (noise > 0)
+    for (float& v : x) v += static_cast<float>(noise * n(rng));
+  return x;
+}
+
+// An image of `cols` identical columns `line`.
+cv::Mat Image(const std::vector<float>& line, int cols) {
+  cv::Mat m(kRows, cols, CV_32FC1);
+  for (int r = 0; r < kRows; ++r)
+    for (int u = 0; u < cols; ++u) m.at<float>(r, u) = line[r];
+  return m;
+}
+
+void SetColumn(cv::Mat* m, int u, const std::vector<float>& line) {
+  for (int r = 0; r < kRows; ++r) m->at<float>(r, u) = line[r];
+}
+
+// The one candidate of one column line, through ExtractCandidates.
+StripeCandidate Judge(const std::vector<float>& line, const StripeQualityParams& q = {}) {
+  ExtractorParams p;
+  p.background = -1;  // estimated, as with a sensor model
+  const CandidateImage c = ExtractCandidates(Image(line, 1), p, q);
+  EXPECT_EQ(c[0].size(), 1u);
+  return c[0].empty() ? StripeCandidate{} : c[0][0];
+}
+
+TEST(StripeQualityTest, CleanGaussianStripePassesEveryCheck) {
+  auto x = Line(0.001);
+  AddStripe(&x, 30.3, 1.6, 1.6, 0.4);
+  const StripeCandidate c = Judge(x);
+  EXPECT_EQ(c.reason, RejectReason::kKept);
+  EXPECT_TRUE(c.sample.valid);
+  EXPECT_NEAR(c.sample.v, 30.3, 0.05);
+  EXPECT_NEAR(c.measures.sigma_px, 1.6, 0.1);
+  EXPECT_LT(c.measures.asymmetry, 0.05);
+  EXPECT_GT(c.measures.snr, 100);
+  EXPECT_EQ(c.measures.saturated, 0);
+}
+
+TEST(StripeQualityTest, TooWideStripeFailsTheWidthCheck) {
+  auto x = Line(0.001);
+  AddStripe(&x, 80, 9, 9, 0.4);  // wider than any image of the sheet
+  EXPECT_EQ(Judge(x).reason, RejectReason::kWidth);
+}
+
+TEST(StripeQualityTest, SinglePixelSpikeFailsTheWidthCheck) {
+  auto x = Line();
+  AddStripe(&x, 30, 0.25, 0.25, 0.4);  // a hot pixel: its FWHM is at most one pixel
+  const StripeQualityParams q;
+  ExtractorParams p;
+  p.background = -1;
+  p.min_flank_ratio = 0;  // let it past the flank test, to reach the width check
+  const CandidateImage c = ExtractCandidates(Image(x, 1), p, q);
+  ASSERT_EQ(c[0].size(), 1u);
+  EXPECT_EQ(c[0][0].reason, RejectReason::kWidth);
+  EXPECT_LT(c[0][0].measures.sigma_px, q.min_sigma_px);
+}
+
+TEST(StripeQualityTest, AsymmetricStripeFailsTheSymmetryCheck) {
+  auto x = Line(0.001);
+  AddStripe(&x, 30, 2.0, 0.9, 0.4);  // cut short on one side, as a sheet half off an edge
+  const StripeCandidate c = Judge(x);
+  EXPECT_EQ(c.reason, RejectReason::kSymmetry);
+  EXPECT_GT(c.measures.asymmetry, StripeQualityParams{}.max_asymmetry);
+}
+
+TEST(StripeQualityTest, SaturatedStripeFailsTheSaturationCheck) {
+  auto x = Line(0.001);
+  AddStripe(&x, 30, 1.6, 1.6, 1.5);
+  for (float& v : x) v = std::min(v, 1.0f);  // clipped at full scale
+  const StripeCandidate c = Judge(x);
+  EXPECT_EQ(c.reason, RejectReason::kSaturation);
+  EXPECT_GE(c.measures.saturated, 2);
+}
+
+TEST(StripeQualityTest, LowContrastStripeFailsTheContrastCheck) {
+  auto x = Line(0.01, 7);          // noise sigma 0.01
+  AddStripe(&x, 30, 3, 3, 0.035);  // above min_peak (0.02) but 3.5 noise sigmas: below 6
+  StripeQualityParams q;
+  q.max_candidates = 1;  // the brightest: the noise has its own local maxima above min_peak
+  const StripeCandidate c = Judge(x, q);
+  EXPECT_EQ(c.reason, RejectReason::kContrast);
+  EXPECT_LT(c.measures.snr, 6);
+}
+
+TEST(StripeQualityTest, CutStripeFailsTheFlankTestAndSaysSo) {
+  auto x = Line(0.001);
+  AddStripe(&x, 30, 1.6, 1.6, 0.4);
+  for (int k = 31; k < kRows; ++k) x[k] = static_cast<float>(kBackground);  // an occlusion edge
+  EXPECT_EQ(Judge(x).reason, RejectReason::kFlank);
+}
+
+TEST(StripeQualityTest, NeighboursChooseTheConsistentCandidate) {
+  auto clean = Line(0.001);
+  AddStripe(&clean, 20, 1.6, 1.6, 0.3);
+  cv::Mat img = Image(clean, 11);
+  auto two = clean;
+  AddStripe(&two, 45, 1.6, 1.6, 0.5);  // a brighter ghost in column 5 only
+  SetColumn(&img, 5, two);
+  ExtractorParams p;
+  p.background = -1;
+  const StripeQualityParams q;
+  CandidateImage c = ExtractCandidates(img, p, q);
+  ASSERT_EQ(c[5].size(), 2u);
+  EXPECT_NEAR(c[5][0].sample.v, 45, 0.1);  // brightest first
+  const StripeProfile prof = SelectCandidates(&c, q);
+  ASSERT_TRUE(prof[5].valid);
+  EXPECT_NEAR(prof[5].v, 20, 0.1);
+  EXPECT_EQ(c[5][0].reason, RejectReason::kNotSelected);
+  EXPECT_EQ(c[5][1].reason, RejectReason::kKept);
+}
+
+TEST(StripeQualityTest, DimLastColumnOfASegmentIsRejected) {
+  auto lit = Line(0.001), dim = Line(0.001), dark = Line(0.001);
+  AddStripe(&lit, 30, 1.6, 1.6, 0.4);
+  AddStripe(&dim, 30, 1.6, 1.6, 0.06);  // the PSF's spill past the segment's end
+  cv::Mat img = Image(dark, 12);
+  for (int u = 0; u < 6; ++u) SetColumn(&img, u, lit);
+  SetColumn(&img, 6, dim);
+  ExtractorParams p;
+  p.background = -1;
+  const StripeQualityParams q;
+  CandidateImage c = ExtractCandidates(img, p, q);
+  const StripeProfile prof = SelectCandidates(&c, q);
+  EXPECT_FALSE(prof[6].valid);
+  ASSERT_EQ(c[6].size(), 1u);
+  EXPECT_EQ(c[6][0].reason, RejectReason::kSegmentEnd);
+  EXPECT_TRUE(prof[5].valid);  // a fully lit end column stays
+  EXPECT_TRUE(prof[0].valid);  // the image's edge is no segment end
+  for (int u = 7; u < 12; ++u) EXPECT_TRUE(c[u].empty());
+}
+
+TEST(StripeQualityTest, YamlParametersAreStrict) {
+  const auto q = LoadStripeQualityParams(
+      LoadYamlString("{ min_snr: 4, max_asymmetry: 0.3, max_candidates: 2 }"));
+  EXPECT_EQ(q.min_snr, 4);
+  EXPECT_EQ(q.max_asymmetry, 0.3);
+  EXPECT_EQ(q.max_candidates, 2);
+  EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ min_snrr: 4 }")), Error);
+  EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_asymmetry: 2 }")), Error);
+  EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ min_sigma_px: 9, max_sigma_px: 8 }")),
+               Error);
+}
+
+TEST(StripeQualityTest, EveryReasonHasAName) {
+  for (int i = 0; i < kRejectReasons; ++i)
+    EXPECT_STRNE(RejectReasonName(static_cast<RejectReason>(i)), "?");
+}
+
+}  // namespace
+}  // namespace povscan::image_proc
