@@ -19,14 +19,16 @@ static_assert(std::endian::native == std::endian::little,
 
 namespace {
 
-std::string Header(size_t vertices) {
+std::string Header(size_t vertices, bool rejected = false) {
   std::ostringstream h;
   h << "ply\nformat binary_little_endian 1.0\ncomment povscan point cloud, mm, world frame\n"
     << "element vertex " << vertices << "\n"
     << "property float x\nproperty float y\nproperty float z\n"
     << "property int frame\nproperty uchar camera\nproperty int column\n"
     << "property float row\nproperty float intensity\n"
-    << "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
+    << "property float nx\nproperty float ny\nproperty float nz\n";
+  if (rejected) h << "property uchar reason\nproperty float error\n";
+  h << "end_header\n";
   return h.str();
 }
 
@@ -78,8 +80,8 @@ void WritePly(const PointCloud& cloud, const std::filesystem::path& file) {
   POVSCAN_THROW_UNLESS(!out.fail(), file.string(), "error while writing PLY file");
 }
 
-PlyWriter::PlyWriter(std::filesystem::path file)
-    : file_(std::move(file)), body_(file_.string() + ".body.tmp") {
+PlyWriter::PlyWriter(std::filesystem::path file, bool rejected)
+    : file_(std::move(file)), body_(file_.string() + ".body.tmp"), rejected_(rejected) {
   out_ = std::fopen(body_.c_str(), "wb");
   POVSCAN_THROW_UNLESS(out_, body_.string(), "cannot write PLY file: ", std::strerror(errno));
 }
@@ -92,7 +94,29 @@ PlyWriter::~PlyWriter() {
 
 void PlyWriter::Append(const PointCloud& points) {
   POVSCAN_THROW_UNLESS(out_, file_.string(), "PLY file already closed");
+  POVSCAN_THROW_UNLESS(!rejected_, file_.string(), "a rejected-points PLY needs their reasons");
   const std::vector<char> buf = Body(points);
+  Put(out_, buf.data(), buf.size(), body_);
+  count_ += points.size();
+}
+
+void PlyWriter::AppendRejected(const PointCloud& points,
+                               const std::vector<uint8_t>& reasons,
+                               const std::vector<float>& errors) {
+  POVSCAN_THROW_UNLESS(out_, file_.string(), "PLY file already closed");
+  POVSCAN_THROW_UNLESS(
+      rejected_ && reasons.size() == points.size() && errors.size() == points.size(),
+      file_.string(),
+      "rejected points need one reason and one error each");
+  const std::vector<char> records = Body(points);
+  std::vector<char> buf;
+  buf.reserve(points.size() * 46);
+  for (size_t i = 0; i < points.size(); ++i) {
+    buf.insert(buf.end(), records.begin() + 41 * i, records.begin() + 41 * (i + 1));
+    buf.push_back(static_cast<char>(reasons[i]));
+    const char* e = reinterpret_cast<const char*>(&errors[i]);
+    buf.insert(buf.end(), e, e + sizeof(float));
+  }
   Put(out_, buf.data(), buf.size(), body_);
   count_ += points.size();
 }
@@ -107,7 +131,7 @@ void PlyWriter::Close() {
   std::FILE* in = std::fopen(body_.c_str(), "rb");
   try {
     POVSCAN_THROW_UNLESS(in, body_.string(), "cannot read PLY body: ", std::strerror(errno));
-    const std::string header = Header(count_);
+    const std::string header = Header(count_, rejected_);
     Put(out, header.data(), header.size(), tmp);
     std::vector<char> chunk(1 << 20);
     for (size_t n; (n = std::fread(chunk.data(), 1, chunk.size(), in)) > 0;)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cloud/point_cloud.h"
 
@@ -20,14 +21,20 @@ void WritePly(const PointCloud& cloud, const std::filesystem::path& file);
 /// final name. The file is byte-identical to WritePly of the same points in the same order.
 class PlyWriter {
  public:
-  /// Starts `file` (nothing appears under that name before Close()).
-  explicit PlyWriter(std::filesystem::path file);
+  /// Starts `file` (nothing appears under that name before Close()). `rejected`: a PLY of rejected
+  /// points, each record followed by `uchar reason` (image_proc::RejectReason) and `float error`
+  /// (mm against the truth, NaN without it), written with AppendRejected.
+  explicit PlyWriter(std::filesystem::path file, bool rejected = false);
   /// Removes the temporary body if Close() was never reached.
   ~PlyWriter();
   PlyWriter(const PlyWriter&) = delete;
   PlyWriter& operator=(const PlyWriter&) = delete;
   /// Appends points. Throws Error naming the file if the disk refuses them.
   void Append(const PointCloud& points);
+  /// Appends rejected points with their reasons and errors (a `rejected` writer only).
+  void AppendRejected(const PointCloud& points,
+                      const std::vector<uint8_t>& reasons,
+                      const std::vector<float>& errors);
   /// Points appended so far.
   size_t size() const { return count_; }
   /// Writes the finished file. Throws Error naming the file if it cannot.
@@ -37,6 +44,7 @@ class PlyWriter {
   std::filesystem::path file_, body_;
   std::FILE* out_{nullptr};
   size_t count_{0};
+  bool rejected_{false};
 };
 
 /// Reads a PLY written by WritePly (ascii or binary_little_endian with those properties, or the

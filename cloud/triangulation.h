@@ -14,6 +14,15 @@ namespace povscan::cloud {
 /// lies outside the probe's measuring range [near_mm, far_mm].
 std::optional<Eigen::Vector3d> TriangulatePixel(const Probe& probe, int cam, double u, double v);
 
+/// The world point of sample `s` at column `u` of camera `cam` (p_W = X_WP p_P), with its pixel,
+/// frame, intensity and view direction; nullopt where TriangulatePixel gives none.
+std::optional<CloudPoint> MakePoint(const Probe& probe,
+                                    int cam,
+                                    const RigidTransform& X_WP,
+                                    uint32_t frame,
+                                    int u,
+                                    const image_proc::StripeSample& s);
+
 /// Triangulates every valid sample of a stripe profile and appends world points (p_W = X_WP p_P).
 /// Returns how many points were added.
 int AddProfile(const Probe& probe,

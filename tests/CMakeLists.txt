@@ -37,6 +37,7 @@ povscan_test(core ray_caster povscan::core)
 povscan_test(core probe povscan::core povscan::opencv)
 povscan_test(core work_limits povscan::core)
 povscan_test(image_proc stripe_extractor povscan::image_proc)
+povscan_test(image_proc stripe_quality povscan::image_proc)
 povscan_test(image_proc sensor_model povscan::image_proc)
 # Test-only broken plug-ins (tests/image_proc/plugins/bad_plugin.c), one library per fault, and the
 # plug-in tests against the example plug-in and them.
@@ -66,6 +67,7 @@ povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv RENDERS "OverviewSceneTest.*")
 povscan_test(scene_gen shard povscan::scene_gen)
 povscan_test(cloud triangulation povscan::cloud)
+povscan_test(cloud two_camera povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
 # cloud.ply in Open3D's legacy and tensor readers, every attribute, and Poisson meshing (#12 s.4).
 add_test(NAME cloud_open3d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cloud/open3d_test.py

@@ -1,0 +1,66 @@
+#include "cloud/two_camera.h"
+
+#include <cmath>
+#include <optional>
+
+#include "cloud/triangulation.h"
+
+namespace povscan::cloud {
+
+TwoCameraParams LoadTwoCameraParams(const YamlNode& node) {
+  TwoCameraParams p;
+  YamlMap m(node);
+  m.Get("enabled", &p.enabled);
+  m.Get("tolerance_px", &p.tolerance_px, {0, 1000, false, true});
+  m.Get("continuity_px", &p.continuity_px, {0, 1000, false, true});
+  m.Finish();
+  return p;
+}
+
+namespace {
+
+// The other camera's stripe row at fractional column u: interpolated between the two columns
+// around it when both have a stripe that continues, else the nearer one's within half a column.
+std::optional<double> RowAt(const image_proc::StripeProfile& other,
+                            double u,
+                            const TwoCameraParams& p) {
+  const int a = static_cast<int>(std::floor(u));
+  const int w = static_cast<int>(other.size());
+  if (a < 0 || a >= w) return std::nullopt;
+  const bool va = other[a].valid, vb = a + 1 < w && other[a + 1].valid;
+  const double t = u - a;
+  if (va && vb && std::abs(other[a].v - other[a + 1].v) <= p.continuity_px)
+    return (1 - t) * other[a].v + t * other[a + 1].v;
+  if (va && t <= 0.5) return other[a].v;
+  if (vb && t >= 0.5) return other[a + 1].v;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<CrossVerdict> CrossCheck(const Probe& probe,
+                                     const std::vector<image_proc::StripeProfile>& profiles,
+                                     int cam,
+                                     const TwoCameraParams& params) {
+  const auto& mine = profiles.at(cam);
+  std::vector<CrossVerdict> out(mine.size(), CrossVerdict::kNoEvidence);
+  for (size_t u = 0; u < mine.size(); ++u) {
+    if (!mine[u].valid) continue;
+    const auto p_P = TriangulatePixel(probe, cam, static_cast<double>(u), mine[u].v);
+    if (!p_P) continue;
+    for (int other = 0; other < static_cast<int>(profiles.size()); ++other) {
+      if (other == cam) continue;
+      const Eigen::Vector2d uv = probe.cameras.at(other).Project(*p_P);
+      const auto row = RowAt(profiles[other], uv.x(), params);
+      if (!row) continue;
+      if (std::abs(*row - uv.y()) > params.tolerance_px) {
+        out[u] = CrossVerdict::kContradicted;
+        break;
+      }
+      out[u] = CrossVerdict::kAgrees;
+    }
+  }
+  return out;
+}
+
+}  // namespace povscan::cloud

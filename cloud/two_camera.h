@@ -1,0 +1,46 @@
+#pragma once
+// Two-camera consistency: both cameras of the probe image the same laser line. A stripe sample of
+// one camera triangulates to a point of the laser plane; projected into the other camera it falls
+// on a column and a row. Where the other camera sees a stripe in that column (it is not occluded
+// there), its row must agree within a tolerance; a sample the other camera contradicts is
+// rejected. The geometry is the probe's alone (the probe frame), so no pose is involved.
+
+#include <vector>
+
+#include "core/probe.h"
+#include "core/yaml_reader.h"
+#include "image_proc/stripe_extractor.h"
+
+namespace povscan::cloud {
+
+/// Parameters of the two-camera check; docs/robust.md justifies the default.
+struct TwoCameraParams {
+  bool enabled{true};  ///< Run the check (needs two or more cameras).
+  /// The largest disagreement, in the other camera's pixels, between where a point projects and
+  /// the row that camera extracted. 1 px: five times the disagreement two Gaussian-fit estimates
+  /// of the industrial_cmos preset show at their 99th percentile (0.2 px each, docs/validation.md).
+  double tolerance_px{1.0};
+  /// The other camera's stripe is interpolated between the two columns around the projection
+  /// when their rows differ by at most this (px); else the nearer column's row is used.
+  double continuity_px{2.0};
+};
+
+/// Loads `two_camera:` parameters from YAML (unknown keys are errors).
+TwoCameraParams LoadTwoCameraParams(const YamlNode& node);
+
+/// What the other camera says about one sample.
+enum class CrossVerdict {
+  kNoEvidence,    ///< Not triangulated, outside the other sensor, or no stripe there.
+  kAgrees,        ///< Within the tolerance.
+  kContradicted,  ///< The other camera's stripe lies farther than the tolerance.
+};
+
+/// The verdict on every column of `profiles[cam]` from every other camera of the frame (one
+/// profile per camera, the same frame): kContradicted if any other camera contradicts it, else
+/// kAgrees if any agrees.
+std::vector<CrossVerdict> CrossCheck(const Probe& probe,
+                                     const std::vector<image_proc::StripeProfile>& profiles,
+                                     int cam,
+                                     const TwoCameraParams& params);
+
+}  // namespace povscan::cloud

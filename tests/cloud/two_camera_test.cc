@@ -1,0 +1,85 @@
+#include "cloud/two_camera.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "tests/test_utilities/paper_probe.h"
+
+namespace povscan::cloud {
+namespace {
+
+using test::PaperProbe;
+
+// The profile camera `cam` sees of a flat surface at depth z (probe frame): in every column the
+// row whose laser-plane point lies at z, found by bisection.
+image_proc::StripeProfile FlatProfile(const Probe& probe, int cam, double z) {
+  const CameraModel& c = probe.cameras.at(cam);
+  image_proc::StripeProfile prof(c.width);
+  auto depth = [&](int u, double v) {
+    Eigen::Vector3d p;
+    return probe.PixelToLaserPlane(cam, u, v, &p) ? p.z() : std::nan("");
+  };
+  for (int u = 0; u < c.width; ++u)
+    for (double v = 0; v + 1 < c.height; v += 1) {
+      const double a = depth(u, v) - z, b = depth(u, v + 1) - z;
+      if (!(a * b <= 0)) continue;
+      double lo = v, hi = v + 1;
+      for (int i = 0; i < 50; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        ((depth(u, mid) - z) * a > 0 ? lo : hi) = mid;
+      }
+      prof[u] = {0.5 * (lo + hi), true, 0.4, 0.4};
+      break;
+    }
+  return prof;
+}
+
+TEST(TwoCameraTest, BothCamerasOnTheSameSurfaceAgree) {
+  const Probe p = PaperProbe();
+  const std::vector<image_proc::StripeProfile> prof = {FlatProfile(p, 0, 150),
+                                                       FlatProfile(p, 1, 150)};
+  for (int cam = 0; cam < 2; ++cam) {
+    const auto v = CrossCheck(p, prof, cam, {});
+    int agree = 0;
+    for (size_t u = 0; u < v.size(); ++u) {
+      EXPECT_NE(v[u], CrossVerdict::kContradicted) << "camera " << cam << " column " << u;
+      agree += v[u] == CrossVerdict::kAgrees;
+    }
+    EXPECT_GT(agree, 400) << "camera " << cam;  // most of the 480 columns see the same line
+  }
+}
+
+TEST(TwoCameraTest, APointTheOtherCameraSeesElsewhereIsContradicted) {
+  const Probe p = PaperProbe();
+  std::vector<image_proc::StripeProfile> prof = {FlatProfile(p, 0, 150), FlatProfile(p, 1, 150)};
+  // Camera 0 reports columns 200-209 2 mm deeper (a wrong stripe); camera 1 sees the surface.
+  const auto deeper = FlatProfile(p, 0, 152);
+  for (int u = 200; u < 210; ++u) prof[0][u] = deeper[u];
+  const auto v0 = CrossCheck(p, prof, 0, {});
+  for (int u = 200; u < 210; ++u) EXPECT_EQ(v0[u], CrossVerdict::kContradicted) << u;
+  EXPECT_EQ(v0[190], CrossVerdict::kAgrees);
+  EXPECT_EQ(v0[220], CrossVerdict::kAgrees);
+  // Within the tolerance the same disagreement is accepted.
+  TwoCameraParams loose;
+  loose.tolerance_px = 50;
+  EXPECT_EQ(CrossCheck(p, prof, 0, loose)[205], CrossVerdict::kAgrees);
+}
+
+TEST(TwoCameraTest, NoStripeInTheOtherCameraIsNoEvidence) {
+  const Probe p = PaperProbe();
+  std::vector<image_proc::StripeProfile> prof = {FlatProfile(p, 0, 150), FlatProfile(p, 1, 150)};
+  for (auto& s : prof[1]) s.valid = false;  // camera 1 occluded everywhere
+  const auto v0 = CrossCheck(p, prof, 0, {});
+  for (auto v : v0) EXPECT_EQ(v, CrossVerdict::kNoEvidence);
+}
+
+TEST(TwoCameraTest, YamlParametersAreStrict) {
+  const auto t = LoadTwoCameraParams(LoadYamlString("{ enabled: false, tolerance_px: 2 }"));
+  EXPECT_FALSE(t.enabled);
+  EXPECT_EQ(t.tolerance_px, 2);
+  EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ tolerance: 2 }")), Error);
+  EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ tolerance_px: -1 }")), Error);
+}
+
+}  // namespace
+}  // namespace povscan::cloud
