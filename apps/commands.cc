@@ -31,6 +31,11 @@ void AddAnalysisFlags(CLI::App* sub, ScanFlags* f) {
                   "Reconstruct with this calibration.yaml (povscan calibrate) instead of the true "
                   "probe; images are still rendered with the true one");
   sub->add_flag("--no-truth", f->no_truth, "Skip the ground-truth comparison");
+  sub->add_option("--robust",
+                  f->robust,
+                  "on | off: the robust reconstruction (stripe quality checks, candidate "
+                  "selection, two-camera check; docs/robust.md) (default: the scene's "
+                  "robust.enabled, on)");
   sub->add_flag("-q,--quiet", f->quiet, "No progress bar");
 }
 
@@ -68,6 +73,14 @@ pipeline::ScanOptions ToScanOptions(const ScanFlags& f, const CLI::App& sub) {
   o.progress = !f.quiet;
   o.ground_truth = !f.no_truth;
   o.full_frame = f.full_frame;
+  if (!f.robust.empty()) {
+    POVSCAN_THROW_UNLESS(f.robust == "on" || f.robust == "off",
+                         "--robust",
+                         "unknown value '",
+                         f.robust,
+                         "'; expected on | off");
+    o.robust = f.robust == "on";
+  }
   if (!f.extractor.empty()) {
     const auto choice = image_proc::ParseExtractor(f.extractor, "--extractor");
     o.extractor = choice.method;

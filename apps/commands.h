@@ -43,6 +43,7 @@ class Commands {
 struct ScanFlags {
   std::string extractor;            ///< --extractor NAME ("" = the scene's).
   bool no_truth{false};             ///< --no-truth
+  std::string robust;               ///< --robust on|off (empty: the scene's robust.enabled)
   bool quiet{false};                ///< -q, --quiet
   int processes{0};                 ///< -j N (0 = default)
   int max_frames{0};                ///< --max-frames N (0 = all)

@@ -1,9 +1,11 @@
 #include "pipeline/image_stream.h"
 
 #include "cloud/triangulation.h"
+#include "cloud/two_camera.h"
 #include "core/error.h"
 #include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
+#include "image_proc/stripe_quality.h"
 #include "pipeline/calibrate_job.h"
 
 namespace povscan::pipeline {
@@ -57,12 +59,41 @@ ImageContext MakeImageContext(const SceneConfig& config,
   ctx.extractor = ExtractorFor(config, session.used.extractor);
   ctx.extractor.plugin = session.used.extractor_plugin;  // with kPlugin, the library it names
   ctx.sensor_model = !image_proc::IsIdeal(config.sensor);
+  ctx.robust = session.used.robust ? &config.robust : nullptr;
   ctx.truth = session.used.ground_truth ? truth : nullptr;
   for (const auto& f : session.frames) ctx.true_poses.push_back(f.X_TP());
   ctx.probe = session.used.calibration.empty() ? config.probe
                                                : CalibratedProbe(config, session.used.calibration);
   return ctx;
 }
+
+namespace {
+
+// The stripe of image `info` through the robust reconstruction: each column's candidates checked
+// and one selected; every candidate not kept is triangulated into `rejected` with its reason.
+image_proc::StripeProfile RobustStripe(const ImageContext& ctx,
+                                       const cv::Mat& f,
+                                       const SessionImage& info,
+                                       const std::string& name,
+                                       cloud::RejectedPoints* rejected) {
+  const auto& q = ctx.robust->quality;
+  auto cands =
+      image_proc::ExtractCandidates(f, ctx.extractor, q, info.first_row, info.last_row, name);
+  image_proc::StripeProfile profile = image_proc::SelectCandidates(&cands, q);
+  const ScanSession& s = *ctx.session;
+  if (!s.Usable(info.frame)) return profile;
+  const RigidTransform X_WP = s.UsedPose(info.frame);
+  for (size_t u = 0; u < cands.size(); ++u)
+    for (const auto& c : cands[u]) {
+      if (c.reason == image_proc::RejectReason::kKept) continue;
+      const auto p =
+          cloud::MakePoint(ctx.probe, info.camera, X_WP, info.frame, static_cast<int>(u), c.sample);
+      if (p) rejected->Add(*p, c.reason);
+    }
+  return profile;
+}
+
+}  // namespace
 
 ImageResult ProcessImage(const ImageContext& ctx, int i) {
   const ScanSession& s = *ctx.session;
@@ -79,8 +110,9 @@ ImageResult ProcessImage(const ImageContext& ctx, int i) {
         dn, c.sensor.bit_depth, ctx.dir / "sensor" / (file.stem().string() + ".tif"));
     f = image_proc::NormalizeDigital(dn, c.sensor.bit_depth);
   }
-  r.profile =
-      image_proc::ExtractStripe(f, ctx.extractor, info.first_row, info.last_row, file.string());
+  r.profile = ctx.robust ? RobustStripe(ctx, f, info, file.string(), &r.rejected)
+                         : image_proc::ExtractStripe(
+                               f, ctx.extractor, info.first_row, info.last_row, file.string());
   if (ctx.keep_pixels) r.pixels = f;
   if (s.Usable(info.frame))
     cloud::AddProfile(
@@ -91,6 +123,9 @@ ImageResult ProcessImage(const ImageContext& ctx, int i) {
         cloud::TrueStripe(c.probe, info.camera, X_TP, *ctx.truth, info.first_row, info.last_row);
     r.comparison = cloud::CompareStripe(r.profile, r.truth);
     r.errors = cloud::PointErrors(r.points, c.probe, ctx.true_poses, *ctx.truth);
+    if (ctx.robust)
+      r.rejected.errors =
+          cloud::PointErrors(r.rejected.points, c.probe, ctx.true_poses, *ctx.truth);
   }
   return r;
 }
@@ -173,7 +208,62 @@ void ImageStream::Work() {
   }
 }
 
+namespace {
+
+// Rejects, with RejectReason::kTwoCamera, every column of every image of one frame that another
+// camera of the frame contradicts (cloud::CrossCheck), moving its point to the rejected ones.
+void CheckCameras(const ImageContext& ctx, std::vector<ImageResult>* frame) {
+  const int cameras = static_cast<int>(ctx.probe.cameras.size());
+  std::vector<image_proc::StripeProfile> profiles(cameras);
+  for (const auto& r : *frame) profiles.at(ctx.session->images[r.image].camera) = r.profile;
+  for (auto& r : *frame) {
+    const int cam = ctx.session->images[r.image].camera;
+    const auto verdict = cloud::CrossCheck(ctx.probe, profiles, cam, ctx.robust->two_camera);
+    auto contradicted = [&](size_t u) { return verdict[u] == cloud::CrossVerdict::kContradicted; };
+    cloud::PointCloud kept;
+    std::vector<double> errors;
+    for (size_t k = 0; k < r.points.size(); ++k) {
+      const bool keep = !contradicted(r.points[k].column);
+      if (keep) kept.push_back(r.points[k]);
+      if (!keep) r.rejected.Add(r.points[k], image_proc::RejectReason::kTwoCamera);
+      if (!r.errors.empty()) (keep ? errors : r.rejected.errors).push_back(r.errors[k]);
+    }
+    r.points = std::move(kept);
+    r.errors = std::move(errors);
+    for (size_t u = 0; u < r.profile.size(); ++u)
+      if (contradicted(u)) r.profile[u].valid = false;
+    if (ctx.truth) r.comparison = cloud::CompareStripe(r.profile, r.truth);
+  }
+}
+
+// Counts one image's kept and rejected points, judged by the truth when it has one.
+void AddRejections(const ImageResult& r, bool truth, cloud::RejectionStats* stats) {
+  const double threshold = cloud::ErrorStats{}.outlier_threshold_mm;
+  for (double e : r.errors) stats->AddKept(e, threshold);
+  const auto& rej = r.rejected;
+  for (size_t k = 0; k < rej.points.size(); ++k)
+    stats->AddRejected(static_cast<image_proc::RejectReason>(rej.reasons[k]),
+                       truth ? rej.errors[k] : 0.0,
+                       truth,
+                       threshold);
+}
+
+}  // namespace
+
 void ImageStream::Deliver(ImageResult* r) {
+  const ScanSession& s = *ctx_.session;
+  const int i = r->image;
+  frame_.push_back(std::move(*r));
+  const bool frame_done =
+      i + 1 == static_cast<int>(s.images.size()) || s.images[i + 1].frame != s.images[i].frame;
+  if (!frame_done) return;
+  if (ctx_.robust && ctx_.robust->two_camera.enabled && frame_.size() > 1)
+    CheckCameras(ctx_, &frame_);
+  for (auto& image : frame_) DeliverImage(&image);
+  frame_.clear();
+}
+
+void ImageStream::DeliverImage(ImageResult* r) {
   const ScanSession& s = *ctx_.session;
   const SessionImage& info = s.images[r->image];
   const SessionFrame& frame = s.frames[info.frame];
@@ -195,8 +285,16 @@ void ImageStream::Deliver(ImageResult* r) {
     t.errors.insert(t.errors.end(), r->errors.begin(), r->errors.end());
     if (t.coverage) t.coverage->Add(r->points);
   }
+  t.robust = ctx_.robust != nullptr;
+  if (ctx_.robust) AddRejections(*r, ctx_.truth != nullptr, &t.rejection);
   events_->Emit([&](ScanObserver& o) {
-    o.OnPointsAdded({r->image, info.frame, info.camera, r->points, r->errors, t});
+    o.OnPointsAdded({r->image,
+                     info.frame,
+                     info.camera,
+                     r->points,
+                     r->errors,
+                     t,
+                     ctx_.robust ? &r->rejected : nullptr});
   });
 }
 

@@ -24,6 +24,8 @@ struct ImageContext {
   const ScanSession* session{nullptr};    ///< Frames, images, poses.
   std::filesystem::path dir;              ///< The scan folder.
   image_proc::ExtractorParams extractor;  ///< The extractor in effect.
+  /// The robust reconstruction's parameters (the scene's); null when it is off.
+  const cloud::RobustParams* robust{nullptr};
   bool sensor_model{false};         ///< Pass renders through config->sensor; keep DIR/sensor/*.tif.
   const RayCaster* truth{nullptr};  ///< The exact geometry; null: no ground truth.
   bool keep_pixels{false};          ///< Keep each image's pixels for ProfileExtractedEvent.pixels.
@@ -56,18 +58,22 @@ struct ImageResult {
   image_proc::StripeProfile profile;  ///< One sample per column.
   std::vector<std::vector<cloud::TruthCrossing>> truth;  ///< With ground truth.
   cloud::StripeComparison comparison;                    ///< Profile against truth.
-  cloud::PointCloud points;    ///< Its points (none for a frame without a pose).
-  std::vector<double> errors;  ///< Per point against the truth.
+  cloud::PointCloud points;        ///< Its points (none for a frame without a pose).
+  std::vector<double> errors;      ///< Per point against the truth.
+  cloud::RejectedPoints rejected;  ///< What the robust reconstruction rejected (with it on).
 };
 
 /// Reads image `image` of the session, checks it (present, decodable, 16-bit single channel of
-/// the sensor's size), applies the sensor model if set, extracts the stripe, triangulates it with
-/// the frame's used pose and compares both with the truth. Throws Error naming the image.
+/// the sensor's size), applies the sensor model if set, extracts the stripe (with the robust
+/// reconstruction: its candidates, checked and selected, the rejected ones triangulated too),
+/// triangulates it with the frame's used pose and compares both with the truth. Throws Error
+/// naming the image.
 ImageResult ProcessImage(const ImageContext& ctx, int image);
 
 /// Processes the images pushed to it on `threads` worker threads and delivers each result, in
 /// image order, as ProfileExtracted then PointsAdded events (and PassStarted at a pass's first
-/// frame), updating `totals` first.
+/// frame), updating `totals` first. With the robust reconstruction the images of one frame are
+/// held until the frame is complete and checked against each other (cloud/two_camera.h).
 class ImageStream {
  public:
   /// Starts the workers. `ctx`, `events` and `totals` must outlive the stream.
@@ -85,6 +91,7 @@ class ImageStream {
  private:
   void Work();
   void Deliver(ImageResult* result);
+  void DeliverImage(ImageResult* result);
   void RethrowIfFailed();
 
   const ImageContext& ctx_;
@@ -97,6 +104,7 @@ class ImageStream {
   int next_to_deliver_{0};
   int delivering_{0};  ///< Threads delivering right now (only one delivers at a time).
   int last_pass_{-1};
+  std::vector<ImageResult> frame_;  ///< The current frame's images, held for the two-camera check.
   bool stopping_{false};
   std::exception_ptr error_;
   std::vector<std::thread> workers_;

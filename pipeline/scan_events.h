@@ -15,6 +15,7 @@
 
 #include "cloud/ground_truth.h"
 #include "cloud/point_cloud.h"
+#include "cloud/rejection.h"
 #include "image_proc/stripe_extractor.h"
 #include "pipeline/scan_session.h"
 #include "planner/coverage.h"
@@ -29,6 +30,8 @@ struct ScanTotals {
   std::vector<size_t> points_per_camera;  ///< By camera index.
   int frames_flagged{0};                  ///< Frames without a latched pose (--sync tcp).
   cloud::StripeComparison stripe;         ///< Stripe-level comparison against the truth so far.
+  bool robust{false};                     ///< The robust reconstruction is on.
+  cloud::RejectionStats rejection;        ///< Its rejections by reason, judged by the truth.
   std::vector<double> errors;             ///< Per point, in cloud order (with ground truth).
   std::optional<planner::CoverageAccumulator> coverage;  ///< With ground truth and coverage.
 };
@@ -76,6 +79,8 @@ struct PointsAddedEvent {
   const cloud::PointCloud& points;    ///< In the table frame (relative to the part).
   const std::vector<double>& errors;  ///< Per point against the truth (empty without it).
   const ScanTotals& totals;           ///< Including these points.
+  /// The points the robust reconstruction rejected in this image (null when it is off).
+  const cloud::RejectedPoints* rejected{nullptr};
 };
 
 /// Something the user should know: what the configuration cannot deliver, or a given setting

@@ -91,6 +91,7 @@ UsedSettings Settings(const SceneConfig& c,
   u.full_frame = o.full_frame;
   u.ground_truth = o.ground_truth;
   u.coverage = o.ground_truth && o.coverage;
+  u.robust = o.robust.value_or(c.robust.enabled);
   u.overview_every = o.overview_every.value_or(c.overview.every);
   if (o.calibration) u.calibration = fs::absolute(*o.calibration);
   auto add = [&](std::string key, std::string given, std::string used, std::string note = "") {
@@ -109,6 +110,7 @@ UsedSettings Settings(const SceneConfig& c,
   add("full_frame", o.full_frame ? "on" : "", OnOff(u.full_frame));
   add("overview_every", o.overview_every ? Str(*o.overview_every) : "", Str(u.overview_every));
   add("ground_truth", o.ground_truth ? "" : "off", OnOff(u.ground_truth));
+  add("robust", o.robust ? OnOff(*o.robust) : "", OnOff(u.robust));
   add("coverage",
       o.coverage ? "" : "off",
       OnOff(u.coverage),
@@ -298,7 +300,7 @@ void RecordRender(const scene_gen::RenderStats& stats,
 
 // The standard outputs of a scan folder, and the caller's observers.
 struct Outputs {
-  Outputs(const SceneConfig& c, const fs::path& dir, const ScanOptions& o)
+  Outputs(const SceneConfig& c, const fs::path& dir, const ScanOptions& o, bool robust)
       : cloud(dir / "cloud.ply"),
         profiles(dir / "profiles.csv"),
         errors(dir / "point_errors.f32"),
@@ -308,6 +310,12 @@ struct Outputs {
     events.Subscribe(&profiles);
     events.Subscribe(&errors);
     events.Subscribe(&report);
+    std::error_code ec;
+    fs::remove(dir / "rejected.ply", ec);  // an earlier run's
+    if (robust && c.robust.write_rejected) {
+      rejected.emplace(dir / "rejected.ply");
+      events.Subscribe(&*rejected);
+    }
     if (o.progress) events.Subscribe(&progress);
     for (auto* obs : o.observers) events.Subscribe(obs);
   }
@@ -316,6 +324,7 @@ struct Outputs {
   ProfileWriter profiles;
   PointErrorFile errors;
   ReportWriter report;
+  std::optional<RejectedWriter> rejected;
   ProgressBar progress;
 };
 
@@ -401,7 +410,7 @@ ScanSummary RunPlannedScan(const SceneConfig& c,
   WriteExports(c, p, dir);
   WriteSession(p.session, dir);
   if (!image_proc::IsIdeal(c.sensor)) fs::create_directories(dir / "sensor");
-  Outputs out(c, dir, o);
+  Outputs out(c, dir, o, p.session.used.robust);
   ScanTotals totals = StartTotals(c, p.session, truth);
   const ImageContext ctx = MakeImageContext(c, p.session, dir, &truth);
   AnnounceStart(out.events, p.session, p.arm, name, dir);
@@ -458,6 +467,11 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
   }
   s.used.ground_truth = o.ground_truth;
   s.used.coverage = o.ground_truth && o.coverage;
+  if (o.robust) {  // else what the scan used
+    s.used.robust = *o.robust;
+    std::erase_if(s.settings, [](const SettingUse& u) { return u.key == "robust"; });
+    s.settings.push_back({"robust", OnOff(*o.robust), OnOff(*o.robust), ""});
+  }
   if (o.calibration) {  // else the calibration the scan used, if any
     s.used.calibration = fs::absolute(*o.calibration);
     for (auto& u : s.settings)
@@ -472,7 +486,7 @@ ReconstructSummary ReconstructScan(const fs::path& dir, const ScanOptions& o) {
                        c.probe.cameras.size());
   if (!image_proc::IsIdeal(c.sensor)) fs::create_directories(dir / "sensor");
   const RayCaster truth(c.workpiece);
-  Outputs out(c, dir, o);
+  Outputs out(c, dir, o, s.used.robust);
   ScanTotals totals = StartTotals(c, s, truth);
   const ImageContext ctx = MakeImageContext(c, s, dir, &truth);
   AnnounceStart(out.events, s, std::nullopt, "reconstruct", dir);
@@ -522,6 +536,13 @@ std::string ReconstructSummary::BriefReport() const {
     os << "stripe: rms " << stripe.RmsPx() << " px, bias " << stripe.BiasPx() << " px, "
        << stripe.false_detections << " false detections, " << stripe.missed << " missed of "
        << stripe.truth_valid << " measurable columns\n";
+  }
+  if (rejection) {
+    os << "robust: " << rejection->Rejected() << " points rejected";
+    if (rejection->judged)
+      os << std::setprecision(4) << ", precision " << rejection->Precision() << ", recall "
+         << rejection->Recall();
+    os << "\n";
   }
   if (coverage)
     os << std::setprecision(2) << "coverage: " << 100 * coverage->Fraction() << " % of "

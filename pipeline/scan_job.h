@@ -41,6 +41,7 @@ struct ScanOptions {
   std::optional<int> processes;   ///< Overrides `render.processes`.
   std::optional<int> max_frames;  ///< Overrides `scan.max_frames`.
   bool ground_truth{true};        ///< Compare with the true geometry.
+  std::optional<bool> robust;     ///< Overrides `robust.enabled` (--robust on|off).
   bool full_frame{false};         ///< Render every sensor row, not just the window of interest.
   bool sync_tcp{false};           ///< Take frame poses from the latching chain over loopback TCP.
   std::optional<sync::LatchMode> latch_mode;  ///< Overrides `sync.controller.mode`.
@@ -120,6 +121,8 @@ struct ReconstructSummary {
   int frames_flagged{0};                   ///< Frames without a latched pose (not reconstructed).
   std::vector<size_t> points_per_camera;
   std::optional<planner::CoverageResult> coverage;  ///< Of the region's scannable surface.
+  /// The robust reconstruction's rejections (when it was on); judged with the truth.
+  std::optional<cloud::RejectionStats> rejection;
   std::vector<std::string> notes;  ///< What the configuration cannot deliver; unused settings.
   /// A few lines for the terminal.
   std::string BriefReport() const;

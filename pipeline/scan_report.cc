@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -53,6 +55,32 @@ Json StripeJson(const cloud::StripeComparison& s) {
           {"truth_crossings", flags}};
 }
 
+// The robust reconstruction's rejections by reason; with the truth, each judged: a true outlier
+// removed or a good point lost, and the filter's precision and recall.
+Json RobustJson(const cloud::RejectionStats& r, bool judged) {
+  Json reasons = Json::object();
+  for (int i = 1; i < image_proc::kRejectReasons; ++i) {
+    const auto reason = static_cast<image_proc::RejectReason>(i);
+    Json j = {{"points", r.rejected[i]}};
+    if (judged) {
+      j["true_outliers"] = r.right[i];
+      j["good_lost"] = r.rejected[i] - r.right[i];
+    }
+    reasons[image_proc::RejectReasonName(reason)] = j;
+  }
+  Json j = {{"enabled", true}, {"rejected", r.Rejected()}, {"by_reason", reasons}};
+  if (judged) {
+    auto number = [](double v) { return std::isnan(v) ? Json(nullptr) : Json(v); };
+    j["true_outliers_removed"] = r.Right();
+    j["good_points_lost"] = r.judged - r.Right();
+    j["outliers_kept"] = r.kept_outliers;
+    j["precision"] = number(r.Precision());
+    j["recall"] = number(r.Recall());
+    j["outlier_threshold_mm"] = cloud::ErrorStats{}.outlier_threshold_mm;
+  }
+  return j;
+}
+
 Json SettingsJson(const std::vector<SettingUse>& settings) {
   Json j = Json::array();
   for (const auto& u : settings) {
@@ -72,6 +100,23 @@ void CloudWriter::OnPointsAdded(const PointsAddedEvent& e) {
 
 void CloudWriter::OnDone(const DoneEvent&) {
   if (!ply_) ply_ = std::make_unique<cloud::PlyWriter>(file_);  // a scan without any image
+  ply_->Close();
+  ply_.reset();
+}
+
+RejectedWriter::RejectedWriter(fs::path file) : file_(std::move(file)) {}
+
+void RejectedWriter::OnPointsAdded(const PointsAddedEvent& e) {
+  if (!ply_) ply_ = std::make_unique<cloud::PlyWriter>(file_, true);
+  if (!e.rejected) return;
+  const auto& r = *e.rejected;
+  std::vector<float> errors(r.points.size(), std::numeric_limits<float>::quiet_NaN());
+  for (size_t k = 0; k < r.errors.size(); ++k) errors[k] = static_cast<float>(r.errors[k]);
+  ply_->AppendRejected(r.points, r.reasons, errors);
+}
+
+void RejectedWriter::OnDone(const DoneEvent&) {
+  if (!ply_) ply_ = std::make_unique<cloud::PlyWriter>(file_, true);
   ply_->Close();
   ply_.reset();
 }
@@ -174,6 +219,7 @@ void ReportWriter::OnDone(const DoneEvent& e) {
           !outliers_.fail(), (dir_ / "outliers.csv").string(), "cannot write file (disk full?)");
     }
   }
+  if (t.robust) r.rejection = t.rejection;
   if (t.coverage) {
     r.coverage = t.coverage->Result();
     if (!t.coverage->samples().empty())
@@ -247,6 +293,8 @@ Json ReportWriter::Report(const ScanSession& s) const {
       {"povray_cpu_utilisation", s.render.utilisation}};
   report["scan"] = PlanJson(s);
   report["notes"] = r.notes;
+  report["robust"] =
+      r.rejection ? RobustJson(*r.rejection, s.used.ground_truth) : Json{{"enabled", false}};
   if (s.used.ground_truth) {
     report["ground_truth"] = GroundTruthJson(r.errors);
     report["stripe"] = StripeJson(r.stripe);

@@ -48,6 +48,20 @@ class CloudWriter : public ScanObserver {
   std::unique_ptr<cloud::PlyWriter> ply_;
 };
 
+/// Writes DIR/rejected.ply as points arrive: the robust reconstruction's rejected points, each with
+/// its reason (image_proc::RejectReason) and error against the truth (cloud/ply_io.h).
+class RejectedWriter : public ScanObserver {
+ public:
+  /// The points go to `file`.
+  explicit RejectedWriter(std::filesystem::path file);
+  void OnPointsAdded(const PointsAddedEvent& e) override;
+  void OnDone(const DoneEvent& e) override;
+
+ private:
+  std::filesystem::path file_;
+  std::unique_ptr<cloud::PlyWriter> ply_;
+};
+
 /// Writes DIR/profiles.csv (cloud/scan_files.h) as profiles are extracted: every column of every
 /// image, with its truth.
 class ProfileWriter : public ScanObserver {

@@ -110,6 +110,7 @@ void to_json(json& j, const UsedSettings& u) {
        {"poses", EnumJson(PoseSourceNames(), u.poses)},
        {"full_frame", u.full_frame},
        {"ground_truth", u.ground_truth},
+       {"robust", u.robust},
        {"coverage", u.coverage},
        {"overview_every", u.overview_every},
        {"calibration", u.calibration.string()}};
@@ -122,6 +123,8 @@ void from_json(const json& j, UsedSettings& u) {
   u.poses = EnumFrom(PoseSourceNames(), j.at("poses"));
   j.at("full_frame").get_to(u.full_frame);
   j.at("ground_truth").get_to(u.ground_truth);
+  // Absent in folders written before the robust reconstruction: its default, on.
+  u.robust = j.value("robust", true);
   j.at("coverage").get_to(u.coverage);
   j.at("overview_every").get_to(u.overview_every);
   // Absent in folders written before calibration existed: the true probe.

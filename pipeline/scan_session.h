@@ -57,8 +57,9 @@ struct UsedSettings {
   PoseSource poses{PoseSource::kPlanned};  ///< Which poses triangulate the cloud.
   bool full_frame{false};                  ///< Every sensor row rendered.
   bool ground_truth{true};                 ///< Compared with the true geometry.
-  bool coverage{true};                     ///< Coverage of the scannable surface measured.
-  int overview_every{0};                   ///< An overview picture per N frames (0: none).
+  bool robust{true};      ///< The robust reconstruction (quality checks, selection, two cameras).
+  bool coverage{true};    ///< Coverage of the scannable surface measured.
+  int overview_every{0};  ///< An overview picture per N frames (0: none).
   /// The calibration file whose estimated probe triangulates the cloud (absolute; empty: the
   /// true probe the images were rendered with).
   std::filesystem::path calibration;

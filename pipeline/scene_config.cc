@@ -39,6 +39,7 @@ SceneConfig LoadScene(const YamlNode& root, const WorkLimits& limits) {
   if (auto o = m.Maybe("overview")) c.overview = scene_gen::LoadOverviewParams(*o);
   if (auto r = m.Maybe("render")) c.render = scene_gen::LoadRenderParams(*r);
   if (auto e = m.Maybe("extractor")) c.extractor = image_proc::LoadExtractorParams(*e);
+  if (auto r = m.Maybe("robust")) c.robust = cloud::LoadRobustParams(*r);
   if (auto s = m.Maybe("sensor")) c.sensor = image_proc::LoadSensorParams(*s);
   if (auto s = m.Maybe("sync")) {
     YamlMap sm(*s);

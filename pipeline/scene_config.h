@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "cloud/rejection.h"
 #include "core/probe.h"
 #include "core/scene.h"
 #include "core/work_limits.h"
@@ -35,9 +36,10 @@ struct SceneConfig {
   planner::AdaptiveParams adaptive;            ///< `adaptive:` (optional): the two-stage strategy.
   planner::CoverageParams coverage;            ///< `coverage:` (optional): how it is measured.
   image_proc::ExtractorParams extractor;       ///< `extractor:` (optional)
-  image_proc::SensorParams sensor;             ///< `sensor:` (optional; default: ideal, no noise)
-  sync::ControllerParams controller;           ///< `sync.controller:` (optional; for --sync tcp)
-  sync::InterpolationParams interpolation;     ///< `sync.interpolation:` (optional)
+  cloud::RobustParams robust;               ///< `robust:` (optional; on by default, docs/robust.md)
+  image_proc::SensorParams sensor;          ///< `sensor:` (optional; default: ideal, no noise)
+  sync::ControllerParams controller;        ///< `sync.controller:` (optional; for --sync tcp)
+  sync::InterpolationParams interpolation;  ///< `sync.interpolation:` (optional)
 };
 
 /// Loads and checks a scene file. Relative paths resolve against the file's folder. The plans

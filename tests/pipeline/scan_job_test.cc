@@ -373,6 +373,54 @@ TEST(ScanJobSensorTest, SensorModelImagesAreKeptAndNoiseCostsAccuracy) {
   EXPECT_LT(noisy.stripe.RmsPx(), 0.3);
 }
 
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+std::string ReadFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The robust reconstruction (docs/robust.md) on a small noisy render: every rejection is counted
+// by reason in report.json, judged by the truth, and written to rejected.ply with its reason; off,
+// neither appears, and the filter removes outliers the plain reconstruction keeps.
+TEST(ScanJobSensorTest, RobustRejectionsAreReportedAndWritten) {
+  const auto dir = test::TempDir("robust");
+  const fs::path config = test::SourceDir() / "tests/pipeline/data/small_step_noisy.yaml";
+  ScanOptions opt;
+  opt.progress = false;
+  RenderScan(LoadSceneConfig(config), dir, opt);
+  opt.robust = false;
+  const ReconstructSummary plain = ReconstructScan(dir, opt);
+  EXPECT_FALSE(fs::exists(dir / "rejected.ply"));
+  EXPECT_FALSE(ReadJson(dir / "report.json").at("robust").at("enabled").get<bool>());
+  opt.robust.reset();  // the default: on
+  const ReconstructSummary robust = ReconstructScan(dir, opt);
+  const auto report = ReadJson(dir / "report.json");
+  const auto& rb = report.at("robust");
+  ASSERT_TRUE(rb.at("enabled").get<bool>());
+  size_t sum = 0, right = 0;
+  for (const auto& [reason, r] : rb.at("by_reason").items()) {
+    sum += r.at("points").get<size_t>();
+    right += r.at("true_outliers").get<size_t>();
+    EXPECT_EQ(r.at("true_outliers").get<size_t>() + r.at("good_lost").get<size_t>(),
+              r.at("points").get<size_t>())
+        << reason;
+  }
+  EXPECT_GT(sum, 0u);
+  EXPECT_EQ(rb.at("rejected").get<size_t>(), sum);
+  EXPECT_EQ(rb.at("true_outliers_removed").get<size_t>(), right);
+  EXPECT_EQ(rb.at("outliers_kept").get<size_t>(), robust.errors.outliers);
+  const auto rejected = ReadFile(dir / "rejected.ply");
+  EXPECT_NE(rejected.find("element vertex " + std::to_string(sum) + "\n"), std::string::npos);
+  EXPECT_NE(rejected.find("property uchar reason\nproperty float error\n"), std::string::npos);
+  EXPECT_GT(plain.errors.outliers, 0u);  // the noisy step's edges give the plain one outliers
+  EXPECT_LT(robust.errors.outliers, plain.errors.outliers);
+  EXPECT_LT(robust.errors.rms_mm, plain.errors.rms_mm);
+}
+
 }  // namespace
 }  // namespace povscan::pipeline
 
