@@ -13,26 +13,32 @@ TwoCameraParams LoadTwoCameraParams(const YamlNode& node) {
   m.Get("enabled", &p.enabled);
   m.Get("tolerance_px", &p.tolerance_px, {0, 1000, false, true});
   m.Get("continuity_px", &p.continuity_px, {0, 1000, false, true});
+  m.Get("keep_brighter_ratio", &p.keep_brighter_ratio, {1, 1000, true, true});
   m.Finish();
   return p;
 }
 
 namespace {
 
-// The other camera's stripe row at fractional column u: interpolated between the two columns
-// around it when both have a stripe that continues, else the nearer one's within half a column.
-std::optional<double> RowAt(const image_proc::StripeProfile& other,
-                            double u,
-                            const TwoCameraParams& p) {
+// The other camera's stripe at fractional column u: the row interpolated between the two
+// columns around it when both have a stripe that continues, else the nearer one's within half a
+// column; and its peak.
+std::optional<image_proc::StripeSample> StripeAt(const image_proc::StripeProfile& other,
+                                                 double u,
+                                                 const TwoCameraParams& p) {
   const int a = static_cast<int>(std::floor(u));
   const int w = static_cast<int>(other.size());
   if (a < 0 || a >= w) return std::nullopt;
   const bool va = other[a].valid, vb = a + 1 < w && other[a + 1].valid;
   const double t = u - a;
-  if (va && vb && std::abs(other[a].v - other[a + 1].v) <= p.continuity_px)
-    return (1 - t) * other[a].v + t * other[a + 1].v;
-  if (va && t <= 0.5) return other[a].v;
-  if (vb && t >= 0.5) return other[a + 1].v;
+  if (va && vb && std::abs(other[a].v - other[a + 1].v) <= p.continuity_px) {
+    image_proc::StripeSample s = other[a];
+    s.v = (1 - t) * other[a].v + t * other[a + 1].v;
+    s.peak = (1 - t) * other[a].peak + t * other[a + 1].peak;
+    return s;
+  }
+  if (va && t <= 0.5) return other[a];
+  if (vb && t >= 0.5) return other[a + 1];
   return std::nullopt;
 }
 
@@ -51,13 +57,14 @@ std::vector<CrossVerdict> CrossCheck(const Probe& probe,
     for (int other = 0; other < static_cast<int>(profiles.size()); ++other) {
       if (other == cam) continue;
       const Eigen::Vector2d uv = probe.cameras.at(other).Project(*p_P);
-      const auto row = RowAt(profiles[other], uv.x(), params);
-      if (!row) continue;
-      if (std::abs(*row - uv.y()) > params.tolerance_px) {
+      const auto seen = StripeAt(profiles[other], uv.x(), params);
+      if (!seen) continue;
+      if (std::abs(seen->v - uv.y()) <= params.tolerance_px) {
+        out[u] = CrossVerdict::kAgrees;
+      } else if (mine[u].peak < params.keep_brighter_ratio * seen->peak) {
         out[u] = CrossVerdict::kContradicted;
         break;
       }
-      out[u] = CrossVerdict::kAgrees;
     }
   }
   return out;

@@ -23,6 +23,12 @@ struct TwoCameraParams {
   /// The other camera's stripe is interpolated between the two columns around the projection
   /// when their rows differ by at most this (px); else the nearer column's row is used.
   double continuity_px{2.0};
+  /// A contradicted sample is kept when its peak is at least this many times the other camera's
+  /// stripe there: a Lambertian surface sends both cameras the same radiance and the sheet's
+  /// centre gives the brightest line, so of two contradicting stripes the clearly dimmer one is
+  /// the stray light (the sheet's tail on a face it grazes, a reflection, a blur). 1.25: 3.5 times
+  /// the 7 % spread that 5 % speckle in each camera gives the ratio of two true stripes' peaks.
+  double keep_brighter_ratio{1.25};
 };
 
 /// Loads `two_camera:` parameters from YAML (unknown keys are errors).
@@ -36,7 +42,8 @@ enum class CrossVerdict {
 };
 
 /// The verdict on every column of `profiles[cam]` from every other camera of the frame (one
-/// profile per camera, the same frame): kContradicted if any other camera contradicts it, else
+/// profile per camera, the same frame): kContradicted if any other camera contradicts it (sees
+/// the line at another row, with a peak above 1 / keep_brighter_ratio of this one's), else
 /// kAgrees if any agrees.
 std::vector<CrossVerdict> CrossCheck(const Probe& probe,
                                      const std::vector<image_proc::StripeProfile>& profiles,

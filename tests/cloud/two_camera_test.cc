@@ -65,6 +65,26 @@ TEST(TwoCameraTest, APointTheOtherCameraSeesElsewhereIsContradicted) {
   EXPECT_EQ(CrossCheck(p, prof, 0, loose)[205], CrossVerdict::kAgrees);
 }
 
+TEST(TwoCameraTest, OfTwoContradictingStripesTheClearlyDimmerOneIsRejected) {
+  const Probe p = PaperProbe();
+  std::vector<image_proc::StripeProfile> prof = {FlatProfile(p, 0, 150), FlatProfile(p, 1, 150)};
+  // Camera 1 sees a dim stray line 2 mm deeper where camera 0 sees the surface brightly.
+  const auto deeper = FlatProfile(p, 1, 152);
+  for (int u = 200; u < 260; ++u) {
+    prof[1][u] = deeper[u];
+    prof[1][u].peak = 0.1;
+  }
+  const auto v1 = CrossCheck(p, prof, 1, {});
+  for (int u = 205; u < 255; ++u) EXPECT_EQ(v1[u], CrossVerdict::kContradicted) << u;
+  int kept = 0, contradicted = 0;  // camera 0's columns that project there stay
+  for (auto v : CrossCheck(p, prof, 0, {})) {
+    contradicted += v == CrossVerdict::kContradicted;
+    kept += v == CrossVerdict::kAgrees;
+  }
+  EXPECT_EQ(contradicted, 0);
+  EXPECT_GT(kept, 400);
+}
+
 TEST(TwoCameraTest, NoStripeInTheOtherCameraIsNoEvidence) {
   const Probe p = PaperProbe();
   std::vector<image_proc::StripeProfile> prof = {FlatProfile(p, 0, 150), FlatProfile(p, 1, 150)};
@@ -74,9 +94,12 @@ TEST(TwoCameraTest, NoStripeInTheOtherCameraIsNoEvidence) {
 }
 
 TEST(TwoCameraTest, YamlParametersAreStrict) {
-  const auto t = LoadTwoCameraParams(LoadYamlString("{ enabled: false, tolerance_px: 2 }"));
+  const auto t = LoadTwoCameraParams(
+      LoadYamlString("{ enabled: false, tolerance_px: 2, keep_brighter_ratio: 1.5 }"));
   EXPECT_FALSE(t.enabled);
   EXPECT_EQ(t.tolerance_px, 2);
+  EXPECT_EQ(t.keep_brighter_ratio, 1.5);
+  EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ keep_brighter_ratio: 0.5 }")), Error);
   EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ tolerance: 2 }")), Error);
   EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ tolerance_px: -1 }")), Error);
 }
