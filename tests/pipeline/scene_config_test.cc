@@ -75,6 +75,26 @@ TEST(SceneConfigTest, ExamplesLoad) {
   }
 }
 
+// The robust reconstruction is on unless the scene turns it off; its keys are checked.
+TEST(SceneConfigTest, RobustBlockLoadsAndIsStrict) {
+  const auto load = [](const std::string& text) {
+    return LoadSceneConfigText(text, test::SourceDir() / "examples" / "text.yaml");
+  };
+  EXPECT_TRUE(load(Good()).robust.enabled);
+  EXPECT_FALSE(load(Good() + "robust: false\n").robust.enabled);
+  const SceneConfig c = load(Good() +
+                             "robust: { quality: { max_asymmetry: 0.3 }, two_camera: { "
+                             "tolerance_px: 2 }, write_rejected: false }\n");
+  EXPECT_TRUE(c.robust.enabled);
+  EXPECT_EQ(c.robust.quality.max_asymmetry, 0.3);
+  EXPECT_EQ(c.robust.two_camera.tolerance_px, 2);
+  EXPECT_FALSE(c.robust.write_rejected);
+  for (const char* bad : {"robust: { quality: { max_asymetry: 0.3 } }\n",
+                          "robust: { two_camera: { tolerance_px: 0 } }\n",
+                          "robust: maybe\n"})
+    EXPECT_THAT(ErrorOf(Good() + bad), HasSubstr("scene.yaml:8")) << bad;
+}
+
 TEST(SceneConfigTest, ErrorsNameFileLineKeyAndValue) {
   EXPECT_THAT(ErrorOf(Good() + "colour: red\n"),
               AllOf(HasSubstr("scene.yaml:8"), HasSubstr("unknown key 'colour'")));
