@@ -107,6 +107,9 @@ DatasetSummary RunDataset(const SceneConfig& c, const fs::path& dir, const ScanO
                        "a dataset is rendered from a raster or spiral scan, not adaptive");
   DatasetWriter writer(c, dir);
   ScanOptions o = options;
+  // A dataset records the extractor's own stripe (extractor_profiles.csv, which benchmark and
+  // score compare with the extractor re-run on its images): no robust filtering unless asked.
+  if (!o.robust) o.robust = false;
   o.observers.push_back(&writer);
   DatasetSummary s;
   s.scan = RunScan(c, dir, o);
