@@ -24,8 +24,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // CLI11 prints the help or the usage error; a usage error is bad input (exit code 2).
-    return app.exit(e) == 0 ? 0 : 2;
+    // Help and version: CLI11 prints them. A usage error is bad input: one line, exit code 2
+    // (app.exit would add a second line, "Run with --help for more information.").
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "povscan: error: " << e.what() << " (povscan --help)\n";
+    return 2;
   }
   try {
     return commands.RunParsed();

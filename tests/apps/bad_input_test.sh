@@ -77,6 +77,19 @@ refused() {
   within "$label"
 }
 
+echo "== sharded sweeps and calibrations: --tasks, --shard and render flags"
+VAL=$SRC/tests/pipeline/data/validate_small.yaml
+refused "slurm validate --tasks 9 of 2" "--tasks" \
+  "$POVSCAN" slurm "$VAL" -o "$TMP/sv" --job validate --tasks 9
+refused "slurm validate --max-frames" "--job" \
+  "$POVSCAN" slurm "$VAL" -o "$TMP/sv" --job validate --tasks 2 --max-frames 3
+refused "slurm validate --tasks 1e12" "--tasks" \
+  "$POVSCAN" slurm "$VAL" -o "$TMP/sv" --job validate --tasks 1000000000000
+refused "validate --shard 5/3" "--shard" "$POVSCAN" validate "$VAL" -o "$TMP/sv" --shard 5/3
+refused "slurm dataset --no-truth" "--no-truth" \
+  "$POVSCAN" slurm "$SRC/tests/pipeline/data/small_step.yaml" -o "$TMP/sd" --job dataset \
+  --tasks 2 --no-truth
+
 # planned LABEL FILE STRATEGY [FLAGS...]: an extreme but valid value plans (exit 0), under 5 s of
 # CPU.
 planned() {
