@@ -1,5 +1,7 @@
 #include "core/scene.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "core/stl_io.h"
 
@@ -30,6 +32,31 @@ Eigen::AlignedBox3d Workpiece::Bounds() const {
         s);
   }
   return b;
+}
+
+Material Workpiece::PartMaterial(size_t k) const {
+  if (k < materials.size()) return materials[k];
+  Material m;
+  m.albedo = albedo;
+  return m;
+}
+
+bool Workpiece::UniformLambertian() const {
+  for (size_t k = 0; k < materials.size(); ++k)
+    if (!materials[k].Lambertian() || materials[k].albedo != albedo) return false;
+  return true;
+}
+
+double Workpiece::PeakResponse() const {
+  double peak = materials.empty() ? albedo : 0;
+  for (const Material& m : materials) peak = std::max(peak, m.albedo + m.specular);
+  return peak;
+}
+
+bool Workpiece::Reflects() const {
+  for (const Material& m : materials)
+    if (m.reflection > 0) return true;
+  return false;
 }
 
 MeshSolid MakeBoxMesh(const Eigen::Vector3d& origin, const Eigen::Matrix3d& edges) {
@@ -73,9 +100,22 @@ RigidTransform ReadPose(const YamlNode& node) {
   return ToTransform({xyz.x(), xyz.y(), xyz.z(), ypr.x(), ypr.y(), ypr.z()});
 }
 
+Material ReadMaterial(const YamlNode& node, const Material& base) {
+  Material out = base;
+  YamlMap m(node);
+  m.Get("albedo", &out.albedo, Between(0, 1));
+  m.Get("specular", &out.specular, Between(0, 100));
+  m.Get("roughness", &out.roughness, {0, 1, false, true});
+  m.Get("metal_colour", &out.metal_colour, {0, 1, false, true});
+  m.Get("reflection", &out.reflection, Between(0, 1));
+  m.Finish();
+  return out;
+}
+
 namespace {
 
-Solid ReadSolid(const YamlNode& entry) {
+// Reads one part; its `material:` (if any) over `base` goes to *material.
+Solid ReadSolid(const YamlNode& entry, const Material& base, Material* material) {
   POVSCAN_THROW_UNLESS(entry.IsMap() && entry.raw().size() == 1,
                        entry.Source(),
                        "each part is a map with one key: box, sphere, cylinder or mesh");
@@ -85,6 +125,8 @@ Solid ReadSolid(const YamlNode& entry) {
   const std::string kind = entry.raw().begin()->first.as<std::string>();
   const YamlNode body = entry.Child(kind);
   YamlMap m(body);
+  const auto own = m.Maybe("material");
+  *material = own ? ReadMaterial(*own, base) : base;
   if (kind == "box") {
     BoxSolid b;
     m.Require("min", &b.min);
@@ -150,8 +192,20 @@ Workpiece LoadWorkpiece(const YamlNode& node) {
   Workpiece w;
   YamlMap m(node);
   m.Get("albedo", &w.albedo, Between(0, 1));
+  Material base;
+  base.albedo = w.albedo;
+  if (auto mat = m.Maybe("material")) {
+    POVSCAN_THROW_UNLESS(!(m.Has("albedo") && mat->IsMap() && YamlMap(*mat).Has("albedo")),
+                         mat->Child("albedo").Source(),
+                         "the albedo is given twice: as workpiece.albedo and here");
+    base = ReadMaterial(*mat, base);
+    w.albedo = base.albedo;
+  }
   const YamlNode parts = m.Need("parts");
-  for (const YamlNode& e : parts.Elements()) w.parts.push_back(ReadSolid(e));
+  for (const YamlNode& e : parts.Elements()) {
+    w.materials.emplace_back();
+    w.parts.push_back(ReadSolid(e, base, &w.materials.back()));
+  }
   POVSCAN_THROW_UNLESS(!w.parts.empty(), parts.Source(), "the workpiece needs at least one part");
   m.Finish();
   return w;

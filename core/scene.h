@@ -38,13 +38,37 @@ struct MeshSolid {
 /// One solid of the workpiece union.
 using Solid = std::variant<BoxSolid, SphereSolid, CylinderSolid, MeshSolid>;
 
-/// The part being scanned: a union of solids with one Lambertian albedo.
+/// How a part's surface answers light: POV-Ray 3.7's finish terms (docs/materials.md derives how
+/// each follows the laser sheet). The default is the Lambertian surface of albedo 0.6.
+struct Material {
+  double albedo{0.6};      ///< Lambertian (diffuse) reflectance, 0..1.
+  double specular{0};      ///< Highlight strength (POV-Ray `specular`, Blinn's lobe), 0..100.
+  double roughness{0.05};  ///< POV-Ray `roughness`, (0, 1]: the lobe is (N.H)^(1 / roughness).
+  double metal_colour{1};  ///< The highlight's colour at normal incidence (POV-Ray `metallic`),
+                           ///< (0, 1]; 1 = the laser's own colour, as a dielectric's highlight.
+  double reflection{0};    ///< Mirror reflectance (POV-Ray `reflection`), 0..1.
+
+  /// True if only the Lambertian term is on (no highlight, no mirror).
+  bool Lambertian() const { return specular == 0 && reflection == 0; }
+};
+
+/// The part being scanned: a union of solids, each with its material.
 struct Workpiece {
-  double albedo{0.6};        ///< Lambertian reflectance, 0..1.
-  std::vector<Solid> parts;  ///< The union's members, world frame.
+  double albedo{0.6};               ///< Lambertian reflectance, 0..1, of parts without a material.
+  std::vector<Solid> parts;         ///< The union's members, world frame.
+  std::vector<Material> materials;  ///< One per part, or empty: every part Lambertian of albedo.
 
   /// The axis-aligned bounds of all parts.
   Eigen::AlignedBox3d Bounds() const;
+  /// The material of part k (materials[k], or the Lambertian one of `albedo`).
+  Material PartMaterial(size_t k) const;
+  /// True if every part is Lambertian of `albedo`: the scene is written as before materials.
+  bool UniformLambertian() const;
+  /// The most light a part sends a camera per unit of the sheet's irradiance pattern: the
+  /// largest albedo + specular (the diffuse cosine and the lobe are at most 1).
+  double PeakResponse() const;
+  /// True if some part mirrors light (the camera may see the stripe off the lit surface).
+  bool Reflects() const;
 };
 
 /// The world povscan models: every coordinate of the part (and the table) lies within +-1 km of
@@ -62,7 +86,12 @@ MeshSolid MakeBoxMesh(const Eigen::Vector3d& origin, const Eigen::Matrix3d& edge
 /// Reads `{ xyz: [x, y, z], ypr: [yaw, pitch, roll] }` (mm, degrees, Z-Y-Z); both keys optional.
 RigidTransform ReadPose(const YamlNode& node);
 
-/// Reads the `workpiece:` map; mesh paths resolve against the YAML file's folder.
+/// Reads a `material:` map over `base` (keys albedo, specular, roughness, metal_colour,
+/// reflection; unknown keys are errors).
+Material ReadMaterial(const YamlNode& node, const Material& base);
+
+/// Reads the `workpiece:` map; mesh paths resolve against the YAML file's folder. `material:` (the
+/// default of every part, its albedo `albedo`'s) and each part's own `material:` are optional.
 Workpiece LoadWorkpiece(const YamlNode& node);
 
 }  // namespace povscan

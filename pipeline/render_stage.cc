@@ -107,28 +107,24 @@ std::vector<scene_gen::RenderJob> RenderJobs(const SceneConfig& c,
   jobs.reserve(scan.session.images.size());
   // Each image is rendered over the rows its light can reach (scene_gen/light_band.h) within the
   // session's rows; POV-Ray's antialiasing looks across pixels, so it keeps them all, as does
-  // --full-frame. The session's rows stay the extraction window.
+  // --full-frame, and a mirror shows the stripe off the lit surface. The session's rows stay the
+  // extraction window.
   std::optional<RayCaster> band_truth;
-  if (c.render.row_band && c.render.antialias == "none" && !scan.session.used.full_frame)
+  if (c.render.row_band && c.render.antialias == "none" && !scan.session.used.full_frame &&
+      !c.workpiece.Reflects())
     band_truth.emplace(c.workpiece);
   for (const SessionImage& im : scan.session.images) {
     const RigidTransform& X_TP = scan.plan.frames.at(im.frame).X_TP;
     std::array<int, 2> rows = {im.first_row, im.last_row};
     if (band_truth) {
       const auto band =
-          scene_gen::LitRowBand(c.probe, im.camera, X_TP, *band_truth, c.workpiece.albedo);
+          scene_gen::LitRowBand(c.probe, im.camera, X_TP, *band_truth, c.workpiece.PeakResponse());
       const int lo = rows[0], hi = rows[1];  // no light at all: one (black) row is rendered
       rows[0] = band ? std::clamp((*band)[0], lo, hi) : lo;
       rows[1] = band ? std::clamp((*band)[1], rows[0], hi) : lo;
     }
-    jobs.push_back(scene_gen::FrameJob(c.probe,
-                                       im.camera,
-                                       X_TP,
-                                       c.workpiece.albedo,
-                                       dir / im.scene,
-                                       dir / im.file,
-                                       rows,
-                                       dep_key));
+    jobs.push_back(scene_gen::FrameJob(
+        c.probe, im.camera, X_TP, c.workpiece, dir / im.scene, dir / im.file, rows, dep_key));
   }
   AddOverviewJobs(c, scan, dir, dep_key, &jobs);
   return jobs;

@@ -33,3 +33,11 @@ pigment {
   transform { ProbeToPov }
 }
 #end
+
+// Povscan_Laser_Sheet: the same irradiance pattern as a function of the probe frame's x, y, z,
+// for materials that are not Lambertian (materials.inc, Povscan_Sheet_Texture).
+#macro Povscan_Laser_Sheet(Sigma, TanFan, RMin)
+function {
+  min(1, RMin / sqrt(x*x + y*y + z*z)) * exp(-(y*y) / (2*Sigma*Sigma)) * ((abs(x) <= z*TanFan) & (z > 0))
+}
+#end

@@ -27,14 +27,14 @@ std::string WriteWorkpieceInclude(const Workpiece& workpiece, const fs::path& fi
 RenderJob FrameJob(const Probe& probe,
                    int cam,
                    const RigidTransform& X_TP,
-                   double albedo,
+                   const Workpiece& workpiece,
                    const fs::path& scene_file,
                    const fs::path& image_file,
                    std::array<int, 2> rows,
                    const std::string& dependency_key) {
   RenderJob j;
   j.scene_file = scene_file;
-  j.scene_text = FrameScene(probe, cam, X_TP, albedo, "workpiece.inc");
+  j.scene_text = FrameScene(probe, cam, X_TP, workpiece, "workpiece.inc");
   j.image_file = image_file;
   j.width = probe.cameras.at(cam).width;
   j.height = probe.cameras.at(cam).height;

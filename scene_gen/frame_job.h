@@ -18,13 +18,13 @@ namespace povscan::scene_gen {
 std::string WriteWorkpieceInclude(const Workpiece& workpiece, const std::filesystem::path& file);
 
 /// The job rendering camera `cam` of `probe` at pose X_TP (the probe relative to the part) into
-/// `image_file`, rows [rows[0], rows[1]] only; the scene (written as `scene_file`) includes
-/// "workpiece.inc" from its own folder (and, for a camera with distortion, its lens include:
-/// WriteLensIncludes, whose hash belongs in `dependency_key`).
+/// `image_file`, rows [rows[0], rows[1]] only, `workpiece`'s materials; the scene (written as
+/// `scene_file`) includes "workpiece.inc" from its own folder (and, for a camera with distortion,
+/// its lens include: WriteLensIncludes, whose hash belongs in `dependency_key`).
 RenderJob FrameJob(const Probe& probe,
                    int cam,
                    const RigidTransform& X_TP,
-                   double albedo,
+                   const Workpiece& workpiece,
                    const std::filesystem::path& scene_file,
                    const std::filesystem::path& image_file,
                    std::array<int, 2> rows,

@@ -8,8 +8,9 @@
 // |y_P| <= LitHalfThicknessMm of the laser plane that O sees directly (the light casts shadows)
 // inside the fan. Those points are sampled by rays from O across the fan and the sheet's
 // thickness and projected into the camera; the band is their rows plus a margin for the sampling.
-// It holds for direct diffuse light only: materials that reflect need the whole window (the caller
-// falls back to it).
+// It holds for the laser's direct light, whose every term (diffuse, highlight) carries the sheet's
+// pattern (docs/materials.md): `albedo` is then the workpiece's PeakResponse (albedo + specular).
+// Materials that mirror need the whole window (the caller falls back to it).
 
 #include <array>
 #include <optional>
@@ -27,7 +28,8 @@ struct LightBandParams {
 };
 
 /// Half the thickness of the sheet outside which its light is below half a 16-bit count on a
-/// part of `albedo`, mm (0 if the sheet lights nothing at all).
+/// part of `albedo` (the most a part returns per unit of the sheet's pattern), mm (0 if the sheet
+/// lights nothing at all).
 double LitHalfThicknessMm(const Probe& probe, double albedo);
 
 /// Rows [first, last] of camera `cam` that light can reach with the probe at X_WP (in the frame of

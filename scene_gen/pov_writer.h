@@ -13,7 +13,8 @@
 namespace povscan::scene_gen {
 
 /// The text of `workpiece.inc`: `#declare Povscan_Workpiece = union { ... }` in POV coordinates.
-/// Meshes are written as mesh2.
+/// Meshes are written as mesh2. Parts with materials (not UniformLambertian) are declared one by
+/// one, and the macro `Povscan_Workpiece_Materials()` unites them under the sheet's textures.
 std::string WorkpieceInclude(const Workpiece& workpiece);
 
 /// "<x, y, z>" of a world point or direction, in POV-Ray coordinates.
@@ -72,12 +73,22 @@ std::string WriteLensIncludes(const Probe& probe,
 std::string CameraStatement(const CameraModel& camera, const RigidTransform& X_WC);
 
 /// The text of one frame's .pov: camera `cam` of `probe` with the probe at X_WP, including
-/// `povscan.inc` (templates) and `workpiece_include` (relative to the .pov's folder). A camera
-/// with distortion is a mesh_camera and includes its lens include (WriteLensIncludes).
+/// `povscan.inc` (templates) and `workpiece_include` (relative to the .pov's folder), the whole
+/// workpiece Lambertian of `albedo`. A camera with distortion is a mesh_camera and includes its
+/// lens include (WriteLensIncludes).
 std::string FrameScene(const Probe& probe,
                        int cam,
                        const RigidTransform& X_WP,
                        double albedo,
+                       const std::string& workpiece_include);
+
+/// The same for `workpiece`'s materials: the text above when it is UniformLambertian, else the
+/// sheet's pattern declared (Povscan_Sheet) and the parts under their sheet textures
+/// (docs/materials.md).
+std::string FrameScene(const Probe& probe,
+                       int cam,
+                       const RigidTransform& X_WP,
+                       const Workpiece& workpiece,
                        const std::string& workpiece_include);
 
 }  // namespace povscan::scene_gen

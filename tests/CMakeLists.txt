@@ -66,6 +66,7 @@ povscan_test(scene_gen pov_writer povscan::scene_gen povscan::opencv
   RENDERS "PovWriterTest.MeshRendersLikeTheSameBox")
 povscan_test(scene_gen overview povscan::scene_gen povscan::opencv RENDERS "OverviewSceneTest.*")
 povscan_test(scene_gen shard povscan::scene_gen)
+povscan_test(scene_gen materials povscan::scene_gen povscan::opencv RENDERS "MaterialsRenderTest.*")
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud two_camera povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)

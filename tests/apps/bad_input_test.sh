@@ -224,6 +224,18 @@ refused "mesh file /dev/zero" "key 'workpiece.parts[2].mesh.file'" \
   scan_q "$(scene s '/^    - box: { min: \[-20/a\    - mesh: { file: /dev/zero }')"
 refused "mesh scaled to 1e300" "key 'workpiece.parts[2].mesh'" \
   scan_q "$(scene s "/^    - box: { min: \\[-20/a\\    - mesh: { file: $TMP/tetra.stl, scale: 1e300 }")"
+# Materials (docs/materials.md): each key's range, NaN and unknown keys, per part and for all.
+PART_MAT='/^    - box: { min: \[-20/a\    - box: { min: [0, 0, 0], max: [1, 1, 1], material: '
+refused "material specular -1" "key 'workpiece.parts[2].box.material.specular'" \
+  scan_q "$(scene s "$PART_MAT"'{ specular: -1 } }')"
+refused "material reflection 1.5" "key 'workpiece.parts[2].box.material.reflection'" \
+  scan_q "$(scene s "$PART_MAT"'{ reflection: 1.5 } }')"
+refused "material roughness NaN" "key 'workpiece.parts[2].box.material.roughness'" \
+  scan_q "$(scene s "$PART_MAT"'{ roughness: .nan } }')"
+refused "material unknown key" "unknown key 'shininess'" \
+  scan_q "$(scene s "$PART_MAT"'{ shininess: 3 } }')"
+refused "workpiece material reflection 2" "key 'workpiece.material.reflection'" \
+  scan_q "$(scene s 's|^  albedo: 0.6|  material: { reflection: 2 }|')"
 refused "probe file /dev/zero" "key 'probe'" scan_q "$(scene s 's|^probe: .*|probe: /dev/zero|')"
 python_free_deep() { printf 'a: '; printf '[%.0s' $(seq 3000); printf ']%.0s' $(seq 3000); echo; }
 python_free_deep >"$TMP/deep.yaml"

@@ -56,7 +56,7 @@ void PlanRasterOrSpiral(const pipeline::SceneConfig& c, const RayCaster& truth) 
   } else if (c.robot) {
     robot::PlanArm(*c.robot, c.probe.X_FP, plan);
   }
-  (void)scene_gen::FrameScene(c.probe, 0, plan.frames[0].X_TP, c.workpiece.albedo, "w.inc");
+  (void)scene_gen::FrameScene(c.probe, 0, plan.frames[0].X_TP, c.workpiece, "w.inc");
 }
 
 void PlanAdaptive(const pipeline::SceneConfig& c,
