@@ -242,5 +242,74 @@ TEST(MaterialsRenderTest, HighlightLiesOnTheSheetOnlyAndFollowsTheLobe) {
   }
 }
 
+// A box given in the probe frame P ([lo, hi] per axis), placed in the world by X_WP.
+MeshSolid ProbeFrameBox(const RigidTransform& X_WP, const Vector3d& lo, const Vector3d& hi) {
+  return MakeBoxMesh(X_WP * lo, X_WP.linear() * Eigen::Matrix3d(Vector3d(hi - lo).asDiagonal()));
+}
+
+// The brightest pixel of rows [first, last].
+double RowsMax(const cv::Mat& image, int first, int last) {
+  double m = 0;
+  cv::minMaxLoc(image.rowRange(first, last + 1), nullptr, &m);
+  return m;
+}
+
+TEST(MaterialsRenderTest, MirrorWallShowsTheStripeAsAGhost) {
+  // A diffuse floor 150 mm from O, and a wall along the laser line 5 mm beside it on the side
+  // away from camera 0, its face towards the sheet: the camera sees the stripe mirrored in it, at
+  // the image of the stripe's mirror point (x, 2 y_wall, 150).
+  const Probe p = test::PaperProbe();
+  const RigidTransform X_WP = ProbePose();
+  const double side = p.cameras[0].X_PC.translation().y() > 0 ? -1 : 1, d = 5;
+  const MeshSolid floor = ProbeFrameBox(X_WP, {-150, -150, 150}, {150, 150, 170});
+  const MeshSolid wall = side < 0 ? ProbeFrameBox(X_WP, {-150, -d - 10, 130}, {150, -d, 150})
+                                  : ProbeFrameBox(X_WP, {-150, d, 130}, {150, d + 10, 150});
+  const int v_line = static_cast<int>(p.cameras[0].Project(Vector3d(0, 0, 150)).y());
+  const int v_ghost = static_cast<int>(p.cameras[0].Project(Vector3d(0, 2 * side * d, 150)).y());
+  ASSERT_GT(std::abs(v_ghost - v_line), 20);
+  Material floor_m, mirror;
+  mirror.reflection = 0.5;
+  const auto dir = test::TempDir("mirror");
+  cv::Mat images[2];
+  for (int k = 0; k < 2; ++k) {
+    Workpiece w;
+    w.parts = {floor, wall};
+    w.materials = {floor_m, k == 0 ? floor_m : mirror};
+    images[k] = Render(p, X_WP, w, dir / Str(k), 0, p.cameras[0].height - 1);
+  }
+  const double direct = RowsMax(images[1], v_line - 8, v_line + 8);
+  EXPECT_GT(direct, 0.2 * 65535);
+  // Pixel by pixel: the ray mirrored at the wall's face meets the floor at f, whose Lambertian
+  // radiance is the same in every direction: the ghost is reflection x albedo x the sheet's
+  // irradiance at f (probe.inc: power min(1, r_min / r) exp(-y^2 / 2 sigma^2) in the fan) x cos.
+  const CameraModel& c = p.cameras[0];
+  const double sigma = p.laser.stripe_sigma_mm;
+  int compared = 0;
+  double worst = 0;
+  for (int v = 0; v < c.height; ++v)
+    for (int u = 0; u < c.width; ++u) {
+      const Vector3d C = c.X_PC.translation(), ray = c.X_PC.linear() * c.RayCamera(u, v);
+      const Vector3d q = C + ray * ((side * d - C.y()) / ray.y());
+      if (q.z() < 130 || q.z() > 150) continue;  // not on the mirror's face
+      const Vector3d mirrored(ray.x(), -ray.y(), ray.z());
+      const Vector3d f = q + mirrored * ((150 - q.z()) / mirrored.z());
+      const double r = f.norm();
+      const bool in_fan = std::abs(f.x()) <= f.z() * std::tan(DegToRad(p.laser.fan_half_angle_deg));
+      const double E = in_fan ? LaserSourcePower(p) * std::min(1.0, LaserPigmentRMin(p) / r) *
+                                    std::exp(-f.y() * f.y() / (2 * sigma * sigma))
+                              : 0;
+      const double predicted = 65535 * mirror.reflection * floor_m.albedo * E * f.z() / r;
+      if (predicted < 0.02 * 65535) continue;
+      ++compared;
+      worst = std::max(worst, std::abs(images[1].at<double>(v, u) - predicted));
+      EXPECT_EQ(images[0].at<double>(v, u), 0) << "a diffuse wall shows no stripe";
+    }
+  std::cout << "stripe peak " << direct << " counts at row " << v_line << "; " << compared
+            << " ghost pixels at rows near " << v_ghost << ", worst |measured - predicted| "
+            << worst << " counts\n";
+  EXPECT_GT(compared, c.width / 2);
+  EXPECT_LT(worst, 2);
+}
+
 }  // namespace
 }  // namespace povscan::scene_gen
