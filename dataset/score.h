@@ -96,11 +96,6 @@ CloudScore ScoreCloud(const std::vector<Eigen::Vector3d>& points,
                       const DatasetTruth& truth,
                       const CloudScoreParams& params = {});
 
-/// The x, y, z of every vertex of any PLY (ascii, binary little or big endian; any other
-/// properties and elements). Throws Error naming the file for anything it cannot read, a
-/// non-finite coordinate or a count the file cannot hold.
-std::vector<Eigen::Vector3d> ReadPlyPoints(const std::filesystem::path& file);
-
 /// score.json and score.md of a profile scoring of `input`, written into `out` together (both or
 /// neither). Throws Error naming a file.
 void WriteProfileScore(const ProfileScore& s,

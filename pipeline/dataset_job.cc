@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "cloud/ply_points.h"
 #include "core/error.h"
 #include "dataset/truth_files.h"
 #include "image_proc/sensor_model.h"
@@ -133,7 +134,7 @@ dataset::CloudScore ScoreCloudFile(const fs::path& dir,
                                    const fs::path& out,
                                    const dataset::CloudScoreParams& params) {
   const dataset::DatasetTruth truth = dataset::OpenDataset(dir);
-  const auto s = dataset::ScoreCloud(dataset::ReadPlyPoints(ply), truth, params);
+  const auto s = dataset::ScoreCloud(cloud::ReadPlyPoints(ply), truth, params);
   dataset::WriteCloudScore(s, ply, out);
   return s;
 }

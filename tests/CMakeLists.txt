@@ -69,6 +69,7 @@ povscan_test(scene_gen shard povscan::scene_gen)
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud two_camera povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
+povscan_test(cloud ply_points povscan::cloud)
 # cloud.ply in Open3D's legacy and tensor readers, every attribute, and Poisson meshing (#12 s.4).
 add_test(NAME cloud_open3d COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cloud/open3d_test.py
   $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})

@@ -159,51 +159,6 @@ TEST_F(ScoreTest, EveryBadRowIsRefusedWithItsLine) {
             std::string::npos);
 }
 
-TEST_F(ScoreTest, ReadsAnyPlyLayout) {
-  const std::string body_ascii = "1 2 3 9\n4 5 6 9\n";
-  Write("a.ply",
-        "ply\nformat ascii 1.0\ncomment x\nelement vertex 2\nproperty float z\nproperty double "
-        "x\nproperty float y\nproperty uchar red\nelement face 0\nproperty list uchar int "
-        "vertex_indices\nend_header\n" +
-            body_ascii);
-  const auto a = ReadPlyPoints(dir_ / "a.ply");
-  ASSERT_EQ(a.size(), 2u);
-  EXPECT_EQ(a[0], Eigen::Vector3d(2, 3, 1));  // x, y, z by name, not by order
-  // Big-endian doubles after a list-valued element.
-  std::string be =
-      "ply\nformat binary_big_endian 1.0\nelement extra 1\nproperty list uchar "
-      "short idx\nelement vertex 1\nproperty double x\nproperty double y\nproperty "
-      "double z\nend_header\n";
-  be += std::string("\x02\x00\x01\x00\x02", 5);
-  for (double v : {1.5, -2.0, 7.25}) {
-    unsigned char b[8];
-    std::memcpy(b, &v, 8);
-    std::reverse(b, b + 8);
-    be.append(reinterpret_cast<char*>(b), 8);
-  }
-  Write("b.ply", be);
-  const auto b = ReadPlyPoints(dir_ / "b.ply");
-  ASSERT_EQ(b.size(), 1u);
-  EXPECT_EQ(b[0], Eigen::Vector3d(1.5, -2.0, 7.25));
-  // povscan's own cloud.
-  cloud::PointCloud pc(3);
-  for (int i = 0; i < 3; ++i) pc[i].p_W = Eigen::Vector3d(i, 2 * i, 3 * i);
-  cloud::WritePly(pc, dir_ / "c.ply");
-  EXPECT_EQ(ReadPlyPoints(dir_ / "c.ply")[2], Eigen::Vector3d(2, 4, 6));
-  // Refusals.
-  Write("n.ply",
-        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-        "property float z\nend_header\n1 nan 3\n");
-  EXPECT_NE(ErrorOf([&] { ReadPlyPoints(dir_ / "n.ply"); }).find("non-finite"), std::string::npos);
-  Write("t.ply",
-        "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\n"
-        "property float y\nproperty float z\nend_header\n");
-  EXPECT_NE(ErrorOf([&] { ReadPlyPoints(dir_ / "t.ply"); }).find("count"), std::string::npos);
-  Write("z.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n");
-  EXPECT_NE(ErrorOf([&] { ReadPlyPoints(dir_ / "z.ply"); }).find("no x, y and z"),
-            std::string::npos);
-}
-
 TEST_F(ScoreTest, CloudErrorIsTheDistanceToTheTrueSurface) {
   // Every other valid true point of image 0, moved 0.1 mm along its normal; one far away.
   std::vector<Eigen::Vector3d> points;
