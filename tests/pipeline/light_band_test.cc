@@ -1,5 +1,6 @@
 // The light band (scene_gen/light_band.h) bounds the light: on every example scene, full-frame
 // renders are black outside each image's band, so rendering only the band gives the same images.
+// With a highlight (brushed_step_block.yaml) the band is that of the workpiece's PeakResponse.
 // Frames spread over each scan (its first and last, and the frame where the band is tallest) are
 // checked here; POVSCAN_BAND_EVERY=1 checks every frame (docs/rendering.md gives that run).
 
@@ -36,7 +37,7 @@ TEST_P(LightBandTest, FullRendersAreBlackOutsideTheBand) {
   int tallest = 0, tallest_rows = -1;
   for (int f = 0; f < n; ++f) {
     const auto b =
-        scene_gen::LitRowBand(c.probe, 0, plan.frames[f].X_TP, truth, c.workpiece.albedo);
+        scene_gen::LitRowBand(c.probe, 0, plan.frames[f].X_TP, truth, c.workpiece.PeakResponse());
     if (b && (*b)[1] - (*b)[0] > tallest_rows) tallest_rows = (*b)[1] - (*b)[0], tallest = f;
     if (f % every == 0 || f == n - 1) frames.push_back(f);
   }
@@ -53,15 +54,15 @@ TEST_P(LightBandTest, FullRendersAreBlackOutsideTheBand) {
       scene_gen::RenderJob j;
       const std::string name = Str("f", f, "_cam", cam);
       j.scene_file = dir / "scenes" / (name + ".pov");
-      j.scene_text = scene_gen::FrameScene(
-          c.probe, cam, plan.frames[f].X_TP, c.workpiece.albedo, "workpiece.inc");
+      j.scene_text =
+          scene_gen::FrameScene(c.probe, cam, plan.frames[f].X_TP, c.workpiece, "workpiece.inc");
       j.image_file = dir / "images" / (name + ".png");
       j.width = c.probe.cameras[cam].width;
       j.height = c.probe.cameras[cam].height;
       j.dependency_key = scene_gen::HashText(inc);
       jobs.push_back(j);
-      bands.push_back(
-          scene_gen::LitRowBand(c.probe, cam, plan.frames[f].X_TP, truth, c.workpiece.albedo));
+      bands.push_back(scene_gen::LitRowBand(
+          c.probe, cam, plan.frames[f].X_TP, truth, c.workpiece.PeakResponse()));
     }
   scene_gen::RenderAll(jobs, c.render);
   int lit_images = 0;
@@ -89,7 +90,8 @@ INSTANTIATE_TEST_SUITE_P(Examples,
                                            "multi_wall_mould.yaml",
                                            "teaching_overview.yaml",
                                            "sphere_on_plate.yaml",
-                                           "step_block_noisy.yaml"),
+                                           "step_block_noisy.yaml",
+                                           "brushed_step_block.yaml"),
                          [](const auto& info) {
                            std::string s = info.param;
                            return s.substr(0, s.find('.'));

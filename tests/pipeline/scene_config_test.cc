@@ -73,6 +73,16 @@ TEST(SceneConfigTest, ExamplesLoad) {
     EXPECT_FALSE(c.workpiece.parts.empty()) << f;
     EXPECT_EQ(c.probe.cameras.size(), 2u) << f;
   }
+  // The material examples (docs/materials.md): every part shiny; only the pocket mirrors.
+  const SceneConfig shiny = LoadSceneConfig(test::SourceDir() / "examples/shiny_pocket.yaml");
+  const SceneConfig brushed =
+      LoadSceneConfig(test::SourceDir() / "examples/brushed_step_block.yaml");
+  EXPECT_TRUE(shiny.workpiece.Reflects());
+  EXPECT_FALSE(brushed.workpiece.Reflects());
+  for (const Workpiece* w : {&shiny.workpiece, &brushed.workpiece}) {
+    ASSERT_EQ(w->materials.size(), w->parts.size());
+    for (const Material& m : w->materials) EXPECT_GT(m.specular, 0);
+  }
 }
 
 // The robust reconstruction is on unless the scene turns it off; its keys are checked.
