@@ -22,32 +22,6 @@ namespace {
 
 constexpr char kProfileHeader[] = "frame,camera,column,row,valid,peak,truth_row,truth_flag";
 
-std::FILE* OpenTemporary(const fs::path& file, fs::path* tmp) {
-  *tmp = file;
-  *tmp += ".part";
-  std::FILE* f = std::fopen(tmp->string().c_str(), "wb");
-  POVSCAN_THROW_UNLESS(f, file.string(), "cannot write file: ", std::strerror(errno));
-  return f;
-}
-
-void CloseAndRename(std::FILE** f, const fs::path& tmp, const fs::path& file) {
-  const bool ok = std::fflush(*f) == 0 && !std::ferror(*f);
-  const bool closed = std::fclose(*f) == 0;
-  *f = nullptr;
-  POVSCAN_THROW_UNLESS(ok && closed, file.string(), "cannot write file (disk full?)");
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  POVSCAN_THROW_UNLESS(!ec, file.string(), "cannot rename ", tmp.string(), ": ", ec.message());
-}
-
-void Discard(std::FILE** f, const fs::path& tmp) {
-  if (!*f) return;
-  std::fclose(*f);
-  *f = nullptr;
-  std::error_code ec;
-  fs::remove(tmp, ec);
-}
-
 // Splits `line` at commas into exactly `n` numbers ("nan" allowed); false if it cannot.
 bool ParseRow(const std::string& line, double* out, int n) {
   const char* p = line.data();
@@ -81,18 +55,14 @@ const TruthCrossing* SeenCrossing(const std::vector<TruthCrossing>& column,
   return best;
 }
 
-ProfileCsvWriter::ProfileCsvWriter(fs::path file) : file_(std::move(file)) {
-  out_ = OpenTemporary(file_, &tmp_);
-  std::fprintf(out_, "%s\n", kProfileHeader);
+ProfileCsvWriter::ProfileCsvWriter(fs::path file) : out_(std::move(file)) {
+  out_.Write(std::string(kProfileHeader) + "\n");
 }
-
-ProfileCsvWriter::~ProfileCsvWriter() { Discard(&out_, tmp_); }
 
 void ProfileCsvWriter::Append(int frame,
                               int camera,
                               const image_proc::StripeProfile& profile,
                               const std::vector<std::vector<TruthCrossing>>& truth) {
-  POVSCAN_THROW_UNLESS(out_, file_.string(), "profile file already closed");
   char line[160];
   for (size_t u = 0; u < profile.size(); ++u) {
     const auto& s = profile[u];
@@ -102,17 +72,11 @@ void ProfileCsvWriter::Append(int frame,
                  : std::snprintf(line + n, sizeof(line) - n, "nan,0,0,");
     n += t ? std::snprintf(line + n, sizeof(line) - n, "%.5f,%d\n", t->v, static_cast<int>(t->flag))
            : std::snprintf(line + n, sizeof(line) - n, "nan,-1\n");
-    POVSCAN_THROW_UNLESS(std::fwrite(line, 1, n, out_) == static_cast<size_t>(n),
-                         file_.string(),
-                         "error while writing: ",
-                         std::strerror(errno));
+    out_.Write(line, static_cast<size_t>(n));
   }
 }
 
-void ProfileCsvWriter::Close() {
-  POVSCAN_THROW_UNLESS(out_, file_.string(), "profile file already closed");
-  CloseAndRename(&out_, tmp_, file_);
-}
+void ProfileCsvWriter::Close() { out_.Close(); }
 
 std::vector<StoredProfile> ReadProfiles(const fs::path& file,
                                         const std::function<bool(int, int)>& keep) {
@@ -169,25 +133,14 @@ void WritePointErrors(const std::vector<double>& errors, const fs::path& file) {
   w.Close();
 }
 
-PointErrorWriter::PointErrorWriter(fs::path file) : file_(std::move(file)) {
-  out_ = OpenTemporary(file_, &tmp_);
-}
-
-PointErrorWriter::~PointErrorWriter() { Discard(&out_, tmp_); }
+PointErrorWriter::PointErrorWriter(fs::path file) : out_(std::move(file)) {}
 
 void PointErrorWriter::Append(const std::vector<double>& errors) {
-  POVSCAN_THROW_UNLESS(out_, file_.string(), "point-error file already closed");
-  std::vector<float> f(errors.begin(), errors.end());
-  POVSCAN_THROW_UNLESS(std::fwrite(f.data(), sizeof(float), f.size(), out_) == f.size(),
-                       file_.string(),
-                       "error while writing: ",
-                       std::strerror(errno));
+  const std::vector<float> f(errors.begin(), errors.end());
+  out_.Write(f.data(), f.size() * sizeof(float));
 }
 
-void PointErrorWriter::Close() {
-  POVSCAN_THROW_UNLESS(out_, file_.string(), "point-error file already closed");
-  CloseAndRename(&out_, tmp_, file_);
-}
+void PointErrorWriter::Close() { out_.Close(); }
 
 std::vector<float> ReadPointErrors(const fs::path& file, size_t stride) {
   std::error_code ec;

@@ -13,12 +13,12 @@
 // and nan where the column has no crossing or the scan ran without the truth. Every cell is a
 // number, so `numpy.loadtxt(f, delimiter=",", skiprows=1)` and `pandas.read_csv(f)` read it as is.
 
-#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <vector>
 
 #include "cloud/ground_truth.h"
+#include "core/atomic_file.h"
 #include "image_proc/stripe_extractor.h"
 
 namespace povscan::cloud {
@@ -41,10 +41,6 @@ class ProfileCsvWriter {
  public:
   /// Starts `file` (nothing appears under that name before Close()).
   explicit ProfileCsvWriter(std::filesystem::path file);
-  /// Removes the temporary file if Close() was never reached.
-  ~ProfileCsvWriter();
-  ProfileCsvWriter(const ProfileCsvWriter&) = delete;
-  ProfileCsvWriter& operator=(const ProfileCsvWriter&) = delete;
   /// Appends one image's rows; `truth` is per column or empty. Throws Error naming the file.
   void Append(int frame,
               int camera,
@@ -54,8 +50,7 @@ class ProfileCsvWriter {
   void Close();
 
  private:
-  std::filesystem::path file_, tmp_;
-  std::FILE* out_{nullptr};
+  StagedFile out_;  // removes the temporary file if Close() was never reached
 };
 
 /// Reads profiles.csv; keeps the images for which `keep(frame, camera)` is true (all if empty).
@@ -73,18 +68,13 @@ class PointErrorWriter {
  public:
   /// Starts `file`.
   explicit PointErrorWriter(std::filesystem::path file);
-  /// Removes the temporary file if Close() was never reached.
-  ~PointErrorWriter();
-  PointErrorWriter(const PointErrorWriter&) = delete;
-  PointErrorWriter& operator=(const PointErrorWriter&) = delete;
   /// Appends errors. Throws Error naming the file.
   void Append(const std::vector<double>& errors);
   /// Finishes the file.
   void Close();
 
  private:
-  std::filesystem::path file_, tmp_;
-  std::FILE* out_{nullptr};
+  StagedFile out_;  // removes the temporary file if Close() was never reached
 };
 
 /// Reads a point-error file (empty if it does not exist), every `stride`-th value (the points a

@@ -1,5 +1,6 @@
 # core: shared types (errors, YAML, poses, scene, probe, ground-truth ray casting).
 add_library(povscan_core
+  atomic_file.cc
   calibration_target.cc
   csv.cc
   pose.cc

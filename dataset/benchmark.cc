@@ -7,9 +7,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/yaml_reader.h"
-#include "dataset/text_file.h"
 #include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
 

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <memory>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
-#include "dataset/text_file.h"
 #include "image_proc/image_file.h"
 
 namespace povscan::dataset {
@@ -94,7 +94,7 @@ std::string WriteChecksums(const fs::path& dir, std::vector<std::string> files) 
   std::string listing;
   for (const std::string& f : files)
     listing += (IsImage(f) ? Sha256Pixels(dir / f) : Sha256File(dir / f)) + "  " + f + "\n";
-  WriteAtomically(dir / kChecksumsFile, listing);
+  WriteFileAtomically(dir / kChecksumsFile, listing);
   return Sha256Text(listing);
 }
 

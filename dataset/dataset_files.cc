@@ -7,10 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/yaml_reader.h"
-#include "dataset/text_file.h"
 
 namespace povscan::dataset {
 namespace fs = std::filesystem;
@@ -38,7 +38,7 @@ void WriteManifest(const Manifest& m, const fs::path& file) {
   for (const std::string& f : DatasetFiles())
     y << YAML::Key << fs::path(f).stem().string() << YAML::Value << f;
   y << YAML::EndMap << YAML::EndMap;
-  WriteAtomically(
+  WriteFileAtomically(
       file,
       Str("# povscan labelled dataset; every file and field: docs/dataset.md\n", y.c_str(), "\n"));
 }
@@ -102,7 +102,7 @@ void WriteImages(const std::vector<ImageEntry>& images, const fs::path& file) {
     os << i.image << ',' << i.frame << ',' << i.camera << ',' << i.render << ',' << i.digital << ','
        << i.width << ',' << i.height << ',' << i.first_row << ',' << i.last_row << ','
        << i.noise_seed << '\n';
-  WriteAtomically(file, os.str());
+  WriteFileAtomically(file, os.str());
 }
 
 std::vector<ImageEntry> ReadImages(const fs::path& file) {
@@ -152,7 +152,7 @@ void WriteFrames(const std::vector<FrameEntry>& frames, const fs::path& file) {
          << l->roll;
     os << '\n';
   }
-  WriteAtomically(file, os.str());
+  WriteFileAtomically(file, os.str());
 }
 
 calib::ProbeCalibration TrueCalibration(const Probe& probe) {

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "dataset/benchmark.h"
-#include "dataset/text_file.h"
 
 namespace povscan::dataset {
 
@@ -86,9 +86,9 @@ nlohmann::json Json(const std::vector<LeaderEntry>& entries, const std::vector<L
 void WriteLeaderboard(const std::vector<LeaderEntry>& entries,
                       const std::vector<LeaderRow>& rows,
                       const fs::path& dir) {
-  WriteAtomically(dir / "leaderboard.csv", Csv(entries, rows));
-  WriteAtomically(dir / "leaderboard.json", Json(entries, rows).dump(2) + "\n");
-  WriteAtomically(dir / "leaderboard.md", Markdown(entries, rows));
+  WriteFileAtomically(dir / "leaderboard.csv", Csv(entries, rows));
+  WriteFileAtomically(dir / "leaderboard.json", Json(entries, rows).dump(2) + "\n");
+  WriteFileAtomically(dir / "leaderboard.md", Markdown(entries, rows));
 }
 
 }  // namespace povscan::dataset

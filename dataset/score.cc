@@ -6,8 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
-#include "dataset/text_file.h"
 #include "dataset/truth_files.h"
 
 namespace povscan::dataset {

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "dataset/score.h"
-#include "dataset/text_file.h"
 
 namespace povscan::dataset {
 namespace fs = std::filesystem;

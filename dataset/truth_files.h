@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "cloud/ground_truth.h"
+#include "core/atomic_file.h"
 #include "core/probe.h"
 #include "dataset/dataset_files.h"
-#include "dataset/text_file.h"
 
 namespace povscan::dataset {
 

@@ -90,7 +90,7 @@ class DatasetWriter : public ScanObserver {
   std::vector<dataset::FrameEntry> frames_;
   dataset::Manifest manifest_;
   std::optional<dataset::TruthWriter> truth_;
-  std::optional<dataset::StagedFile> profiles_;
+  std::optional<StagedFile> profiles_;
   size_t columns_{0}, crossings_{0};
 };
 

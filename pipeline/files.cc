@@ -21,19 +21,6 @@ void WriteText(const fs::path& file, const std::string& text) {
       !out.fail(), file.string(), "cannot write file (disk full?): ", std::strerror(errno));
 }
 
-void WriteTextAtomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp =
-      file.parent_path() / (".tmp-" + file.filename().string() + "-" + std::to_string(getpid()));
-  try {
-    WriteText(tmp, text);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
-  fs::rename(tmp, file);
-}
-
 std::string ReadText(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read file");

@@ -9,9 +9,6 @@ namespace povscan::pipeline {
 /// Writes `text` to `file`. Throws Error naming the file if it cannot be written completely.
 void WriteText(const std::filesystem::path& file, const std::string& text);
 
-/// Writes `text` under a temporary name beside `file`, then renames it: readers never see half.
-void WriteTextAtomically(const std::filesystem::path& file, const std::string& text);
-
 /// The whole content of `file`. Throws Error naming the file if it cannot be read.
 std::string ReadText(const std::filesystem::path& file);
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "image_proc/sensor_model.h"
 #include "pipeline/files.h"
@@ -16,7 +17,7 @@ namespace povscan::pipeline {
 namespace fs = std::filesystem;
 
 void WriteJson(const Json& json, const fs::path& file) {
-  WriteTextAtomically(file, json.dump(2) + "\n");
+  WriteFileAtomically(file, json.dump(2) + "\n");
 }
 
 Json GroundTruthJson(const cloud::ErrorStats& e) {

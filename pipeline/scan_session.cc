@@ -3,6 +3,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "pipeline/files.h"
 #include "scene_gen/povray_runner.h"
@@ -320,7 +321,7 @@ bool ScanSession::Usable(int frame) const {
 std::filesystem::path SessionFile(const std::filesystem::path& dir) { return dir / "session.json"; }
 
 void WriteSession(const ScanSession& session, const std::filesystem::path& dir) {
-  WriteTextAtomically(SessionFile(dir), ToJson(session).dump(1) + "\n");
+  WriteFileAtomically(SessionFile(dir), ToJson(session).dump(1) + "\n");
 }
 
 ScanSession ReadSession(const std::filesystem::path& dir) {

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "pipeline/files.h"
 #include "scene_gen/provenance.h"
@@ -203,7 +204,7 @@ MergeSummary MergeShards(const std::vector<fs::path>& dirs,
     if (fs::exists(s.dir / "overview")) {
       fs::create_directories(dir / "overview");
       for (const auto& e : fs::directory_iterator(s.dir / "overview"))
-        if (e.is_regular_file() && e.path().filename().string().rfind(".tmp", 0) != 0)
+        if (e.is_regular_file() && !IsTemporaryName(e.path().filename().string()))
           LinkOrCopy(e.path(), dir / "overview" / e.path().filename());
     }
   CopyCommonFiles(shards.front(), dir);

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/stop_signals.h"
 #include "pipeline/adaptive_job.h"
@@ -171,7 +172,7 @@ std::string SubmitScript() {
 }
 
 void WriteScript(const fs::path& file, const std::string& text) {
-  WriteTextAtomically(file, text);
+  WriteFileAtomically(file, text);
   fs::permissions(file,
                   fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                   fs::perm_options::add);

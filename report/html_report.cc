@@ -11,6 +11,7 @@
 
 #include "cloud/ply_io.h"
 #include "cloud/scan_files.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "web/assets.h"
 
@@ -28,20 +29,6 @@ std::string ReadFile(const fs::path& file) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-void WriteAtomically(const fs::path& file, const std::string& text) {
-  fs::path tmp = file;
-  tmp += ".part";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    POVSCAN_THROW_UNLESS(out.good(), file.string(), "cannot write file (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  POVSCAN_THROW_UNLESS(!ec, file.string(), "cannot rename ", tmp.string(), ": ", ec.message());
 }
 
 fs::path In(const fs::path& dir, const fs::path& file) {
@@ -340,7 +327,7 @@ fs::path WriteHtmlReport(const ReportInput& in) {
           "</script>\n<script>povscan.startReport(JSON.parse(document.getElementById("
           "'povscan-data').textContent));</script>\n</body>\n</html>\n";
   const fs::path out = in.dir / "report.html";
-  WriteAtomically(out, html);
+  WriteFileAtomically(out, html);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/pov_frame.h"
 #include "scene_gen/povray_runner.h"
@@ -161,11 +162,7 @@ std::string WriteLensIncludes(const Probe& probe,
       std::ifstream in(file, std::ios::binary);
       old.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
-    if (old != text) {
-      const std::filesystem::path tmp = file.string() + ".tmp";
-      std::ofstream(tmp, std::ios::binary) << text;
-      std::filesystem::rename(tmp, file);
-    }
+    if (old != text) WriteFileAtomically(file, text);
     key += LensIncludeName(c) + '\n' + text;
   }
   return key.empty() ? "" : HashText(key);

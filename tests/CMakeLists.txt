@@ -29,6 +29,7 @@ function(povscan_test module name)
   endif()
 endfunction()
 
+povscan_test(core atomic_file povscan::core)
 povscan_test(core pose povscan::core)
 povscan_test(core pov_frame povscan::core)
 povscan_test(core yaml_reader povscan::core)
