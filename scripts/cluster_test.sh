@@ -72,25 +72,31 @@ grep -q "the render array task [01] (job [0-9]*) ended FAILED" "$TMP/bad.out" ||
   fail "a failing task: $(cat "$TMP/bad.out")"
 
 # Ctrl-C while --submit waits cancels the array and the merge (scancel): nothing stays queued.
+# The previous case's cancelled jobs may still be listed for a while on a busy machine: wait for
+# an empty queue first, then press Ctrl-C as a user does, once povscan says it has submitted.
+for _ in $(seq 300); do [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break; sleep 0.1; done
+[ -z "$(squeue -h -o %i)" ] || fail "Ctrl-C: the previous jobs are still queued: $(squeue)"
 set -m  # povscan in its own process group, SIGINT not ignored (as in a terminal)
 "$POVSCAN" slurm "$CONFIG" -o "$TMP/slurm_int" --tasks 4 --throttle 1 --submit >"$TMP/int.out" 2>&1 &
 pid=$!
-for _ in $(seq 300); do
-  [ -n "$(squeue -h -o %i 2>/dev/null)" ] && break
+for _ in $(seq 600); do
+  grep -q "submitted the render array as job" "$TMP/int.out" && break
   sleep 0.1
 done
-[ -n "$(squeue -h -o %i)" ] || fail "Ctrl-C: no job was queued: $(cat "$TMP/int.out")"
+grep -q "submitted the render array as job" "$TMP/int.out" ||
+  fail "Ctrl-C: nothing was submitted: $(cat "$TMP/int.out")"
 kill -INT $pid
 for _ in $(seq 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
 kill -0 $pid 2>/dev/null && { kill -KILL $pid; fail "Ctrl-C: povscan slurm --submit did not stop within 10 s"; }
 wait $pid; rc=$?
 set +m
 [ $rc -eq 130 ] || fail "Ctrl-C: exit $rc: $(cat "$TMP/int.out")"
-grep -q "interrupted by SIGINT: cancelled job [0-9]* and [0-9]*;" "$TMP/int.out" ||
+# (The merge is submitted right after the message; a Ctrl-C before it names the array alone.)
+grep -Eq "interrupted by SIGINT: cancelled job [0-9]+( and [0-9]+)?;" "$TMP/int.out" ||
   fail "Ctrl-C: $(cat "$TMP/int.out")"
 for _ in $(seq 100); do [ -z "$(squeue -h -o %i)" ] && break; sleep 0.1; done
 [ -z "$(squeue -h -o %i)" ] || fail "Ctrl-C: jobs still queued: $(squeue)"
-echo "cluster_test: Slurm: Ctrl-C during --submit cancelled both jobs ($(grep -o 'cancelled job [0-9]* and [0-9]*' "$TMP/int.out"))"
+echo "cluster_test: Slurm: Ctrl-C during --submit cancelled the jobs ($(grep -Eo 'cancelled job [0-9]+( and [0-9]+)?' "$TMP/int.out"))"
 
 # compare-strategies, one strategy a task, tabulated by the merge: the same table as a local run.
 CMP=$SRC/tests/pipeline/data/tiny_compare.yaml

@@ -3,7 +3,10 @@
 # executions (default 10 million), niced, each from a copy of its corpus, with ASan and UBSan.
 # Logs go to BUILD_DIR/fuzz_long/<target>/log; the execution counts are printed at the end. A
 # crash, a sanitizer report, an input slower than 10 s or more than 2 GB stops that target and
-# fails the script, leaving the input beside the log. FUZZ_NICE (default 19) sets the niceness;
+# fails the script, leaving the input beside the log. libFuzzer's timeout is wall-clock time: on a
+# machine busy with other work a niced run is starved and an input of 0.1 s CPU can pass 10 s
+# (seen: a probe input, 0.1 s under ASan, timed out at nice 19 under a load of 9), so either run
+# at FUZZ_NICE=0 or raise FUZZ_TIMEOUT (seconds, default 10). FUZZ_NICE (default 19) sets the niceness;
 # FUZZ_RSS_MB (default 2048) the process's resident limit, which covers libFuzzer's own corpus and
 # feature tables besides the target (one allocation above 2 GB fails whatever it is).
 # Usage: scripts/fuzz_long.sh [BUILD_DIR] [RUNS] [TARGET...]   (default build-asan 10000000, all)
@@ -25,7 +28,7 @@ for target in "${TARGETS[@]}"; do
   cp tests/fuzz/corpus/$target/* "$work/corpus/"
   bin=$(realpath "$BUILD/tests/${target}_fuzz")
   start=$(date +%s)
-  (cd "$work" && nice -n "${FUZZ_NICE:-19}" "$bin" -runs="$RUNS" -timeout=10 \
+  (cd "$work" && nice -n "${FUZZ_NICE:-19}" "$bin" -runs="$RUNS" -timeout="${FUZZ_TIMEOUT:-10}" \
       -rss_limit_mb="${FUZZ_RSS_MB:-2048}" -malloc_limit_mb=2048 -max_len=8192 \
       -print_final_stats=1 corpus >log 2>&1)
   rc=$?
