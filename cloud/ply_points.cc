@@ -95,18 +95,30 @@ struct PlyHeader {
 
 PlyHeader ParsePlyHeader(const std::string& data, const std::string& f) {
   PlyHeader h;
-  std::istringstream in(data);
+  size_t pos = 0;
+  // The next header line without its end of line; false at the end of the data, where no line
+  // ends (a header line always ends in '\n', so the body starts after it).
+  auto next_line = [&](std::string* line) {
+    const size_t end = data.find('\n', pos);
+    if (end == std::string::npos) return false;
+    *line = data.substr(pos, end - pos);
+    pos = end + 1;
+    if (!line->empty() && line->back() == '\r') line->pop_back();
+    return true;
+  };
   std::string line;
-  POVSCAN_THROW_UNLESS(
-      std::getline(in, line) && (line == "ply" || line == "ply\r"), f + ":1", "not a PLY file");
+  POVSCAN_THROW_UNLESS(next_line(&line) && line == "ply", f + ":1", "not a PLY file");
   for (int n = 2;; ++n) {
-    POVSCAN_THROW_UNLESS(std::getline(in, line), f, "the PLY header has no end_header");
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    POVSCAN_THROW_UNLESS(next_line(&line), f, "the PLY header has no end_header");
     const std::string where = Str(f, ":", n);
     std::istringstream ls(line);
     std::string word;
     ls >> word;
-    if (word == "end_header") break;
+    if (word == "end_header") {
+      std::string extra;
+      POVSCAN_THROW_UNLESS(!(ls >> extra), where, "unexpected PLY header line '", line, "'");
+      break;
+    }
     if (word == "comment" || word == "obj_info" || word.empty()) continue;
     if (word == "format") {
       std::string fmt;
@@ -159,7 +171,7 @@ PlyHeader ParsePlyHeader(const std::string& data, const std::string& f) {
       throw Error(where, Str("unexpected PLY header line '", line, "'"));
     }
   }
-  h.body = static_cast<size_t>(in.tellg());
+  h.body = pos;
   return h;
 }
 
@@ -178,7 +190,10 @@ void ReadPlyBody(const std::string& data,
       POVSCAN_THROW_UNLESS(text >> word && ParseNumber(word, &v), f, "truncated or bad ", what);
       return v;
     }
-    POVSCAN_THROW_UNLESS(pos + size <= data.size(), f, "truncated in ", what);
+    POVSCAN_THROW_UNLESS(pos <= data.size() && static_cast<size_t>(size) <= data.size() - pos,
+                         f,
+                         "truncated in ",
+                         what);
     return BinaryValue(data, &pos, size, kind, big);
   };
   for (const PlyElement& e : h.elements) {

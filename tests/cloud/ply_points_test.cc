@@ -97,6 +97,17 @@ TEST(PlyPointsTest, RefusesWhatItCannotReadNamingTheFile) {
               ParsePlyPoints(Header("ascii", "property float x\n"), "p");
             }).find("before any element"),
             std::string::npos);
+  // Found by the ply fuzz target (corpus: end_header_without_end_of_line.ply): an end_header line
+  // that ran into binary bytes and the end of the data set the body's offset past the data (UBSan:
+  // pointer overflow). Bytes after end_header on its line, and a header line without its end of
+  // line, are refused.
+  const std::string v2 = "ply\nformat binary_big_endian 1.0\nelement vertex 1\n" + kXyz;
+  EXPECT_NE(ErrorOf([&] {
+              ParsePlyPoints(v2 + "end_header\t\xfc\x01\n", "eh.ply");
+            }).find("eh.ply:7: unexpected PLY header line"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParsePlyPoints(v2 + "end_header", "eol.ply"); }).find("no end_header"),
+            std::string::npos);
 }
 
 }  // namespace
