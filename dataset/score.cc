@@ -189,10 +189,16 @@ std::vector<image_proc::StripeProfile> ReadProfileFile(const fs::path& file,
                                                        const std::vector<ImageEntry>& images) {
   std::ifstream in(file);
   POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read the profiles file");
+  return ParseProfileFile(in, file.string(), images);
+}
+
+std::vector<image_proc::StripeProfile> ParseProfileFile(std::istream& in,
+                                                        const std::string& name,
+                                                        const std::vector<ImageEntry>& images) {
   std::string line;
-  POVSCAN_THROW_UNLESS(std::getline(in, line), file.string() + ":1", "empty file");
+  POVSCAN_THROW_UNLESS(std::getline(in, line), name + ":1", "empty file");
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  const ProfileColumns h = ParseHeader(line, file.string() + ":1");
+  const ProfileColumns h = ParseHeader(line, name + ":1");
   std::vector<image_proc::StripeProfile> out(images.size());
   std::vector<std::vector<int>> seen(images.size());  // the line that reported each column
   for (size_t i = 0; i < images.size(); ++i) {
@@ -202,7 +208,7 @@ std::vector<image_proc::StripeProfile> ReadProfileFile(const fs::path& file,
   for (int n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    const std::string where = Str(file.string(), ":", n);
+    const std::string where = Str(name, ":", n);
     const std::vector<std::string> cells = SplitCells(line);
     POVSCAN_THROW_UNLESS(cells.size() == h.count,
                          where,

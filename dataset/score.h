@@ -15,6 +15,7 @@
 
 #include <array>
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,11 @@ DatasetTruth OpenDataset(const std::filesystem::path& dir);
 /// image, a column out of range, a NaN or out-of-image row, a column reported twice.
 std::vector<image_proc::StripeProfile> ReadProfileFile(const std::filesystem::path& file,
                                                        const std::vector<ImageEntry>& images);
+
+/// As ReadProfileFile, from a stream; `name` stands for the file in messages.
+std::vector<image_proc::StripeProfile> ParseProfileFile(std::istream& in,
+                                                        const std::string& name,
+                                                        const std::vector<ImageEntry>& images);
 
 /// The profiles file's header line (with its newline), as WriteProfileFile writes it.
 inline constexpr const char* kProfileFileHeader = "image,column,row,valid,confidence\n";

@@ -128,6 +128,7 @@ povscan_fuzz(stl povscan::core)
 povscan_fuzz(ply povscan::cloud)
 povscan_fuzz(probe povscan::planner)
 povscan_fuzz(scene povscan::pipeline)
+povscan_fuzz(profiles povscan::dataset)
 
 # The povscan program end to end: exit codes, messages, latch-server + controller-sim.
 add_test(NAME cli_end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})

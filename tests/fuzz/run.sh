@@ -12,7 +12,7 @@ SECONDS_PER_TARGET=${2:-8}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 [ -x /usr/lib/llvm-14/bin/llvm-symbolizer ] && export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
-for target in stream_decoder stl ply probe scene; do
+for target in stream_decoder stl ply probe scene profiles; do
   bin="$BUILD/tests/${target}_fuzz"
   [ -x "$bin" ] || { echo "fuzz: $bin missing (configure with -DPOVSCAN_FUZZ=ON)"; exit 1; }
   work="$BUILD/fuzz/$target"
