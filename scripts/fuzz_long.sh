@@ -16,7 +16,7 @@ BUILD=${1:-build-asan}
 RUNS=${2:-10000000}
 shift $(($# < 2 ? $# : 2))
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(stream_decoder stl ply probe scene)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(stream_decoder stl ply probe scene profiles)
 [ -x "$BUILD/tests/scene_fuzz" ] || scripts/build_sanitized.sh "$BUILD" || exit 1
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
