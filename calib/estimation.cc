@@ -288,4 +288,18 @@ double AngleBetweenDeg(const Matrix3d& a, const Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / M_PI;
 }
 
+RigidTransform ProbeFrameFromPlane(const Plane& plane_C0, const RigidTransform& X_PC0) {
+  Plane h = plane_C0;
+  h.transform(X_PC0.linear(), Eigen::Isometry);
+  h.offset() -= h.normal().dot(X_PC0.translation());
+  if (h.normal().y() < 0) h = Plane(-h.normal(), -h.offset());
+  const Vector3d foot = -h.offset() * h.normal();
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond::FromTwoVectors(h.normal(), Vector3d::UnitY()).toRotationMatrix();
+  RigidTransform f = RigidTransform::Identity();
+  f.linear() = R;
+  f.translation() = -R * foot;
+  return f * X_PC0;
+}
+
 }  // namespace povscan::calib

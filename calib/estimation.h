@@ -104,6 +104,11 @@ std::optional<RigidTransform> SolveHandEye(const std::vector<RigidTransform>& X_
                                            HandEyeMethod method,
                                            const std::string& source);
 
+/// Camera 0 in the calibrated probe frame: the designed pose X_PC0 corrected by the least rotation
+/// that takes the estimated laser plane (in camera 0) to y_P = 0, about the design origin's foot
+/// on it. The probe frame is a convention no image shows (docs/calibration.md, step 6).
+RigidTransform ProbeFrameFromPlane(const Plane& plane_C0, const RigidTransform& X_PC0);
+
 /// Rotation angle of R_a^T R_b, degrees.
 double AngleBetweenDeg(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
 

@@ -1,6 +1,7 @@
 # core: shared types (errors, YAML, poses, scene, probe, ground-truth ray casting).
 add_library(povscan_core
   calibration_target.cc
+  sheet_of_light_target.cc
   csv.cc
   pose.cc
   probe.cc
