@@ -37,8 +37,10 @@ void AddCalibCommands(Commands& commands) {
                     << a->dir << "; run calibrate without --shard to estimate\n";
           return 0;
         }
-        std::cout << s.BriefReport() << "wrote " << a->dir
-                  << "/calibration.yaml, calibration.json and calibration.md\n";
+        std::cout << s.BriefReport() << "wrote " << a->dir << "/"
+                  << (s.calibration.cameras.empty() ? "" : "calibration.yaml, ")
+                  << (s.sheet_of_light ? "calibration_sheet_of_light.yaml, " : "")
+                  << "calibration.json and calibration.md\n";
         return 0;
       });
   calibrate->add_option("CONFIG", a->config, "Calibration config (YAML, examples/calibrate.yaml)")

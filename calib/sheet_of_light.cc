@@ -251,8 +251,11 @@ std::vector<Sample> Refine(const std::vector<SheetOfLightProfile>& profiles,
       static_cast<int>((kPose + IntrinsicsPerCamera(mode)) * s->cameras.size() + 3);
   const size_t needed = std::max<size_t>(prm.min_samples, unknowns + 1);
   std::vector<Sample> samples;
+  SheetOfLightParams gate = prm;  // the outlier gate: start_outlier_mm, halved each round
+  gate.outlier_mm = std::max(prm.outlier_mm, prm.start_outlier_mm);
   for (int round = 1; round <= prm.rounds; ++round, ++*rounds) {
-    std::vector<Sample> next = AssignAll(profiles, faces, *s, prm);
+    std::vector<Sample> next = AssignAll(profiles, faces, *s, gate);
+    gate.outlier_mm = std::max(prm.outlier_mm, gate.outlier_mm / 2);
     POVSCAN_THROW_UNLESS(next.size() >= needed,
                          source,
                          "too few stripe samples on the target's faces: ",
@@ -262,6 +265,17 @@ std::vector<Sample> Refine(const std::vector<SheetOfLightProfile>& profiles,
                          " (at least ",
                          needed,
                          " needed; is the target in view, and within outlier_mm of its place?)");
+    std::vector<size_t> per_camera(s->cameras.size(), 0);
+    for (const Sample& q : next) ++per_camera[profiles[q.profile].camera];
+    for (size_t k = 0; k < per_camera.size(); ++k)
+      POVSCAN_THROW_UNLESS(per_camera[k] >= needed / per_camera.size(),
+                           source,
+                           "too few stripe samples of camera ",
+                           k,
+                           " on the target's faces: ",
+                           per_camera[k],
+                           " (the target out of its view, or the start too far off for ",
+                           "start_outlier_mm)");
     const bool same = next.size() == samples.size() &&
                       std::equal(next.begin(), next.end(), samples.begin(), [](auto& a, auto& b) {
                         return a.profile == b.profile && a.face == b.face && a.uv == b.uv;
@@ -269,7 +283,7 @@ std::vector<Sample> Refine(const std::vector<SheetOfLightProfile>& profiles,
     samples = std::move(next);
     const Residuals f{&profiles, &faces, &samples, s, mode, unknowns};
     VectorXd x = VectorXd::Zero(unknowns);
-    if (round == 1) CheckConditioned(f, x, source);
+    if (round == 1 || same || round == prm.rounds) CheckConditioned(f, x, source);
     if (same) break;
     Eigen::NumericalDiff<Residuals, Eigen::Central> nd(f);
     Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Residuals, Eigen::Central>> lm(nd);

@@ -37,11 +37,12 @@ const EnumNames<SheetOfLightIntrinsics>& SheetOfLightIntrinsicsNames();
 /// Settings of the estimation.
 struct SheetOfLightParams {
   SheetOfLightIntrinsics intrinsics{SheetOfLightIntrinsics::kFixed};  ///< What else is refined.
-  double outlier_mm{1.0};      ///< Samples further from the surface at an assignment are left out.
-  double edge_mm{0.3};         ///< Samples this close to a face's edge are left out (ambiguous).
-  int rounds{8};               ///< Face assignments (ICP rounds) at most.
-  int max_evaluations{20000};  ///< Residual evaluations per round (MINPACK's maxfev).
-  size_t min_samples{300};     ///< Fewer assigned samples than this are refused.
+  double outlier_mm{1.0};  ///< Samples further from the surface at an assignment are left out...
+  double start_outlier_mm{2.0};  ///< ...from this gate at the first round, halved each round.
+  double edge_mm{0.3};           ///< Samples this close to a face's edge are left out (ambiguous).
+  int rounds{8};                 ///< Face assignments (ICP rounds) at most.
+  int max_evaluations{20000};    ///< Residual evaluations per round (MINPACK's maxfev).
+  size_t min_samples{300};       ///< Fewer assigned samples than this are refused.
 };
 
 /// The unknowns: the starting point going in, the estimate coming out.

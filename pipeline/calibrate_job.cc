@@ -25,17 +25,52 @@ namespace fs = std::filesystem;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
+const EnumNames<CalibrationMethod>& CalibrationMethodNames() {
+  static const EnumNames<CalibrationMethod> names = {
+      {"chessboard", CalibrationMethod::kChessboard},
+      {"sheet_of_light", CalibrationMethod::kSheetOfLight},
+      {"both", CalibrationMethod::kBoth}};
+  return names;
+}
+
+namespace {
+
+// `sheet_of_light:`: required by the methods that use it, refused by the one that does not.
+void LoadSheetOfLight(YamlMap& m, CalibrateConfig* c) {
+  const auto node = m.Maybe("sheet_of_light");
+  const std::string method = NameOf(CalibrationMethodNames(), c->method);
+  if (c->method == CalibrationMethod::kChessboard) {
+    POVSCAN_THROW_UNLESS(!node,
+                         node ? node->Source() : "",
+                         "is not used by method chessboard (use method: sheet_of_light or both)");
+    return;
+  }
+  POVSCAN_THROW_UNLESS(
+      node, c->file.string() + " key 'sheet_of_light'", "is required by method ", method);
+  c->sheet_of_light = LoadSheetOfLightConfig(*node);
+  POVSCAN_THROW_UNLESS(c->method == CalibrationMethod::kBoth ||
+                           c->sheet_of_light->start != SheetOfLightStart::kChessboard,
+                       c->file.string() + " key 'sheet_of_light.start'",
+                       "'chessboard' needs method: both (the chessboard's estimate to start from)");
+}
+
+}  // namespace
+
 CalibrateConfig LoadCalibrateConfig(const fs::path& file) {
   CalibrateConfig c;
   c.file = fs::absolute(file);
   const YamlNode root = LoadYamlFile(c.file);
   YamlMap m(root);
   c.scene = LoadSceneConfig(m.Need("scene").AsPath());
-  const YamlNode targets = m.Need("targets");
-  POVSCAN_THROW_UNLESS(targets.IsSequence() && !targets.Elements().empty(),
-                       targets.Source(),
-                       "a list of at least one target is needed (the first is the main one)");
-  for (const auto& t : targets.Elements()) c.targets.push_back(LoadCalibrationTarget(t));
+  m.GetEnum("method", &c.method, CalibrationMethodNames());
+  if (c.method != CalibrationMethod::kSheetOfLight) {
+    const YamlNode targets = m.Need("targets");
+    POVSCAN_THROW_UNLESS(targets.IsSequence() && !targets.Elements().empty(),
+                         targets.Source(),
+                         "a list of at least one target is needed (the first is the main one)");
+    for (const auto& t : targets.Elements()) c.targets.push_back(LoadCalibrationTarget(t));
+  }
+  LoadSheetOfLight(m, &c);
   if (auto n = m.Maybe("views")) {
     YamlMap v(*n);
     v.Get("standoff_mm", &c.views.standoff_mm, Positive());
@@ -388,22 +423,6 @@ std::vector<calib::TargetView> Found(const Detections& d) {
   return v;
 }
 
-// The calibrated probe frame: the designed camera-0 pose corrected by the least rotation that
-// takes the estimated plane to y = 0, about the design origin's foot on it (docs/calibration.md).
-RigidTransform CalibratedCam0InProbe(const calib::Plane& plane_C0, const RigidTransform& X_PC0) {
-  calib::Plane h = plane_C0;
-  h.transform(X_PC0.linear(), Eigen::Isometry);
-  h.offset() -= h.normal().dot(X_PC0.translation());
-  if (h.normal().y() < 0) h = calib::Plane(-h.normal(), -h.offset());
-  const Vector3d foot = -h.offset() * h.normal();
-  const Eigen::Matrix3d R =
-      Eigen::Quaterniond::FromTwoVectors(h.normal(), Vector3d::UnitY()).toRotationMatrix();
-  RigidTransform f = RigidTransform::Identity();
-  f.linear() = R;
-  f.translation() = -R * foot;
-  return f * X_PC0;
-}
-
 // The target a figure is checked against in the list (docs/calibration.md), if any.
 std::string TargetOf(const Scored& s) {
   const auto ends = [&](const std::string& tail) {
@@ -425,7 +444,9 @@ std::string TargetOf(const Scored& s) {
 void WriteReports(const CalibrateConfig& c, const CalibrateSummary& out, const fs::path& dir) {
   nlohmann::ordered_json j;
   j["config"] = c.file.string();
-  j["probe_id"] = out.calibration.probe_id;
+  j["probe_id"] = ProbeIdentity(c.scene.probe);
+  j["method"] = NameOf(CalibrationMethodNames(), c.method);
+  if (out.sheet_of_light) j["sheet_of_light_rms_mm"] = out.sheet_of_light_rms_mm;
   j["views"] = out.views;
   j["images"] = out.images;
   j["hand_eye_best"] = out.hand_eye_best.empty() ? "" : out.hand_eye_best[0];
@@ -433,10 +454,16 @@ void WriteReports(const CalibrateConfig& c, const CalibrateSummary& out, const f
   std::ostringstream md;
   md << std::setprecision(6);
   md << "# Calibration against the truth\n\nConfig `" << c.file.filename().string() << "`, probe `"
-     << out.calibration.probe_id << "`, " << out.views << " views of " << c.targets[0].Describe()
-     << ", " << out.images << " images. Best hand-eye method: "
-     << (out.hand_eye_best.empty() ? "-" : out.hand_eye_best[0])
-     << ".\n\n| figure | estimate | truth | error | error % | unit | target |\n"
+     << ProbeIdentity(c.scene.probe) << "`, method " << NameOf(CalibrationMethodNames(), c.method)
+     << ". ";
+  if (!c.targets.empty())
+    md << out.views << " views of " << c.targets[0].Describe() << ", " << out.images
+       << " images. Best hand-eye method: "
+       << (out.hand_eye_best.empty() ? "-" : out.hand_eye_best[0]) << ". ";
+  if (out.sheet_of_light)
+    md << "Sheet-of-light (one scan of the ramp and pyramid): RMS distance to the target "
+       << 1000 * out.sheet_of_light_rms_mm << " um (HALCON's one figure).";
+  md << "\n\n| figure | estimate | truth | error | error % | unit | target |\n"
         "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& s : out.scores) {
     nlohmann::ordered_json f;
@@ -466,7 +493,10 @@ std::string CalibrateSummary::BriefReport() const {
     if (s.name.find(".X_") != std::string::npos || s.name.find("hand_eye") == 0 ||
         s.name.find("laser_plane") == 0 || s.name.find("reprojection") != std::string::npos ||
         s.name.find(".fx") != std::string::npos || s.name.find(".cx") != std::string::npos ||
-        s.name.find(".k1") != std::string::npos || s.name.find("tool") == 0)
+        s.name.find(".k1") != std::string::npos || s.name.find("tool") == 0 ||
+        s.name == "sheet_of_light.rms" || s.name.find("sheet_of_light.tool") == 0 ||
+        s.name.find("sheet_of_light.hand_eye") == 0 ||
+        s.name.find("sheet_of_light.laser_plane") == 0)
       os << "  " << s.name << ": error " << s.error << " " << s.unit << "\n";
   }
   return os.str();
@@ -495,7 +525,7 @@ void AddIntrinsics(std::vector<Scored>* scores,
                    const std::string& prefix,
                    const CameraModel& est,
                    const CameraModel& truth,
-                   double rms_px) {
+                   std::optional<double> rms_px) {
   Add(scores, prefix + "fx", est.fx, truth.fx, "px");
   Add(scores, prefix + "fy", est.fy, truth.fy, "px");
   Add(scores, prefix + "cx", est.cx, truth.cx, "px");
@@ -503,7 +533,7 @@ void AddIntrinsics(std::vector<Scored>* scores,
   const auto ek = est.distortion.Coefficients(), tk = truth.distortion.Coefficients();
   const char* names[5] = {"k1", "k2", "p1", "p2", "k3"};
   for (int i = 0; i < 5; ++i) Add(scores, prefix + names[i], ek[i], tk[i], "");
-  Add(scores, prefix + "reprojection_rms", rms_px, 0, "px");
+  if (rms_px) Add(scores, prefix + "reprojection_rms", *rms_px, 0, "px");
 }
 
 // Zhang's intrinsics of every camera from every target; the first target's are returned (they
@@ -603,22 +633,30 @@ std::vector<Vector3d> LaserPointsOnChain(const CalibrateConfig& c,
   return pts;
 }
 
+// The laser plane's errors against the truth, as `prefix`laser_plane.normal and .offset_at_150mm.
+void ScorePlaneOf(const std::string& prefix,
+                  const calib::Plane& plane_C0,
+                  const Probe& truth,
+                  std::vector<Scored>* scores) {
+  const RigidTransform X_C0P = truth.cameras[0].X_PC.inverse();
+  const calib::Plane true_plane(X_C0P.linear() * Vector3d::UnitY(), X_C0P.translation());
+  const double normal_err =
+      std::acos(std::min(1.0, std::abs(plane_C0.normal().dot(true_plane.normal())))) * 180 / M_PI;
+  Add(scores, prefix + "laser_plane.normal", 0, 0, "deg", normal_err);
+  const Vector3d at150 = X_C0P * Vector3d(0, 0, 150);  // on the true plane, 150 mm from O
+  Add(scores,
+      prefix + "laser_plane.offset_at_150mm",
+      0,
+      0,
+      "um",
+      1000 * std::abs(plane_C0.signedDistance(at150)));
+}
+
 void ScorePlane(const calib::PlaneFit& fit,
                 const Probe& truth,
                 size_t points,
                 std::vector<Scored>* scores) {
-  const RigidTransform X_C0P = truth.cameras[0].X_PC.inverse();
-  const calib::Plane true_plane(X_C0P.linear() * Vector3d::UnitY(), X_C0P.translation());
-  const double normal_err =
-      std::acos(std::min(1.0, std::abs(fit.plane.normal().dot(true_plane.normal())))) * 180 / M_PI;
-  Add(scores, "laser_plane.normal", 0, 0, "deg", normal_err);
-  const Vector3d at150 = X_C0P * Vector3d(0, 0, 150);  // on the true plane, 150 mm from O
-  Add(scores,
-      "laser_plane.offset_at_150mm",
-      0,
-      0,
-      "um",
-      1000 * std::abs(fit.plane.signedDistance(at150)));
+  ScorePlaneOf("", fit.plane, truth, scores);
   Add(scores,
       "laser_plane.points",
       static_cast<double>(fit.inliers),
@@ -677,9 +715,14 @@ int CalibrationRenders(const CalibrateConfig& c) {
   return StationImages(PlanStations(c), static_cast<int>(c.scene.probe.cameras.size()));
 }
 
-CalibrateSummary RunCalibration(const CalibrateConfig& c,
-                                const fs::path& dir,
-                                const CalibrateOptions& opt) {
+namespace {
+
+// The chessboard procedure (docs/calibration.md, steps 1-8) into `out`: scores, calibration.yaml.
+// Returns its estimate as a sheet-of-light start (nullopt for a shard, which only renders).
+std::optional<calib::SheetOfLightState> RunChessboard(const CalibrateConfig& c,
+                                                      const fs::path& dir,
+                                                      const CalibrateOptions& opt,
+                                                      CalibrateSummary& out) {
   const Probe& truth = c.scene.probe;
   const int n_cam = static_cast<int>(truth.cameras.size());
   const std::string src = c.file.string();
@@ -687,9 +730,8 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   fs::create_directories(dir / "images");
   if (Noisy(c.scene.sensor)) fs::create_directories(dir / "sensor");
 
-  CalibrateSummary out;
   out.images = RenderStations(c, stations, dir, opt);
-  if (opt.shard) return out;
+  if (opt.shard) return std::nullopt;
   std::vector<std::vector<Detections>> det;
   const auto intr = ZhangIntrinsics(c, stations, dir, &det, &out.scores);
   std::vector<CameraModel> cams;
@@ -742,7 +784,7 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
   const calib::PlaneFit fit = calib::FitPlane(pts, c.plane, src + " key 'laser_plane'");
   ScorePlane(fit, truth, pts.size(), &out.scores);
   // The calibrated probe frame, the cameras in it and the tool.
-  const RigidTransform X_PC0 = CalibratedCam0InProbe(fit.plane, truth.cameras[0].X_PC);
+  const RigidTransform X_PC0 = calib::ProbeFrameFromPlane(fit.plane, truth.cameras[0].X_PC);
   const RigidTransform X_PC1 = X_PC0 * X_C0C1;
   AddPose(&out.scores, truth.cameras[0].name + ".X_PC", X_PC0, truth.cameras[0].X_PC);
   AddPose(&out.scores, truth.cameras[1].name + ".X_PC", X_PC1, truth.cameras[1].X_PC);
@@ -753,6 +795,90 @@ CalibrateSummary RunCalibration(const CalibrateConfig& c,
     rms_px.push_back(c.bundle.refine_intrinsics ? chain.rms_px[k] : intr[k].rms_px);
   out.calibration = CalibrationOf(truth, chain.cameras, {X_PC0, X_PC1}, rms_px, X_FP);
   calib::WriteCalibration(out.calibration, dir / "calibration.yaml");
+  calib::SheetOfLightState est;
+  est.cameras = chain.cameras;
+  est.X_FC = {chain.X_FC0, chain.X_FC0 * X_C0C1};
+  est.plane_C0 = fit.plane;
+  return est;
+}
+
+}  // namespace
+
+namespace {
+
+// The sheet-of-light method (calib/sheet_of_light.h) into `out`: the target's scan into
+// DIR/sheet_of_light, the estimation from `chessboard` or the perturbed design, its figures
+// (sheet_of_light.*) and calibration_sheet_of_light.yaml.
+void RunSheetOfLight(const CalibrateConfig& c,
+                     const fs::path& dir,
+                     const CalibrateOptions& opt,
+                     const std::optional<calib::SheetOfLightState>& chessboard,
+                     CalibrateSummary& out) {
+  const SheetOfLightConfig& sc = *c.sheet_of_light;
+  const Probe& truth = c.scene.probe;
+  const auto scan =
+      ScanSheetOfLightTarget(c.scene, sc, dir / "sheet_of_light", opt.processes, opt.progress);
+  out.images += scan.images;
+  const calib::SheetOfLightState start = sc.start == SheetOfLightStart::kChessboard
+                                             ? *chessboard
+                                             : DesignStart(truth, sc.perturbation);
+  const auto r = calib::CalibrateSheetOfLight(scan.profiles,
+                                              sc.target.Triangles_W(),
+                                              start,
+                                              sc.estimation,
+                                              c.file.string() + " key 'sheet_of_light'");
+  const std::string p = "sheet_of_light.";
+  const RigidTransform true_FC0 = truth.X_FP * truth.cameras[0].X_PC;
+  ScorePlaneOf(p + "start.", start.plane_C0, truth, &out.scores);
+  AddPose(&out.scores, p + "start.hand_eye", start.X_FC[0], true_FC0);
+  Add(&out.scores, p + "rms", 1000 * r.rms_mm, 0, "um");
+  Add(&out.scores,
+      p + "samples",
+      static_cast<double>(r.samples),
+      static_cast<double>(r.offered),
+      "");
+  Add(&out.scores, p + "rounds", r.rounds, 0, "");
+  for (size_t k = 0; k < truth.cameras.size(); ++k) {
+    const std::string cam = p + truth.cameras[k].name + ".";
+    Add(&out.scores, cam + "rms", 1000 * r.camera_rms_mm[k], 0, "um");
+    AddIntrinsics(&out.scores, cam, r.estimate.cameras[k], truth.cameras[k], std::nullopt);
+  }
+  ScorePlaneOf(p, r.estimate.plane_C0, truth, &out.scores);
+  AddPose(&out.scores, p + "hand_eye", r.estimate.X_FC[0], true_FC0);
+  // The probe frame, the cameras in it and the tool, as the chessboard procedure defines them.
+  const RigidTransform X_PC0 =
+      calib::ProbeFrameFromPlane(r.estimate.plane_C0, truth.cameras[0].X_PC);
+  std::vector<RigidTransform> X_PC;
+  for (size_t k = 0; k < truth.cameras.size(); ++k) {
+    X_PC.push_back(X_PC0 * r.estimate.X_FC[0].inverse() * r.estimate.X_FC[k]);
+    AddPose(&out.scores, p + truth.cameras[k].name + ".X_PC", X_PC[k], truth.cameras[k].X_PC);
+  }
+  const RigidTransform X_FP = r.estimate.X_FC[0] * X_PC0.inverse();
+  AddPose(&out.scores, p + "tool.X_FP", X_FP, truth.X_FP);
+  // No reprojection error exists for this method: the file's reprojection_rms_px is 0.
+  out.sheet_of_light = CalibrationOf(
+      truth, r.estimate.cameras, X_PC, std::vector<double>(truth.cameras.size(), 0.0), X_FP);
+  out.sheet_of_light_rms_mm = r.rms_mm;
+  calib::WriteCalibration(*out.sheet_of_light, dir / "calibration_sheet_of_light.yaml");
+}
+
+}  // namespace
+
+CalibrateSummary RunCalibration(const CalibrateConfig& c,
+                                const fs::path& dir,
+                                const CalibrateOptions& opt) {
+  POVSCAN_THROW_UNLESS(!opt.shard || c.method == CalibrationMethod::kChessboard,
+                       "--shard",
+                       "only method chessboard renders in shards (the sheet-of-light method is "
+                       "one scan)");
+  CalibrateSummary out;
+  std::optional<calib::SheetOfLightState> chessboard;
+  if (c.method != CalibrationMethod::kSheetOfLight) {
+    chessboard = RunChessboard(c, dir, opt, out);
+    if (opt.shard) return out;
+  }
+  fs::create_directories(dir);
+  if (c.sheet_of_light) RunSheetOfLight(c, dir, opt, chessboard, out);
   WriteReports(c, out, dir);
   return out;
 }

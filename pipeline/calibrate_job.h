@@ -20,6 +20,12 @@
 //   flood_irradiance: 0.9
 //   corner_refinement: none        # or subpix (cv::cornerSubPix on the float image)
 //   render: {...}, sensor: {...}   # optional: replace the scene's for the calibration images
+//   method: chessboard             # chessboard | sheet_of_light | both
+//   sheet_of_light: {...}          # with sheet_of_light or both (pipeline/sheet_of_light_job.h)
+//
+// `method: sheet_of_light` (or both) also writes DIR/sheet_of_light/ (the target's scan) and
+// DIR/calibration_sheet_of_light.yaml (the same layout as calibration.yaml), and its figures
+// (named sheet_of_light.*) join calibration.json and .md.
 
 #include <filesystem>
 #include <optional>
@@ -32,6 +38,7 @@
 #include "calib/target_detection.h"
 #include "core/calibration_target.h"
 #include "pipeline/scene_config.h"
+#include "pipeline/sheet_of_light_job.h"
 #include "scene_gen/shard.h"
 
 namespace povscan::pipeline {
@@ -46,17 +53,29 @@ struct CalibrationViews {
   bool golden_rolls{false};  ///< ...or by rolls spread over [-roll_deg, roll_deg] (golden ratio).
 };
 
+/// Which calibration procedure a run uses.
+enum class CalibrationMethod {
+  kChessboard,    ///< Planar targets seen from many views (Zhang, hand-eye, the laser plane).
+  kSheetOfLight,  ///< One scan of the ramp-and-pyramid target (HALCON's method).
+  kBoth,          ///< The chessboard, then the sheet-of-light method started from its estimate.
+};
+/// Names: chessboard, sheet_of_light, both.
+const EnumNames<CalibrationMethod>& CalibrationMethodNames();
+
 /// A calibration run's configuration.
 struct CalibrateConfig {
-  std::filesystem::path file;              ///< The YAML file.
-  SceneConfig scene;                       ///< `scene:` the scanner (its workpiece is not used).
-  std::vector<CalibrationTarget> targets;  ///< `targets:` at least one.
+  std::filesystem::path file;  ///< The YAML file.
+  SceneConfig scene;           ///< `scene:` the scanner (its workpiece is not used).
+  CalibrationMethod method{CalibrationMethod::kChessboard};  ///< `method:`
+  std::vector<CalibrationTarget> targets;  ///< `targets:` at least one (not for sheet_of_light).
   CalibrationViews views;                  ///< `views:`
   calib::PlaneFitParams plane;             ///< `laser_plane:`
   calib::RobotBundleParams bundle;         ///< `bundle:` the refinement with the robot's poses
   double flood_irradiance{0.9};            ///< `flood_irradiance:`
   /// `corner_refinement:` none | subpix (calib/target_detection.h).
   calib::CornerRefinement corner_refinement{calib::CornerRefinement::kNone};
+  /// `sheet_of_light:` required by method sheet_of_light and both, refused otherwise.
+  std::optional<SheetOfLightConfig> sheet_of_light;
 };
 
 /// Loads and checks a calibration config. Throws Error for bad input.
@@ -86,9 +105,12 @@ struct Scored {
 
 /// What a calibration run found.
 struct CalibrateSummary {
-  calib::ProbeCalibration calibration;     ///< What was written to calibration.yaml.
-  std::vector<Scored> scores;              ///< Every figure against the truth.
-  int views{0}, images{0};                 ///< Views of the first target; images rendered in all.
+  calib::ProbeCalibration calibration;  ///< What was written to calibration.yaml.
+  std::vector<Scored> scores;           ///< Every figure against the truth.
+  int views{0}, images{0};              ///< Views of the first target; images rendered in all.
+  /// With the sheet-of-light method: its estimate (calibration_sheet_of_light.yaml) and RMS.
+  std::optional<calib::ProbeCalibration> sheet_of_light;
+  double sheet_of_light_rms_mm{0};         ///< HALCON's one figure: RMS distance to the target, mm.
   std::vector<std::string> hand_eye_best;  ///< The best hand-eye method (by rotation error).
   /// A few lines for the terminal.
   std::string BriefReport() const;

@@ -133,6 +133,9 @@ set_tests_properties(cli_end_to_end PROPERTIES LABELS renders)
 # Hostile inputs (#19): every size-driving key refused in one line, extreme valid values planned.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES LABELS apps)
+# The HALCON-style one-scan calibration (#13 s.3) through the CLI on real renders, and its refusals.
+add_test(NAME cli_sheet_of_light COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sheet_of_light_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sheet_of_light PROPERTIES LABELS renders)
 # Plug-in extractors (#12 s.3): the example plug-in against its built-in twin in validate and scan,
 # and every broken plug-in refused in one line.
 add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/plugin_test.sh

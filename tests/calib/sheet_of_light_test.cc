@@ -157,10 +157,9 @@ TEST(SheetOfLightTest, RefusesTooFewSamplesAndAFlatTarget) {
   const Synthetic full = MakeScan(0);
   auto tris = full.target.Triangles_W();
   tris.resize(12);  // the plate's box
-  EXPECT_NE(test::ErrorOf([&] {
-              CalibrateSheetOfLight(full.profiles, tris, full.truth, {}, "src.yaml");
-            }).find("degenerate target geometry"),
-            std::string::npos);
+  const std::string flat = test::ErrorOf(
+      [&] { CalibrateSheetOfLight(full.profiles, tris, full.truth, {}, "src.yaml"); });
+  EXPECT_NE(flat.find("src.yaml: degenerate target geometry"), std::string::npos) << flat;
 }
 
 }  // namespace
