@@ -5,7 +5,7 @@
 # Usage: sheet_of_light_cli_test.sh POVSCAN SOURCE_DIR
 set -uo pipefail
 POVSCAN=$1
-SRC=$2
+SRC=$(cd "$2" && pwd)
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 FAILED=0
@@ -45,13 +45,13 @@ def check(name, bound):
         sys.exit(1)
 assert j["method"] == "sheet_of_light"
 assert f["sheet_of_light.samples"]["estimate"] > 1000
-check("sheet_of_light.rms", 50)                      # um
+check("sheet_of_light.rms", 5)                       # um (measured 0.38)
 check("sheet_of_light.start.hand_eye.rotation", 1)  # the start is off...
 if f["sheet_of_light.start.hand_eye.rotation"]["error"] < 0.2:
     print("FAIL: the start is not perturbed"); sys.exit(1)
-check("sheet_of_light.hand_eye.rotation", 0.2)      # ...and the estimate much closer
-check("sheet_of_light.laser_plane.normal", 0.2)
-check("sheet_of_light.tool.X_FP.translation", 0.5)
+check("sheet_of_light.hand_eye.rotation", 0.02)     # ...the estimate within #13's targets
+check("sheet_of_light.laser_plane.normal", 0.01)
+check("sheet_of_light.tool.X_FP.translation", 0.05)
 PY
 # The estimate reads back as a calibration of this probe: a scan can use it.
 grep -q 'schema: "povscan.probe_calibration"' "$TMP/run/calibration_sheet_of_light.yaml" ||
@@ -69,9 +69,9 @@ refuse() {
 # The target out of view: the laser origin 300 mm above it, beyond the probe's 242 mm range.
 config far "standoff_mm: 300"
 refuse far "key 'sheet_of_light': too few stripe samples on the target's faces"
-# Too few profiles: one per 20 mm, 4 frames.
-config sparse "profile_step_mm: 20" "estimation: { rounds: 8 }"
-sed -i '/profile_step_mm: 2$/d' "$TMP/sparse.yaml"
+# Too few samples: a profile per 20 mm (4 frames), every 64th column.
+config sparse "profile_step_mm: 20" "column_step: 64"
+sed -i '/profile_step_mm: 2$/d; /column_step: 4$/d' "$TMP/sparse.yaml"
 refuse sparse "too few stripe samples"
 # A degenerate target: a flat ramp.
 config flat "target: { ramp_low_mm: 5, ramp_high_mm: 5 }"

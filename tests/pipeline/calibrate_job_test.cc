@@ -71,6 +71,36 @@ TEST(CalibrateJobTest, CalibratesFromRendersAndScoresAgainstTheTruth) {
   EXPECT_TRUE(std::filesystem::exists(dir / "calibration.md"));
 }
 
+TEST(CalibrateJobTest, BothMethodsSideBySideTheSheetOfLightFromTheChessboard) {
+  // method: both on small view and scan sets: the chessboard's estimate starts the sheet-of-light
+  // method, whose figures and file join the chessboard's.
+  const auto file =
+      WriteConfig("both",
+                  std::string(kTarget) +
+                      "views: { depths_mm: [-20, 20], tilts_deg: [0, 20], azimuths: 3 }\n"
+                      "method: both\n"
+                      "sheet_of_light: { profile_step_mm: 2, column_step: 4, start: chessboard,\n"
+                      "                  target: { pose: { xyz: [20, 0, 0] } } }\n");
+  const CalibrateConfig c = LoadCalibrateConfig(file);
+  CalibrateOptions opt;
+  opt.progress = false;
+  const auto dir = file.parent_path() / "out";
+  const CalibrateSummary s = RunCalibration(c, dir, opt);
+  ASSERT_TRUE(s.sheet_of_light);
+  // It starts where the chessboard ended...
+  EXPECT_NEAR(s.Score("sheet_of_light.start.laser_plane.normal").error,
+              s.Score("laser_plane.normal").error,
+              1e-9);
+  // ...and fits the target's surface to micrometres with the chessboard's intrinsics held.
+  EXPECT_LT(s.Score("sheet_of_light.rms").error, 20);  // um
+  EXPECT_LT(s.Score("sheet_of_light.laser_plane.normal").error, 0.1);
+  EXPECT_LT(s.Score("sheet_of_light.tool.X_FP.translation").error, 0.5);
+  EXPECT_EQ(s.Score("sheet_of_light.cam0.fx").estimate, s.Score("cam0.fx").estimate);
+  const Probe p = CalibratedProbe(c.scene, dir / "calibration_sheet_of_light.yaml");
+  EXPECT_NEAR(p.cameras[0].fx, s.calibration.cameras[0].K(0, 0), 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(dir / "calibration.yaml"));
+}
+
 TEST(CalibrateJobTest, ShardsRenderDisjointImagesThatMakeTheWhole) {
   const auto file = WriteConfig(
       "shards",
