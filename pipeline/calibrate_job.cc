@@ -712,6 +712,10 @@ calib::ProbeCalibration CalibrationOf(const Probe& truth,
 }  // namespace
 
 int CalibrationRenders(const CalibrateConfig& c) {
+  POVSCAN_THROW_UNLESS(c.method == CalibrationMethod::kChessboard,
+                       c.file.string() + " key 'method'",
+                       "only method chessboard renders in shards (the sheet-of-light method is "
+                       "one scan: run povscan calibrate on one machine)");
   return StationImages(PlanStations(c), static_cast<int>(c.scene.probe.cameras.size()));
 }
 

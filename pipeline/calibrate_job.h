@@ -119,7 +119,8 @@ struct CalibrateSummary {
 };
 
 /// The images a calibration of `config` renders (every view of every target, flood light, and
-/// the laser on the first target's views, per camera).
+/// the laser on the first target's views, per camera). Throws Error for a method other than
+/// chessboard (the sheet-of-light scan is not sharded).
 int CalibrationRenders(const CalibrateConfig& config);
 
 /// Renders, detects, estimates, scores and writes the calibration into `dir`. With a shard, only

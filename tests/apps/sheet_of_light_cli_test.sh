@@ -92,5 +92,13 @@ printf 'scene: %s\ntargets: [ { pattern: chessboard } ]\nsheet_of_light: {}\n' \
   "$SRC/examples/step_block.yaml" >"$TMP/unused.yaml"
 refuse unused "is not used by method chessboard"
 
+# A Slurm calibrate job shards the chessboard's renders only.
+"$POVSCAN" slurm "$TMP/run.yaml" -o "$TMP/slurm" --job calibrate --tasks 2 >/dev/null 2>"$TMP/err"
+rc=$?
+[ $rc -eq 2 ] || fail "slurm: exit $rc ($(cat "$TMP/err"))"
+grep -q "key 'method': only method chessboard renders in shards" "$TMP/err" ||
+  fail "slurm: $(cat "$TMP/err")"
+[ "$(wc -l <"$TMP/err")" -eq 1 ] || fail "slurm: not one line"
+
 [ $FAILED -eq 0 ] && echo "sheet_of_light_cli_test: all passed"
 exit $FAILED
