@@ -66,7 +66,7 @@ SceneConfig SheetOfLightScene(const SceneConfig& scene, const SheetOfLightConfig
   s.scan.region_min = {cx - 0.5, box.min().y()};
   s.scan.region_max = {cx + 0.5, box.max().y()};
   s.scan.standoff_mm = c.standoff_mm;
-  // The frame rate only sets the speed: images are rendered at rest at each frame's pose.
+  // profile_step_mm apart at 100 frames per second.
   s.scan.frame_rate_hz = 100;
   s.scan.speed_mm_s = c.profile_step_mm * s.scan.frame_rate_hz;
   s.scan.transit_speed_mm_s = 0;
