@@ -236,6 +236,36 @@ void CheckConditioned(const Residuals& f, const VectorXd& x, const std::string& 
 
 namespace {
 
+// Throws Error at `source` unless `samples` holds `needed` samples, a fair share per camera.
+void CheckSamples(const std::vector<Sample>& samples,
+                  const std::vector<SheetOfLightProfile>& profiles,
+                  size_t cameras,
+                  size_t needed,
+                  size_t offered,
+                  const std::string& source) {
+  const auto& next = samples;
+  POVSCAN_THROW_UNLESS(next.size() >= needed,
+                       source,
+                       "too few stripe samples on the target's faces: ",
+                       next.size(),
+                       " of ",
+                       offered,
+                       " (at least ",
+                       needed,
+                       " needed; is the target in view, and within outlier_mm of its place?)");
+  std::vector<size_t> per_camera(cameras, 0);
+  for (const Sample& q : next) ++per_camera[profiles[q.profile].camera];
+  for (size_t k = 0; k < per_camera.size(); ++k)
+    POVSCAN_THROW_UNLESS(per_camera[k] >= needed / per_camera.size(),
+                         source,
+                         "too few stripe samples of camera ",
+                         k,
+                         " on the target's faces: ",
+                         per_camera[k],
+                         " (the target out of its view, or the start too far off for ",
+                         "start_outlier_mm)");
+}
+
 // Rounds of assignment and Levenberg-Marquardt with `mode`'s unknowns from `s` until the
 // assignment repeats (at most prm.rounds); returns the last assignment, counts rounds in `rounds`.
 std::vector<Sample> Refine(const std::vector<SheetOfLightProfile>& profiles,
@@ -255,28 +285,10 @@ std::vector<Sample> Refine(const std::vector<SheetOfLightProfile>& profiles,
   gate.outlier_mm = std::max(prm.outlier_mm, prm.start_outlier_mm);
   for (int round = 1; round <= prm.rounds; ++round, ++*rounds) {
     std::vector<Sample> next = AssignAll(profiles, faces, *s, gate);
+    const bool final_gate = gate.outlier_mm <= prm.outlier_mm;
     gate.outlier_mm = std::max(prm.outlier_mm, gate.outlier_mm / 2);
-    POVSCAN_THROW_UNLESS(next.size() >= needed,
-                         source,
-                         "too few stripe samples on the target's faces: ",
-                         next.size(),
-                         " of ",
-                         offered,
-                         " (at least ",
-                         needed,
-                         " needed; is the target in view, and within outlier_mm of its place?)");
-    std::vector<size_t> per_camera(s->cameras.size(), 0);
-    for (const Sample& q : next) ++per_camera[profiles[q.profile].camera];
-    for (size_t k = 0; k < per_camera.size(); ++k)
-      POVSCAN_THROW_UNLESS(per_camera[k] >= needed / per_camera.size(),
-                           source,
-                           "too few stripe samples of camera ",
-                           k,
-                           " on the target's faces: ",
-                           per_camera[k],
-                           " (the target out of its view, or the start too far off for ",
-                           "start_outlier_mm)");
-    const bool same = next.size() == samples.size() &&
+    CheckSamples(next, profiles, s->cameras.size(), needed, offered, source);
+    const bool same = final_gate && next.size() == samples.size() &&
                       std::equal(next.begin(), next.end(), samples.begin(), [](auto& a, auto& b) {
                         return a.profile == b.profile && a.face == b.face && a.uv == b.uv;
                       });

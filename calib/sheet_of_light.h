@@ -37,10 +37,10 @@ const EnumNames<SheetOfLightIntrinsics>& SheetOfLightIntrinsicsNames();
 /// Settings of the estimation.
 struct SheetOfLightParams {
   SheetOfLightIntrinsics intrinsics{SheetOfLightIntrinsics::kFixed};  ///< What else is refined.
-  double outlier_mm{1.0};  ///< Samples further from the surface at an assignment are left out...
+  double outlier_mm{0.05};  ///< Samples further from the surface at an assignment are left out...
   double start_outlier_mm{2.0};  ///< ...from this gate at the first round, halved each round.
   double edge_mm{0.3};           ///< Samples this close to a face's edge are left out (ambiguous).
-  int rounds{8};                 ///< Face assignments (ICP rounds) at most.
+  int rounds{12};                 ///< Face assignments (ICP rounds) at most.
   int max_evaluations{20000};    ///< Residual evaluations per round (MINPACK's maxfev).
   size_t min_samples{300};       ///< Fewer assigned samples than this are refused.
 };
@@ -59,7 +59,7 @@ struct SheetOfLightResult {
   std::vector<double> camera_rms_mm;  ///< The same per camera.
   size_t samples{0};                  ///< Samples used in the last round.
   size_t offered{0};                  ///< Samples given.
-  int rounds{0};                      ///< Face assignments made.
+  int rounds{0};                      ///< Rounds of assignment and refinement run.
 };
 
 /// The point where the ray of pixel `uv` of camera `k` meets the laser plane, in the world, for

@@ -27,4 +27,7 @@ sheet_of_light:
   # the intrinsics off too; they are held there, so their error goes into the poses.
   perturbation: { rotation_deg: 0.25, translation_mm: 0.25, plane_deg: 0.15, plane_mm: 0.15,
                   focal_pct: 0.0 }
-  estimation: { intrinsics: fixed, outlier_mm: 1.0, start_outlier_mm: 2.0, edge_mm: 0.3, rounds: 8 }
+  # The outlier gate halves each round from start_outlier_mm to outlier_mm: 0.05 mm leaves out the
+  # extractor's false detections at the solids' edges (about 3.5 x the RMS of 0.05 px of noise).
+  estimation: { intrinsics: fixed, outlier_mm: 0.05, start_outlier_mm: 2.0, edge_mm: 0.3,
+                rounds: 12 }

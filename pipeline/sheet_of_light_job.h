@@ -14,8 +14,8 @@
 //     start: design           # design | chessboard (method: both only)
 //     perturbation: { rotation_deg: 0.25, translation_mm: 0.25, plane_deg: 0.15, plane_mm: 0.15,
 //                     focal_pct: 0 }   # the design start's error (design start only)
-//     estimation: { intrinsics: fixed, outlier_mm: 1, start_outlier_mm: 2, edge_mm: 0.3,
-//                   rounds: 8, max_evaluations: 20000 }
+//     estimation: { intrinsics: fixed, outlier_mm: 0.05, start_outlier_mm: 2, edge_mm: 0.3,
+//                   rounds: 12, max_evaluations: 20000 }
 
 #include <filesystem>
 #include <optional>

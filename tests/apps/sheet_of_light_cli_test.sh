@@ -45,7 +45,7 @@ def check(name, bound):
         sys.exit(1)
 assert j["method"] == "sheet_of_light"
 assert f["sheet_of_light.samples"]["estimate"] > 1000
-check("sheet_of_light.rms", 5)                       # um (measured 0.38)
+check("sheet_of_light.rms", 5)                       # um
 check("sheet_of_light.start.hand_eye.rotation", 1)  # the start is off...
 if f["sheet_of_light.start.hand_eye.rotation"]["error"] < 0.2:
     print("FAIL: the start is not perturbed"); sys.exit(1)
