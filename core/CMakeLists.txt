@@ -2,6 +2,7 @@
 add_library(povscan_core
   atomic_file.cc
   calibration_target.cc
+  sheet_of_light_target.cc
   csv.cc
   pose.cc
   probe.cc

@@ -137,6 +137,9 @@ set_tests_properties(cli_end_to_end PROPERTIES LABELS renders)
 # Hostile inputs (#19): every size-driving key refused in one line, extreme valid values planned.
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES LABELS apps)
+# The HALCON-style one-scan calibration (#13 s.3) through the CLI on real renders, and its refusals.
+add_test(NAME cli_sheet_of_light COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/sheet_of_light_cli_test.sh $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sheet_of_light PROPERTIES LABELS renders)
 # Plug-in extractors (#12 s.3): the example plug-in against its built-in twin in validate and scan,
 # and every broken plug-in refused in one line.
 add_test(NAME cli_plugins COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/plugin_test.sh
@@ -176,6 +179,7 @@ povscan_test(pipeline light_band povscan::pipeline povscan::opencv RENDERS "*")
 povscan_test(calib estimation povscan::calib)
 povscan_test(calib calibration_file povscan::calib)
 povscan_test(calib robot_bundle povscan::calib)
+povscan_test(calib sheet_of_light povscan::calib)
 povscan_test(pipeline calibrate_job povscan::pipeline RENDERS "*")
 povscan_test(dataset truth_files povscan::dataset povscan::opencv)
 povscan_test(dataset score povscan::dataset)
