@@ -159,7 +159,7 @@ class StageRunner {
       return a.cells.size() > b.cells.size();
     });
     if (holes.size() > 12) holes.resize(12);  // the largest; stage 2 covers what remains
-    const RayCaster model(Workpiece{0.6, {map.ToMesh(FloorZ())}});
+    const RayCaster model(Workpiece{0.6, {map.ToMesh(FloorZ())}, {}});
     auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
     std::vector<robot::PassSpec> supp =
         planner::SupplementaryPasses(model, ctx1_, holes, g1, accept);
@@ -180,7 +180,7 @@ class StageRunner {
   // Stage 2: the set cover on the approximate model; the whole motion, transits and table turns
   // included, is checked once more before any stage-2 pass renders.
   void Stage2() {
-    const RayCaster model(Workpiece{0.6, {run_.stage1_map.ToMesh(FloorZ())}});
+    const RayCaster model(Workpiece{0.6, {run_.stage1_map.ToMesh(FloorZ())}, {}});
     auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
     run_.stage2 =
         planner::PlanStage2(model, ctx_, accept, robot::PassPose(run_.records.back().spec, true));

@@ -109,7 +109,9 @@ TEST_F(TruthFilesTest, CalibrationFileGivesTheTrueTriangulation) {
       const auto a = cloud::TriangulatePixel(truth, cam, 17.5, v);
       const auto b = cloud::TriangulatePixel(p, cam, 17.5, v);
       ASSERT_EQ(a.has_value(), b.has_value());
-      if (a) EXPECT_LT((*a - *b).norm(), 1e-12);
+      if (a) {
+        EXPECT_LT((*a - *b).norm(), 1e-12);
+      }
     }
   // OpenCV reads it as is.
   cv::FileStorage fs((dir_ / "calibration.yaml").string(), cv::FileStorage::READ);

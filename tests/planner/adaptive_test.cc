@@ -53,7 +53,7 @@ TEST(HeightMapTest, HolesAreTheUnmeasuredAreas) {
   EXPECT_DOUBLE_EQ(m.confidence[g.IndexOf(0, 0)], 1.0);
   EXPECT_DOUBLE_EQ(m.confidence[g.IndexOf(-22, 0)], 0.0);
   // The mesh fills the hole from its lower neighbour (the floor, beside the wall that hid it).
-  const RayCaster model(Workpiece{0.6, {m.ToMesh(-5)}});
+  const RayCaster model(Workpiece{0.6, {m.ToMesh(-5)}, {}});
   const auto hit = model.Cast(Vector3d(-22, 0, 100), Vector3d(0, 0, -1));
   ASSERT_TRUE(hit);
   EXPECT_NEAR(hit->p_W.z(), 10, 1e-6);
@@ -70,7 +70,7 @@ TEST(HeightMapTest, MeshKeepsAStepAtTheCellEdgeAndASlopeSmooth) {
   for (int k = 0; k < g.Size(); ++k) m.z[k] = f(g.Centre(k).x());
   m.count.assign(g.Size(), 1);
   m.confidence.assign(g.Size(), 1);
-  const RayCaster model(Workpiece{0.6, {m.ToMesh(-5)}});
+  const RayCaster model(Workpiece{0.6, {m.ToMesh(-5)}, {}});
   const Vector3d down(0, 0, -1);
   // Flat on both sides right up to the wall, which stands at the cell edge x = 0.
   for (double x : {-1.9, -0.1})
