@@ -127,7 +127,8 @@ TEST(SheetOfLightTest, FocalLengthsAreNotDeterminedByOneLinearScan) {
   // Noise-free samples, the truth as the start but camera 0's fx 0.1 % off: the estimate fits the
   // samples to well under a micrometre with other, wrong focal lengths and a turned plane, so one
   // linear scan does not determine fx and fy (docs/calibration.md).
-  const Synthetic s = MakeScan(0);
+  // 20 frames: a shorter linear scan, so that the test stays short under the sanitizers.
+  const Synthetic s = MakeScan(0, 20);
   SheetOfLightState start = s.truth;
   start.cameras[0].fx *= 1.001;
   SheetOfLightParams prm;
