@@ -54,6 +54,44 @@ void LoadSheetOfLight(YamlMap& m, CalibrateConfig* c) {
                        "'chessboard' needs method: both (the chessboard's estimate to start from)");
 }
 
+// The `views:` block into *views (each key optional).
+void LoadViews(const YamlNode& node, CalibrationViews* views) {
+  YamlMap v(node);
+  v.Get("standoff_mm", &views->standoff_mm, Positive());
+  if (auto d = v.Maybe("depths_mm")) {
+    views->depths_mm.clear();
+    for (const auto& e : d->Elements()) views->depths_mm.push_back(e.AsDouble());
+  }
+  if (auto d = v.Maybe("tilts_deg")) {
+    views->tilts_deg.clear();
+    for (const auto& e : d->Elements()) {
+      views->tilts_deg.push_back(e.AsDouble());
+      CheckRange(e, e.AsDouble(), Between(0, 60));
+    }
+  }
+  v.Get("azimuths", &views->azimuths, Between(1, 36));
+  v.Get("roll_deg", &views->roll_deg, Between(0, 90));
+  v.Get("golden_rolls", &views->golden_rolls);
+  v.Finish();
+}
+
+// The `laser_plane:` block into c->plane.
+void LoadPlaneFit(const YamlNode& node, CalibrateConfig* c) {
+  YamlMap v(node);
+  v.Get("inlier_mm", &c->plane.inlier_mm, Positive());
+  v.Get("iterations", &c->plane.iterations, Between(1, 1e6));
+  v.Finish();
+}
+
+// The `bundle:` block into c->bundle.
+void LoadBundle(const YamlNode& node, CalibrateConfig* c) {
+  YamlMap v(node);
+  v.Get("refine_intrinsics", &c->bundle.refine_intrinsics);
+  v.Get("fix_k3", &c->bundle.fix_k3);
+  v.Get("max_iterations", &c->bundle.max_iterations, Between(1, 10000));
+  v.Finish();
+}
+
 }  // namespace
 
 CalibrateConfig LoadCalibrateConfig(const fs::path& file) {
@@ -71,38 +109,9 @@ CalibrateConfig LoadCalibrateConfig(const fs::path& file) {
     for (const auto& t : targets.Elements()) c.targets.push_back(LoadCalibrationTarget(t));
   }
   LoadSheetOfLight(m, &c);
-  if (auto n = m.Maybe("views")) {
-    YamlMap v(*n);
-    v.Get("standoff_mm", &c.views.standoff_mm, Positive());
-    if (auto d = v.Maybe("depths_mm")) {
-      c.views.depths_mm.clear();
-      for (const auto& e : d->Elements()) c.views.depths_mm.push_back(e.AsDouble());
-    }
-    if (auto d = v.Maybe("tilts_deg")) {
-      c.views.tilts_deg.clear();
-      for (const auto& e : d->Elements()) {
-        c.views.tilts_deg.push_back(e.AsDouble());
-        CheckRange(e, e.AsDouble(), Between(0, 60));
-      }
-    }
-    v.Get("azimuths", &c.views.azimuths, Between(1, 36));
-    v.Get("roll_deg", &c.views.roll_deg, Between(0, 90));
-    v.Get("golden_rolls", &c.views.golden_rolls);
-    v.Finish();
-  }
-  if (auto n = m.Maybe("laser_plane")) {
-    YamlMap v(*n);
-    v.Get("inlier_mm", &c.plane.inlier_mm, Positive());
-    v.Get("iterations", &c.plane.iterations, Between(1, 1e6));
-    v.Finish();
-  }
-  if (auto n = m.Maybe("bundle")) {
-    YamlMap v(*n);
-    v.Get("refine_intrinsics", &c.bundle.refine_intrinsics);
-    v.Get("fix_k3", &c.bundle.fix_k3);
-    v.Get("max_iterations", &c.bundle.max_iterations, Between(1, 10000));
-    v.Finish();
-  }
+  if (auto n = m.Maybe("views")) LoadViews(*n, &c.views);
+  if (auto n = m.Maybe("laser_plane")) LoadPlaneFit(*n, &c);
+  if (auto n = m.Maybe("bundle")) LoadBundle(*n, &c);
   m.Get("flood_irradiance", &c.flood_irradiance, Positive());
   m.GetEnum("corner_refinement", &c.corner_refinement, calib::CornerRefinementNames());
   if (auto n = m.Maybe("render")) c.scene.render = scene_gen::LoadRenderParams(*n);
