@@ -31,6 +31,19 @@ std::string CalibrationTarget::Describe() const {
              " mm");
 }
 
+void CheckTargetInWorld(const YamlNode& node,
+                        const std::vector<Eigen::Vector3d>& corners_W,
+                        const std::optional<YamlNode>& pose) {
+  for (const Eigen::Vector3d& p : corners_W)
+    POVSCAN_THROW_UNLESS((p.array().abs() <= kWorldLimitMm).all(),
+                         pose ? pose->Source() : node.Source(),
+                         "the target's corner [",
+                         p.transpose(),
+                         "] lies outside the modelled world (coordinates within +-",
+                         kWorldLimitMm,
+                         " mm)");
+}
+
 CalibrationTarget LoadCalibrationTarget(const YamlNode& node) {
   YamlMap m(node);
   CalibrationTarget t;
@@ -39,14 +52,33 @@ CalibrationTarget LoadCalibrationTarget(const YamlNode& node) {
   t.pattern = pattern == "chessboard" ? TargetPattern::kChessboard : TargetPattern::kCircleGrid;
   m.Get("cols", &t.cols, Between(3, 64));
   m.Get("rows", &t.rows, Between(3, 64));
-  m.Get("pitch_mm", &t.pitch_mm, Positive());
-  m.Get("circle_diameter_mm", &t.circle_diameter_mm, Positive());
-  m.Get("margin_mm", &t.margin_mm, NonNegative());
-  m.Get("thickness_mm", &t.thickness_mm, Positive());
+  m.Get("pitch_mm", &t.pitch_mm, TargetLength());
+  m.Get("circle_diameter_mm", &t.circle_diameter_mm, TargetLength());
+  m.Get("margin_mm", &t.margin_mm, Between(0, kMaxTargetSideMm));
+  m.Get("thickness_mm", &t.thickness_mm, TargetLength());
   m.Get("light_albedo", &t.light_albedo, Between(0, 1));
   m.Get("dark_albedo", &t.dark_albedo, Between(0, 1));
-  if (auto n = m.Maybe("pose")) t.X_WT = ReadPose(*n);
+  const std::optional<YamlNode> pose = m.Maybe("pose");
+  if (pose) t.X_WT = ReadPose(*pose);
   m.Finish();
+  const auto [lo, hi] = t.PlateBox_T();
+  POVSCAN_THROW_UNLESS(((hi - lo).array() <= kMaxTargetSideMm).all(),
+                       node.Source(),
+                       "the ",
+                       t.Describe(),
+                       " plate is ",
+                       (hi - lo).x(),
+                       " x ",
+                       (hi - lo).y(),
+                       " mm, more than the ",
+                       kMaxTargetSideMm,
+                       " mm a target may measure (cols, rows, pitch_mm and margin_mm set it)");
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k)
+    corners.push_back(t.X_WT * Eigen::Vector3d(k & 1 ? hi.x() : lo.x(),
+                                               k & 2 ? hi.y() : lo.y(),
+                                               k & 4 ? hi.z() : lo.z()));
+  CheckTargetInWorld(node, corners, pose);
   if (t.pattern == TargetPattern::kChessboard)
     POVSCAN_THROW_UNLESS((t.cols + t.rows) % 2 == 1,
                          node.Source(),

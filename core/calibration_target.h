@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,18 @@ struct CalibrationTarget {
   /// A short name for reports: "chessboard 11x8, 4 mm" or "circle grid ...".
   std::string Describe() const;
 };
+
+/// The largest side a calibration target may have (mm). A larger plate is no target for a laser
+/// probe's field of view; the bound keeps every vertex, view and scan over a target finite.
+constexpr double kMaxTargetSideMm = 2000;
+/// The range of a target's lengths: (0, kMaxTargetSideMm].
+inline NumberRange TargetLength() { return {0, kMaxTargetSideMm, false, true}; }
+
+/// Throws Error at `node` (a target block) unless each of the target's `corners_W` lies in the
+/// modelled world (core/scene.h), naming `pose_key`'s place when the file gave one.
+void CheckTargetInWorld(const YamlNode& node,
+                        const std::vector<Eigen::Vector3d>& corners_W,
+                        const std::optional<YamlNode>& pose);
 
 /// Loads a `target:` block: { pattern: chessboard | circle_grid, cols, rows, pitch_mm,
 /// circle_diameter_mm, margin_mm, thickness_mm, light_albedo, dark_albedo, pose: {xyz, ypr} }.

@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "core/calibration_target.h"
 #include "core/error.h"
 
 namespace povscan {
@@ -79,18 +80,19 @@ std::vector<std::array<Vector3d, 3>> SheetOfLightTarget::Triangles_W() const {
 SheetOfLightTarget LoadSheetOfLightTarget(const YamlNode& node) {
   YamlMap m(node);
   SheetOfLightTarget t;
-  m.Get("plate_width_mm", &t.plate_width_mm, Positive());
-  m.Get("plate_length_mm", &t.plate_length_mm, Positive());
-  m.Get("plate_thickness_mm", &t.plate_thickness_mm, Positive());
-  m.Get("ramp_length_mm", &t.ramp_length_mm, Positive());
-  m.Get("ramp_low_mm", &t.ramp_low_mm, Positive());
-  m.Get("ramp_high_mm", &t.ramp_high_mm, Positive());
-  m.Get("pyramid_base_mm", &t.pyramid_base_mm, Positive());
-  m.Get("pyramid_top_mm", &t.pyramid_top_mm, Positive());
-  m.Get("pyramid_height_mm", &t.pyramid_height_mm, Positive());
-  m.Get("margin_mm", &t.margin_mm, NonNegative());
+  m.Get("plate_width_mm", &t.plate_width_mm, TargetLength());
+  m.Get("plate_length_mm", &t.plate_length_mm, TargetLength());
+  m.Get("plate_thickness_mm", &t.plate_thickness_mm, TargetLength());
+  m.Get("ramp_length_mm", &t.ramp_length_mm, TargetLength());
+  m.Get("ramp_low_mm", &t.ramp_low_mm, TargetLength());
+  m.Get("ramp_high_mm", &t.ramp_high_mm, TargetLength());
+  m.Get("pyramid_base_mm", &t.pyramid_base_mm, TargetLength());
+  m.Get("pyramid_top_mm", &t.pyramid_top_mm, TargetLength());
+  m.Get("pyramid_height_mm", &t.pyramid_height_mm, TargetLength());
+  m.Get("margin_mm", &t.margin_mm, Between(0, kMaxTargetSideMm));
   m.Get("albedo", &t.albedo, Between(0.05, 1));
-  if (auto n = m.Maybe("pose")) t.X_WT = ReadPose(*n);
+  const std::optional<YamlNode> pose = m.Maybe("pose");
+  if (pose) t.X_WT = ReadPose(*pose);
   m.Finish();
   const std::string src = node.Source();
   POVSCAN_THROW_UNLESS(t.ramp_high_mm > t.ramp_low_mm + 1,
@@ -109,6 +111,10 @@ SheetOfLightTarget LoadSheetOfLightTarget(const YamlNode& node) {
       " x ",
       t.plate_length_mm,
       " mm plate");
+  std::vector<Vector3d> corners;
+  for (const MeshSolid& solid : t.Solids_W())
+    corners.insert(corners.end(), solid.vertices.begin(), solid.vertices.end());
+  CheckTargetInWorld(node, corners, pose);
   return t;
 }
 

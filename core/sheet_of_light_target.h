@@ -40,7 +40,8 @@ struct SheetOfLightTarget {
 };
 
 /// Loads a `target:` block of `sheet_of_light:` (the fields above by name, `pose: {xyz, ypr}`),
-/// checking that the ramp and the pyramid fit on the plate side by side along y.
+/// checking that the ramp and the pyramid fit on the plate side by side along y, every length is
+/// within kMaxTargetSideMm (core/calibration_target.h) and the posed target lies in the world.
 SheetOfLightTarget LoadSheetOfLightTarget(const YamlNode& node);
 
 }  // namespace povscan

@@ -266,6 +266,28 @@ refused "validate sweep of 4001 values" "key 'validate.sweeps.skew_deg'" \
 refused "validate 1000 extractors" "key 'validate.extractors'" \
   "$POVSCAN" validate "$TMP/v2.yaml" -o "$TMP/vo" -q
 
+echo "== calibration targets (povscan calibrate)"
+# calib NAME EXAMPLE SED: examples/EXAMPLE changed by SED, its scene path made absolute.
+calib() {
+  sed "s|^scene: |scene: $SRC/examples/|; $3" "$SRC/examples/$2" >"$TMP/$1.yaml"
+  echo "$TMP/$1.yaml"
+}
+calibrate_q() { "$POVSCAN" calibrate "$1" -o "$TMP/c" -q; }
+for v in 1e9 2001 1e308 .nan -1; do
+  refused "plate_length_mm: $v" "key 'sheet_of_light.target.plate_length_mm'" \
+    calibrate_q "$(calib h calibrate_halcon.yaml "s|plate_length_mm: 70|plate_length_mm: $v|")"
+done
+refused "sheet-of-light target at 2 km" "key 'sheet_of_light.target.pose'" \
+  calibrate_q "$(calib h calibrate_halcon.yaml 's|xyz: \[20, 0, 0\]|xyz: [2e6, 0, 0]|')"
+for v in 1e308 1e5; do
+  refused "chessboard pitch_mm: $v" "key 'targets[0].pitch_mm'" \
+    calibrate_q "$(calib c calibrate.yaml "s|pitch_mm: 4,|pitch_mm: $v,|")"
+done
+refused "chessboard of 300 mm squares" "key 'targets[0]'" \
+  calibrate_q "$(calib c calibrate.yaml 's|pitch_mm: 4,|pitch_mm: 300,|')"
+refused "chessboard at -2e9 mm" "key 'targets[0].pose'" \
+  calibrate_q "$(calib c calibrate.yaml 's|xyz: \[-20, -14, 0\]|xyz: [-2e9, -14, 0]|')"
+
 echo "== --limit itself"
 refused "--limit frame=5" "--limit" "$POVSCAN" plan "$TMP/sp.yaml" --strategy raster -o "$TMP/p" \
   --limit frame=5
