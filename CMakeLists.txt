@@ -26,7 +26,8 @@ if(POVSCAN_FUZZ)
     message(FATAL_ERROR "POVSCAN_FUZZ needs clang (libFuzzer): CXX=clang++")
   endif()
   set(POVSCAN_SANITIZE ON)
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_compile_options(-fsanitize=fuzzer-no-link
+                      -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/coverage_ignorelist.txt)
 endif()
 if(POVSCAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined

@@ -40,6 +40,13 @@ robot::ScanPlan PlanFor(const SceneConfig& c,
                         const RayCaster& truth,
                         std::optional<double> speed,
                         std::optional<int> max_frames) {
+  return PlanForTop(c, RegionHeights(c, truth)[0], speed, max_frames);
+}
+
+robot::ScanPlan PlanForTop(const SceneConfig& c,
+                           double z_top,
+                           std::optional<double> speed,
+                           std::optional<int> max_frames) {
   robot::ScanParams scan = c.scan;
   if (speed) scan.speed_mm_s = *speed;
   if (max_frames) scan.max_frames = *max_frames;
@@ -47,8 +54,7 @@ robot::ScanPlan PlanFor(const SceneConfig& c,
                        c.file.string(),
                        "key 'scan.pattern': adaptive scans are planned from their own stage-1 "
                        "cloud (povscan scan runs both stages)");
-  return robot::PlanScan(
-      scan, RegionHeights(c, truth)[0], LineWidthAt(c.probe, c.scan.standoff_mm), c.table);
+  return robot::PlanScan(scan, z_top, LineWidthAt(c.probe, c.scan.standoff_mm), c.table);
 }
 
 robot::ClearanceReport CheckScanClearance(const SceneConfig& c,
@@ -369,7 +375,7 @@ RenderSummary RenderScan(const SceneConfig& c, const fs::path& dir, const ScanOp
   const RayCaster truth(c.workpiece);
   const auto [z_top, z_low] = RegionHeights(c, truth);
   PlannedScan p = Plan(c,
-                       PlanFor(c, truth, std::nullopt, o.max_frames),
+                       PlanForTop(c, z_top, std::nullopt, o.max_frames),
                        planner::WindowForHeights(c.probe, c.scan.standoff_mm, z_top, z_low),
                        o,
                        dir);
@@ -441,7 +447,7 @@ ScanSummary RunScan(const SceneConfig& c, const fs::path& dir, const ScanOptions
   const RayCaster truth(c.workpiece);
   const auto [z_top, z_low] = RegionHeights(c, truth);
   return RunPlannedScan(c,
-                        PlanFor(c, truth, std::nullopt, o.max_frames),
+                        PlanForTop(c, z_top, std::nullopt, o.max_frames),
                         planner::WindowForHeights(c.probe, c.scan.standoff_mm, z_top, z_low),
                         dir,
                         o);

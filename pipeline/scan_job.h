@@ -78,6 +78,12 @@ robot::ScanPlan PlanFor(const SceneConfig& config,
                         const RayCaster& truth,
                         std::optional<double> speed = std::nullopt,
                         std::optional<int> max_frames = std::nullopt);
+/// As above, for a caller that has the region's heights already: `z_top`, RegionHeights()[0],
+/// sets the pass height (the grid of rays is not cast again).
+robot::ScanPlan PlanForTop(const SceneConfig& config,
+                           double z_top,
+                           std::optional<double> speed = std::nullopt,
+                           std::optional<int> max_frames = std::nullopt);
 
 /// Checks the probe housing and, with `robot:`, the arm along `plan` against the part and the
 /// table (margin `robot.clearance_mm`, 5 mm without a robot). Throws Error at the first pose that

@@ -45,8 +45,8 @@ WorkLimits FuzzLimits() {
   return l;
 }
 
-void PlanRasterOrSpiral(const pipeline::SceneConfig& c, const RayCaster& truth) {
-  const robot::ScanPlan plan = pipeline::PlanFor(c, truth);
+void PlanRasterOrSpiral(const pipeline::SceneConfig& c, double z_top) {
+  const robot::ScanPlan plan = pipeline::PlanForTop(c, z_top);
   if (plan.frames.empty() || static_cast<double>(plan.frames.size()) > c.scan.budget.limits.frames)
     std::abort();
   const robot::PlanSize size =
@@ -95,7 +95,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (c.scan.pattern == robot::ScanPattern::kAdaptive)
       PlanAdaptive(c, truth, z_top, z_low);
     else
-      PlanRasterOrSpiral(c, truth);
+      PlanRasterOrSpiral(c, z_top);
   } catch (const Error&) {
   }
   return 0;
