@@ -3,7 +3,9 @@
 # given by absolute path, so that a second run keeps the cache), AddressSanitizer,
 # UndefinedBehaviorSanitizer (any UB aborts) and libFuzzer's instrumentation (POVSCAN_FUZZ: the
 # tests/fuzz/ targets), at -O1 with line tables (enough for symbolized reports), the benchmarks
-# left out. Usage: scripts/build_sanitized.sh [BUILD_DIR]   (default build-asan)
+# left out. OPT (default -O1: the sanitizer stage of CI, quicker to compile) sets the optimisation;
+# scripts/fuzz_long.sh builds its own folder at -O2, which runs the scene target 1.3 x faster.
+# Usage: [OPT=-O2] scripts/build_sanitized.sh [BUILD_DIR]   (default build-asan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build-asan}
@@ -14,5 +16,5 @@ fi
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$BUILD" -DCMAKE_C_COMPILER="$(command -v clang)" -DCMAKE_CXX_COMPILER="$(command -v clang++)" -DCMAKE_BUILD_TYPE=None \
-  -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DPOVSCAN_FUZZ=ON -DPOVSCAN_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
+  -DCMAKE_CXX_FLAGS="${OPT:--O1} -gline-tables-only" -DPOVSCAN_FUZZ=ON -DPOVSCAN_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"
