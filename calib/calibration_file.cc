@@ -96,7 +96,8 @@ void WriteCalibration(const ProbeCalibration& cal, const std::filesystem::path& 
 
 ProbeCalibration ReadCalibration(const std::filesystem::path& file) {
   const std::string f = file.string();
-  POVSCAN_THROW_UNLESS(std::filesystem::exists(file), f, "no such calibration file");
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(std::filesystem::exists(file, ec), f, "no such calibration file");
   cv::FileStorage fs;
   try {
     fs.open(f, cv::FileStorage::READ);

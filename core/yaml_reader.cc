@@ -269,7 +269,8 @@ std::string DeepMessage(const YAML::DeepRecursion& e) {
 }  // namespace
 
 YamlNode LoadYamlFile(const std::filesystem::path& file) {
-  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file),
+  std::error_code ec;  // the throwing form throws for a name too long, say, past every catch
+  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
                        file.string(),
                        "no such file (or not a regular file)");
   try {

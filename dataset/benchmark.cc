@@ -38,7 +38,9 @@ BenchmarkEntry LoadEntry(const YamlNode& node, bool scan, std::set<std::string>*
   CheckName(name, e.name, seen);
   const YamlNode config = m.Need("config");
   e.config = fs::absolute(config.AsPath()).lexically_normal();
-  POVSCAN_THROW_UNLESS(fs::is_regular_file(e.config), config.Source(), "no such file ", e.config);
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(
+      fs::is_regular_file(e.config, ec), config.Source(), "no such file ", e.config);
   if (scan && m.Has("max_frames")) {
     int n = 0;
     m.Get("max_frames", &n, Between(1, 1e6));

@@ -54,7 +54,9 @@ const std::vector<std::string>& DatasetFiles() {
 }
 
 Manifest ReadManifest(const fs::path& file) {
-  POVSCAN_THROW_UNLESS(fs::exists(file), file.string(), "no dataset manifest (povscan dataset)");
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(
+      fs::exists(file, ec), file.string(), "no dataset manifest (povscan dataset)");
   YamlMap y(LoadYamlFile(file));
   std::string schema;
   y.Get("schema", &schema);

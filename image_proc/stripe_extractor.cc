@@ -58,8 +58,12 @@ ExtractorChoice ParseExtractor(const std::string& text,
   if (lib.is_relative()) lib = base_dir.empty() ? std::filesystem::absolute(lib) : base_dir / lib;
   c.method = ExtractorMethod::kPlugin;
   c.plugin = lib.lexically_normal().string();
-  POVSCAN_THROW_UNLESS(
-      std::filesystem::is_regular_file(c.plugin), source, "plug-in ", c.plugin, ": no such file");
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(c.plugin, ec),
+                       source,
+                       "plug-in ",
+                       c.plugin,
+                       ": no such file");
   LoadPlugin(c.plugin);  // refuses a library that does not load or has another ABI version
   return c;
 }

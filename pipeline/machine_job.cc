@@ -31,7 +31,8 @@ ScanFolder ReadScanFolder(const fs::path& dir) {
   ScanFolder f;
   f.config = LoadSceneConfig(session.config);
   f.cloud = dir / "cloud.ply";
-  POVSCAN_THROW_UNLESS(fs::exists(f.cloud),
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(fs::exists(f.cloud, ec),
                        dir.string(),
                        "no cloud.ply here; reconstruct first: povscan reconstruct ",
                        dir.string());

@@ -12,9 +12,10 @@ SceneConfig LoadScene(const YamlNode& root, const WorkLimits& limits) {
   YamlMap m(root);
   c.inputs.push_back(c.file);
   c.workpiece = LoadWorkpiece(m.Need("workpiece"));
+  std::error_code ec;
   for (const Solid& s : c.workpiece.parts)
     if (const auto* mesh = std::get_if<MeshSolid>(&s);
-        mesh && std::filesystem::exists(mesh->source))
+        mesh && std::filesystem::exists(mesh->source, ec))
       c.inputs.push_back(std::filesystem::absolute(mesh->source).lexically_normal());
   const YamlNode probe = m.Need("probe");
   if (probe.IsScalar()) {

@@ -222,6 +222,13 @@ refused "sphere radius 1e300" "key 'workpiece.parts[2].sphere.radius'" \
   scan_q "$(scene s '/^    - box: { min: \[-20/a\    - sphere: { center: [0, 0, 0], radius: 1e300 }')"
 refused "mesh file /dev/zero" "key 'workpiece.parts[2].mesh.file'" \
   scan_q "$(scene s '/^    - box: { min: \[-20/a\    - mesh: { file: /dev/zero }')"
+# A path too long for the file system (ENAMETOOLONG): the fuzzer's scene target found that the
+# probe's path threw std::filesystem's own exception past every catch (exit 3).
+LONG_NAME=$(printf 'x%.0s' $(seq 5000))
+refused "probe path of 5000 chars" "probe" \
+  scan_q "$(scene s "s|^probe: .*|probe: $LONG_NAME.yaml|")"
+refused "mesh path of 5000 chars" "key 'workpiece.parts[2].mesh.file'" \
+  scan_q "$(scene s "/^    - box: { min: \\[-20/a\\    - mesh: { file: $LONG_NAME.stl }")"
 refused "mesh scaled to 1e300" "key 'workpiece.parts[2].mesh'" \
   scan_q "$(scene s "/^    - box: { min: \\[-20/a\\    - mesh: { file: $TMP/tetra.stl, scale: 1e300 }")"
 # Materials (docs/materials.md): each key's range, NaN and unknown keys, per part and for all.

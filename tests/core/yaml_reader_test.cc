@@ -95,6 +95,12 @@ TEST(YamlReaderTest, DeepNestingIsASyntaxErrorWithItsDepth) {
               AllOf(HasSubstr("deep.yaml:1"), HasSubstr("nested more than")));
 }
 
+TEST(YamlReaderTest, AFileNameTooLongIsAnError) {
+  // The throwing std::filesystem calls throw filesystem_error (ENAMETOOLONG) for this name.
+  const std::string name = std::string(5000, 'x') + ".yaml";
+  EXPECT_THAT(ErrorOf([&] { LoadYamlFile(name); }), HasSubstr("no such file"));
+}
+
 TEST(YamlReaderTest, SyntaxErrorNamesLine) {
   EXPECT_THAT(ErrorOf([] { Load("speed: 1\n  - x: [\n"); }), HasSubstr("test.yaml:"));
 }
