@@ -237,6 +237,8 @@ void StripeComparison::Add(const StripeComparison& o) {
   false_detections += o.false_detections;
   wrong += o.wrong;
   missed += o.missed;
+  ghost_columns += o.ghost_columns;
+  ghost_detections += o.ghost_detections;
   for (int i = 0; i < 5; ++i) by_flag[i] += o.by_flag[i];
   sum_err_px += o.sum_err_px;
   sum_sq_err_px += o.sum_sq_err_px;
@@ -245,12 +247,28 @@ void StripeComparison::Add(const StripeComparison& o) {
 double StripeComparison::RmsPx() const { return matched ? std::sqrt(sum_sq_err_px / matched) : 0; }
 double StripeComparison::BiasPx() const { return matched ? sum_err_px / matched : 0; }
 
+namespace {
+
+// True if row v lies within match_px of a ghost expected in this column.
+bool NearGhost(const std::vector<GhostCrossing>* ghosts, double v, double match_px) {
+  if (!ghosts) return false;
+  for (const GhostCrossing& g : *ghosts)
+    if (std::abs(v - g.v) <= match_px) return true;
+  return false;
+}
+
+}  // namespace
+
 StripeComparison CompareStripe(const image_proc::StripeProfile& profile,
                                const std::vector<std::vector<TruthCrossing>>& truth,
-                               double match_px) {
+                               double match_px,
+                               const std::vector<std::vector<GhostCrossing>>* ghosts) {
   StripeComparison c;
   for (size_t u = 0; u < profile.size() && u < truth.size(); ++u) {
     const auto& crossings = truth[u];
+    const std::vector<GhostCrossing>* ghost =
+        ghosts && u < ghosts->size() && !(*ghosts)[u].empty() ? &(*ghosts)[u] : nullptr;
+    if (ghost) ++c.ghost_columns;
     bool any_valid = false, any = !crossings.empty();
     for (const auto& t : crossings) {
       any_valid = any_valid || t.flag == TruthFlag::kValid;
@@ -268,6 +286,7 @@ StripeComparison CompareStripe(const image_proc::StripeProfile& profile,
     ++c.detected;
     if (!any_valid) {
       ++c.false_detections;
+      if (NearGhost(ghost, s.v, match_px)) ++c.ghost_detections;
       continue;
     }
     double best = std::numeric_limits<double>::infinity(), err = 0;
@@ -280,6 +299,7 @@ StripeComparison CompareStripe(const image_proc::StripeProfile& profile,
     }
     if (best > match_px) {
       ++c.wrong;
+      if (NearGhost(ghost, s.v, match_px)) ++c.ghost_detections;
       continue;
     }
     ++c.matched;

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "cloud/ghost_truth.h"
 #include "cloud/point_cloud.h"
 #include "core/probe.h"
 #include "core/ray_caster.h"
@@ -82,7 +83,11 @@ struct StripeComparison {
   size_t false_detections{0};  ///< Detections where the truth has no valid crossing.
   size_t wrong{0};             ///< Detections farther than match_px from every valid crossing.
   size_t missed{0};            ///< Valid crossings with no detection.
-  double sum_err_px{0};        ///< Sum and sum of squares of (detected - true) v over matches.
+  size_t ghost_columns{0};     ///< Columns where a ghost is expected (ExpectedGhosts).
+  /// False or wrong detections within match_px of an expected ghost: the camera took the
+  /// stripe's mirror image.
+  size_t ghost_detections{0};
+  double sum_err_px{0};  ///< Sum and sum of squares of (detected - true) v over matches.
   double sum_sq_err_px{0};
   /// Adds another comparison's counts.
   void Add(const StripeComparison& o);
@@ -90,9 +95,11 @@ struct StripeComparison {
   double BiasPx() const;  ///< Mean stripe error over matches, px.
 };
 
-/// Compares `profile` with `truth` column by column.
+/// Compares `profile` with `truth` column by column; with `ghosts` (ExpectedGhosts of the same
+/// image) the detections that are not matched are also checked against the expected ghosts.
 StripeComparison CompareStripe(const image_proc::StripeProfile& profile,
                                const std::vector<std::vector<TruthCrossing>>& truth,
-                               double match_px = 2.0);
+                               double match_px = 2.0,
+                               const std::vector<std::vector<GhostCrossing>>* ghosts = nullptr);
 
 }  // namespace povscan::cloud

@@ -21,6 +21,11 @@ image_proc::ExtractorParams ExtractorFor(const SceneConfig& c, image_proc::Extra
 
 namespace {
 
+// The image's profile against its truth, its detections of expected ghosts named.
+cloud::StripeComparison Compare(const ImageResult& r) {
+  return cloud::CompareStripe(r.profile, r.truth, 2.0, r.ghosts.empty() ? nullptr : &r.ghosts);
+}
+
 // The render of `info`, checked against the sensor it claims to come from.
 cv::Mat ReadRender(const fs::path& file, const CameraModel& cam) {
   POVSCAN_THROW_UNLESS(fs::exists(file), file.string(), "image missing; rerun render");
@@ -121,7 +126,10 @@ ImageResult ProcessImage(const ImageContext& ctx, int i) {
     const RigidTransform X_TP = s.frames[info.frame].X_TP();
     r.truth =
         cloud::TrueStripe(c.probe, info.camera, X_TP, *ctx.truth, info.first_row, info.last_row);
-    r.comparison = cloud::CompareStripe(r.profile, r.truth);
+    if (c.workpiece.Reflects())
+      r.ghosts = cloud::ExpectedGhosts(
+          c.probe, info.camera, X_TP, c.workpiece, *ctx.truth, info.first_row, info.last_row);
+    r.comparison = Compare(r);
     r.errors = cloud::PointErrors(r.points, c.probe, ctx.true_poses, *ctx.truth);
     if (ctx.robust)
       r.rejected.errors =
@@ -232,7 +240,7 @@ void CheckCameras(const ImageContext& ctx, std::vector<ImageResult>* frame) {
     r.errors = std::move(errors);
     for (size_t u = 0; u < r.profile.size(); ++u)
       if (contradicted(u)) r.profile[u].valid = false;
-    if (ctx.truth) r.comparison = cloud::CompareStripe(r.profile, r.truth);
+    if (ctx.truth) r.comparison = Compare(r);
   }
 }
 

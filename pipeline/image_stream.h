@@ -57,10 +57,12 @@ struct ImageResult {
   cv::Mat pixels;                     ///< What the extractor saw (kept with keep_pixels).
   image_proc::StripeProfile profile;  ///< One sample per column.
   std::vector<std::vector<cloud::TruthCrossing>> truth;  ///< With ground truth.
-  cloud::StripeComparison comparison;                    ///< Profile against truth.
-  cloud::PointCloud points;        ///< Its points (none for a frame without a pose).
-  std::vector<double> errors;      ///< Per point against the truth.
-  cloud::RejectedPoints rejected;  ///< What the robust reconstruction rejected (with it on).
+  /// With ground truth and a workpiece that reflects: the ghosts expected per column.
+  std::vector<std::vector<cloud::GhostCrossing>> ghosts;
+  cloud::StripeComparison comparison;  ///< Profile against truth.
+  cloud::PointCloud points;            ///< Its points (none for a frame without a pose).
+  std::vector<double> errors;          ///< Per point against the truth.
+  cloud::RejectedPoints rejected;      ///< What the robust reconstruction rejected (with it on).
 };
 
 /// Reads image `image` of the session, checks it (present, decodable, 16-bit single channel of

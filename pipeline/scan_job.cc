@@ -541,7 +541,11 @@ std::string ReconstructSummary::BriefReport() const {
        << " outliers > " << errors.outlier_threshold_mm << " mm\n";
     os << "stripe: rms " << stripe.RmsPx() << " px, bias " << stripe.BiasPx() << " px, "
        << stripe.false_detections << " false detections, " << stripe.missed << " missed of "
-       << stripe.truth_valid << " measurable columns\n";
+       << stripe.truth_valid << " measurable columns";
+    if (stripe.ghost_columns)
+      os << "; " << stripe.ghost_detections << " false or wrong detections at an expected ghost ("
+         << stripe.ghost_columns << " columns with one)";
+    os << "\n";
   }
   if (rejection) {
     os << "robust: " << rejection->Rejected() << " points rejected";

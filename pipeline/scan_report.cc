@@ -51,6 +51,8 @@ Json StripeJson(const cloud::StripeComparison& s) {
           {"false_detections", s.false_detections},
           {"wrong", s.wrong},
           {"missed", s.missed},
+          {"ghost_columns", s.ghost_columns},
+          {"ghost_detections", s.ghost_detections},
           {"rms_px", s.RmsPx()},
           {"bias_px", s.BiasPx()},
           {"truth_crossings", flags}};

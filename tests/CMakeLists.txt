@@ -82,6 +82,7 @@ add_test(NAME cloud_cloudcompare_meshlab COMMAND /usr/bin/python3
   ${CMAKE_CURRENT_SOURCE_DIR}/cloud/cloudcompare_meshlab_test.py $<TARGET_FILE:povscan> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cloud_cloudcompare_meshlab PROPERTIES LABELS renders SKIP_RETURN_CODE 77)
 povscan_test(cloud ground_truth povscan::cloud)
+povscan_test(cloud ghost_truth povscan::cloud)
 povscan_test(cloud view_error povscan::cloud)
 povscan_test(robot scan_path povscan::robot)
 povscan_test(robot kinematics povscan::robot)

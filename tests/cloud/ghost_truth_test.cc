@@ -1,0 +1,123 @@
+// The expected ghosts of the truth (cloud/ghost_truth.h) on the mirror wall of
+// MaterialsRenderTest.MirrorWallShowsTheStripeAsAGhost, where each has a closed form: a lit floor
+// point f seen in a plane mirror appears where f's mirror image across the wall projects.
+
+#include "cloud/ghost_truth.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cloud/ground_truth.h"
+#include "tests/test_utilities/paper_probe.h"
+
+namespace povscan::cloud {
+namespace {
+
+using Eigen::Vector3d;
+
+RigidTransform ProbePose() {
+  RigidTransform X_WP = RigidTransform::Identity();
+  X_WP.linear() = Vector3d(1, -1, -1).asDiagonal();  // looking down
+  X_WP.translation() = Vector3d(3, 1, 170);
+  return X_WP;
+}
+
+// A box given in the probe frame P ([lo, hi] per axis), placed in the world by X_WP.
+MeshSolid ProbeFrameBox(const RigidTransform& X_WP, const Vector3d& lo, const Vector3d& hi) {
+  return MakeBoxMesh(X_WP * lo, X_WP.linear() * Eigen::Matrix3d(Vector3d(hi - lo).asDiagonal()));
+}
+
+// A floor 150 mm from O and a wall along the laser line `d` mm beside the sheet, on the side
+// away from camera 0, its face (y_P = wall_y) towards the sheet; the wall mirrors `reflection`.
+struct MirrorScene {
+  Probe probe = test::PaperProbe();
+  RigidTransform X_WP = ProbePose();
+  double d{5};
+  double wall_y{0};
+  Workpiece workpiece;
+
+  explicit MirrorScene(double reflection) {
+    const double side = probe.cameras[0].X_PC.translation().y() > 0 ? -1 : 1;
+    wall_y = side * d;
+    workpiece.parts = {ProbeFrameBox(X_WP, {-150, -150, 150}, {150, 150, 170}),
+                       side < 0 ? ProbeFrameBox(X_WP, {-150, -d - 10, 130}, {150, -d, 150})
+                                : ProbeFrameBox(X_WP, {-150, d, 130}, {150, d + 10, 150})};
+    workpiece.materials = {Material{}, Material{}};
+    workpiece.materials[1].reflection = reflection;
+  }
+};
+
+TEST(GhostTruthTest, GhostRowsAreTheLitPointsMirrorImagesProjected) {
+  const MirrorScene s(0.5);
+  const RayCaster truth(s.workpiece);
+  const auto ghosts = ExpectedGhosts(s.probe, 0, s.X_WP, s.workpiece, truth, 0, -1);
+  const CameraModel& cam = s.probe.cameras[0];
+  ASSERT_EQ(ghosts.size(), static_cast<size_t>(cam.width));
+  const RigidTransform X_PW = s.X_WP.inverse();
+  const double tan_fan = std::tan(DegToRad(s.probe.laser.fan_half_angle_deg));
+  int columns = 0;
+  double worst_px = 0;
+  for (int u = 0; u < cam.width; ++u) {
+    if (ghosts[u].empty()) continue;
+    ++columns;
+    ASSERT_EQ(ghosts[u].size(), 1u) << "one plane mirror, one ghost per column: u = " << u;
+    const GhostCrossing& g = ghosts[u][0];
+    const Vector3d f_P = X_PW * g.p_W, m_P = X_PW * g.mirror_W;
+    EXPECT_NEAR(f_P.y(), 0, 1e-6) << "the lit point lies in the laser plane";
+    EXPECT_NEAR(f_P.z(), 150, 1e-9) << "on the floor";
+    EXPECT_LE(std::abs(f_P.x()), f_P.z() * tan_fan + 1e-9) << "inside the fan";
+    EXPECT_NEAR(m_P.y(), s.wall_y, 1e-9) << "the pixel ray meets the wall's face";
+    EXPECT_EQ(g.mirror_part, 1);
+    const Vector3d image_P(f_P.x(), 2 * s.wall_y - f_P.y(), f_P.z());
+    const Eigen::Vector2d uv = cam.Project(image_P);
+    EXPECT_NEAR(uv.x(), u, 1e-6);
+    worst_px = std::max(worst_px, std::abs(uv.y() - g.v));
+    // reflection x cos(incidence) x reference distance / r, r >= 150: at most 0.5.
+    EXPECT_GT(g.strength, 0);
+    EXPECT_LE(g.strength, 0.5);
+  }
+  EXPECT_GT(columns, cam.width / 2);
+  EXPECT_LT(worst_px, 1e-5);
+  std::cout << columns << " columns with a ghost, worst row error " << worst_px << " px\n";
+}
+
+TEST(GhostTruthTest, ADiffuseWallHasNoGhost) {
+  const MirrorScene s(0);
+  const RayCaster truth(s.workpiece);
+  for (const auto& column : ExpectedGhosts(s.probe, 0, s.X_WP, s.workpiece, truth, 0, -1))
+    EXPECT_TRUE(column.empty());
+}
+
+TEST(GhostTruthTest, CompareStripeNamesDetectionsOfTheGhost) {
+  const MirrorScene s(0.5);
+  const RayCaster truth(s.workpiece);
+  const int height = s.probe.cameras[0].height;
+  const auto stripe = TrueStripe(s.probe, 0, s.X_WP, truth, 0, height - 1);
+  const auto ghosts = ExpectedGhosts(s.probe, 0, s.X_WP, s.workpiece, truth, 0, height - 1);
+  image_proc::StripeProfile at_ghost(stripe.size()), at_stripe(stripe.size());
+  size_t ghost_columns = 0, ghost_and_valid = 0;
+  for (size_t u = 0; u < stripe.size(); ++u) {
+    for (const TruthCrossing& t : stripe[u])
+      if (t.flag == TruthFlag::kValid) at_stripe[u] = {t.v, true, 1, 1};
+    if (ghosts[u].empty()) continue;
+    ++ghost_columns;
+    ghost_and_valid += at_stripe[u].valid;
+    at_ghost[u] = {ghosts[u][0].v + 0.4, true, 1, 1};  // an extractor 0.4 px off the ghost
+  }
+  ASSERT_GT(ghost_and_valid, 0u);
+  const StripeComparison g = CompareStripe(at_ghost, stripe, 2.0, &ghosts);
+  EXPECT_EQ(g.ghost_columns, ghost_columns);
+  EXPECT_EQ(g.ghost_detections, ghost_columns);
+  EXPECT_EQ(g.wrong + g.false_detections, ghost_columns);
+  EXPECT_EQ(g.wrong, ghost_and_valid);
+  EXPECT_EQ(g.matched, 0u);
+  const StripeComparison t = CompareStripe(at_stripe, stripe, 2.0, &ghosts);
+  EXPECT_EQ(t.ghost_detections, 0u);
+  EXPECT_EQ(t.matched, t.truth_valid);
+  // Without ghosts the same profile's detections are only false or wrong.
+  EXPECT_EQ(CompareStripe(at_ghost, stripe).ghost_detections, 0u);
+}
+
+}  // namespace
+}  // namespace povscan::cloud
