@@ -2,6 +2,7 @@
 // and calls one pipeline/ entry point; main() is the one place (with tests) that catches
 // povscan::Error.
 
+#include <filesystem>
 #include <iostream>
 
 #include "apps/commands.h"
@@ -37,6 +38,13 @@ int main(int argc, char** argv) {
     return e.ExitStatus();
   } catch (const Error& e) {
     std::cerr << "povscan: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path given by a flag or a file that the file system refuses (too long, not creatable,
+    // not permitted, empty): bad input, named with the file system's reason.
+    const std::string path = e.path1().empty() ? "an empty path" : e.path1().string();
+    std::cerr << "povscan: error: " << path << ": " << e.code().message() << " (" << e.what()
+              << ")\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "povscan: internal error: " << e.what() << "\n";

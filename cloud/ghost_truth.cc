@@ -1,8 +1,11 @@
 #include "cloud/ghost_truth.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <optional>
+
+#include "core/error.h"
 
 namespace povscan::cloud {
 
@@ -70,7 +73,7 @@ class GhostTracer {
   // The crossing of the laser plane between samples a and b (same parts, opposite signs), by
   // bisection on the row; nullopt if the surfaces between them are not one continuous face.
   std::optional<BounceSample> Bisect(int u, BounceSample a, BounceSample b) const {
-    for (int it = 0; it < 48; ++it) {
+    for (int it = 0; it < 44; ++it) {  // 1 px / 2^44: below a double's step at rows of 1000s
       const auto m = Sample(u, 0.5 * (a.v + b.v));
       if (!m || m->mirror_part != a.mirror_part || m->lit_part != a.lit_part) return std::nullopt;
       if ((m->s < 0) == (a.s < 0))
@@ -122,6 +125,10 @@ std::vector<std::vector<GhostCrossing>> ExpectedGhosts(const Probe& probe,
                                                        double row_step_px) {
   const CameraModel& camera = probe.cameras.at(cam);
   std::vector<std::vector<GhostCrossing>> out(camera.width);
+  POVSCAN_THROW_UNLESS(row_step_px > 0 && row_step_px <= 16,
+                       "ExpectedGhosts",
+                       "row_step_px must lie in (0, 16], not ",
+                       row_step_px);
   if (!workpiece.Reflects()) return out;
   last_row = last_row < 0 ? camera.height - 1 : last_row;
   const GhostTracer tracer(probe, cam, X_WP, workpiece, truth);

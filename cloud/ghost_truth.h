@@ -33,7 +33,8 @@ struct GhostCrossing {
 /// factor of the reflectance). Each column's rows are sampled at `row_step_px`; where the mirrored
 /// ray's hit crosses the laser plane between two samples on the same mirror and lit part the row
 /// is found by bisection, and kept if the crossing lies within 1e-6 mm of the plane (a jump from
-/// one face to another is no crossing). Empty columns everywhere if no part reflects.
+/// one face to another is no crossing). Empty columns everywhere if no part reflects. Throws Error
+/// unless row_step_px is in (0, 16].
 std::vector<std::vector<GhostCrossing>> ExpectedGhosts(const Probe& probe,
                                                        int cam,
                                                        const RigidTransform& X_WP,

@@ -50,7 +50,7 @@ constexpr double kMaxTargetSideMm = 2000;
 inline NumberRange TargetLength() { return {0, kMaxTargetSideMm, false, true}; }
 
 /// Throws Error at `node` (a target block) unless each of the target's `corners_W` lies in the
-/// modelled world (core/scene.h), naming `pose_key`'s place when the file gave one.
+/// modelled world (core/scene.h), naming `pose`'s place when the file gave one.
 void CheckTargetInWorld(const YamlNode& node,
                         const std::vector<Eigen::Vector3d>& corners_W,
                         const std::optional<YamlNode>& pose);

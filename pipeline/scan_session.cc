@@ -326,7 +326,8 @@ void WriteSession(const ScanSession& session, const std::filesystem::path& dir) 
 
 ScanSession ReadSession(const std::filesystem::path& dir) {
   const auto file = SessionFile(dir);
-  POVSCAN_THROW_UNLESS(std::filesystem::exists(file),
+  std::error_code ec;
+  POVSCAN_THROW_UNLESS(std::filesystem::exists(file, ec),
                        dir.string(),
                        "no session.json here; run 'povscan render CONFIG -o DIR' first");
   json j;
@@ -404,8 +405,9 @@ std::string PlanDifference(const ScanSession& a, const ScanSession& b) {
 }
 
 void CheckInputsUnchanged(const ScanSession& s) {
+  std::error_code ec;
   for (const auto& [path, hash] : s.inputs) {
-    POVSCAN_THROW_UNLESS(std::filesystem::exists(path),
+    POVSCAN_THROW_UNLESS(std::filesystem::exists(path, ec),
                          path.string(),
                          "this input of the scan (",
                          s.config.string(),

@@ -295,6 +295,15 @@ refused "chessboard of 300 mm squares" "key 'targets[0]'" \
 refused "chessboard at -2e9 mm" "key 'targets[0].pose'" \
   calibrate_q "$(calib c calibrate.yaml 's|xyz: \[-20, -14, 0\]|xyz: [-2e9, -14, 0]|')"
 
+echo "== paths the file system refuses (flags)"
+SB=$SRC/examples/step_block.yaml
+refused "scan of an empty path" "an empty path" "$POVSCAN" scan "" -o "$TMP/o" --max-frames 1 -q
+refused "-o under /proc" "/proc/povscan_x" "$POVSCAN" scan "$SB" -o /proc/povscan_x --max-frames 1 -q
+refused "-o of a 300-character name" "File name too long" \
+  "$POVSCAN" scan "$SB" -o "$TMP/$(printf 'y%.0s' $(seq 300))" --max-frames 1 -q
+refused "reconstruct a 300-character name" "no session.json here" \
+  "$POVSCAN" reconstruct "$TMP/$(printf 'y%.0s' $(seq 300))"
+
 echo "== --limit itself"
 refused "--limit frame=5" "--limit" "$POVSCAN" plan "$TMP/sp.yaml" --strategy raster -o "$TMP/p" \
   --limit frame=5

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "cloud/ground_truth.h"
 #include "tests/test_utilities/paper_probe.h"
@@ -77,16 +78,55 @@ TEST(GhostTruthTest, GhostRowsAreTheLitPointsMirrorImagesProjected) {
     EXPECT_GT(g.strength, 0);
     EXPECT_LE(g.strength, 0.5);
   }
-  EXPECT_GT(columns, cam.width / 2);
-  EXPECT_LT(worst_px, 1e-5);
+  // The wall spans the whole view and the fan: every column sees the ghost.
+  EXPECT_EQ(columns, cam.width);
+  EXPECT_LT(worst_px, 1e-9);
   std::cout << columns << " columns with a ghost, worst row error " << worst_px << " px\n";
 }
 
 TEST(GhostTruthTest, ADiffuseWallHasNoGhost) {
-  const MirrorScene s(0);
+  MirrorScene s(0);
+  // A mirror elsewhere, out of the camera's view, so that the workpiece reflects.
+  s.workpiece.parts.push_back(ProbeFrameBox(s.X_WP, {400, 400, 150}, {410, 410, 160}));
+  s.workpiece.materials.push_back(Material{});
+  s.workpiece.materials.back().reflection = 0.9;
+  ASSERT_TRUE(s.workpiece.Reflects());
   const RayCaster truth(s.workpiece);
   for (const auto& column : ExpectedGhosts(s.probe, 0, s.X_WP, s.workpiece, truth, 0, -1))
     EXPECT_TRUE(column.empty());
+}
+
+TEST(GhostTruthTest, OnlyPointsTheSheetLightsShowAGhost) {
+  MirrorScene s(0.5);
+  // A 5 degree fan lights the floor for |x_P| <= 150 tan 5 = 13.1 mm only.
+  s.probe.laser.fan_half_angle_deg = 5;
+  const double x_fan = 150 * std::tan(DegToRad(5));
+  // A bar in the sheet 100-101 mm from O, x_P in [0, 6], shadows the floor for x_P in
+  // [0, 6 * 150 / 101] = [0, 8.9] mm.
+  s.workpiece.parts.push_back(ProbeFrameBox(s.X_WP, {0, -0.5, 100}, {6, 0.5, 101}));
+  s.workpiece.materials.push_back(Material{});
+  const RayCaster truth(s.workpiece);
+  const auto ghosts = ExpectedGhosts(s.probe, 0, s.X_WP, s.workpiece, truth, 0, -1);
+  const CameraModel& cam = s.probe.cameras[0];
+  const RigidTransform X_PW = s.X_WP.inverse();
+  // The columns of the fan's two ends seen in the mirror.
+  const double u_a = cam.Project(Vector3d(-x_fan, 2 * s.wall_y, 150)).x();
+  const double u_b = cam.Project(Vector3d(x_fan, 2 * s.wall_y, 150)).x();
+  int lit_left = 0, lit_right = 0;
+  for (int u = 0; u < cam.width; ++u) {
+    for (const GhostCrossing& g : ghosts[u]) {
+      const double x = (X_PW * g.p_W).x();
+      EXPECT_LE(std::abs(x), x_fan + 1e-9) << "u = " << u;
+      EXPECT_FALSE(x > 1e-6 && x < 8.9) << "a shadowed point shows a ghost: x = " << x;
+      lit_left += x < 0;
+      lit_right += x > 8.95;
+    }
+    if (u < std::min(u_a, u_b) - 1 || u > std::max(u_a, u_b) + 1) {
+      EXPECT_TRUE(ghosts[u].empty()) << "outside the fan: u = " << u;
+    }
+  }
+  EXPECT_GT(lit_left, 10);
+  EXPECT_GT(lit_right, 5);
 }
 
 TEST(GhostTruthTest, CompareStripeNamesDetectionsOfTheGhost) {
