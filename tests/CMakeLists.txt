@@ -92,7 +92,7 @@ povscan_test(robot scan_size povscan::robot)
 povscan_test(pipeline scene_config povscan::pipeline)
 povscan_test(pipeline scan_session povscan::pipeline)
 povscan_test(pipeline scan_job povscan::pipeline povscan::opencv
-  RENDERS "ScanJobTest.*:ScanJobSensorTest.*:ScanJobTableTest.*")
+  RENDERS "ScanJobTest.*:ScanJobSensorTest.*:ScanJobTableTest.*:ScanJobMirrorTest.*")
 povscan_test(pipeline shard_merge povscan::pipeline RENDERS "*")
 povscan_test(pipeline adaptive_job povscan::pipeline
   RENDERS "AdaptiveJobTest.BothStagesCoverWhatTheRasterCannot")

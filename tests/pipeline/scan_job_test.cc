@@ -433,6 +433,32 @@ TEST(ScanJobSensorTest, RobustRejectionsAreReportedAndWritten) {
 namespace povscan::pipeline {
 namespace {
 
+// A polished wall beside the sheet (tests/pipeline/data/small_mirror.yaml): the scan's truth
+// expects the ghost in the columns where the camera on the sheet's side sees the stripe mirrored,
+// and report.json says so; the brighter direct stripe is what the extractor takes, so no detection
+// is a ghost's. The same scene with a diffuse wall expects none.
+TEST(ScanJobMirrorTest, GhostsAreExpectedAndReported) {
+  const fs::path config = test::SourceDir() / "tests/pipeline/data/small_mirror.yaml";
+  const auto dir = test::TempDir("mirror");
+  ScanOptions opt;
+  opt.progress = false;
+  const ScanSummary s = RunScan(LoadSceneConfig(config), dir / "shiny", opt);
+  const auto stripe = ReadJson(dir / "shiny/report.json").at("stripe");
+  const size_t columns = LoadSceneConfig(config).probe.cameras[0].width;
+  EXPECT_EQ(stripe.at("ghost_columns").get<size_t>(), columns);
+  EXPECT_EQ(stripe.at("ghost_detections").get<size_t>(), 0u);
+  EXPECT_EQ(stripe.at("matched").get<size_t>(), stripe.at("detected").get<size_t>());
+  EXPECT_EQ(s.reconstruct.stripe.ghost_columns, columns);
+  std::ifstream in(config);
+  std::string y((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  y.replace(y.find("reflection: 0.6"), 15, "reflection: 0");
+  y.replace(y.find("small_probe.yaml"), 16, (config.parent_path() / "small_probe.yaml").string());
+  std::ofstream(dir / "diffuse.yaml") << y;
+  RunScan(LoadSceneConfig(dir / "diffuse.yaml"), dir / "diffuse", opt);
+  EXPECT_EQ(ReadJson(dir / "diffuse/report.json").at("stripe").at("ghost_columns").get<size_t>(),
+            0u);
+}
+
 // The rotary table: the probe's frames are taken relative to the turned part, and the cloud is
 // in the table frame (the world at angle 0), so both views land on the part where they belong.
 TEST(ScanJobTableTest, TurnedViewsLandOnThePart) {
