@@ -34,14 +34,7 @@ std::string CalibrationTarget::Describe() const {
 void CheckTargetInWorld(const YamlNode& node,
                         const std::vector<Eigen::Vector3d>& corners_W,
                         const std::optional<YamlNode>& pose) {
-  for (const Eigen::Vector3d& p : corners_W)
-    POVSCAN_THROW_UNLESS((p.array().abs() <= kWorldLimitMm).all(),
-                         pose ? pose->Source() : node.Source(),
-                         "the target's corner [",
-                         p.transpose(),
-                         "] lies outside the modelled world (coordinates within +-",
-                         kWorldLimitMm,
-                         " mm)");
+  for (const Eigen::Vector3d& p : corners_W) CheckInWorld(pose ? *pose : node, p);
 }
 
 CalibrationTarget LoadCalibrationTarget(const YamlNode& node) {
