@@ -4,6 +4,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "core/error.h"
+#include "core/system_reason.h"
 
 namespace povscan::calib {
 
@@ -97,7 +98,8 @@ void WriteCalibration(const ProbeCalibration& cal, const std::filesystem::path& 
 ProbeCalibration ReadCalibration(const std::filesystem::path& file) {
   const std::string f = file.string();
   std::error_code ec;
-  POVSCAN_THROW_UNLESS(std::filesystem::exists(file, ec), f, "no such calibration file");
+  POVSCAN_THROW_UNLESS(
+      std::filesystem::exists(file, ec), f, "no such calibration file", SystemReason(ec));
   cv::FileStorage fs;
   try {
     fs.open(f, cv::FileStorage::READ);

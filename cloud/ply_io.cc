@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/system_reason.h"
 
 namespace povscan::cloud {
 
@@ -419,7 +420,8 @@ PointCloud ReadPly(const std::filesystem::path& file) {
   std::error_code ec;
   POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
                        file.string(),
-                       "no such PLY file (or not a regular file)");
+                       "no such PLY file (or not a regular file)",
+                       SystemReason(ec));
   std::ifstream in(file, std::ios::binary);
   POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot open PLY file");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -432,8 +434,10 @@ PointCloud ReadPlyEvery(const std::filesystem::path& file,
                         size_t* stride) {
   const std::string name = file.string();
   std::error_code ec;
-  POVSCAN_THROW_UNLESS(
-      std::filesystem::is_regular_file(file, ec), name, "no such PLY file (or not a regular file)");
+  POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
+                       name,
+                       "no such PLY file (or not a regular file)",
+                       SystemReason(ec));
   std::ifstream in(file, std::ios::binary);
   POVSCAN_THROW_UNLESS(in.good(), name, "cannot open PLY file");
   const PlyHeader h = ReadHeader(in, name);

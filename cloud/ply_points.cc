@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/system_reason.h"
 
 namespace povscan::cloud {
 namespace fs = std::filesystem;
@@ -247,8 +248,10 @@ std::vector<Vector3d> ParsePlyPoints(const std::string& data, const std::string&
 std::vector<Vector3d> ReadPlyPoints(const fs::path& file) {
   const std::string f = file.string();
   std::error_code ec;
-  POVSCAN_THROW_UNLESS(
-      fs::is_regular_file(file, ec), f, "no such PLY file (or not a regular file)");
+  POVSCAN_THROW_UNLESS(fs::is_regular_file(file, ec),
+                       f,
+                       "no such PLY file (or not a regular file)",
+                       SystemReason(ec));
   std::ifstream in(file, std::ios::binary);
   POVSCAN_THROW_UNLESS(in.good(), f, "cannot read the cloud");
   std::ostringstream os;

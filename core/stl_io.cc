@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/system_reason.h"
 
 namespace povscan {
 namespace {
@@ -107,7 +108,8 @@ MeshSolid ReadStl(const std::filesystem::path& file) {
   std::error_code ec;
   POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
                        file.string(),
-                       "no such STL file (or not a regular file)");
+                       "no such STL file (or not a regular file)",
+                       SystemReason(ec));
   std::ifstream in(file, std::ios::binary);
   POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot open STL file");
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/system_reason.h"
 
 namespace povscan {
 
@@ -272,7 +273,8 @@ YamlNode LoadYamlFile(const std::filesystem::path& file) {
   std::error_code ec;  // the throwing form throws for a name too long, say, past every catch
   POVSCAN_THROW_UNLESS(std::filesystem::is_regular_file(file, ec),
                        file.string(),
-                       "no such file (or not a regular file)");
+                       "no such file (or not a regular file)",
+                       SystemReason(ec));
   try {
     return YamlNode(YAML::LoadFile(file.string()), file, "");
   } catch (const YAML::DeepRecursion& e) {

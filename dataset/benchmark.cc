@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/system_reason.h"
 #include "core/yaml_reader.h"
 #include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
@@ -39,8 +40,11 @@ BenchmarkEntry LoadEntry(const YamlNode& node, bool scan, std::set<std::string>*
   const YamlNode config = m.Need("config");
   e.config = fs::absolute(config.AsPath()).lexically_normal();
   std::error_code ec;
-  POVSCAN_THROW_UNLESS(
-      fs::is_regular_file(e.config, ec), config.Source(), "no such file ", e.config);
+  POVSCAN_THROW_UNLESS(fs::is_regular_file(e.config, ec),
+                       config.Source(),
+                       "no such file ",
+                       e.config,
+                       SystemReason(ec));
   if (scan && m.Has("max_frames")) {
     int n = 0;
     m.Get("max_frames", &n, Between(1, 1e6));

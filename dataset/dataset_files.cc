@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/system_reason.h"
 #include "core/yaml_reader.h"
 
 namespace povscan::dataset {
@@ -55,8 +56,10 @@ const std::vector<std::string>& DatasetFiles() {
 
 Manifest ReadManifest(const fs::path& file) {
   std::error_code ec;
-  POVSCAN_THROW_UNLESS(
-      fs::exists(file, ec), file.string(), "no dataset manifest (povscan dataset)");
+  POVSCAN_THROW_UNLESS(fs::exists(file, ec),
+                       file.string(),
+                       "no dataset manifest (povscan dataset)",
+                       SystemReason(ec));
   YamlMap y(LoadYamlFile(file));
   std::string schema;
   y.Get("schema", &schema);

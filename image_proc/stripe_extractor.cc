@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/system_reason.h"
 #include "image_proc/extractor_plugin.h"
 
 namespace povscan::image_proc {
@@ -63,7 +64,8 @@ ExtractorChoice ParseExtractor(const std::string& text,
                        source,
                        "plug-in ",
                        c.plugin,
-                       ": no such file");
+                       ": no such file",
+                       SystemReason(ec));
   LoadPlugin(c.plugin);  // refuses a library that does not load or has another ABI version
   return c;
 }

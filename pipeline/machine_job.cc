@@ -11,6 +11,7 @@
 
 #include "cloud/ply_io.h"
 #include "core/error.h"
+#include "core/system_reason.h"
 #include "core/ray_caster.h"
 #include "machining/finishing.h"
 #include "machining/gcode.h"
@@ -35,7 +36,8 @@ ScanFolder ReadScanFolder(const fs::path& dir) {
   POVSCAN_THROW_UNLESS(fs::exists(f.cloud, ec),
                        dir.string(),
                        "no cloud.ply here; reconstruct first: povscan reconstruct ",
-                       dir.string());
+                       dir.string(),
+                       SystemReason(ec));
   f.points = cloud::ReadPly(f.cloud);
   const fs::path report = dir / "report.json";
   if (fs::exists(report)) {

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/system_reason.h"
 #include "pipeline/files.h"
 #include "scene_gen/povray_runner.h"
 
@@ -329,7 +330,8 @@ ScanSession ReadSession(const std::filesystem::path& dir) {
   std::error_code ec;
   POVSCAN_THROW_UNLESS(std::filesystem::exists(file, ec),
                        dir.string(),
-                       "no session.json here; run 'povscan render CONFIG -o DIR' first");
+                       "no session.json here; run 'povscan render CONFIG -o DIR' first",
+                       SystemReason(ec));
   json j;
   try {
     j = json::parse(ReadText(file));
@@ -411,7 +413,8 @@ void CheckInputsUnchanged(const ScanSession& s) {
                          path.string(),
                          "this input of the scan (",
                          s.config.string(),
-                         ") no longer exists");
+                         ") no longer exists",
+                         SystemReason(ec));
     POVSCAN_THROW_UNLESS(scene_gen::HashText(ReadText(path)) == hash,
                          path.string(),
                          "changed since the scan was planned; render the folder again");

@@ -98,7 +98,13 @@ TEST(YamlReaderTest, DeepNestingIsASyntaxErrorWithItsDepth) {
 TEST(YamlReaderTest, AFileNameTooLongIsAnError) {
   // The throwing std::filesystem calls throw filesystem_error (ENAMETOOLONG) for this name.
   const std::string name = std::string(5000, 'x') + ".yaml";
-  EXPECT_THAT(ErrorOf([&] { LoadYamlFile(name); }), HasSubstr("no such file"));
+  const std::string e = ErrorOf([&] { LoadYamlFile(name); });
+  EXPECT_THAT(e, HasSubstr("no such file"));
+  // The system's reason follows, so that the user is not told the file is missing.
+  EXPECT_THAT(e, HasSubstr("(" + std::make_error_code(std::errc::filename_too_long).message()));
+  // A file that is simply missing gets no reason appended.
+  EXPECT_THAT(ErrorOf([] { LoadYamlFile("/nonexistent_povscan_dir/x.yaml"); }),
+              testing::EndsWith("(or not a regular file)"));
 }
 
 TEST(YamlReaderTest, SyntaxErrorNamesLine) {
