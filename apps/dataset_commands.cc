@@ -82,8 +82,8 @@ void AddDatasetCommands(Commands& commands) {
         const auto config = pipeline::LoadSceneConfig(a->config, options.limits);
         const auto s = pipeline::RunDataset(config, a->dir, options);
         std::cout << s.scan.reconstruct.BriefReport() << "dataset: " << s.manifest.images
-                  << " images, " << s.columns << " truth rows, " << s.crossings << " crossings -> "
-                  << a->dir << "/dataset.yaml\n";
+                  << " images, " << s.columns << " truth rows, " << s.crossings << " crossings, "
+                  << s.ghosts << " expected ghosts -> " << a->dir << "/dataset.yaml\n";
         return 0;
       });
   a->sub = ds;

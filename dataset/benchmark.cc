@@ -186,9 +186,9 @@ std::vector<image_proc::StripeProfile> ExtractDataset(const fs::path& dir,
   return profiles;
 }
 
-std::vector<std::string> DatasetDataFiles(const std::vector<ImageEntry>& images) {
+std::vector<std::string> DatasetDataFiles(const std::vector<ImageEntry>& images, int version) {
   std::vector<std::string> files;
-  for (const std::string& f : DatasetFiles())
+  for (const std::string& f : DatasetFiles(version))
     if (f != "extractor_profiles.csv") files.push_back(f);
   for (const ImageEntry& im : images) {
     files.push_back(im.render);

@@ -72,9 +72,11 @@ std::vector<image_proc::StripeProfile> ExtractDataset(const std::filesystem::pat
                                                       const DatasetTruth& truth,
                                                       const image_proc::ExtractorParams& params);
 
-/// The files that carry a dataset's data (every image listed, images.csv, poses.csv,
-/// calibration.yaml, truth.csv, crossings.csv; not the extractor's output), relative to it.
-std::vector<std::string> DatasetDataFiles(const std::vector<ImageEntry>& images);
+/// The files that carry the data of a dataset of schema `version` (every image listed,
+/// images.csv, poses.csv, calibration.yaml, truth.csv, crossings.csv, ghosts.csv from version 2;
+/// not the extractor's output), relative to it.
+std::vector<std::string> DatasetDataFiles(const std::vector<ImageEntry>& images,
+                                          int version = kDatasetSchemaVersion);
 
 /// What the leaderboard says about one dataset.
 struct LeaderEntry {

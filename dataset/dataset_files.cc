@@ -35,8 +35,9 @@ void WriteManifest(const Manifest& m, const fs::path& file) {
   y << YAML::Key << "sensor_seed" << YAML::Value << m.sensor_seed;
   y << YAML::Key << "columns" << YAML::Value << m.columns;
   y << YAML::Key << "crossings" << YAML::Value << m.crossings;
+  if (m.KnowsGhosts()) y << YAML::Key << "ghosts" << YAML::Value << m.ghosts;
   y << YAML::Key << "files" << YAML::Value << YAML::BeginMap;
-  for (const std::string& f : DatasetFiles())
+  for (const std::string& f : DatasetFiles(m.schema_version))
     y << YAML::Key << fs::path(f).stem().string() << YAML::Value << f;
   y << YAML::EndMap << YAML::EndMap;
   WriteFileAtomically(
@@ -44,15 +45,32 @@ void WriteManifest(const Manifest& m, const fs::path& file) {
       Str("# povscan labelled dataset; every file and field: docs/dataset.md\n", y.c_str(), "\n"));
 }
 
-const std::vector<std::string>& DatasetFiles() {
-  static const std::vector<std::string> files = {"images.csv",
-                                                 "poses.csv",
-                                                 "calibration.yaml",
-                                                 "truth.csv",
-                                                 "crossings.csv",
-                                                 "extractor_profiles.csv"};
-  return files;
+const std::vector<std::string>& DatasetFiles(int version) {
+  static const std::vector<std::string> v1 = {"images.csv",
+                                              "poses.csv",
+                                              "calibration.yaml",
+                                              "truth.csv",
+                                              "crossings.csv",
+                                              "extractor_profiles.csv"};
+  static const std::vector<std::string> v2 = [] {
+    std::vector<std::string> f = v1;
+    f.insert(f.begin() + 5, "ghosts.csv");
+    return f;
+  }();
+  return version >= 2 ? v2 : v1;
 }
+
+namespace {
+
+// A count of rows: a whole number in [0, 1e15] (a larger one is no file's, and would not fit).
+size_t RowCount(YamlMap& y, const std::string& key) {
+  double n = 0;
+  y.Require(key, &n, Between(0, 1e15));
+  POVSCAN_THROW_UNLESS(n == std::floor(n), y.Need(key).Source(), "not a whole number: ", n);
+  return static_cast<size_t>(n);
+}
+
+}  // namespace
 
 Manifest ReadManifest(const fs::path& file) {
   std::error_code ec;
@@ -72,13 +90,16 @@ Manifest ReadManifest(const fs::path& file) {
                        "')");
   Manifest m;
   m.schema_version = static_cast<int>(y.Need("schema_version").AsInt());
-  POVSCAN_THROW_UNLESS(m.schema_version == kDatasetSchemaVersion,
-                       y.Need("schema_version").Source(),
-                       "schema version ",
-                       m.schema_version,
-                       " is not the one this povscan reads (",
-                       kDatasetSchemaVersion,
-                       ")");
+  POVSCAN_THROW_UNLESS(
+      m.schema_version >= kOldestDatasetSchemaVersion && m.schema_version <= kDatasetSchemaVersion,
+      y.Need("schema_version").Source(),
+      "schema version ",
+      m.schema_version,
+      " is not one this povscan reads (",
+      kOldestDatasetSchemaVersion,
+      " to ",
+      kDatasetSchemaVersion,
+      ")");
   y.Get("config", &m.config);
   y.Get("extractor", &m.extractor);
   y.Get("frames", &m.frames, NonNegative());
@@ -90,11 +111,9 @@ Manifest ReadManifest(const fs::path& file) {
   y.Get("sensor_model", &m.sensor_model);
   y.Get("bit_depth", &m.bit_depth, Between(1, 16));
   m.sensor_seed = static_cast<uint64_t>(y.Need("sensor_seed").AsInt());
-  double columns = 0, crossings = 0;
-  y.Require("columns", &columns, NonNegative());
-  y.Require("crossings", &crossings, NonNegative());
-  m.columns = static_cast<size_t>(columns);
-  m.crossings = static_cast<size_t>(crossings);
+  m.columns = RowCount(y, "columns");
+  m.crossings = RowCount(y, "crossings");
+  if (m.KnowsGhosts()) m.ghosts = RowCount(y, "ghosts");
   y.Need("files");
   y.Finish();
   return m;

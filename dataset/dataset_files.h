@@ -7,6 +7,7 @@
 //   DIR/calibration.yaml    the true calibration, cv::FileStorage (calib/calibration_file.h)
 //   DIR/truth.csv           one row per sensor column of every image (dataset/truth_files.h)
 //   DIR/crossings.csv       every true crossing of every column
+//   DIR/ghosts.csv          every expected ghost (the stripe mirrored in a shiny part; version 2)
 //   DIR/extractor_profiles.csv   the built-in extractor's output in `povscan score`'s format
 //
 // "W" in a dataset is the part's frame: the world without a rotary table, the table's frame T
@@ -23,9 +24,12 @@
 
 namespace povscan::dataset {
 
-/// dataset.yaml's schema name and the version this build reads and writes.
+/// dataset.yaml's schema name and the version this build writes. Version 2 added ghosts.csv
+/// and the `ghosts` count; version 1 datasets are still read (their ghosts are unknown).
 inline constexpr const char* kDatasetSchema = "povscan.dataset";
-inline constexpr int kDatasetSchemaVersion = 1;
+inline constexpr int kDatasetSchemaVersion = 2;
+/// The oldest version this build reads.
+inline constexpr int kOldestDatasetSchemaVersion = 1;
 
 /// One image of a dataset: a row of images.csv.
 struct ImageEntry {
@@ -64,10 +68,14 @@ struct Manifest {
   uint64_t sensor_seed{0};       ///< The sensor model's base seed (`sensor.seed`).
   size_t columns{0};             ///< Rows of truth.csv: every sensor column of every image.
   size_t crossings{0};           ///< Rows of crossings.csv: every crossing of every column.
+  size_t ghosts{0};              ///< Rows of ghosts.csv: every expected ghost (version 2 on).
+  /// True if the dataset says where ghosts are expected (version 2 on; 0 ghosts is an answer).
+  bool KnowsGhosts() const { return schema_version >= 2; }
 };
 
-/// The files of a dataset besides dataset.yaml, as its `files:` block lists them.
-const std::vector<std::string>& DatasetFiles();
+/// The files of a dataset of schema `version` besides dataset.yaml, as its `files:` block lists
+/// them.
+const std::vector<std::string>& DatasetFiles(int version = kDatasetSchemaVersion);
 
 /// Writes `m` to `file` as YAML. Throws Error naming the file.
 void WriteManifest(const Manifest& m, const std::filesystem::path& file);

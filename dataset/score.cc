@@ -31,6 +31,28 @@ void CheckLineCount(const fs::path& file, size_t lines, const std::string& sourc
                        ": the dataset is not complete");
 }
 
+// The entries of a per image, per column table.
+template <typename T>
+size_t Count(const std::vector<std::vector<std::vector<T>>>& table) {
+  size_t n = 0;
+  for (const auto& image : table)
+    for (const auto& column : image) n += column.size();
+  return n;
+}
+
+// Throws Error unless `file` held as many `what` as dataset.yaml says.
+void CheckCount(size_t held, size_t said, const fs::path& file, const char* what) {
+  POVSCAN_THROW_UNLESS(held == said,
+                       file.string(),
+                       "holds ",
+                       held,
+                       " ",
+                       what,
+                       "; dataset.yaml says ",
+                       said,
+                       ": the dataset is not complete");
+}
+
 }  // namespace
 
 DatasetTruth OpenDataset(const fs::path& dir) {
@@ -64,22 +86,17 @@ DatasetTruth OpenDataset(const fs::path& dir) {
                          im.camera,
                          " in calibration.yaml");
   }
-  for (const std::string& f : DatasetFiles())
+  for (const std::string& f : DatasetFiles(t.manifest.schema_version))
     POVSCAN_THROW_UNLESS(fs::is_regular_file(dir / f),
                          (dir / f).string(),
                          "missing: the dataset is not complete (dataset.yaml lists it)");
   CheckLineCount(dir / "truth.csv", t.manifest.columns + 1, "dataset.yaml key 'columns'");
   t.crossings = ReadCrossings(dir / "crossings.csv", t.images);
-  size_t crossings = 0;
-  for (const auto& image : t.crossings)
-    for (const auto& column : image) crossings += column.size();
-  POVSCAN_THROW_UNLESS(crossings == t.manifest.crossings,
-                       (dir / "crossings.csv").string(),
-                       "holds ",
-                       crossings,
-                       " crossings; dataset.yaml says ",
-                       t.manifest.crossings,
-                       ": the dataset is not complete");
+  CheckCount(Count(t.crossings), t.manifest.crossings, dir / "crossings.csv", "crossings");
+  if (t.manifest.KnowsGhosts()) {
+    t.ghosts = ReadGhosts(dir / "ghosts.csv", t.images);
+    CheckCount(Count(t.ghosts), t.manifest.ghosts, dir / "ghosts.csv", "ghosts");
+  }
   return t;
 }
 
@@ -275,13 +292,15 @@ ProfileScore ScoreProfiles(const std::vector<image_proc::StripeProfile>& profile
   POVSCAN_THROW_UNLESS(profiles.size() == t.images.size(), "score", "one profile per image");
   ProfileScore s;
   s.images = profiles.size();
+  s.ghosts_known = t.manifest.KnowsGhosts();
   for (size_t i = 0; i < profiles.size(); ++i) {
     const auto& prof = profiles[i];
     const auto& truth = t.crossings[i];
     const int cam = t.images[i].camera;
     s.columns += prof.size();
     s.all.Add(cloud::ScoreStripe(prof, truth, t.probe, cam, params));
-    s.comparison.Add(cloud::CompareStripe(prof, truth, params.match_px));
+    const auto* ghosts = t.ghosts.empty() ? nullptr : &t.ghosts[i];
+    s.comparison.Add(cloud::CompareStripe(prof, truth, params.match_px, ghosts));
     // Per class: the same scoring with every other column blanked (no detection, no truth).
     for (int k = 0; k < kFlagClasses; ++k) {
       image_proc::StripeProfile p = prof;

@@ -32,10 +32,14 @@ struct DatasetTruth {
   Manifest manifest;                                                      ///< dataset.yaml.
   std::vector<ImageEntry> images;                                         ///< images.csv, by index.
   std::vector<std::vector<std::vector<cloud::TruthCrossing>>> crossings;  ///< Image, column.
+  /// ghosts.csv per image and column; empty for a dataset that does not know its ghosts
+  /// (manifest.KnowsGhosts()).
+  std::vector<std::vector<std::vector<cloud::GhostCrossing>>> ghosts;
   Probe probe;  ///< From calibration.yaml and the manifest's range.
 };
 
-/// Reads DIR's dataset.yaml, images.csv, crossings.csv and calibration.yaml. Throws Error.
+/// Reads DIR's dataset.yaml, images.csv, crossings.csv, ghosts.csv (schema version 2 on) and
+/// calibration.yaml. Throws Error.
 DatasetTruth OpenDataset(const std::filesystem::path& dir);
 
 /// Reads a profiles file (see the file comment) into one profile per image of `images`, every
@@ -71,7 +75,8 @@ struct ProfileScore {
   cloud::StripeScore all;        ///< validate's metrics, every column.
   std::array<cloud::StripeScore, kFlagClasses> by_flag;  ///< The same per column class.
   std::array<size_t, kFlagClasses> columns_by_flag{};    ///< Columns per class.
-  cloud::StripeComparison comparison;                    ///< scan's stripe figures.
+  cloud::StripeComparison comparison;  ///< scan's stripe figures, ghost detections included.
+  bool ghosts_known{false};  ///< The dataset says where ghosts are expected (schema 2 on).
 };
 
 /// Scores `profiles` against `truth` with `params` (validate's defaults: match 2 px).

@@ -90,6 +90,9 @@ void WriteProfileScore(const ProfileScore& s, const fs::path& input, const fs::p
                {"missed", c.missed},
                {"rms_px", c.RmsPx()},
                {"bias_px", c.BiasPx()}};
+  // Ghost columns and detections; null when the dataset does not say where ghosts are.
+  j["scan"]["ghost_columns"] = s.ghosts_known ? json(c.ghost_columns) : json();
+  j["scan"]["ghost_detections"] = s.ghosts_known ? json(c.ghost_detections) : json();
   std::ostringstream md;
   md << "# Score of " << input.string() << "\n\n"
      << s.images << " images, " << s.columns << " sensor columns. Metrics of `povscan validate` "
@@ -103,6 +106,12 @@ void WriteProfileScore(const ProfileScore& s, const fs::path& input, const fs::p
   md << "\nAs `povscan scan` reports it: " << c.matched << " matched, " << c.false_detections
      << " false detections, " << c.wrong << " wrong, " << c.missed << " missed of " << c.truth_valid
      << " measurable columns; RMS " << c.RmsPx() << " px, bias " << c.BiasPx() << " px.\n";
+  if (!s.ghosts_known)
+    md << "\nGhosts: not known (a dataset of schema version 1 has no ghosts.csv).\n";
+  else if (c.ghost_columns)
+    md << "\nGhosts (the stripe mirrored in a shiny part): " << c.ghost_columns
+       << " columns have one; " << c.ghost_detections
+       << " false or wrong detections lie within the match distance of one.\n";
   WriteBoth(out, j, md.str());
 }
 

@@ -1,5 +1,6 @@
 #include "dataset/truth_files.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -58,16 +59,38 @@ const cloud::TruthCrossing* Primary(const std::vector<cloud::TruthCrossing>& col
   return column.empty() ? nullptr : &column.front();
 }
 
+constexpr const char* kGhostHeader =
+    "image,frame,camera,column,ghost,row,x_W,y_W,z_W,mirror_x_W,mirror_y_W,mirror_z_W,"
+    "mirror_part,strength";
+
+// ghosts.csv's rows of one image.
+std::string GhostRows(const ImageEntry& im,
+                      const std::vector<std::vector<cloud::GhostCrossing>>& ghosts) {
+  std::ostringstream g;
+  g.precision(17);
+  for (size_t u = 0; u < ghosts.size() && u < static_cast<size_t>(im.width); ++u)
+    for (size_t k = 0; k < ghosts[u].size(); ++k) {
+      const cloud::GhostCrossing& x = ghosts[u][k];
+      g << im.image << ',' << im.frame << ',' << im.camera << ',' << u << ',' << k << ',' << x.v;
+      for (const Vector3d* v : {&x.p_W, &x.mirror_W})
+        g << ',' << v->x() << ',' << v->y() << ',' << v->z();
+      g << ',' << x.mirror_part << ',' << x.strength << '\n';
+    }
+  return g.str();
+}
+
 }  // namespace
 
 TruthWriter::TruthWriter(const fs::path& dir)
-    : truth_(dir / "truth.csv"), crossings_(dir / "crossings.csv") {
+    : truth_(dir / "truth.csv"), crossings_(dir / "crossings.csv"), ghosts_(dir / "ghosts.csv") {
   truth_.Write(Str("image,frame,camera,column,crossings,", kFields, "\n"));
   crossings_.Write(Str("image,frame,camera,column,crossing,", kFields, "\n"));
+  ghosts_.Write(Str(kGhostHeader, "\n"));
 }
 
 void TruthWriter::Append(const ImageEntry& im,
                          const std::vector<std::vector<cloud::TruthCrossing>>& crossings,
+                         const std::vector<std::vector<cloud::GhostCrossing>>& ghosts,
                          const Probe& probe,
                          const RigidTransform& X_WP) {
   std::ostringstream t, x;
@@ -86,11 +109,13 @@ void TruthWriter::Append(const ImageEntry& im,
   }
   truth_.Write(t.str());
   crossings_.Write(x.str());
+  ghosts_.Write(GhostRows(im, ghosts));
 }
 
 void TruthWriter::Close() {
   truth_.Close();
   crossings_.Close();
+  ghosts_.Close();
 }
 
 namespace {
@@ -105,6 +130,18 @@ bool Numbers(const std::string& line, std::vector<double>* out) {
     out->push_back(v);
   }
   return true;
+}
+
+// The index of row `where`'s image cell `x`, of `n` images. Throws Error unless one.
+size_t ImageAt(double x, size_t n, const std::string& where) {
+  POVSCAN_THROW_UNLESS(x >= 0 && x < n && x == std::floor(x), where, "unknown image ", x);
+  return static_cast<size_t>(x);
+}
+
+// The index of row `where`'s column cell `x`, of `n` columns. Throws Error unless one.
+size_t ColumnAt(double x, size_t n, const std::string& where) {
+  POVSCAN_THROW_UNLESS(x >= 0 && x < n && x == std::floor(x), where, "column ", x, " out of range");
+  return static_cast<size_t>(x);
 }
 
 }  // namespace
@@ -124,17 +161,8 @@ std::vector<std::vector<std::vector<cloud::TruthCrossing>>> ReadCrossings(
   for (int n = 2; std::getline(in, line); ++n) {
     const std::string where = Str(file.string(), ":", n);
     POVSCAN_THROW_UNLESS(Numbers(line, &v) && v.size() == 19, where, "malformed row");
-    const double image = v[0], column = v[3];
-    POVSCAN_THROW_UNLESS(image >= 0 && image < images.size() && image == std::floor(image),
-                         where,
-                         "unknown image ",
-                         image);
-    auto& im = out[static_cast<size_t>(image)];
-    POVSCAN_THROW_UNLESS(column >= 0 && column < im.size() && column == std::floor(column),
-                         where,
-                         "column ",
-                         column,
-                         " out of range");
+    auto& im = out[ImageAt(v[0], images.size(), where)];
+    const size_t column = ColumnAt(v[3], im.size(), where);
     POVSCAN_THROW_UNLESS(v[6] >= 0 && v[6] <= 4 && std::isfinite(v[5]), where, "bad flag or row");
     cloud::TruthCrossing c;
     c.v = v[5];
@@ -142,7 +170,42 @@ std::vector<std::vector<std::vector<cloud::TruthCrossing>>> ReadCrossings(
     c.p_W = Vector3d(v[10], v[11], v[12]);
     c.n_W = Vector3d(v[13], v[14], v[15]);
     c.irradiance = v[18];
-    im[static_cast<size_t>(column)].push_back(c);
+    im[column].push_back(c);
+  }
+  return out;
+}
+
+std::vector<std::vector<std::vector<cloud::GhostCrossing>>> ReadGhosts(
+    const fs::path& file, const std::vector<ImageEntry>& images) {
+  std::ifstream in(file);
+  POVSCAN_THROW_UNLESS(in.good(), file.string(), "cannot read the ghosts (povscan dataset)");
+  std::vector<std::vector<std::vector<cloud::GhostCrossing>>> out(images.size());
+  for (size_t i = 0; i < images.size(); ++i) out[i].resize(images[i].width);
+  std::string line;
+  std::getline(in, line);
+  POVSCAN_THROW_UNLESS(line == kGhostHeader, file.string() + ":1", "not a ghosts.csv header");
+  std::vector<double> v;
+  for (int n = 2; std::getline(in, line); ++n) {
+    const std::string where = Str(file.string(), ":", n);
+    POVSCAN_THROW_UNLESS(Numbers(line, &v) && v.size() == 14, where, "malformed row");
+    POVSCAN_THROW_UNLESS(std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }),
+                         where,
+                         "a cell that is not finite");
+    const size_t i = ImageAt(v[0], images.size(), where);
+    const size_t column = ColumnAt(v[3], out[i].size(), where);
+    const double height = images[i].height;
+    POVSCAN_THROW_UNLESS(
+        v[5] >= -0.5 && v[5] <= height - 0.5, where, "row ", v[5], " outside the image");
+    POVSCAN_THROW_UNLESS(
+        v[12] >= 0 && v[12] == std::floor(v[12]) && v[12] < 1e9, where, "bad mirror_part ", v[12]);
+    POVSCAN_THROW_UNLESS(v[13] >= 0 && std::isfinite(v[13]), where, "bad strength ", v[13]);
+    cloud::GhostCrossing g;
+    g.v = v[5];
+    g.p_W = Vector3d(v[6], v[7], v[8]);
+    g.mirror_W = Vector3d(v[9], v[10], v[11]);
+    g.mirror_part = static_cast<int>(v[12]);
+    g.strength = v[13];
+    out[i][column].push_back(g);
   }
   return out;
 }

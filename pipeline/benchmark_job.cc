@@ -112,7 +112,8 @@ LeaderEntry ScanEntry(const dataset::BenchmarkSuite& suite,
   return {e.name,
           "scan",
           ConfigName(suite, e.config),
-          dataset::WriteChecksums(sub, dataset::DatasetDataFiles(truth.images)),
+          dataset::WriteChecksums(
+              sub, dataset::DatasetDataFiles(truth.images, truth.manifest.schema_version)),
           truth.images.size()};
 }
 

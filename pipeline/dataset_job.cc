@@ -65,10 +65,11 @@ class DatasetWriter : public ScanObserver {
 
   void OnProfileExtracted(const ProfileExtractedEvent& e) override {
     const dataset::ImageEntry& im = images_.at(e.image);
-    truth_->Append(im, e.truth, config_.probe, frames_.at(im.frame).X_WP);
+    truth_->Append(im, e.truth, e.ghosts, config_.probe, frames_.at(im.frame).X_WP);
     profiles_->Write(dataset::ProfileFileRows(e.image, e.profile));
     columns_ += im.width;
     for (const auto& column : e.truth) crossings_ += column.size();
+    for (const auto& column : e.ghosts) ghosts_ += column.size();
   }
 
   void OnDone(const DoneEvent&) override {
@@ -76,12 +77,14 @@ class DatasetWriter : public ScanObserver {
     profiles_->Close();
     manifest_.columns = columns_;
     manifest_.crossings = crossings_;
+    manifest_.ghosts = ghosts_;
     dataset::WriteManifest(manifest_, dir_ / "dataset.yaml");
   }
 
   const dataset::Manifest& manifest() const { return manifest_; }
   size_t columns() const { return columns_; }
   size_t crossings() const { return crossings_; }
+  size_t ghosts() const { return ghosts_; }
 
  private:
   const SceneConfig& config_;
@@ -91,7 +94,7 @@ class DatasetWriter : public ScanObserver {
   dataset::Manifest manifest_;
   std::optional<dataset::TruthWriter> truth_;
   std::optional<StagedFile> profiles_;
-  size_t columns_{0}, crossings_{0};
+  size_t columns_{0}, crossings_{0}, ghosts_{0};
 };
 
 }  // namespace
@@ -117,6 +120,7 @@ DatasetSummary RunDataset(const SceneConfig& c, const fs::path& dir, const ScanO
   s.manifest = writer.manifest();
   s.columns = writer.columns();
   s.crossings = writer.crossings();
+  s.ghosts = writer.ghosts();
   return s;
 }
 

@@ -18,6 +18,7 @@ struct DatasetSummary {
   dataset::Manifest manifest;  ///< What dataset.yaml says.
   size_t columns{0};           ///< Rows of truth.csv (sensor columns of every image).
   size_t crossings{0};         ///< Rows of crossings.csv.
+  size_t ghosts{0};            ///< Rows of ghosts.csv (expected ghosts; 0 unless a part reflects).
 };
 
 /// Scans `config` into `dir` with `options` (as RunScan: the same work limits are checked before

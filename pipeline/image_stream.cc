@@ -280,7 +280,7 @@ void ImageStream::DeliverImage(ImageResult* r) {
     events_->Emit([&](ScanObserver& o) { o.OnPassStarted({frame.pass, frame.index}); });
   }
   events_->Emit([&](ScanObserver& o) {
-    o.OnProfileExtracted({r->image, info, r->pixels, r->profile, r->truth});
+    o.OnProfileExtracted({r->image, info, r->pixels, r->profile, r->truth, r->ghosts});
   });
   ScanTotals& t = *totals_;
   ++t.images_done;

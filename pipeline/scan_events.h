@@ -70,6 +70,8 @@ struct ProfileExtractedEvent {
   const image_proc::StripeProfile& profile;  ///< One sample per sensor column.
   /// The true crossings per column (empty without ground truth).
   const std::vector<std::vector<cloud::TruthCrossing>>& truth;
+  /// The ghosts expected per column (empty without ground truth or a part that reflects).
+  const std::vector<std::vector<cloud::GhostCrossing>>& ghosts;
 };
 
 /// An image's stripe became points.

@@ -42,7 +42,7 @@ def read_manifest(path):
         if ":" in line and not line.startswith((" ", "#")):
             k, v = line.split(":", 1)
             m[k.strip()] = v.strip()
-    assert m["schema"] == "povscan.dataset" and m["schema_version"] == "1", path
+    assert m["schema"] == "povscan.dataset" and m["schema_version"] in ("1", "2"), path
     return m
 
 

@@ -49,12 +49,57 @@ struct MirrorScene {
   }
 };
 
+// Checks every column's ghost of camera 0 in `s` against the closed form; returns the worst row
+// error in px and counts the columns with a ghost.
+double CheckGhostsAgainstMirrorImages(const MirrorScene& s, int* columns_out);
+
 TEST(GhostTruthTest, GhostRowsAreTheLitPointsMirrorImagesProjected) {
   const MirrorScene s(0.5);
+  int columns = 0;
+  const double worst_px = CheckGhostsAgainstMirrorImages(s, &columns);
+  // The wall spans the whole view and the fan: every column sees the ghost.
+  EXPECT_EQ(columns, s.probe.cameras[0].width);
+  EXPECT_LT(worst_px, 1e-9);
+  std::cout << columns << " columns with a ghost, worst row error " << worst_px << " px\n";
+}
+
+// With lens distortion a sensor column images a curve of the laser plane, and the ghost's row is
+// still where the mirror image projects through the distorted model (cv::projectPoints's).
+TEST(GhostTruthTest, GhostRowsFollowTheLensDistortion) {
+  MirrorScene s(0.5);
+  LensDistortion& d = s.probe.cameras[0].distortion;
+  d.k1 = -0.3;
+  d.k2 = 0.1;
+  d.p1 = 0.001;
+  d.p2 = -0.0015;
+  int columns = 0;
+  const double worst_px = CheckGhostsAgainstMirrorImages(s, &columns);
+  EXPECT_GT(columns, s.probe.cameras[0].width * 9 / 10);
+  EXPECT_LT(worst_px, 1e-6);
+  // Not vacuous: the pinhole model would put these ghosts' mirror images pixels away.
+  const RayCaster truth(s.workpiece);
+  const RigidTransform X_PW = s.X_WP.inverse();
+  CameraModel pinhole = s.probe.cameras[0];
+  pinhole.distortion = LensDistortion{};
+  double moved = 0;
+  for (const auto& column : ExpectedGhosts(s.probe, 0, s.X_WP, s.workpiece, truth, 0, -1))
+    for (const GhostCrossing& g : column) {
+      const Vector3d f_P = X_PW * g.p_W;
+      const Vector3d image_P(f_P.x(), 2 * s.wall_y - f_P.y(), f_P.z());
+      moved =
+          std::max(moved, (pinhole.Project(image_P) - s.probe.cameras[0].Project(image_P)).norm());
+    }
+  EXPECT_GT(moved, 1.0);
+  std::cout << columns << " columns, worst row error " << worst_px << " px; the pinhole model "
+            << "would move a ghost by up to " << moved << " px\n";
+}
+
+double CheckGhostsAgainstMirrorImages(const MirrorScene& s, int* columns_out) {
   const RayCaster truth(s.workpiece);
   const auto ghosts = ExpectedGhosts(s.probe, 0, s.X_WP, s.workpiece, truth, 0, -1);
   const CameraModel& cam = s.probe.cameras[0];
-  ASSERT_EQ(ghosts.size(), static_cast<size_t>(cam.width));
+  EXPECT_EQ(ghosts.size(), static_cast<size_t>(cam.width));
+  if (ghosts.size() != static_cast<size_t>(cam.width)) return 1e9;
   const RigidTransform X_PW = s.X_WP.inverse();
   const double tan_fan = std::tan(DegToRad(s.probe.laser.fan_half_angle_deg));
   int columns = 0;
@@ -62,7 +107,7 @@ TEST(GhostTruthTest, GhostRowsAreTheLitPointsMirrorImagesProjected) {
   for (int u = 0; u < cam.width; ++u) {
     if (ghosts[u].empty()) continue;
     ++columns;
-    ASSERT_EQ(ghosts[u].size(), 1u) << "one plane mirror, one ghost per column: u = " << u;
+    EXPECT_EQ(ghosts[u].size(), 1u) << "one plane mirror, one ghost per column: u = " << u;
     const GhostCrossing& g = ghosts[u][0];
     const Vector3d f_P = X_PW * g.p_W, m_P = X_PW * g.mirror_W;
     EXPECT_NEAR(f_P.y(), 0, 1e-6) << "the lit point lies in the laser plane";
@@ -78,10 +123,8 @@ TEST(GhostTruthTest, GhostRowsAreTheLitPointsMirrorImagesProjected) {
     EXPECT_GT(g.strength, 0);
     EXPECT_LE(g.strength, 0.5);
   }
-  // The wall spans the whole view and the fan: every column sees the ghost.
-  EXPECT_EQ(columns, cam.width);
-  EXPECT_LT(worst_px, 1e-9);
-  std::cout << columns << " columns with a ghost, worst row error " << worst_px << " px\n";
+  *columns_out = columns;
+  return worst_px;
 }
 
 TEST(GhostTruthTest, ADiffuseWallHasNoGhost) {

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "cloud/ply_io.h"
 #include "cloud/triangulation.h"
@@ -112,6 +113,52 @@ TEST_F(ScoreTest, ValidateMetricsPerFlagAndUnreportedColumnsAreDropouts) {
   EXPECT_EQ(s.comparison.matched, 760u);
   EXPECT_EQ(s.comparison.false_detections, 10u);
   EXPECT_NEAR(s.comparison.RmsPx(), 0.1, 1e-9);
+}
+
+TEST_F(ScoreTest, DetectionsAtAnExpectedGhostAreNamedAndAnOldDatasetSaysItCannotTell) {
+  // Image 0 expects ghosts at the detection in columns 10-14 (shadowed: false detections), at
+  // row 500 in columns 30-39, and at row 250 in column 40; image 1 none.
+  truth_.ghosts.assign(2, {});
+  for (int i = 0; i < 2; ++i) truth_.ghosts[i].resize(truth_.images[i].width);
+  cloud::GhostCrossing g;
+  for (int u = 10; u < 15; ++u) truth_.ghosts[0][u] = {g};
+  for (int u = 10; u < 15; ++u) truth_.ghosts[0][u][0].v = TrueRow(u);
+  g.v = 500;
+  for (int u = 30; u < 40; ++u) truth_.ghosts[0][u] = {g};
+  g.v = 250;
+  truth_.ghosts[0][40] = {g};
+  std::string csv = "image,column,row\n";
+  for (int i = 0; i < 2; ++i) {
+    for (int u = 10; u < 15; ++u) csv += Str(i, ',', u, ',', TrueRow(u), '\n');
+    for (int u = 30; u < 35; ++u) csv += Str(i, ',', u, ",500.25\n");  // wrong: on the ghost
+    for (int u = 35; u < 41; ++u) csv += Str(i, ',', u, ',', TrueRow(u), '\n');  // right
+  }
+  const auto profiles = ReadProfileFile(Write("p.csv", csv), truth_.images);
+  const ProfileScore s = ScoreProfiles(profiles, truth_);
+  EXPECT_TRUE(s.ghosts_known);
+  EXPECT_EQ(s.comparison.ghost_columns, 16u);
+  // Image 0's false detections in 10-14 and wrong ones in 30-34; image 1's are not at a ghost.
+  EXPECT_EQ(s.comparison.ghost_detections, 10u);
+  EXPECT_EQ(s.comparison.false_detections, 10u);
+  EXPECT_EQ(s.comparison.wrong, 10u);
+  WriteProfileScore(s, dir_ / "p.csv", dir_ / "out");
+  std::ifstream js(dir_ / "out" / "score.json");
+  const std::string j((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(j.find("\"ghost_detections\": 10"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"ghost_columns\": 16"), std::string::npos) << j;
+  // A schema-1 dataset has no ghosts.csv: the score says the ghosts are not known (null).
+  truth_.manifest.schema_version = 1;
+  truth_.ghosts.clear();
+  const ProfileScore old = ScoreProfiles(profiles, truth_);
+  EXPECT_FALSE(old.ghosts_known);
+  EXPECT_EQ(old.comparison.ghost_detections, 0u);
+  WriteProfileScore(old, dir_ / "p.csv", dir_ / "out");
+  std::ifstream js1(dir_ / "out" / "score.json");
+  const std::string j1((std::istreambuf_iterator<char>(js1)), std::istreambuf_iterator<char>());
+  EXPECT_NE(j1.find("\"ghost_detections\": null"), std::string::npos) << j1;
+  std::ifstream md(dir_ / "out" / "score.md");
+  const std::string m((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(m.find("Ghosts: not known"), std::string::npos);
 }
 
 TEST_F(ScoreTest, ProfileFileRoundTripsExactly) {

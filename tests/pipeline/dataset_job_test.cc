@@ -162,6 +162,46 @@ TEST_F(DatasetJobTest, RerunReusesTheImagesAndGivesTheSameTruth) {
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(b)), {}), before);
 }
 
+// A floor and a polished wall beside the sheet (the ScanJobMirrorTest scene): ghosts.csv holds
+// the ghosts the scan expected, dataset.yaml counts them, and score names a detection at one.
+TEST(DatasetJobMirrorTest, GhostsAreInTheTruthAndScoreNamesDetectionsAtThem) {
+  const fs::path config = test::SourceDir() / "tests/pipeline/data/small_mirror.yaml";
+  const fs::path dir = test::TempDir("dataset_mirror");
+  ScanOptions opt;
+  opt.progress = false;
+  opt.html_report = false;
+  const DatasetSummary d = RunDataset(LoadSceneConfig(config), dir, opt);
+  const auto& stripe = d.scan.reconstruct.stripe;
+  ASSERT_GT(stripe.ghost_columns, 0u);
+  EXPECT_GE(d.ghosts, stripe.ghost_columns);
+  EXPECT_EQ(d.manifest.ghosts, d.ghosts);
+  EXPECT_EQ(dataset::ReadManifest(dir / "dataset.yaml").ghosts, d.ghosts);
+  const auto truth = dataset::OpenDataset(dir);
+  // The extractor's own profiles score as the scan compared them: no detection is a ghost's.
+  const auto own = ScoreProfileFile(dir, dir / "extractor_profiles.csv", dir / "score");
+  EXPECT_EQ(own.comparison.ghost_columns, stripe.ghost_columns);
+  EXPECT_EQ(own.comparison.ghost_detections, stripe.ghost_detections);
+  EXPECT_EQ(own.comparison.ghost_detections, 0u);
+  // A method that took the ghost in every column where one is expected (and found nothing
+  // elsewhere): every one of its detections is named a ghost's.
+  std::string csv = "image,column,row\n";
+  size_t planted = 0;
+  for (size_t i = 0; i < truth.ghosts.size(); ++i)
+    for (size_t u = 0; u < truth.ghosts[i].size(); ++u)
+      if (!truth.ghosts[i][u].empty()) {
+        csv += Str(i, ',', u, ',', truth.ghosts[i][u][0].v, '\n');
+        ++planted;
+      }
+  EXPECT_EQ(planted, stripe.ghost_columns);
+  std::ofstream(dir / "ghost_taker.csv") << csv;
+  const auto taker = ScoreProfileFile(dir, dir / "ghost_taker.csv", dir / "score_taker");
+  EXPECT_EQ(taker.comparison.detected, planted);
+  EXPECT_EQ(taker.comparison.ghost_detections, planted);
+  EXPECT_EQ(taker.comparison.matched, 0u);  // the ghost lies farther than 2 px from the stripe
+  std::ifstream js(dir / "score_taker/score.json");
+  EXPECT_EQ(nlohmann::json::parse(js)["scan"]["ghost_detections"], planted);
+}
+
 TEST(DatasetJobRefusalTest, NoTruthOrCalibrationIsRefusedByFlag) {
   const SceneConfig c = LoadSceneConfig(kConfig);
   ScanOptions o;
