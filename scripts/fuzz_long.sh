@@ -10,6 +10,9 @@
 # at FUZZ_NICE=0 or raise FUZZ_TIMEOUT (seconds, default 10). FUZZ_NICE (default 19) sets the niceness;
 # FUZZ_RSS_MB (default 2048) the process's resident limit, which covers libFuzzer's own corpus and
 # feature tables besides the target (one allocation above 2 GB fails whatever it is).
+# FUZZ_FORK=N (default 0: one process) runs libFuzzer's fork mode, N worker processes sharing one
+# corpus; the count is then the total of all workers ("fuzzed for N iterations"), and a crash in
+# any worker stops the run as before.
 # Usage: scripts/fuzz_long.sh [BUILD_DIR] [RUNS] [TARGET...]   (default build-fuzz 10000000, all)
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -33,11 +36,14 @@ for target in "${TARGETS[@]}"; do
   cp tests/fuzz/corpus/$target/* "$work/corpus/"
   bin=$(realpath "$BUILD/tests/${target}_fuzz")
   start=$(date +%s)
+  fork=()
+  [ "${FUZZ_FORK:-0}" -gt 0 ] && fork=(-fork="$FUZZ_FORK")
   (cd "$work" && nice -n "${FUZZ_NICE:-19}" "$bin" -runs="$RUNS" -timeout="${FUZZ_TIMEOUT:-10}" \
       -rss_limit_mb="${FUZZ_RSS_MB:-2048}" -malloc_limit_mb=2048 -max_len=8192 \
-      -print_final_stats=1 corpus >log 2>&1)
+      -print_final_stats=1 "${fork[@]}" corpus >log 2>&1)
   rc=$?
-  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log" | tail -1)
+  runs=$(sed -n -e 's/^stat::number_of_executed_units: *//p' \
+    -e 's/^INFO: fuzzed for \([0-9]*\) iterations.*/\1/p' "$work/log" | tail -1)
   echo "fuzz_long: $target: ${runs:-?} executions in $(($(date +%s) - start)) s, exit $rc" \
     | tee -a "$BUILD/fuzz_long/summary.txt"
   [ $rc -eq 0 ] || { tail -30 "$work/log"; status=1; }
