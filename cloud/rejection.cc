@@ -48,6 +48,7 @@ void RejectionStats::Add(const RejectionStats& o) {
   judged += o.judged;
   kept += o.kept;
   kept_outliers += o.kept_outliers;
+  reselected += o.reselected;
 }
 
 size_t RejectionStats::Rejected() const {

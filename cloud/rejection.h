@@ -48,6 +48,8 @@ struct RejectionStats {
   size_t judged{0};         ///< Rejected points judged against the truth.
   size_t kept{0};           ///< Kept points judged.
   size_t kept_outliers{0};  ///< Kept points that are outliers.
+  /// Columns where the other camera chose the stripe among the candidates (cross_selection.h).
+  size_t reselected{0};
   /// Counts a rejected point; `error` NaN = no true surface; `judged` false: no truth.
   void AddRejected(image_proc::RejectReason reason, double error, bool judged, double threshold);
   /// Counts a kept point against the truth.

@@ -14,6 +14,8 @@ TwoCameraParams LoadTwoCameraParams(const YamlNode& node) {
   m.Get("tolerance_px", &p.tolerance_px, {0, 1000, false, true});
   m.Get("continuity_px", &p.continuity_px, {0, 1000, false, true});
   m.Get("keep_brighter_ratio", &p.keep_brighter_ratio, {1, 1000, true, true});
+  m.Get("reselect", &p.reselect);
+  m.Get("shadow_margin_mm", &p.shadow_margin_mm, {0, 1000, true, true});
   m.Finish();
   return p;
 }
@@ -42,6 +44,32 @@ std::optional<image_proc::StripeSample> StripeAt(const image_proc::StripeProfile
   return std::nullopt;
 }
 
+// The verdict of the other cameras of the frame on `sample`, seen by camera `cam` in column u:
+// kContradicted if any sees the line at another row with a peak above 1 / keep_brighter_ratio of
+// the sample's, else kAgrees if any agrees, else kNoEvidence.
+CrossVerdict JudgeSample(const Probe& probe,
+                         const std::vector<image_proc::StripeProfile>& profiles,
+                         int cam,
+                         double u,
+                         const image_proc::StripeSample& sample,
+                         const TwoCameraParams& params) {
+  CrossVerdict verdict = CrossVerdict::kNoEvidence;
+  if (!sample.valid) return verdict;
+  const auto p_P = TriangulatePixel(probe, cam, u, sample.v);
+  if (!p_P) return verdict;
+  for (int other = 0; other < static_cast<int>(profiles.size()); ++other) {
+    if (other == cam) continue;
+    const Eigen::Vector2d uv = probe.cameras.at(other).Project(*p_P);
+    const auto seen = StripeAt(profiles[other], uv.x(), params);
+    if (!seen) continue;
+    if (std::abs(seen->v - uv.y()) <= params.tolerance_px)
+      verdict = CrossVerdict::kAgrees;
+    else if (sample.peak < params.keep_brighter_ratio * seen->peak)
+      return CrossVerdict::kContradicted;
+  }
+  return verdict;
+}
+
 }  // namespace
 
 std::vector<CrossVerdict> CrossCheck(const Probe& probe,
@@ -49,24 +77,9 @@ std::vector<CrossVerdict> CrossCheck(const Probe& probe,
                                      int cam,
                                      const TwoCameraParams& params) {
   const auto& mine = profiles.at(cam);
-  std::vector<CrossVerdict> out(mine.size(), CrossVerdict::kNoEvidence);
-  for (size_t u = 0; u < mine.size(); ++u) {
-    if (!mine[u].valid) continue;
-    const auto p_P = TriangulatePixel(probe, cam, static_cast<double>(u), mine[u].v);
-    if (!p_P) continue;
-    for (int other = 0; other < static_cast<int>(profiles.size()); ++other) {
-      if (other == cam) continue;
-      const Eigen::Vector2d uv = probe.cameras.at(other).Project(*p_P);
-      const auto seen = StripeAt(profiles[other], uv.x(), params);
-      if (!seen) continue;
-      if (std::abs(seen->v - uv.y()) <= params.tolerance_px) {
-        out[u] = CrossVerdict::kAgrees;
-      } else if (mine[u].peak < params.keep_brighter_ratio * seen->peak) {
-        out[u] = CrossVerdict::kContradicted;
-        break;
-      }
-    }
-  }
+  std::vector<CrossVerdict> out(mine.size());
+  for (size_t u = 0; u < mine.size(); ++u)
+    out[u] = JudgeSample(probe, profiles, cam, static_cast<double>(u), mine[u], params);
   return out;
 }
 

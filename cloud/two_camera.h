@@ -29,6 +29,14 @@ struct TwoCameraParams {
   /// the stray light (the sheet's tail on a face it grazes, a reflection, a blur). 1.25: 3.5 times
   /// the 7 % spread that 5 % speckle in each camera gives the ratio of two true stripes' peaks.
   double keep_brighter_ratio{1.25};
+  /// Cross-camera selection (cloud/cross_selection.h): of a column's candidates that another
+  /// camera confirms, the one nearest the laser origin is kept, before the contradiction check.
+  bool reselect{true};
+  /// The laser-shadow check (cloud/laser_shadow.h): a point farther than this (mm) behind a
+  /// surface both cameras confirm, along its laser ray, is rejected; 0 turns it off. 1 mm: 30
+  /// times the noise of a confirmed point's range (0.03 mm RMS through industrial_cmos), and
+  /// twice the outlier threshold, so that no point within the threshold of a surface is lost.
+  double shadow_margin_mm{1.0};
 };
 
 /// Loads `two_camera:` parameters from YAML (unknown keys are errors).

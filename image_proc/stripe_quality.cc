@@ -28,6 +28,8 @@ const char* RejectReasonName(RejectReason r) {
       return "segment_end";
     case RejectReason::kTwoCamera:
       return "two_camera";
+    case RejectReason::kLaserShadow:
+      return "laser_shadow";
   }
   return "?";
 }
@@ -237,6 +239,25 @@ double ContinuingHeight(
   return best;
 }
 
+// True if candidate `c` of column u ends a stripe segment (light continues it within
+// continuity_px on one side only) with a peak above the background below min_end_ratio of the
+// brightest continuing light in the next two columns: lit over less than half its width.
+bool IsDimSegmentEnd(const CandidateImage& cands,
+                     int u,
+                     const StripeCandidate& c,
+                     const StripeQualityParams& q) {
+  // The fully lit reference is the brighter of the next two columns along the segment (the
+  // first may be dimmed too).
+  const double h = c.sample.peak - c.measures.background;
+  const double left = ContinuingHeight(cands, u, -1, c.sample.v, q);
+  const double right = ContinuingHeight(cands, u, +1, c.sample.v, q);
+  if ((left < 0) == (right < 0)) return false;
+  const int d = left >= 0 ? -1 : 1;
+  const double ref =
+      std::max(std::max(left, right), ContinuingHeight(cands, u, 2 * d, c.sample.v, q));
+  return h < q.min_end_ratio * ref;
+}
+
 }  // namespace
 
 StripeProfile SelectCandidates(CandidateImage* candidates, const StripeQualityParams& q) {
@@ -257,17 +278,7 @@ StripeProfile SelectCandidates(CandidateImage* candidates, const StripeQualityPa
   for (int u = 0; u < w; ++u) {
     if (chosen[u] < 0) continue;
     const StripeCandidate& c = cands[u][chosen[u]];
-    // A segment end: its stripe continues on one side only. The fully lit reference is the
-    // brighter of the next two columns along the segment (the first may be dimmed too).
-    const double h = c.sample.peak - c.measures.background;
-    const double left = ContinuingHeight(cands, u, -1, c.sample.v, q);
-    const double right = ContinuingHeight(cands, u, +1, c.sample.v, q);
-    if ((left < 0) != (right < 0)) {
-      const int d = left >= 0 ? -1 : 1;
-      const double ref =
-          std::max(std::max(left, right), ContinuingHeight(cands, u, 2 * d, c.sample.v, q));
-      if (h < q.min_end_ratio * ref) ends.push_back(u);
-    }
+    if (IsDimSegmentEnd(cands, u, c, q)) ends.push_back(u);
     profile[u] = c.sample;
   }
   for (int u : ends)
@@ -277,6 +288,17 @@ StripeProfile SelectCandidates(CandidateImage* candidates, const StripeQualityPa
       if (i != chosen[u] && cands[u][i].reason == RejectReason::kKept)
         cands[u][i].reason = RejectReason::kNotSelected;
   return profile;
+}
+
+std::vector<std::vector<StripeSample>> PassedOverCandidates(const CandidateImage& cands,
+                                                            const StripeQualityParams& q) {
+  std::vector<std::vector<StripeSample>> out(cands.size());
+  for (size_t u = 0; u < cands.size(); ++u)
+    for (const auto& c : cands[u])
+      if (c.reason == RejectReason::kNotSelected &&
+          !IsDimSegmentEnd(cands, static_cast<int>(u), c, q))
+        out[u].push_back(c.sample);
+  return out;
 }
 
 }  // namespace povscan::image_proc

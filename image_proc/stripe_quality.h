@@ -25,13 +25,14 @@ enum class RejectReason : uint8_t {
   kNotSelected,  ///< Another candidate in the column fits the neighbouring columns better.
   kSegmentEnd,   ///< The last column of a segment lit over less than half its width.
   kTwoCamera,    ///< The other camera sees the same laser line elsewhere (cloud/two_camera.h).
+  kLaserShadow,  ///< Behind a surface both cameras confirm, along its laser ray (laser_shadow.h).
 };
 
 /// The number of RejectReason values.
-constexpr int kRejectReasons = 9;
+constexpr int kRejectReasons = 10;
 
 /// The reasons' report names: kept, flank, contrast, width, symmetry, saturation, not_selected,
-/// segment_end, two_camera.
+/// segment_end, two_camera, laser_shadow.
 const char* RejectReasonName(RejectReason reason);
 
 /// The parameters of the quality checks and the selection; docs/robust.md justifies the defaults.
@@ -110,5 +111,11 @@ CandidateImage ExtractCandidates(const cv::Mat& image,
 /// then rejects segment ends (RejectReason::kSegmentEnd). The others get kNotSelected. Returns
 /// the profile; `candidates` keeps every decision.
 StripeProfile SelectCandidates(CandidateImage* candidates, const StripeQualityParams& q);
+
+/// Per column, the samples of the candidates SelectCandidates passed over (kNotSelected) that
+/// its checks would have kept had it chosen them (not a dim segment end): the alternatives that
+/// a later step may take instead (cloud/cross_selection.h).
+std::vector<std::vector<StripeSample>> PassedOverCandidates(const CandidateImage& candidates,
+                                                            const StripeQualityParams& q);
 
 }  // namespace povscan::image_proc

@@ -1,5 +1,7 @@
 #include "pipeline/image_stream.h"
 
+#include "cloud/cross_selection.h"
+#include "cloud/laser_shadow.h"
 #include "cloud/triangulation.h"
 #include "cloud/two_camera.h"
 #include "core/error.h"
@@ -80,11 +82,13 @@ image_proc::StripeProfile RobustStripe(const ImageContext& ctx,
                                        const cv::Mat& f,
                                        const SessionImage& info,
                                        const std::string& name,
-                                       cloud::RejectedPoints* rejected) {
+                                       cloud::RejectedPoints* rejected,
+                                       cloud::PassedOver* passed_over) {
   const auto& q = ctx.robust->quality;
   auto cands =
       image_proc::ExtractCandidates(f, ctx.extractor, q, info.first_row, info.last_row, name);
   image_proc::StripeProfile profile = image_proc::SelectCandidates(&cands, q);
+  *passed_over = image_proc::PassedOverCandidates(cands, q);
   const ScanSession& s = *ctx.session;
   if (!s.Usable(info.frame)) return profile;
   const RigidTransform X_WP = s.UsedPose(info.frame);
@@ -115,7 +119,7 @@ ImageResult ProcessImage(const ImageContext& ctx, int i) {
         dn, c.sensor.bit_depth, ctx.dir / "sensor" / (file.stem().string() + ".tif"));
     f = image_proc::NormalizeDigital(dn, c.sensor.bit_depth);
   }
-  r.profile = ctx.robust ? RobustStripe(ctx, f, info, file.string(), &r.rejected)
+  r.profile = ctx.robust ? RobustStripe(ctx, f, info, file.string(), &r.rejected, &r.passed_over)
                          : image_proc::ExtractStripe(
                                f, ctx.extractor, info.first_row, info.last_row, file.string());
   if (ctx.keep_pixels) r.pixels = f;
@@ -218,28 +222,74 @@ void ImageStream::Work() {
 
 namespace {
 
-// Rejects, with RejectReason::kTwoCamera, every column of every image of one frame that another
-// camera of the frame contradicts (cloud::CrossCheck), moving its point to the rejected ones.
-void CheckCameras(const ImageContext& ctx, std::vector<ImageResult>* frame) {
-  const int cameras = static_cast<int>(ctx.probe.cameras.size());
-  std::vector<image_proc::StripeProfile> profiles(cameras);
-  for (const auto& r : *frame) profiles.at(ctx.session->images[r.image].camera) = r.profile;
+// In every image of one frame, lets the other cameras choose among a column's candidates
+// (cloud/cross_selection.h), all against the frame's first choices.
+void Reselect(const ImageContext& ctx, std::vector<ImageResult>* frame) {
+  std::vector<cloud::CandidateSets> sets(ctx.probe.cameras.size());
+  for (const auto& r : *frame)
+    sets.at(ctx.session->images[r.image].camera) = cloud::CandidateSetsOf(r.profile, r.passed_over);
   for (auto& r : *frame) {
-    const int cam = ctx.session->images[r.image].camera;
-    const auto verdict = cloud::CrossCheck(ctx.probe, profiles, cam, ctx.robust->two_camera);
-    auto contradicted = [&](size_t u) { return verdict[u] == cloud::CrossVerdict::kContradicted; };
-    cloud::PointCloud kept;
-    std::vector<double> errors;
-    for (size_t k = 0; k < r.points.size(); ++k) {
-      const bool keep = !contradicted(r.points[k].column);
-      if (keep) kept.push_back(r.points[k]);
-      if (!keep) r.rejected.Add(r.points[k], image_proc::RejectReason::kTwoCamera);
-      if (!r.errors.empty()) (keep ? errors : r.rejected.errors).push_back(r.errors[k]);
-    }
-    r.points = std::move(kept);
-    r.errors = std::move(errors);
-    for (size_t u = 0; u < r.profile.size(); ++u)
-      if (contradicted(u)) r.profile[u].valid = false;
+    const cloud::ImageStripe stripe{ctx.session->images[r.image].camera,
+                                    &r.passed_over,
+                                    &r.profile,
+                                    &r.points,
+                                    &r.errors,
+                                    &r.rejected};
+    r.reselected =
+        cloud::ReselectByOtherCameras(ctx.probe, sets, ctx.robust->two_camera, stripe).size();
+  }
+}
+
+// Moves the points of the columns `reject` marks to the rejected ones with `reason`, and clears
+// those columns of the profile.
+void RejectColumns(const std::vector<bool>& reject,
+                   image_proc::RejectReason reason,
+                   ImageResult* r) {
+  auto rejected = [&](size_t u) { return u < reject.size() && reject[u]; };
+  cloud::PointCloud kept;
+  std::vector<double> errors;
+  for (size_t k = 0; k < r->points.size(); ++k) {
+    const bool keep = !rejected(r->points[k].column);
+    if (keep) kept.push_back(r->points[k]);
+    if (!keep) r->rejected.Add(r->points[k], reason);
+    if (!r->errors.empty()) (keep ? errors : r->rejected.errors).push_back(r->errors[k]);
+  }
+  r->points = std::move(kept);
+  r->errors = std::move(errors);
+  for (size_t u = 0; u < r->profile.size(); ++u)
+    if (rejected(u)) r->profile[u].valid = false;
+}
+
+// The frame's profiles, one per camera.
+std::vector<image_proc::StripeProfile> Profiles(const ImageContext& ctx,
+                                                const std::vector<ImageResult>& frame) {
+  std::vector<image_proc::StripeProfile> profiles(ctx.probe.cameras.size());
+  for (const auto& r : frame) profiles.at(ctx.session->images[r.image].camera) = r.profile;
+  return profiles;
+}
+
+// Cross-camera selection (with two_camera.reselect); then rejects, with RejectReason::kTwoCamera,
+// every column that another camera contradicts (cloud::CrossCheck, against the choices made),
+// and with kLaserShadow every one behind a surface both cameras confirm (cloud/laser_shadow.h).
+void CheckCameras(const ImageContext& ctx, std::vector<ImageResult>* frame) {
+  const cloud::TwoCameraParams& params = ctx.robust->two_camera;
+  if (params.reselect) Reselect(ctx, frame);
+  const auto chosen = Profiles(ctx, *frame);
+  std::vector<std::vector<cloud::CrossVerdict>> verdicts(chosen.size());
+  for (size_t c = 0; c < chosen.size(); ++c)
+    verdicts[c] = cloud::CrossCheck(ctx.probe, chosen, static_cast<int>(c), params);
+  for (auto& r : *frame) {
+    const auto& verdict = verdicts.at(ctx.session->images[r.image].camera);
+    std::vector<bool> contradicted(verdict.size());
+    for (size_t u = 0; u < verdict.size(); ++u)
+      contradicted[u] = verdict[u] == cloud::CrossVerdict::kContradicted;
+    RejectColumns(contradicted, image_proc::RejectReason::kTwoCamera, &r);
+  }
+  const auto shadowed = cloud::LaserShadowed(ctx.probe, Profiles(ctx, *frame), verdicts, params);
+  for (auto& r : *frame) {
+    RejectColumns(shadowed.at(ctx.session->images[r.image].camera),
+                  image_proc::RejectReason::kLaserShadow,
+                  &r);
     if (ctx.truth) r.comparison = Compare(r);
   }
 }
@@ -247,6 +297,7 @@ void CheckCameras(const ImageContext& ctx, std::vector<ImageResult>* frame) {
 // Counts one image's kept and rejected points, judged by the truth when it has one.
 void AddRejections(const ImageResult& r, bool truth, cloud::RejectionStats* stats) {
   const double threshold = cloud::ErrorStats{}.outlier_threshold_mm;
+  stats->reselected += r.reselected;
   for (double e : r.errors) stats->AddKept(e, threshold);
   const auto& rej = r.rejected;
   for (size_t k = 0; k < rej.points.size(); ++k)

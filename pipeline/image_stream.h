@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "cloud/cross_selection.h"
 #include "core/ray_caster.h"
 #include "pipeline/scan_events.h"
 #include "pipeline/scene_config.h"
@@ -63,6 +64,8 @@ struct ImageResult {
   cloud::PointCloud points;            ///< Its points (none for a frame without a pose).
   std::vector<double> errors;          ///< Per point against the truth.
   cloud::RejectedPoints rejected;      ///< What the robust reconstruction rejected (with it on).
+  cloud::PassedOver passed_over;       ///< Candidates its choice passed over, per column.
+  size_t reselected{0};  ///< Columns the other camera chose (cloud/cross_selection.h).
 };
 
 /// Reads image `image` of the session, checks it (present, decodable, 16-bit single channel of

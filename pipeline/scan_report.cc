@@ -71,7 +71,10 @@ Json RobustJson(const cloud::RejectionStats& r, bool judged) {
     }
     reasons[image_proc::RejectReasonName(reason)] = j;
   }
-  Json j = {{"enabled", true}, {"rejected", r.Rejected()}, {"by_reason", reasons}};
+  Json j = {{"enabled", true},
+            {"rejected", r.Rejected()},
+            {"by_reason", reasons},
+            {"reselected", r.reselected}};
   if (judged) {
     auto number = [](double v) { return std::isnan(v) ? Json(nullptr) : Json(v); };
     j["true_outliers_removed"] = r.Right();

@@ -71,6 +71,8 @@ povscan_test(scene_gen shard povscan::scene_gen)
 povscan_test(scene_gen materials povscan::scene_gen povscan::opencv RENDERS "MaterialsRenderTest.*")
 povscan_test(cloud triangulation povscan::cloud)
 povscan_test(cloud two_camera povscan::cloud)
+povscan_test(cloud cross_selection povscan::cloud)
+povscan_test(cloud laser_shadow povscan::cloud)
 povscan_test(cloud ply_io povscan::cloud)
 povscan_test(cloud ply_points povscan::cloud)
 # cloud.ply in Open3D's legacy and tensor readers, every attribute, and Poisson meshing (#12 s.4).

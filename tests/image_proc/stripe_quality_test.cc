@@ -157,6 +157,38 @@ TEST(StripeQualityTest, DimLastColumnOfASegmentIsRejected) {
   for (int u = 7; u < 12; ++u) EXPECT_TRUE(c[u].empty());
 }
 
+// The alternatives a later step may take (PassedOverCandidates): a passed-over candidate that
+// continues a stripe on both sides is one; the spill past a segment's end (passed over for the
+// floor in the same column) is not, as the choice would have refused it too.
+TEST(StripeQualityTest, PassedOverCandidatesLeaveOutDimSegmentEnds) {
+  auto floor = Line(0.001);
+  AddStripe(&floor, 60, 1.6, 1.6, 0.3);
+  auto top = floor, spill = floor, ghost = floor;
+  AddStripe(&top, 30, 1.6, 1.6, 0.4);     // a step's top in columns 0-5, above the floor
+  AddStripe(&spill, 30, 1.6, 1.6, 0.06);  // column 6: the top's spill past its end
+  AddStripe(&ghost, 95, 1.6, 1.6, 0.5);   // columns 8-10: a brighter line beyond the floor
+  cv::Mat img = Image(floor, 12);
+  for (int u = 0; u < 6; ++u) SetColumn(&img, u, top);
+  SetColumn(&img, 6, spill);
+  for (int u = 8; u < 11; ++u) SetColumn(&img, u, ghost);
+  ExtractorParams p;
+  p.background = -1;
+  const StripeQualityParams q;
+  CandidateImage c = ExtractCandidates(img, p, q);
+  const StripeProfile prof = SelectCandidates(&c, q);
+  ASSERT_TRUE(prof[6].valid);
+  EXPECT_NEAR(prof[6].v, 60, 0.1);  // the floor continues; the spill is passed over...
+  ASSERT_EQ(c[6].size(), 2u);
+  const auto alternatives = PassedOverCandidates(c, q);
+  EXPECT_TRUE(alternatives[6].empty());  // ...and is no alternative
+  // In the middle ghost column the floor is chosen (it continues more columns) and the ghost,
+  // which continues on both sides, is an alternative.
+  ASSERT_TRUE(prof[9].valid);
+  EXPECT_NEAR(prof[9].v, 60, 0.1);
+  ASSERT_EQ(alternatives[9].size(), 1u);
+  EXPECT_NEAR(alternatives[9][0].v, 95, 0.1);
+}
+
 TEST(StripeQualityTest, YamlParametersAreStrict) {
   const auto q = LoadStripeQualityParams(
       LoadYamlString("{ min_snr: 4, max_asymmetry: 0.3, max_candidates: 2 }"));
