@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "cloud/triangulation.h"
+#include "tests/test_utilities/flat_profile.h"
 #include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::cloud {
@@ -20,30 +21,7 @@ namespace {
 using image_proc::RejectReason;
 using image_proc::StripeProfile;
 using image_proc::StripeSample;
-
-// The row of camera `cam`'s column u at which the laser plane meets depth z (probe frame).
-double RowAtDepth(const Probe& probe, int cam, int u, double z) {
-  auto depth = [&](double v) {
-    Eigen::Vector3d p;
-    return probe.PixelToLaserPlane(cam, u, v, &p) ? p.z() - z : std::nan("");
-  };
-  double lo = 0, hi = probe.cameras[cam].height - 1.0;
-  if (!(depth(lo) * depth(hi) <= 0)) return std::nan("");
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (depth(mid) * depth(lo) > 0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-StripeProfile FlatProfile(const Probe& probe, int cam, double z, double peak) {
-  StripeProfile prof(probe.cameras[cam].width);
-  for (int u = 0; u < static_cast<int>(prof.size()); ++u) {
-    const double v = RowAtDepth(probe, cam, u, z);
-    if (std::isfinite(v)) prof[u] = {v, true, peak, peak};
-  }
-  return prof;
-}
+using test::FlatProfile;
 
 // Camera 0's image as the robust reconstruction leaves it: columns [a, b) chose a stripe at depth
 // `wrong_z` (brighter) and passed over the true one at 150 mm; the errors are the depth offsets.

@@ -8,36 +8,14 @@
 
 #include <cmath>
 
+#include "tests/test_utilities/flat_profile.h"
 #include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::cloud {
 namespace {
 
 using image_proc::StripeProfile;
-
-// The row of camera `cam`'s column u at which the laser plane meets depth z (probe frame).
-double RowAtDepth(const Probe& probe, int cam, int u, double z) {
-  auto depth = [&](double v) {
-    Eigen::Vector3d p;
-    return probe.PixelToLaserPlane(cam, u, v, &p) ? p.z() - z : std::nan("");
-  };
-  double lo = 0, hi = probe.cameras[cam].height - 1.0;
-  if (!(depth(lo) * depth(hi) <= 0)) return std::nan("");
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (depth(mid) * depth(lo) > 0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-StripeProfile FlatProfile(const Probe& probe, int cam, double z) {
-  StripeProfile prof(probe.cameras[cam].width);
-  for (int u = 0; u < static_cast<int>(prof.size()); ++u) {
-    const double v = RowAtDepth(probe, cam, u, z);
-    if (std::isfinite(v)) prof[u] = {v, true, 0.3, 0.3};
-  }
-  return prof;
-}
+using test::FlatProfile;
 
 struct Frame {
   std::vector<StripeProfile> profiles;
@@ -45,8 +23,8 @@ struct Frame {
   // Camera 0 sees the surface except columns [a, b), where it reports depth `z`; camera 1 sees
   // the surface, confirmed everywhere (`confirmed`) or nowhere.
   Frame(const Probe& p, int a, int b, double z, bool confirmed = true) {
-    profiles = {FlatProfile(p, 0, 150), FlatProfile(p, 1, 150)};
-    const StripeProfile other = FlatProfile(p, 0, z);
+    profiles = {FlatProfile(p, 0, 150, 0.3), FlatProfile(p, 1, 150, 0.3)};
+    const StripeProfile other = FlatProfile(p, 0, z, 0.3);
     for (int u = a; u < b; ++u) profiles[0][u] = other[u];
     verdicts.assign(2, {});
     for (int c = 0; c < 2; ++c) {
