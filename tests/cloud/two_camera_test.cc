@@ -102,6 +102,15 @@ TEST(TwoCameraTest, YamlParametersAreStrict) {
   EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ keep_brighter_ratio: 0.5 }")), Error);
   EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ tolerance: 2 }")), Error);
   EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ tolerance_px: -1 }")), Error);
+  const auto d = LoadTwoCameraParams(LoadYamlString("{}"));
+  EXPECT_TRUE(d.reselect);
+  EXPECT_EQ(d.shadow_margin_mm, 1.0);
+  const auto u = LoadTwoCameraParams(LoadYamlString("{ reselect: false, shadow_margin_mm: 0 }"));
+  EXPECT_FALSE(u.reselect);
+  EXPECT_EQ(u.shadow_margin_mm, 0);
+  EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ shadow_margin_mm: -1 }")), Error);
+  EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ shadow_margin_mm: .nan }")), Error);
+  EXPECT_THROW(LoadTwoCameraParams(LoadYamlString("{ reselect: maybe }")), Error);
 }
 
 }  // namespace
