@@ -325,5 +325,13 @@ planned "spiral, acceleration 1e-3" "$(scene e "$(set_key pattern spiral); $(set
   spiral
 planned "--limit frames=332 (step block)" "$SRC/examples/step_block.yaml" raster --limit frames=332
 
+echo "== the robust reconstruction's cross-camera keys"
+refused "shadow_margin_mm: -1" "shadow_margin_mm" \
+  scan_q "$(scene sm 's|^x||' 'robust: { two_camera: { shadow_margin_mm: -1 } }')"
+refused "shadow_margin_mm: 1e300" "shadow_margin_mm" \
+  scan_q "$(scene sh 's|^x||' 'robust: { two_camera: { shadow_margin_mm: 1e300 } }')"
+refused "reselect: maybe" "reselect" \
+  scan_q "$(scene rs 's|^x||' 'robust: { two_camera: { reselect: maybe } }')"
+
 [ $FAILED -eq 0 ] || exit 1
 echo "bad_input_test: all checks passed"
