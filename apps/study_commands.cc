@@ -1,4 +1,4 @@
-// validate, plan, compare-strategies.
+// validate, material-study, plan, compare-strategies.
 
 #include <fstream>
 #include <iostream>
@@ -7,6 +7,7 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "pipeline/adaptive_job.h"
+#include "pipeline/material_study.h"
 #include "pipeline/validate_job.h"
 
 namespace povscan::apps {
@@ -39,6 +40,22 @@ int RunValidate(const StudyArgs& a) {
   std::string line;
   for (int i = 0; i < 12 && std::getline(md, line); ++i) std::cout << line << "\n";
   std::cout << "wrote " << a.dir << "/validation.{csv,md} and plots (" << rows.size() << " rows)\n";
+  return 0;
+}
+
+int RunMaterialStudy(const StudyArgs& a) {
+  pipeline::MaterialStudyOptions o;
+  o.progress = !a.flags.quiet;
+  o.limits = ToWorkLimits(a.flags.limits);
+  if (a.flags.processes > 0) o.processes = a.flags.processes;
+  for (const auto& e : a.extractors)
+    o.extra_extractors.push_back(image_proc::ParseExtractor(e, "--extractor"));
+  const auto rows = pipeline::RunMaterialStudy(a.config, a.dir, o);
+  std::ifstream md(std::filesystem::path(a.dir) / "material_study.md");
+  std::string line;
+  for (int i = 0; i < 24 && std::getline(md, line); ++i) std::cout << line << "\n";
+  std::cout << "wrote " << a.dir << "/material_study.{csv,md} and plots (" << rows.size()
+            << " rows)\n";
   return 0;
 }
 
@@ -91,6 +108,26 @@ void AddStudyCommands(Commands& commands) {
                        "K/N: only render shard K (0-based) of N of the sweep's images; a run "
                        "without --shard then scores them all (povscan slurm --job validate)");
   AddLimitFlag(validate, &v->flags.limits);
+
+  auto ms = std::make_shared<StudyArgs>();
+  CLI::App* study = commands.Add(
+      "material-study",
+      "Every extractor, plain and robust, against specular strength, roughness, reflection and "
+      "wall angle (docs/material_study.md)",
+      [ms] { return RunMaterialStudy(*ms); });
+  study->add_option("CONFIG", ms->config, "Study file (YAML, a 'material_study:' block)")
+      ->required();
+  study->add_option("-o,--out", ms->dir, "Output folder")->required();
+  study->add_option("-j,--processes", ms->flags.processes, "povray processes at once")
+      ->check(CLI::Range(1, 1024));
+  study->add_flag("-q,--quiet", ms->flags.quiet, "No progress lines");
+  study
+      ->add_option("--extractor",
+                   ms->extractors,
+                   "Also score this extractor (a name, or plugin:PATH.so) beside the file's; "
+                   "repeatable")
+      ->allow_extra_args(false);
+  AddLimitFlag(study, &ms->flags.limits);
 
   auto p = std::make_shared<StudyArgs>();
   CLI::App* plan = commands.Add(

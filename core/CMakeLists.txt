@@ -9,6 +9,7 @@ add_library(povscan_core
   ray_caster.cc
   scene.cc
   stl_io.cc
+  corner_target.cc
   stop_signals.cc
   work_limits.cc
   yaml_reader.cc

@@ -91,9 +91,21 @@ StripeMeasures MeasureStripe(
   const double left = HalfCrossing(x, n, k, -1, half), right = HalfCrossing(x, n, k, +1, half);
   if (std::isnan(left) || std::isnan(right)) return m;  // sigma 0: no width
   m.sigma_px = (right - left) / 2.3548;                 // FWHM = 2 sqrt(2 ln 2) sigma
-  const double c = PeakVertex(x, n, k);
+  m.half_centre_px = 0.5 * (left + right);
+  if (m.saturated == 0) {
+    const double c = PeakVertex(x, n, k);
+    const double l = c - left, r = right - c;
+    m.asymmetry = l + r > 0 ? std::abs(r - l) / (l + r) : 1;
+    return m;
+  }
+  // A clipped top: its centre is the plateau's midpoint, known to half a sample either way, so
+  // the half widths may differ by up to a sample (1 px of |r - l|) before it counts.
+  int first = k, last = k;
+  while (first > 0 && x[first - 1] >= q.saturation_level) --first;
+  while (last + 1 < n && x[last + 1] >= q.saturation_level) ++last;
+  const double c = 0.5 * (first + last);
   const double l = c - left, r = right - c;
-  m.asymmetry = l + r > 0 ? std::abs(r - l) / (l + r) : 1;
+  m.asymmetry = l + r > 0 ? std::max(0.0, std::abs(r - l) - 1.0) / (l + r) : 1;
   return m;
 }
 
@@ -138,6 +150,17 @@ std::vector<int> CandidatePeaks(
   return peaks;
 }
 
+// A clipped candidate that passed its checks takes the midpoint of its half-maximum crossings as
+// its row: every method's fit assumes the peak's shape, which the clipping flattened (a
+// three-point fit is up to 0.45 px off with two clipped samples); the crossings lie on the
+// unclipped flanks, and their midpoint is a symmetric profile's centre (within 0.03 px for a
+// sheet of sigma 1.6 px under linear interpolation, 0.1 px at 0.8 px; docs/robust.md).
+void RecentreClipped(StripeCandidate* c) {
+  if (c->measures.saturated > 0 && c->reason == RejectReason::kKept &&
+      std::isfinite(c->measures.half_centre_px))
+    c->sample.v = c->measures.half_centre_px;
+}
+
 // The candidates of one column line, located by p.method (not kSteger or kPlugin).
 std::vector<StripeCandidate> LineCandidates(const float* x,
                                             int n,
@@ -163,6 +186,7 @@ std::vector<StripeCandidate> LineCandidates(const float* x,
     c.sample = ExtractLine(x, n, k - p.window_px, k + p.window_px, fixed);
     if (!c.sample.valid || c.sample.peak != x[k]) continue;  // the method found no stripe here
     c.reason = JudgeStripe(c.measures, q);
+    RecentreClipped(&c);
     out.push_back(c);
   }
   return out;
@@ -201,6 +225,7 @@ CandidateImage ExtractCandidates(const cv::Mat& image,
       c.sample.v -= first_row;
       c.measures = MeasureStripe(line.data(), n, k, bg, noise, q);
       c.reason = JudgeStripe(c.measures, q);
+      RecentreClipped(&c);
       out[u].push_back(c);
     }
     for (auto& c : out[u]) c.sample.v += first_row;

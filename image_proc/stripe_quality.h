@@ -6,6 +6,7 @@
 // docs/robust.md derives each check's default from the sensor and the laser sheet.
 
 #include <cstdint>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -50,9 +51,13 @@ struct StripeQualityParams {
   /// Symmetry: |R - L| / (R + L) of the half widths at half maximum on either side of the peak.
   /// 0.15: five times the spread 5 % speckle gives a clean stripe's asymmetry (docs/robust.md).
   double max_asymmetry{0.15};
-  /// Saturation: a sample at or above this fraction of full scale is clipped...
+  /// Saturation: a sample at or above this fraction of full scale is clipped. A clipped
+  /// candidate's row is its half-maximum midpoint (half_centre_px), not the method's fit, whose
+  /// premise (the peak's shape) the clipping broke (docs/robust.md)...
   double saturation_level{0.999};
-  int max_saturated_px{0};  ///< ...and a candidate with more clipped samples at its peak fails.
+  /// ...and a candidate with more clipped samples at its peak than this fails: 8 px, the widest
+  /// sheet image (max_sigma_px); a wider plateau is a glint larger than any stripe.
+  int max_saturated_px{8};
   /// Candidates per column: the brightest local maxima at least 2 window_px apart.
   int max_candidates{3};
   /// Selection: a candidate continues a neighbouring column's stripe when their rows differ by
@@ -75,6 +80,9 @@ struct StripeMeasures {
   double sigma_px{0};    ///< FWHM / 2.355 (0 when a half maximum is not crossed in the window).
   double asymmetry{0};   ///< |R - L| / (R + L) of the half widths at half maximum.
   int saturated{0};      ///< Clipped samples in the peak's run.
+  /// The midpoint of the two half-maximum crossings (NaN when one is not crossed): the centre of
+  /// a symmetric profile whatever its top, clipped or not (a clipped candidate's row).
+  double half_centre_px{std::numeric_limits<double>::quiet_NaN()};
 };
 
 /// One stripe candidate of a column.

@@ -23,6 +23,26 @@ const cv::Scalar kColours[] = {{180, 119, 31},
                                {207, 190, 23}};
 constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 
+// A line from a to b, solid or in dashes of 8 px with gaps of 6 px.
+void DrawSegment(cv::Mat* img, cv::Point a, cv::Point b, const cv::Scalar& c, bool dashed) {
+  if (!dashed) {
+    cv::line(*img, a, b, c, 2, cv::LINE_AA);
+    return;
+  }
+  const cv::Point2d d = cv::Point2d(b - a);
+  const double length = std::hypot(d.x, d.y);
+  if (length == 0) return;
+  for (double s = 0; s < length; s += 14) {
+    const double e = std::min(length, s + 8);
+    cv::line(*img,
+             cv::Point2d(a) + d * (s / length),
+             cv::Point2d(a) + d * (e / length),
+             c,
+             2,
+             cv::LINE_AA);
+  }
+}
+
 std::string Tick(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.3g", v);
@@ -79,15 +99,18 @@ void WriteLinePlot(const std::vector<PlotSeries>& series,
         img, Tick(spec.log_y ? std::pow(10.0, y) : y), {8, Y + 5}, font, 0.45, cv::Scalar(0, 0, 0));
   }
   for (size_t k = 0; k < series.size(); ++k) {
-    const cv::Scalar c = kColours[k % kNumColours];
+    const int colour = series[k].colour >= 0 ? series[k].colour : static_cast<int>(k);
+    const cv::Scalar c = kColours[colour % kNumColours];
+    const bool dashed = series[k].dashed;
     std::vector<cv::Point> pts;
     for (size_t i = 0; i < series[k].x.size(); ++i)
       if (std::isfinite(series[k].y[i]) && (!spec.log_y || series[k].y[i] > 0))
         pts.push_back(px(series[k].x[i], series[k].y[i]));
-    for (size_t i = 1; i < pts.size(); ++i) cv::line(img, pts[i - 1], pts[i], c, 2, cv::LINE_AA);
+    for (size_t i = 1; i < pts.size(); ++i) DrawSegment(&img, pts[i - 1], pts[i], c, dashed);
     for (const auto& p : pts) cv::circle(img, p, 4, c, cv::FILLED, cv::LINE_AA);
     const int ly = top + 20 + 22 * static_cast<int>(k);
-    cv::line(img, {spec.width - right + 15, ly - 4}, {spec.width - right + 40, ly - 4}, c, 2);
+    DrawSegment(
+        &img, {spec.width - right + 15, ly - 4}, {spec.width - right + 40, ly - 4}, c, dashed);
     cv::putText(
         img, series[k].label, {spec.width - right + 46, ly}, font, 0.45, cv::Scalar(0, 0, 0));
   }

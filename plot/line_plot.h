@@ -11,6 +11,8 @@ namespace povscan::plot {
 struct PlotSeries {
   std::string label;
   std::vector<double> x, y;
+  int colour{-1};      ///< Index into the palette (it repeats); -1: the series' own index.
+  bool dashed{false};  ///< Dashed line (e.g. one of a pair of variants in the same colour).
 };
 
 /// Axes and size.

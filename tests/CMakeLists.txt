@@ -38,6 +38,7 @@ povscan_test(core ray_caster povscan::core)
 povscan_test(core probe povscan::core povscan::opencv)
 povscan_test(core work_limits povscan::core)
 povscan_test(core calibration_target povscan::core)
+povscan_test(core corner_target povscan::core)
 povscan_test(image_proc stripe_extractor povscan::image_proc)
 povscan_test(image_proc stripe_quality povscan::image_proc)
 povscan_test(image_proc sensor_model povscan::image_proc)
@@ -172,6 +173,8 @@ target_include_directories(machining_depth_map_test SYSTEM PRIVATE ${OIIO_INCLUD
 povscan_test(machining cam_params povscan::machining)
 povscan_test(machining toolpath povscan::machining)
 find_package(nlohmann_json 3 REQUIRED)
+povscan_test(pipeline material_study povscan::pipeline nlohmann_json::nlohmann_json
+  RENDERS "MaterialStudyTest.SmallStudy*")
 povscan_test(pipeline machine_job povscan::pipeline povscan::opencv nlohmann_json::nlohmann_json
   RENDERS "MachineJobTest.*")
 
@@ -202,6 +205,7 @@ set_tests_properties(python_dataset_example PROPERTIES LABELS renders)
 
 # The plots, the files beside the cloud, the page's data, the HTML report and the live server.
 povscan_test(plot map_plot povscan::plot povscan::opencv)
+povscan_test(plot line_plot povscan::plot povscan::opencv)
 povscan_test(cloud scan_files povscan::cloud)
 povscan_test(web page_data povscan::web povscan::opencv)
 povscan_test(report html_report povscan::report povscan::opencv)

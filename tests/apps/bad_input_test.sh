@@ -273,6 +273,28 @@ refused "validate sweep of 4001 values" "key 'validate.sweeps.skew_deg'" \
 refused "validate 1000 extractors" "key 'validate.extractors'" \
   "$POVSCAN" validate "$TMP/v2.yaml" -o "$TMP/vo" -q
 
+echo "== material studies"
+# study LINES...: a material-study file on the paper probe with LINES under material_study:.
+study() {
+  echo "material_study:"
+  echo "  probe: $SRC/examples/probes/paper_probe.yaml"
+  for line in "$@"; do echo "  $line"; done
+}
+study "sweeps: { specular: [$(seq -s, 0 0.01 90)] }" >"$TMP/m.yaml"   # 9001 values
+refused "material-study sweep of 9001 values" "key 'material_study.sweeps.specular'" \
+  "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
+study "extractors: [$(printf 'cog,%.0s' $(seq 999))cog]" >"$TMP/m.yaml"
+refused "material-study 1000 extractors" "key 'material_study.extractors'" \
+  "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
+study "frames: 1e9" >"$TMP/m.yaml"
+refused "material-study frames: 1e9" "frames" "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
+study "base: { reflection: .nan }" >"$TMP/m.yaml"
+refused "material-study reflection NaN" "reflection" \
+  "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
+study "target: { wall_height_mm: 1e300 }" >"$TMP/m.yaml"
+refused "material-study wall 1e300 mm" "wall_height_mm" \
+  "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
+
 echo "== calibration targets (povscan calibrate)"
 # calib NAME EXAMPLE SED: examples/EXAMPLE changed by SED, its scene path made absolute.
 calib() {

@@ -91,13 +91,41 @@ TEST(StripeQualityTest, AsymmetricStripeFailsTheSymmetryCheck) {
   EXPECT_GT(c.measures.asymmetry, StripeQualityParams{}.max_asymmetry);
 }
 
-TEST(StripeQualityTest, SaturatedStripeFailsTheSaturationCheck) {
+// A glint wider than any sheet image: 13 clipped samples, more than max_saturated_px (8).
+TEST(StripeQualityTest, AGlintWiderThanAnyStripeFailsTheSaturationCheck) {
   auto x = Line(0.001);
-  AddStripe(&x, 30, 1.6, 1.6, 1.5);
+  AddStripe(&x, 30, 3, 3, 10);
   for (float& v : x) v = std::min(v, 1.0f);  // clipped at full scale
   const StripeCandidate c = Judge(x);
   EXPECT_EQ(c.reason, RejectReason::kSaturation);
-  EXPECT_GE(c.measures.saturated, 2);
+  EXPECT_GT(c.measures.saturated, StripeQualityParams{}.max_saturated_px);
+}
+
+// A stripe clipped over one to four samples passes every check, and its row is the midpoint of
+// its half-maximum crossings: within 0.05 px of the centre at every phase (the three-point fits
+// are up to 0.45 px off on such a top). max_saturated_px 0 refuses it.
+TEST(StripeQualityTest, AClippedStripeIsKeptAndCentredByItsHalfMaximum) {
+  for (double phase : {0.0, 0.05, 0.3, 0.5, 0.8})
+    for (double a : {1.05, 1.2, 1.6}) {
+      auto x = Line(0.001);
+      AddStripe(&x, 30 + phase, 1.6, 1.6, a);
+      for (float& v : x) v = std::min(v, 1.0f);
+      for (auto method : {ExtractorMethod::kGaussian3, ExtractorMethod::kCentreOfGravity}) {
+        ExtractorParams p;
+        p.background = -1;
+        p.method = method;
+        const CandidateImage cands = ExtractCandidates(Image(x, 1), p, {});
+        ASSERT_EQ(cands[0].size(), 1u);
+        const StripeCandidate& c = cands[0][0];
+        EXPECT_EQ(c.reason, RejectReason::kKept) << phase << " " << a;
+        EXPECT_GE(c.measures.saturated, 1);
+        EXPECT_LE(c.measures.saturated, 4);
+        EXPECT_NEAR(c.sample.v, 30 + phase, 0.05) << phase << " " << a;
+      }
+      StripeQualityParams strict;
+      strict.max_saturated_px = 0;
+      EXPECT_EQ(Judge(x, strict).reason, RejectReason::kSaturation);
+    }
 }
 
 TEST(StripeQualityTest, LowContrastStripeFailsTheContrastCheck) {
