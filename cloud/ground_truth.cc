@@ -33,6 +33,29 @@ std::vector<double> PointErrors(const PointCloud& cloud,
   return errors;
 }
 
+std::vector<bool> AtDepthEdges(const PointCloud& cloud,
+                               const Probe& probe,
+                               const std::vector<RigidTransform>& frame_poses,
+                               const RayCaster& truth,
+                               double jump_mm) {
+  std::vector<bool> edge(cloud.size(), false);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const CloudPoint& q = cloud[i];
+    const CameraModel& cam = probe.cameras.at(q.camera);
+    const RigidTransform X_WC = frame_poses.at(q.frame) * cam.X_PC;
+    const Vector3d o = X_WC.translation();
+    auto depth = [&](double du, double dv) {
+      const auto hit = truth.Cast(o, X_WC.linear() * cam.RayCamera(q.column + du, q.row + dv));
+      return hit ? hit->t : std::numeric_limits<double>::infinity();
+    };
+    const double t0 = depth(0, 0);
+    for (int du = -1; du <= 1 && !edge[i]; ++du)
+      for (int dv = -1; dv <= 1 && !edge[i]; ++dv)
+        if (du || dv) edge[i] = !(std::abs(depth(du, dv) - t0) <= jump_mm);
+  }
+  return edge;
+}
+
 ErrorStats SummarizeErrors(const std::vector<double>& errors, double threshold) {
   ErrorStats s;
   s.outlier_threshold_mm = threshold;

@@ -34,6 +34,17 @@ std::vector<double> PointErrors(const PointCloud& cloud,
                                 const std::vector<RigidTransform>& frame_poses,
                                 const RayCaster& truth);
 
+/// For each point, whether it lies at a depth edge of the true surface: the rays through the
+/// eight pixels one step from its own (column and row +-1, placed by the TRUE pose) meet the
+/// true surface more than `jump_mm` along the ray from where its own ray does, or meet nothing.
+/// There a sub-pixel error can carry the measurement across the edge, and its error against the
+/// truth (PointErrors, along the ray) measures the edge more than the scanner.
+std::vector<bool> AtDepthEdges(const PointCloud& cloud,
+                               const Probe& probe,
+                               const std::vector<RigidTransform>& frame_poses,
+                               const RayCaster& truth,
+                               double jump_mm = 1.0);
+
 /// RMS, p95, max and outlier count of `errors` (NaN = no surface, counted as an outlier).
 ErrorStats SummarizeErrors(const std::vector<double>& errors, double outlier_threshold_mm = 0.5);
 

@@ -342,6 +342,9 @@ void ImageStream::DeliverImage(ImageResult* r) {
   if (ctx_.truth) {
     t.stripe.Add(r->comparison);
     t.errors.insert(t.errors.end(), r->errors.begin(), r->errors.end());
+    const auto edges =
+        cloud::AtDepthEdges(r->points, ctx_.config->probe, ctx_.true_poses, *ctx_.truth);
+    t.at_edge.insert(t.at_edge.end(), edges.begin(), edges.end());
     if (t.coverage) t.coverage->Add(r->points);
   }
   t.robust = ctx_.robust != nullptr;

@@ -33,6 +33,7 @@ struct ScanTotals {
   bool robust{false};                     ///< The robust reconstruction is on.
   cloud::RejectionStats rejection;        ///< Its rejections by reason, judged by the truth.
   std::vector<double> errors;             ///< Per point, in cloud order (with ground truth).
+  std::vector<bool> at_edge;  ///< Per point: at a depth edge of the truth (cloud::AtDepthEdges).
   std::optional<planner::CoverageAccumulator> coverage;  ///< With ground truth and coverage.
 };
 

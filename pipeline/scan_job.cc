@@ -539,6 +539,8 @@ std::string ReconstructSummary::BriefReport() const {
     os << std::setprecision(4) << "ground truth: rms " << errors.rms_mm << " mm, p95 "
        << errors.p95_mm << " mm, max " << errors.max_mm << " mm, " << errors.outliers
        << " outliers > " << errors.outlier_threshold_mm << " mm\n";
+    os << "off the depth edges: rms " << off_edges.rms_mm << " mm, p95 " << off_edges.p95_mm
+       << " mm over " << off_edges.points << " points (" << edge_points << " at an edge)\n";
     os << "stripe: rms " << stripe.RmsPx() << " px, bias " << stripe.BiasPx() << " px, "
        << stripe.false_detections << " false detections, " << stripe.missed << " missed of "
        << stripe.truth_valid << " measurable columns";

@@ -121,7 +121,11 @@ struct ReconstructSummary {
   size_t points{0};
   double render_seconds{0}, reconstruct_seconds{0};
   std::string extractor;
-  cloud::ErrorStats errors;                ///< Point errors against the truth.
+  cloud::ErrorStats errors;  ///< Point errors against the truth.
+  /// The same over the points off the truth's depth edges (cloud::AtDepthEdges, 1 mm), and how
+  /// many points lay at one.
+  cloud::ErrorStats off_edges;
+  size_t edge_points{0};
   cloud::StripeComparison stripe;          ///< Stripe-level comparison against the truth.
   PoseSource poses{PoseSource::kPlanned};  ///< Planned, or latched (--sync tcp).
   int frames_flagged{0};                   ///< Frames without a latched pose (not reconstructed).

@@ -218,6 +218,11 @@ void ReportWriter::OnDone(const DoneEvent& e) {
   r.notes = notes_;
   if (s.used.ground_truth) {
     r.errors = cloud::SummarizeErrors(t.errors);
+    std::vector<double> off;
+    for (size_t i = 0; i < t.errors.size(); ++i)
+      if (i >= t.at_edge.size() || !t.at_edge[i]) off.push_back(t.errors[i]);
+    r.off_edges = cloud::SummarizeErrors(off);
+    r.edge_points = t.errors.size() - off.size();
     r.stripe = t.stripe;
     if (outliers_.is_open()) {
       outliers_.close();
@@ -303,6 +308,10 @@ Json ReportWriter::Report(const ScanSession& s) const {
       r.rejection ? RobustJson(*r.rejection, s.used.ground_truth) : Json{{"enabled", false}};
   if (s.used.ground_truth) {
     report["ground_truth"] = GroundTruthJson(r.errors);
+    Json off = GroundTruthJson(r.off_edges);
+    off["edge_points"] = r.edge_points;
+    off["edge_jump_mm"] = 1.0;
+    report["ground_truth"]["off_edges"] = off;
     report["stripe"] = StripeJson(r.stripe);
     if (r.coverage) report["coverage"] = CoverageJson(*r.coverage, config_.coverage);
   }

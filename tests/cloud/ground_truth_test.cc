@@ -1,5 +1,6 @@
 #include "cloud/ground_truth.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "cloud/triangulation.h"
@@ -165,6 +166,51 @@ TEST(GroundTruthTest, PointErrorsAlongTheRay) {
   const StripeComparison c = CompareStripe(prof, truth);
   EXPECT_EQ(c.matched, 480u);
   EXPECT_NEAR(c.RmsPx(), 2.0 / std::sqrt(480.0), 1e-6);
+}
+
+// The true stripe over the step block's edge, triangulated: only the points within a pixel's
+// reach of a depth jump (the top's edge, the floor where the wall starts to hide it) are at a
+// depth edge; a flat plate has none.
+TEST(GroundTruthTest, DepthEdgesAreWhereTheNeighbouringPixelsJump) {
+  const Probe p = PaperProbe();
+  Workpiece step;
+  step.parts.push_back(BoxSolid{{-60, -40, 0}, {60, 40, 10}});
+  step.parts.push_back(BoxSolid{{-20, -40, 10}, {60, 40, 50}});
+  Workpiece plate;
+  plate.parts.push_back(BoxSolid{{-100, -100, 0}, {100, 100, 10}});
+  for (int cam = 0; cam < 2; ++cam) {
+    const RayCaster rc(step);
+    const RigidTransform X_WP = Down(-20, 200);
+    const auto truth = TrueStripe(p, cam, X_WP, rc, 0, 639);
+    image_proc::StripeProfile prof(480);
+    for (int u = 0; u < 480; ++u)
+      for (const auto& t : truth[u])
+        if (t.flag == TruthFlag::kValid) prof[u] = {t.v, true, 1, 1};
+    PointCloud cloud;
+    AddProfile(p, cam, X_WP, 0, prof, &cloud);
+    ASSERT_GT(cloud.size(), 400u);
+    const auto edge = AtDepthEdges(cloud, p, {X_WP}, rc);
+    int edges = 0, top_edge = 0;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const Vector3d& q = cloud[i].p_W;
+      edges += edge[i];
+      if (edge[i] && std::abs(q.z() - 50) < 1e-6 && std::abs(q.x() + 20) < 0.5) ++top_edge;
+      // Away from x = -20 on the top, and on the floor beyond the hidden strip, nothing jumps
+      // within a pixel (0.1 mm along the line here).
+      if (std::abs(q.z() - 50) < 1e-6 && q.x() > -18) EXPECT_FALSE(edge[i]) << q.transpose();
+      if (std::abs(q.z() - 10) < 1e-6 && q.x() < -30) EXPECT_FALSE(edge[i]) << q.transpose();
+    }
+    EXPECT_GE(top_edge, 1) << "cam " << cam;
+    EXPECT_LE(edges, 12) << "cam " << cam;
+    const RayCaster flat(plate);
+    const RigidTransform X_flat = Down(0, 160);
+    const auto flat_truth = TrueStripe(p, cam, X_flat, flat, 0, 639);
+    for (int u = 0; u < 480; ++u) prof[u] = {flat_truth[u][0].v, true, 1, 1};
+    PointCloud flat_cloud;
+    AddProfile(p, cam, X_flat, 0, prof, &flat_cloud);
+    const auto flat_edge = AtDepthEdges(flat_cloud, p, {X_flat}, flat);
+    EXPECT_EQ(std::count(flat_edge.begin(), flat_edge.end(), true), 0) << "cam " << cam;
+  }
 }
 
 TEST(GroundTruthTest, ComparisonCountsFalseDetectionsAndMisses) {
