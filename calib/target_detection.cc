@@ -1,6 +1,8 @@
 #include "calib/target_detection.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -22,6 +24,83 @@ double Sample(const cv::Mat& img, const Vector2d& p) {
 Vector2d Map(const cv::Mat& H, double x, double y) {
   const cv::Mat q = H * (cv::Mat_<double>(3, 1) << x, y, 1);
   return {q.at<double>(0) / q.at<double>(2), q.at<double>(1) / q.at<double>(2)};
+}
+
+// The smallest blob area that keeps a grid of n discs: an eighth of the area of the (n-1)-th
+// largest blob (the first disc is half the others' diameter, a quarter of their area). Noise
+// blobs are smaller than that; on a clean image it changes nothing.
+float GridMinArea(const cv::Mat& smooth, cv::SimpleBlobDetector::Params bp, size_t n) {
+  std::vector<cv::KeyPoint> blobs;
+  cv::SimpleBlobDetector::create(bp)->detect(smooth, blobs);
+  if (n < 2 || blobs.size() < n) return bp.minArea;
+  std::vector<float> d;
+  for (const auto& b : blobs) d.push_back(b.size);  // diameters
+  std::nth_element(d.begin(), d.begin() + (n - 2), d.end(), std::greater<float>());
+  return std::max(bp.minArea, 0.125f * static_cast<float>(M_PI) / 4 * d[n - 2] * d[n - 2]);
+}
+
+// The darkness-weighted centroid of the disc near `p` over a window of `radius`, and in *dark
+// the count of its pixels below the level halfway between the plate (the window's 90th
+// percentile) and the disc (its 2nd). The weights are how far below that level a pixel lies, so
+// that the plate's noise weighs nothing (with the plate itself as the level, industrial_cmos's
+// speckle moved centres by 0.25 px RMS; with the halfway level 0.05 px, measured on
+// TargetDetectionTest's image).
+cv::Point2f DiscCentroid(const cv::Mat& f, cv::Point2f p, double radius, int* dark) {
+  const int x0 = std::max(0, static_cast<int>(p.x - radius)),
+            x1 = std::min(f.cols - 1, static_cast<int>(p.x + radius) + 1);
+  const int y0 = std::max(0, static_cast<int>(p.y - radius)),
+            y1 = std::min(f.rows - 1, static_cast<int>(p.y + radius) + 1);
+  auto inside = [&](int x, int y) { return std::hypot(x - p.x, y - p.y) <= radius; };
+  std::vector<float> v;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (inside(x, y)) v.push_back(f.at<float>(y, x));
+  *dark = 0;
+  if (v.size() < 9) return p;
+  std::nth_element(v.begin(), v.begin() + v.size() * 9 / 10, v.end());
+  const double plate = v[v.size() * 9 / 10];
+  std::nth_element(v.begin(), v.begin() + v.size() / 50, v.end());
+  const double level = 0.5 * (plate + v[v.size() / 50]);
+  double sw = 0, sx = 0, sy = 0;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (inside(x, y)) {
+        const double w = std::max(0.0, level - f.at<float>(y, x));
+        sw += w, sx += w * x, sy += w * y;
+        *dark += w > 0;
+      }
+  if (!(sw > 0)) return p;
+  return {static_cast<float>(sx / sw), static_cast<float>(sy / sw)};
+}
+
+// Refines each disc's centre (DiscCentroid over 0.45 x the grid's spacing, twice: the blob
+// detector's centre is a mean over thresholds of a noisy outline) and checks that every feature
+// is a disc of the grid's size: false if one not at a corner of the grid is darker over less than
+// half the median disc's area (a noise blob or a cut disc taken into the grid), or a corner one
+// less than a tenth (the first disc, at a corner, is half the others' diameter).
+bool RefineDiscCentres(const cv::Mat& image, int cols, std::vector<cv::Point2f>* centres) {
+  cv::Mat f;
+  image.convertTo(f, CV_32F);
+  std::vector<cv::Point2f>& c = *centres;
+  const int n = static_cast<int>(c.size()), rows = n / cols;
+  double spacing = 1e300;
+  for (int i = 0; i + 1 < n; ++i)
+    if ((i + 1) % cols != 0)
+      spacing = std::min(spacing, static_cast<double>(cv::norm(c[i + 1] - c[i])));
+  const double radius = 0.45 * spacing;
+  if (!(radius >= 2)) return true;
+  std::vector<int> dark(n);
+  for (int i = 0; i < n; ++i)
+    for (int round = 0; round < 2; ++round) c[i] = DiscCentroid(f, c[i], radius, &dark[i]);
+  std::vector<int> sorted = dark;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double median = sorted[n / 2];
+  for (int i = 0; i < n; ++i) {
+    const int r = i / cols, k = i % cols;
+    const bool corner = (r == 0 || r == rows - 1) && (k == 0 || k == cols - 1);
+    if (dark[i] < (corner ? 0.1 : 0.5) * median) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -47,7 +126,10 @@ std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
     ok = cv::findChessboardCornersSB(
         img8, size, found, cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
   } else {
-    // Sensor noise roughens the discs' outlines: no convexity test, and a light blur first.
+    // Sensor noise roughens the discs' outlines: no convexity test, and a light blur first. Its
+    // speckle also makes many small dark blobs among which the grid search fails: blobs smaller
+    // than the grid's own are left out (GridMinArea), and each centre is then refined on the
+    // float image (RefineDiscCentres).
     cv::SimpleBlobDetector::Params bp;
     bp.minArea = 4;
     bp.maxArea = 1e5;
@@ -56,8 +138,11 @@ std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
     bp.minInertiaRatio = 0.05;
     cv::Mat smooth;
     cv::GaussianBlur(img8, smooth, cv::Size(0, 0), 0.8);
+    bp.minArea = GridMinArea(smooth, bp, static_cast<size_t>(t.cols) * t.rows);
     ok = cv::findCirclesGrid(
         smooth, size, found, cv::CALIB_CB_SYMMETRIC_GRID, cv::SimpleBlobDetector::create(bp));
+    if (ok && found.size() == static_cast<size_t>(t.cols) * t.rows)
+      ok = RefineDiscCentres(image, t.cols, &found);
   }
   if (!ok || found.size() != static_cast<size_t>(t.cols * t.rows)) return std::nullopt;
   if (t.pattern == TargetPattern::kChessboard && refinement == CornerRefinement::kSubPix) {
