@@ -84,9 +84,12 @@ bool RefineDiscCentres(const cv::Mat& image, int cols, std::vector<cv::Point2f>*
   std::vector<cv::Point2f>& c = *centres;
   const int n = static_cast<int>(c.size()), rows = n / cols;
   double spacing = 1e300;
-  for (int i = 0; i + 1 < n; ++i)
+  for (int i = 0; i < n; ++i) {  // the nearest neighbours along the rows and the columns
     if ((i + 1) % cols != 0)
       spacing = std::min(spacing, static_cast<double>(cv::norm(c[i + 1] - c[i])));
+    if (i + cols < n)
+      spacing = std::min(spacing, static_cast<double>(cv::norm(c[i + cols] - c[i])));
+  }
   const double radius = 0.45 * spacing;
   if (!(radius >= 2)) return true;
   std::vector<int> dark(n);

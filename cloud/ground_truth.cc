@@ -38,7 +38,7 @@ std::vector<bool> AtDepthEdges(const PointCloud& cloud,
                                const std::vector<RigidTransform>& frame_poses,
                                const RayCaster& truth,
                                double jump_mm) {
-  std::vector<bool> edge(cloud.size(), false);
+  std::vector<bool> edge(cloud.size(), false);  // false: off the edges
   for (size_t i = 0; i < cloud.size(); ++i) {
     const CloudPoint& q = cloud[i];
     const CameraModel& cam = probe.cameras.at(q.camera);
@@ -49,6 +49,7 @@ std::vector<bool> AtDepthEdges(const PointCloud& cloud,
       return hit ? hit->t : std::numeric_limits<double>::infinity();
     };
     const double t0 = depth(0, 0);
+    if (!std::isfinite(t0)) continue;  // no surface at all: an outlier (no_surface), not an edge
     for (int du = -1; du <= 1 && !edge[i]; ++du)
       for (int dv = -1; dv <= 1 && !edge[i]; ++dv)
         if (du || dv) edge[i] = !(std::abs(depth(du, dv) - t0) <= jump_mm);

@@ -34,16 +34,21 @@ std::vector<double> PointErrors(const PointCloud& cloud,
                                 const std::vector<RigidTransform>& frame_poses,
                                 const RayCaster& truth);
 
+/// AtDepthEdges' default depth jump between neighbouring pixel rays (mm): twice the outlier
+/// threshold, so that a jump smaller than an outlier's error is no edge.
+constexpr double kDepthEdgeJumpMm = 1.0;
+
 /// For each point, whether it lies at a depth edge of the true surface: the rays through the
 /// eight pixels one step from its own (column and row +-1, placed by the TRUE pose) meet the
 /// true surface more than `jump_mm` along the ray from where its own ray does, or meet nothing.
 /// There a sub-pixel error can carry the measurement across the edge, and its error against the
-/// truth (PointErrors, along the ray) measures the edge more than the scanner.
+/// truth (PointErrors, along the ray) measures the edge more than the scanner. A point whose own
+/// ray meets nothing is not at an edge (it stays an outlier, ErrorStats::no_surface).
 std::vector<bool> AtDepthEdges(const PointCloud& cloud,
                                const Probe& probe,
                                const std::vector<RigidTransform>& frame_poses,
                                const RayCaster& truth,
-                               double jump_mm = 1.0);
+                               double jump_mm = kDepthEdgeJumpMm);
 
 /// RMS, p95, max and outlier count of `errors` (NaN = no surface, counted as an outlier).
 ErrorStats SummarizeErrors(const std::vector<double>& errors, double outlier_threshold_mm = 0.5);

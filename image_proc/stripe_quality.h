@@ -55,8 +55,9 @@ struct StripeQualityParams {
   /// candidate's row is its half-maximum midpoint (half_centre_px), not the method's fit, whose
   /// premise (the peak's shape) the clipping broke (docs/robust.md)...
   double saturation_level{0.999};
-  /// ...and a candidate with more clipped samples at its peak than this fails: 8 px, the widest
-  /// sheet image (max_sigma_px); a wider plateau is a glint larger than any stripe.
+  /// ...and a candidate with more clipped samples at its peak than this fails. 8: the widest
+  /// sheet image (sigma 4 px at the near limit, above) clips 8 samples at 1.65 x full scale; a
+  /// wider plateau is a glint far brighter than the stripe, or wider than it.
   int max_saturated_px{8};
   /// Candidates per column: the brightest local maxima at least 2 window_px apart.
   int max_candidates{3};

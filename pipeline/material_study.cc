@@ -113,6 +113,23 @@ void LoadChoices(YamlMap* m, Spec* s) {
   }
 }
 
+// The corner with the base's wall angle and with each swept one must stand on its plate
+// (CornerTarget::Check), before anything renders: refused naming the angle's place in the file.
+void CheckWallAngles(const YamlNode& v, const Spec& s) {
+  CornerTarget t = s.target;
+  t.wall_angle_deg = s.base.wall_angle_deg;
+  const YamlNode base = v.Child("base");
+  t.Check(base.Defined() && base.Child("wall_angle_deg").Defined()
+              ? base.Child("wall_angle_deg").Source()
+              : v.Source() + " (the base's wall_angle_deg)");
+  const auto swept = s.sweeps.find("wall_angle_deg");
+  if (swept == s.sweeps.end()) return;
+  for (const YamlNode& n : v.Child("sweeps").Child("wall_angle_deg").Elements()) {
+    t.wall_angle_deg = n.AsDouble();
+    t.Check(n.Source());
+  }
+}
+
 Spec LoadSpec(const fs::path& file) {
   Spec s;
   s.file = fs::absolute(file);
@@ -135,6 +152,7 @@ Spec LoadSpec(const fs::path& file) {
   LoadChoices(&m, &s);
   m.Finish();
   s.sources = KeySources(root);
+  CheckWallAngles(v, s);
   return s;
 }
 
@@ -193,13 +211,16 @@ void CheckStudySize(const Spec& s, const WorkLimits& limits) {
   }
   drivers.push_back({"material_study.extractors", [](StudySize* x) { x->extractors = 7; }});
   drivers.push_back({"material_study.robust", [](StudySize* x) { x->settings = 2; }});
-  for (const auto& [kind, size] : {std::pair{WorkKind::kRenders, &StudySize::Renders},
-                                   std::pair{WorkKind::kExtractions, &StudySize::Extractions}}) {
+  using Size = double (StudySize::*)() const;
+  const std::pair<WorkKind, Size> kinds[] = {{WorkKind::kRenders, &StudySize::Renders},
+                                             {WorkKind::kExtractions, &StudySize::Extractions}};
+  for (const auto& k : kinds) {
+    const Size size = k.second;  // a plain variable: clang 14 cannot capture a binding
     const double predicted = (z.*size)();
-    if (WithinLimit(limits, kind, predicted)) continue;
+    if (WithinLimit(limits, k.first, predicted)) continue;
     const std::string key = DrivingKey(
-        z, drivers, [size](const StudySize& x) { return (x.*size)(); }, limits.Of(kind));
-    CheckWork({limits, s.sources}, kind, predicted, key);
+        z, drivers, [size](const StudySize& x) { return (x.*size)(); }, limits.Of(k.first));
+    CheckWork({limits, s.sources}, k.first, predicted, key);
   }
 }
 
@@ -214,6 +235,13 @@ std::string Short(double v) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.6g", v);
   return buf;
+}
+
+// `text` as a YAML single-quoted scalar (a path with ': ' or '#' in it stays one value).
+std::string SingleQuoted(const std::string& text) {
+  std::string out = "'";
+  for (char ch : text) out += ch == '\'' ? std::string("''") : std::string(1, ch);
+  return out + "'";
 }
 
 std::string Vec(const Eigen::Vector3d& v) {
@@ -237,7 +265,7 @@ fs::path WriteConditionScene(const Spec& s, const Condition& k, const fs::path& 
     << ", specular: " << Num(k.c.specular) << ", roughness: " << Num(k.c.roughness)
     << ", metal_colour: " << Num(k.c.metal_colour) << ", reflection: " << Num(k.c.reflection)
     << " }\n  parts:\n    - box: { min: " << Vec(floor.min) << ", max: " << Vec(floor.max)
-    << " }\n    - mesh: { file: wall.stl }\nprobe: " << s.probe.string() << "\n"
+    << " }\n    - mesh: { file: wall.stl }\nprobe: " << SingleQuoted(s.probe.string()) << "\n"
     << "scan:\n  pattern: raster\n  pass_direction: y\n  region: { min: [-0.5, " << Num(-half)
     << "], max: [0.5, " << Num(std::max(half, 0.5)) << "] }\n  standoff: " << Num(s.standoff_mm)
     << "\n  speed: 50\n  frame_rate: 50\n  acceleration: 0\n  max_frames: " << s.frames << "\n";
@@ -455,7 +483,7 @@ std::vector<MaterialStudyRow> RunMaterialStudy(const fs::path& config,
                          s.sources.Of("material_study.extractors"),
                          "extractor '",
                          image_proc::ExtractorName(e),
-                         "' is listed twice (with --extractor)");
+                         "' is listed twice (in the file or with --extractor)");
   CheckStudySize(s, options.limits);
   const auto conditions = Conditions(s);
   fs::create_directories(dir);

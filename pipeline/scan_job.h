@@ -125,7 +125,7 @@ struct ReconstructSummary {
   /// The same over the points off the truth's depth edges (cloud::AtDepthEdges, 1 mm), and how
   /// many points lay at one.
   cloud::ErrorStats off_edges;
-  size_t edge_points{0};
+  size_t edge_points{0};                   ///< Points at a depth edge, left out of off_edges.
   cloud::StripeComparison stripe;          ///< Stripe-level comparison against the truth.
   PoseSource poses{PoseSource::kPlanned};  ///< Planned, or latched (--sync tcp).
   int frames_flagged{0};                   ///< Frames without a latched pose (not reconstructed).

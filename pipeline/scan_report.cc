@@ -310,7 +310,7 @@ Json ReportWriter::Report(const ScanSession& s) const {
     report["ground_truth"] = GroundTruthJson(r.errors);
     Json off = GroundTruthJson(r.off_edges);
     off["edge_points"] = r.edge_points;
-    off["edge_jump_mm"] = 1.0;
+    off["edge_jump_mm"] = cloud::kDepthEdgeJumpMm;
     report["ground_truth"]["off_edges"] = off;
     report["stripe"] = StripeJson(r.stripe);
     if (r.coverage) report["coverage"] = CoverageJson(*r.coverage, config_.coverage);

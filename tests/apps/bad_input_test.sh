@@ -284,7 +284,10 @@ study "sweeps: { specular: [$(seq -s, 0 0.01 90)] }" >"$TMP/m.yaml"   # 9001 val
 refused "material-study sweep of 9001 values" "key 'material_study.sweeps.specular'" \
   "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
 study "extractors: [$(printf 'cog,%.0s' $(seq 999))cog]" >"$TMP/m.yaml"
-refused "material-study 1000 extractors" "key 'material_study.extractors'" \
+refused "material-study cog 1000 times" "listed twice" \
+  "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
+study "frames: 1000" "sweeps: { specular: [0, 1, 2, 3, 4] }" >"$TMP/m.yaml"   # 168 000 extractions
+refused "material-study 1000 frames x 6 conditions" "key 'material_study.frames'" \
   "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q
 study "frames: 1e9" >"$TMP/m.yaml"
 refused "material-study frames: 1e9" "frames" "$POVSCAN" material-study "$TMP/m.yaml" -o "$TMP/mo" -q

@@ -46,6 +46,12 @@ TEST(MaterialStudyTest, BadFilesAreRefusedByKeyBeforeRendering) {
             std::string::npos);
   EXPECT_NE(Refusal("  target: { foot_x_mm: 60 }\n").find("must stand on the plate"),
             std::string::npos);
+  // A swept or base angle at which the default wall (25 mm high) would lean off its plate.
+  const std::string swept = Refusal("  sweeps: { specular: [0], wall_angle_deg: [60, 30] }\n");
+  EXPECT_NE(swept.find("must stand on the plate"), std::string::npos) << swept;
+  EXPECT_NE(swept.find("study.yaml:3"), std::string::npos) << swept;
+  EXPECT_NE(Refusal("  base: { wall_angle_deg: 30 }\n").find("must stand on the plate"),
+            std::string::npos);
   // 1000 frames x 2 cameras x 7 extractors x 2 settings x 6 conditions: 168 000 extractions
   // against the default 50 000, refused naming the key and the flag that raises it.
   const std::string huge = Refusal("  frames: 1000\n  sweeps: { specular: [0, 1, 2, 3, 4] }\n");
