@@ -86,6 +86,29 @@ int RunCompare(const StudyArgs& a) {
   return 0;
 }
 
+// povscan material-study CONFIG -o DIR [-j N] [-q] [--extractor X] [--limit KIND=N].
+void AddMaterialStudyCommand(Commands& commands) {
+  auto ms = std::make_shared<StudyArgs>();
+  CLI::App* study = commands.Add(
+      "material-study",
+      "Every extractor, plain and robust, against specular strength, roughness, reflection and "
+      "wall angle (docs/material_study.md)",
+      [ms] { return RunMaterialStudy(*ms); });
+  study->add_option("CONFIG", ms->config, "Study file (YAML, a 'material_study:' block)")
+      ->required();
+  study->add_option("-o,--out", ms->dir, "Output folder")->required();
+  study->add_option("-j,--processes", ms->flags.processes, "povray processes at once")
+      ->check(CLI::Range(1, 1024));
+  study->add_flag("-q,--quiet", ms->flags.quiet, "No progress lines");
+  study
+      ->add_option("--extractor",
+                   ms->extractors,
+                   "Also score this extractor (a name, or plugin:PATH.so) beside the file's; "
+                   "repeatable")
+      ->allow_extra_args(false);
+  AddLimitFlag(study, &ms->flags.limits);
+}
+
 }  // namespace
 
 void AddStudyCommands(Commands& commands) {
@@ -109,25 +132,7 @@ void AddStudyCommands(Commands& commands) {
                        "without --shard then scores them all (povscan slurm --job validate)");
   AddLimitFlag(validate, &v->flags.limits);
 
-  auto ms = std::make_shared<StudyArgs>();
-  CLI::App* study = commands.Add(
-      "material-study",
-      "Every extractor, plain and robust, against specular strength, roughness, reflection and "
-      "wall angle (docs/material_study.md)",
-      [ms] { return RunMaterialStudy(*ms); });
-  study->add_option("CONFIG", ms->config, "Study file (YAML, a 'material_study:' block)")
-      ->required();
-  study->add_option("-o,--out", ms->dir, "Output folder")->required();
-  study->add_option("-j,--processes", ms->flags.processes, "povray processes at once")
-      ->check(CLI::Range(1, 1024));
-  study->add_flag("-q,--quiet", ms->flags.quiet, "No progress lines");
-  study
-      ->add_option("--extractor",
-                   ms->extractors,
-                   "Also score this extractor (a name, or plugin:PATH.so) beside the file's; "
-                   "repeatable")
-      ->allow_extra_args(false);
-  AddLimitFlag(study, &ms->flags.limits);
+  AddMaterialStudyCommand(commands);
 
   auto p = std::make_shared<StudyArgs>();
   CLI::App* plan = commands.Add(
