@@ -74,6 +74,7 @@ set(POVSCAN_TEMPLATE_DIR "${CMAKE_SOURCE_DIR}/povray_templates")
 
 # Modules, lowest first: a module links only to modules above it in this list.
 add_subdirectory(core)
+add_subdirectory(parts)
 add_subdirectory(image_proc)
 add_subdirectory(plot)
 add_subdirectory(robot)

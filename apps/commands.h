@@ -97,5 +97,7 @@ void AddClusterCommands(Commands& commands);
 void AddCalibCommands(Commands& commands);
 /// dataset, score.
 void AddDatasetCommands(Commands& commands);
+/// make-parts, parts-study.
+void AddPartsCommands(Commands& commands);
 
 }  // namespace povscan::apps

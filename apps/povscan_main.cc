@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   apps::AddClusterCommands(commands);
   apps::AddCalibCommands(commands);
   apps::AddDatasetCommands(commands);
+  apps::AddPartsCommands(commands);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,7 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "pipeline/adaptive_job.h"
+#include "pipeline/files.h"
 #include "pipeline/material_study.h"
 #include "pipeline/validate_job.h"
 
@@ -16,7 +17,7 @@ namespace {
 
 struct StudyArgs {
   std::string config, dir, strategy, only;
-  bool tabulate{false};
+  bool tabulate{false}, predict{false};
   std::vector<std::string> extractors;  ///< validate --extractor, repeatable
   ScanFlags flags;
   CLI::App* sub{nullptr};
@@ -75,6 +76,11 @@ int RunPlan(const StudyArgs& a) {
 int RunCompare(const StudyArgs& a) {
   const auto options = ToScanOptions(a.flags, *a.sub);
   const auto config = pipeline::LoadSceneConfig(a.config, options.limits);
+  if (a.predict) {
+    pipeline::PredictStrategies(config, a.dir);
+    std::cout << pipeline::ReadText(std::filesystem::path(a.dir) / "strategies.md");
+    return 0;
+  }
   if (!a.only.empty()) {
     const auto row = pipeline::RunStrategy(config, a.only, a.dir, options);
     std::cout << "wrote " << a.dir << "/" << row.name << " (coverage " << row.coverage << ", time "
@@ -155,8 +161,17 @@ void AddStudyCommands(Commands& commands) {
   compare->add_flag("-q,--quiet", c->flags.quiet, "No progress");
   auto* only = compare->add_option(
       "--only", c->only, "Run only this strategy into DIR/NAME (one Slurm task; see --tabulate)");
-  compare->add_flag("--tabulate", c->tabulate, "Only tabulate the strategies already run in DIR")
-      ->excludes(only);
+  auto* tabulate =
+      compare
+          ->add_flag("--tabulate", c->tabulate, "Only tabulate the strategies already run in DIR")
+          ->excludes(only);
+  compare
+      ->add_flag("--predict",
+                 c->predict,
+                 "Predict every strategy on the exact geometry instead (no renders; coverage of "
+                 "the planning grid, no RMS)")
+      ->excludes(only)
+      ->excludes(tabulate);
   AddLimitFlag(compare, &c->flags.limits);
 }
 

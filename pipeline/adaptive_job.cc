@@ -7,6 +7,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "cloud/ply_io.h"
@@ -498,6 +499,7 @@ struct PredictedPlan {
   std::vector<PassRecord> records;
   robot::ScanPlan plan;
   std::vector<planner::Prediction> predictions;
+  std::optional<planner::CoverPlan> stage2;  ///< The adaptive plan's set cover.
 };
 
 PredictedPlan PredictAdaptive(const SceneConfig& c,
@@ -514,6 +516,7 @@ PredictedPlan PredictAdaptive(const SceneConfig& c,
   AdaptiveRun run = RunStages(c, truth, predict, false);
   out.records = run.records;
   out.plan = run.combined;
+  out.stage2 = run.stage2;
   return out;
 }
 
@@ -568,6 +571,13 @@ std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const f
   report["config"] = c.file.string();
   report["strategy"] = NameOf(robot::ScanPatternNames(), strategy);
   report["predicted_coverage"] = planner::PredictedCoverage(truth, ctx, p.predictions);
+  const std::vector<char> scannable = planner::ScannableCells(truth, ctx, c.coverage);
+  report["predicted_scannable_coverage"] =
+      planner::PredictedCoverage(truth, ctx, p.predictions, &scannable);
+  planner::WriteCoverageMap(planner::PredictedSamples(truth, ctx, p.predictions, &scannable),
+                            ctx.grid.MinCell(),
+                            dir / "coverage_predicted.png");
+  if (p.stage2) report["stage2"] = CoverJson(*p.stage2);
   report["coverage_model"] =
       "the scene's exact geometry, on a " + Str(ctx.grid.MinCell()) + " mm grid";
   report["passes"] = static_cast<int>(p.records.empty() ? p.plan.passes : p.records.size());
@@ -580,54 +590,6 @@ std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const f
   report["notes"] = ScanNotes(c, z_top, z_low);
   WriteJson(report, dir / "plan_report.json");
   return report.dump(2) + "\n";
-}
-
-StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
-                                  robot::PassAxis pass_direction) {
-  POVSCAN_THROW_UNLESS(!rows.empty() && rows.back().name == "adaptive",
-                       "compare-strategies",
-                       "the last row must be the adaptive strategy's");
-  using Row = StrategyRow;
-  std::ostringstream csv, md;
-  csv << "strategy,passes,frames,points,path_length_mm,scan_time_s,coverage,rms_mm\n"
-      << std::setprecision(10);
-  md << "| strategy | passes | frames | points | path (mm) | scan time (s) | coverage | RMS (mm) "
-        "|\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& r : rows) {
-    csv << r.name << ',' << r.passes << ',' << r.frames << ',' << r.points << ',' << r.path_mm
-        << ',' << r.time_s << ',' << r.coverage << ',' << r.rms << '\n';
-    md << std::fixed << "| " << r.name << " | " << r.passes << " | " << r.frames << " | "
-       << r.points << " | " << std::setprecision(0) << r.path_mm << " | " << std::setprecision(2)
-       << r.time_s << " | " << std::setprecision(2) << 100 * r.coverage << " % | "
-       << std::setprecision(4) << r.rms << " |\n";
-  }
-  const Row& ad = rows.back();
-  md << "\n";
-  // The cheapest raster with at least the adaptive coverage: among those along the scene's pass
-  // direction, and among all.
-  auto verdict = [&](const std::string& prefix, const std::string& which) {
-    const Row* cheapest = nullptr;
-    double best = 0;
-    for (const auto& r : rows) {
-      if (r.name.rfind(prefix, 0) != 0) continue;
-      best = std::max(best, r.coverage);
-      if (r.coverage >= ad.coverage && (!cheapest || r.time_s < cheapest->time_s)) cheapest = &r;
-    }
-    md << std::setprecision(2) << "Rasters " << which << ": ";
-    if (cheapest)
-      md << "the cheapest reaching the adaptive coverage (" << 100 * ad.coverage << " %) is "
-         << cheapest->name << ", " << cheapest->time_s << " s; adaptive takes " << ad.time_s
-         << " s = " << 100 * ad.time_s / cheapest->time_s << " % of it.\n";
-    else
-      md << "none reaches the adaptive coverage (" << 100 * ad.coverage << " %); the best covers "
-         << 100 * best << " %.\n";
-  };
-  const std::string axis = NameOf(robot::PassAxisNames(), pass_direction);
-  verdict("raster_" + axis + "_", "along " + axis);
-  md << "\n";
-  verdict("raster_", "in either direction");
-  return {csv.str(), md.str()};
 }
 
 namespace {
@@ -806,10 +768,15 @@ StrategyRow RunStrategy(const SceneConfig& c,
   return RunCheckedStrategy(c, fixed, name, dir, opt);
 }
 
-std::string TabulateStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
+std::vector<StrategyRow> ReadStrategyRows(const SceneConfig& c, const fs::path& dir) {
   std::vector<StrategyRow> rows;
   for (const std::string& name : StrategyNames(c))
     rows.push_back(ReadRow(dir / name / kRowFile, name));
+  return rows;
+}
+
+std::string TabulateStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
+  const std::vector<StrategyRow> rows = ReadStrategyRows(c, dir);
   const StrategyTables t = TabulateStrategies(rows, c.scan.pass_direction);
   WriteText(dir / "strategies.csv", t.csv);
   WriteText(dir / "strategies.md", t.markdown);
@@ -823,6 +790,65 @@ std::string TabulateStrategies(const SceneConfig& c, const fs::path& dir, const 
   }
   return t.markdown;
 }
+
+namespace {
+
+// One strategy predicted on the exact geometry (as `povscan plan` predicts it).
+StrategyRow PredictedRow(const SceneConfig& c0,
+                         const RayCaster& truth,
+                         const Strategy* s,
+                         std::vector<char>* scannable) {
+  SceneConfig c = c0;
+  if (s) {
+    c.scan.pattern = s->pattern;
+    c.scan.pass_overlap = s->overlap;
+    c.scan.pass_direction = s->axis;
+  } else {
+    c.scan.pattern = robot::ScanPattern::kAdaptive;
+  }
+  const auto [z_top, z_low] = RegionHeights(c, truth);
+  const planner::PlanningContext ctx =
+      planner::MakeContext(c.probe, c.scan, c.adaptive, z_top, z_low, c.coverage.tolerance_mm);
+  const PredictedPlan p = s ? PredictPattern(c, truth, ctx) : PredictAdaptive(c, truth, ctx);
+  size_t cells = 0;
+  for (const auto& pr : p.predictions) cells += pr.cells.size();
+  if (scannable->empty()) *scannable = planner::ScannableCells(truth, ctx, c.coverage);
+  return {s ? s->name : "adaptive",
+          static_cast<int>(p.records.empty() ? p.plan.passes : p.records.size()),
+          static_cast<int>(p.plan.frames.size()),
+          cells,
+          p.plan.path_length_mm,
+          p.plan.scan_time_s,
+          planner::PredictedCoverage(truth, ctx, p.predictions, scannable),
+          std::numeric_limits<double>::quiet_NaN()};
+}
+
+}  // namespace
+
+std::vector<StrategyRow> PredictStrategyRows(const SceneConfig& c) {
+  const std::vector<Strategy> fixed = FixedStrategies(c);
+  CheckStrategiesSize(c, fixed);
+  const RayCaster truth(c.workpiece);
+  std::vector<StrategyRow> rows;
+  std::vector<char> scannable;  // the same grid for every strategy: made once
+  for (const Strategy& s : fixed) rows.push_back(PredictedRow(c, truth, &s, &scannable));
+  rows.push_back(PredictedRow(c, truth, nullptr, &scannable));
+  return rows;
+}
+
+std::vector<StrategyRow> PredictStrategies(const SceneConfig& c, const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::vector<StrategyRow> rows = PredictStrategyRows(c);
+  const StrategyTables t = TabulateStrategies(rows, c.scan.pass_direction);
+  const std::string head =
+      "Predicted on the scene's exact geometry (povscan plan's model, no renders): coverage of "
+      "the planning grid's scannable cells, no RMS.\n\n";
+  WriteText(dir / "strategies.csv", t.csv);
+  WriteText(dir / "strategies.md", head + t.markdown);
+  return rows;
+}
+
+void CheckStrategies(const SceneConfig& c) { CheckStrategiesSize(c, FixedStrategies(c)); }
 
 std::string CompareStrategies(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
   const std::vector<Strategy> fixed = FixedStrategies(c);

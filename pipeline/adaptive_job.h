@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "pipeline/scan_job.h"
+#include "pipeline/strategy_table.h"
 #include "planner/adaptive.h"
 #include "planner/pass_window.h"
 
@@ -64,28 +65,6 @@ std::string PlanOnly(const SceneConfig& config,
                      robot::ScanPattern strategy,
                      const std::filesystem::path& dir);
 
-/// One strategy's line in the comparison.
-struct StrategyRow {
-  std::string name;          ///< raster_<x|y>_o<overlap %>, spiral, adaptive.
-  int passes{0}, frames{0};  ///< Passes (spiral: turns) and laser frames.
-  size_t points{0};          ///< Points in the cloud.
-  double path_mm{0};         ///< Path of the laser origin, transits included.
-  double time_s{0};          ///< Scan time of the simulated motion.
-  double coverage{0};        ///< Share (0-1) of the scannable surface covered.
-  double rms{0};             ///< RMS error against the truth, mm.
-};
-
-/// The comparison as CSV and Markdown.
-struct StrategyTables {
-  std::string csv, markdown;
-};
-
-/// The table of `rows` (the adaptive strategy's last) and, in the Markdown, the verdicts: the
-/// cheapest raster with at least the adaptive coverage along `pass_direction` and in either
-/// direction, and the adaptive time as a share of it (or that no raster reaches it).
-StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
-                                  robot::PassAxis pass_direction);
-
 /// The strategies `compare-strategies` runs, in the table's order: rasters at pass overlaps 0.2,
 /// 0.4 and 0.6 along the scene's pass direction and across it, the spiral, then adaptive.
 std::vector<std::string> StrategyNames(const SceneConfig& config);
@@ -104,6 +83,25 @@ StrategyRow RunStrategy(const SceneConfig& config,
 std::string TabulateStrategies(const SceneConfig& config,
                                const std::filesystem::path& dir,
                                const ScanOptions& options);
+
+/// Every strategy of StrategyNames predicted on the scene's exact geometry, as `povscan plan`
+/// predicts one (no renders): coverage of the planning grid's scannable cells (ScannableCells), RMS
+/// NaN, points the cells hit summed over the passes. Sizes are checked first.
+std::vector<StrategyRow> PredictStrategyRows(const SceneConfig& config);
+
+/// `povscan compare-strategies --predict`: PredictStrategyRows tabulated into DIR/strategies.csv
+/// and DIR/strategies.md. Returns the rows.
+std::vector<StrategyRow> PredictStrategies(const SceneConfig& config,
+                                           const std::filesystem::path& dir);
+
+/// The rows RunStrategy wrote into DIR, in StrategyNames' order. Throws Error naming the first
+/// strategy that has not been run.
+std::vector<StrategyRow> ReadStrategyRows(const SceneConfig& config,
+                                          const std::filesystem::path& dir);
+
+/// Throws Error (CheckWork) if any strategy of the comparison is too large to scan, before any
+/// renders.
+void CheckStrategies(const SceneConfig& config);
 
 /// `povscan compare-strategies`: every strategy of StrategyNames in turn (RunStrategy), then the
 /// tables (TabulateStrategies), with DIR/coverage_<name>.png. Returns the Markdown.

@@ -971,21 +971,47 @@ std::vector<robot::PassSpec> OrderPasses(
   return out;
 }
 
-double PredictedCoverage(const RayCaster& model,
-                         const PlanningContext& ctx,
-                         const std::vector<Prediction>& predictions) {
-  std::vector<char> surface(ctx.grid.Size(), 0), covered(ctx.grid.Size(), 0);
-  int n_surface = 0;
-  for (int k = 0; k < ctx.grid.Size(); ++k) {
-    const Vector2d c = ctx.grid.Centre(k);
-    surface[k] = model.Cast(Vector3d(c.x(), c.y(), 1e5), Vector3d(0, 0, -1)).has_value();
-    n_surface += surface[k];
-  }
+std::vector<SurfaceSample> PredictedSamples(const RayCaster& model,
+                                            const PlanningContext& ctx,
+                                            const std::vector<Prediction>& predictions,
+                                            const std::vector<char>* scannable) {
+  std::vector<char> covered(ctx.grid.Size(), 0);
   for (const auto& p : predictions)
     for (int k : p.cells) covered[k] = 1;
-  int n = 0;
-  for (int k = 0; k < ctx.grid.Size(); ++k) n += surface[k] && covered[k];
-  return n_surface ? static_cast<double>(n) / n_surface : 0;
+  std::vector<SurfaceSample> samples;
+  for (int k = 0; k < ctx.grid.Size(); ++k) {
+    const Vector2d c = ctx.grid.Centre(k);
+    const auto hit = model.Cast(Vector3d(c.x(), c.y(), 1e5), Vector3d(0, 0, -1));
+    if (!hit) continue;
+    samples.push_back({hit->p_W, hit->n_W, !scannable || (*scannable)[k] != 0, covered[k] != 0});
+  }
+  return samples;
+}
+
+double PredictedCoverage(const RayCaster& model,
+                         const PlanningContext& ctx,
+                         const std::vector<Prediction>& predictions,
+                         const std::vector<char>* scannable) {
+  int n = 0, hit = 0;
+  for (const auto& s : PredictedSamples(model, ctx, predictions, scannable)) {
+    n += s.scannable;
+    hit += s.scannable && s.covered;
+  }
+  return n ? static_cast<double>(hit) / n : 0;
+}
+
+std::vector<char> ScannableCells(const RayCaster& truth,
+                                 const PlanningContext& ctx,
+                                 const CoverageParams& coverage) {
+  CoverageParams p = coverage;
+  p.sample_step_mm = ctx.grid.MinCell();
+  const Vector2d lo = ctx.grid.origin;
+  const Vector2d hi =
+      lo + Vector2d(ctx.grid.nx * ctx.grid.cell.x(), ctx.grid.ny * ctx.grid.cell.y());
+  std::vector<char> mask(ctx.grid.Size(), 0);
+  for (const auto& s : SampleScannableSurface(truth, *ctx.probe, lo, hi, ctx.scan.standoff_mm, p))
+    if (const int k = ctx.grid.IndexOf(s.p.x(), s.p.y()); k >= 0 && s.scannable) mask[k] = 1;
+  return mask;
 }
 
 }  // namespace povscan::planner

@@ -19,6 +19,7 @@
 #include "core/probe.h"
 #include "core/ray_caster.h"
 #include "core/yaml_reader.h"
+#include "planner/coverage.h"
 #include "planner/fov_model.h"
 #include "planner/height_map.h"
 #include "robot/scan_path.h"
@@ -235,10 +236,26 @@ std::vector<robot::PassSpec> OrderPasses(
     const std::optional<RigidTransform>& start = std::nullopt);
 
 /// The predicted share of the grid's surface cells (those the model has) that the predictions
-/// cover together.
+/// cover together; only of the cells `scannable` marks, if given (ScannableCells).
 double PredictedCoverage(const RayCaster& model,
                          const PlanningContext& ctx,
-                         const std::vector<Prediction>& predictions);
+                         const std::vector<Prediction>& predictions,
+                         const std::vector<char>* scannable = nullptr);
+
+/// One sample per surface cell of ctx.grid (its centre's vertical ray on `model`): covered if a
+/// prediction measures the cell, scannable as `scannable` marks it (every cell if null); for
+/// PredictedCoverage and the predicted coverage map.
+std::vector<SurfaceSample> PredictedSamples(const RayCaster& model,
+                                            const PlanningContext& ctx,
+                                            const std::vector<Prediction>& predictions,
+                                            const std::vector<char>* scannable = nullptr);
+
+/// The cells of ctx.grid whose centres some admissible pose could measure on `truth`
+/// (SampleScannableSurface's test with `coverage`'s tilts and incidence, one sample per cell):
+/// 1 scannable, 0 not.
+std::vector<char> ScannableCells(const RayCaster& truth,
+                                 const PlanningContext& ctx,
+                                 const CoverageParams& coverage);
 
 /// Predictions of many passes at once (on every core).
 std::vector<Prediction> PredictAll(const RayCaster& model,

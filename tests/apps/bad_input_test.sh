@@ -350,6 +350,24 @@ planned "spiral, acceleration 1e-3" "$(scene e "$(set_key pattern spiral); $(set
   spiral
 planned "--limit frames=332 (step block)" "$SRC/examples/step_block.yaml" raster --limit frames=332
 
+echo "== random moulds (make-parts, parts-study)"
+parts_file() {  # parts_file NAME RANGES [SCENE-EXTRA]: a parts file over the paper probe
+  printf 'random_moulds: { %s }\nscene:\n  probe: %s\n  scan: { pattern: raster, standoff: 140%s }\n' \
+    "$2" "$SRC/examples/probes/paper_probe.yaml" "${3:-}" >"$TMP/$1.yaml"
+  echo "$TMP/$1.yaml"
+}
+refused "count 1e9 parts" "count" "$POVSCAN" make-parts "$(parts_file pc 'count: 1000000000')" -o "$TMP/mp"
+refused "features [0, 1e6]" "features" "$POVSCAN" make-parts "$(parts_file pf 'features: [0, 1000000]')" \
+  -o "$TMP/mp"
+refused "size_mm [nan, 80]" "size_mm" "$POVSCAN" make-parts "$(parts_file ps 'size_mm: [.nan, 80]')" -o "$TMP/mp"
+refused "kinds [hole]" "kinds" "$POVSCAN" make-parts "$(parts_file pk 'kinds: [hole]')" -o "$TMP/mp"
+refused "scene sets scan.region" "scan.region" "$POVSCAN" make-parts \
+  "$(parts_file pr 'count: 1' ', region: { min: [0, 0], max: [9, 9] }')" -o "$TMP/mp"
+refused "parts-study, huge raster" "key 'scan." "$POVSCAN" parts-study \
+  "$(parts_file pl 'count: 2, size_mm: [1000, 1000]' ', speed: 1e-3')" -o "$TMP/mp" --predict
+refused "parts-study --predict -j 0" "--processes" "$POVSCAN" parts-study "$(parts_file pj 'count: 1')" -o "$TMP/mp" \
+  --predict -j 0
+
 echo "== the robust reconstruction's cross-camera keys"
 refused "shadow_margin_mm: -1" "shadow_margin_mm" \
   scan_q "$(scene sm 's|^x||' 'robust: { two_camera: { shadow_margin_mm: -1 } }')"

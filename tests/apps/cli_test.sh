@@ -107,6 +107,32 @@ cmp -s "$TMP/cmp/strategies.csv" "$TMP/cmp_first.csv" || fail "--tabulate: anoth
   2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "strategy 'raster_y_o20' has not been run" "$TMP/err" \
   || fail "--tabulate of nothing: exit $rc: $(cat "$TMP/err")"
+# compare-strategies --predict: the same table without renders (coverage of the scannable cells,
+# no RMS); --predict and --only together are refused.
+"$POVSCAN" compare-strategies "$SRC/tests/pipeline/data/tiny_compare.yaml" -o "$TMP/cmp_pred" \
+  --predict >"$TMP/pred.out" 2>"$TMP/err" || fail "compare-strategies --predict: $(cat "$TMP/err")"
+[ "$(wc -l < "$TMP/cmp_pred/strategies.csv")" -eq 9 ] || fail "--predict: $(cat "$TMP/cmp_pred/strategies.csv")"
+grep -q "^Predicted on the scene's exact geometry" "$TMP/cmp_pred/strategies.md" \
+  || fail "--predict: strategies.md does not say it is predicted"
+grep -q '^Rasters in either direction: ' "$TMP/pred.out" || fail "--predict: no verdict printed"
+"$POVSCAN" compare-strategies "$SRC/tests/pipeline/data/tiny_compare.yaml" -o "$TMP/cmp_pred" \
+  --predict --only spiral 2>"$TMP/err"; rc=$?
+[ $rc -eq 2 ] || fail "--predict --only: exit $rc: $(cat "$TMP/err")"
+# make-parts and parts-study --predict on two small random moulds: scene files that plan like any
+# other, and the study's table against #18's targets.
+printf 'random_moulds: { count: 2, seed: 5, size_mm: [50, 60], features: [2, 3] }\nscene:\n  probe: %s\n  scan: { pattern: raster, standoff: 140, speed: 50, frame_rate: 100 }\n' \
+  "$SRC/examples/probes/paper_probe.yaml" >"$TMP/parts.yaml"
+"$POVSCAN" make-parts "$TMP/parts.yaml" -o "$TMP/parts" >"$TMP/out" 2>"$TMP/err" \
+  || fail "make-parts: $(cat "$TMP/err")"
+grep -q "wrote 2 parts" "$TMP/out" || fail "make-parts: $(cat "$TMP/out")"
+grep -q "^## part_01 (seed 6)" "$TMP/parts/parts.md" || fail "parts.md: $(head -5 "$TMP/parts/parts.md")"
+"$POVSCAN" plan "$TMP/parts/part_01/scene.yaml" --strategy raster -o "$TMP/parts_plan" >/dev/null \
+  2>"$TMP/err" || fail "plan of a generated part: $(cat "$TMP/err")"
+"$POVSCAN" parts-study "$TMP/parts.yaml" -o "$TMP/parts" --predict -q >"$TMP/out" 2>"$TMP/err" \
+  || fail "parts-study --predict: $(cat "$TMP/err")"
+[ "$(wc -l < "$TMP/parts/parts_study.csv")" -eq 3 ] || fail "parts_study.csv: $(cat "$TMP/parts/parts_study.csv")"
+grep -q "^Targets (#18), held on: C coverage" "$TMP/parts/parts_study.md" || fail "parts_study.md: no targets"
+[ -s "$TMP/parts/part_00/compare/strategies.csv" ] || fail "parts-study: no per-part table"
 # machine: bad flags, an empty scan, and a tool too large for the slot (exit 2, left unmachined).
 "$POVSCAN" machine "$TMP/none" -o "$TMP/m0" --step-over -0.5 2>"$TMP/err"; rc=$?
 [ $rc -eq 2 ] || fail "negative step-over: exit $rc"

@@ -1,0 +1,109 @@
+#include "pipeline/strategy_table.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/yaml_reader.h"
+
+namespace povscan::pipeline {
+
+bool StrategyVerdict::CoverageHolds(double target) const {
+  return adaptive_coverage >= target && adaptive_coverage >= best_raster_coverage;
+}
+
+bool StrategyVerdict::TimeHoldsAny(double ratio) const {
+  return !cheapest_any || adaptive_time_s <= ratio * cheapest_any->time_s;
+}
+
+bool StrategyVerdict::TimeHoldsAlong(double ratio) const {
+  return !cheapest_along || adaptive_time_s <= ratio * cheapest_along->time_s;
+}
+
+std::optional<bool> StrategyVerdict::RmsHolds() const {
+  if (std::isnan(adaptive_rms) || !rms_reference || std::isnan(rms_reference->rms))
+    return std::nullopt;
+  return adaptive_rms <= rms_reference->rms;
+}
+
+StrategyVerdict JudgeStrategies(const std::vector<StrategyRow>& rows,
+                                robot::PassAxis pass_direction) {
+  POVSCAN_THROW_UNLESS(!rows.empty() && rows.back().name == "adaptive",
+                       "compare-strategies",
+                       "the last row must be the adaptive strategy's");
+  const StrategyRow& ad = rows.back();
+  StrategyVerdict v;
+  v.adaptive_coverage = ad.coverage;
+  v.adaptive_time_s = ad.time_s;
+  v.adaptive_rms = ad.rms;
+  const std::string along = Str("raster_", NameOf(robot::PassAxisNames(), pass_direction), "_");
+  std::optional<StrategyRow> best;
+  for (const auto& r : rows) {
+    if (r.name.rfind("raster_", 0) != 0) continue;
+    const bool is_along = r.name.rfind(along, 0) == 0;
+    if (!best || r.coverage > best->coverage) best = r;
+    v.best_raster_coverage = std::max(v.best_raster_coverage, r.coverage);
+    if (is_along) v.best_along_coverage = std::max(v.best_along_coverage, r.coverage);
+    if (r.coverage < ad.coverage) continue;
+    if (!v.cheapest_any || r.time_s < v.cheapest_any->time_s) v.cheapest_any = r;
+    if (is_along && (!v.cheapest_along || r.time_s < v.cheapest_along->time_s))
+      v.cheapest_along = r;
+  }
+  v.rms_reference = v.cheapest_any ? v.cheapest_any : best;
+  return v;
+}
+
+namespace {
+
+// "1.2345", or "-" for NaN (a predicted row has no RMS).
+std::string Rms(double rms) {
+  if (std::isnan(rms)) return "-";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(4) << rms;
+  return os.str();
+}
+
+std::string VerdictLine(const std::string& which,
+                        const std::optional<StrategyRow>& cheapest,
+                        double best,
+                        const StrategyVerdict& v) {
+  std::ostringstream md;
+  md << std::fixed << std::setprecision(2) << "Rasters " << which << ": ";
+  if (cheapest)
+    md << "the cheapest reaching the adaptive coverage (" << 100 * v.adaptive_coverage << " %) is "
+       << cheapest->name << ", " << cheapest->time_s << " s; adaptive takes " << v.adaptive_time_s
+       << " s = " << 100 * v.adaptive_time_s / cheapest->time_s << " % of it.\n";
+  else
+    md << "none reaches the adaptive coverage (" << 100 * v.adaptive_coverage
+       << " %); the best covers " << 100 * best << " %.\n";
+  return md.str();
+}
+
+}  // namespace
+
+StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
+                                  robot::PassAxis pass_direction) {
+  const StrategyVerdict v = JudgeStrategies(rows, pass_direction);
+  std::ostringstream csv, md;
+  csv << "strategy,passes,frames,points,path_length_mm,scan_time_s,coverage,rms_mm\n"
+      << std::setprecision(10);
+  md << "| strategy | passes | frames | points | path (mm) | scan time (s) | coverage | RMS (mm) "
+        "|\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : rows) {
+    csv << r.name << ',' << r.passes << ',' << r.frames << ',' << r.points << ',' << r.path_mm
+        << ',' << r.time_s << ',' << r.coverage << ',' << r.rms << '\n';
+    md << std::fixed << "| " << r.name << " | " << r.passes << " | " << r.frames << " | "
+       << r.points << " | " << std::setprecision(0) << r.path_mm << " | " << std::setprecision(2)
+       << r.time_s << " | " << std::setprecision(2) << 100 * r.coverage << " % | " << Rms(r.rms)
+       << " |\n";
+  }
+  const std::string axis = NameOf(robot::PassAxisNames(), pass_direction);
+  md << "\n"
+     << VerdictLine("along " + axis, v.cheapest_along, v.best_along_coverage, v) << "\n"
+     << VerdictLine("in either direction", v.cheapest_any, v.best_raster_coverage, v);
+  return {csv.str(), md.str()};
+}
+
+}  // namespace povscan::pipeline

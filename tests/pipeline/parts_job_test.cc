@@ -1,0 +1,161 @@
+// Random moulds as scene files, the strategies' verdicts and the parts study's tables (#18 s.4).
+
+#include "pipeline/parts_job.h"
+
+#include <gmock/gmock.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/ray_caster.h"
+#include "parts/random_mould.h"
+#include "pipeline/adaptive_job.h"
+#include "pipeline/files.h"
+#include "pipeline/scene_config.h"
+#include "tests/test_utilities/eigen_matchers.h"
+
+namespace povscan::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string PartsText(const std::string& extra_scene = "", const std::string& extra_ranges = "") {
+  return Str("random_moulds: { count: 2, seed: 40, features: [2, 4]",
+             extra_ranges,
+             " }\nscene:\n  probe: ",
+             (test::SourceDir() / "examples/probes/paper_probe.yaml").string(),
+             "\n  scan: { pattern: raster, standoff: 140, speed: 50, frame_rate: 100",
+             extra_scene,
+             " }\n");
+}
+
+fs::path WriteParts(const fs::path& dir, const std::string& text) {
+  fs::create_directories(dir);
+  WriteText(dir / "parts.yaml", text);
+  return dir / "parts.yaml";
+}
+
+TEST(PartsJobTest, ScenesAreTheGeneratorsParts) {
+  const fs::path dir = test::TempDir("parts");
+  const auto scenes = MakeParts(WriteParts(dir, PartsText()), dir / "out");
+  ASSERT_EQ(scenes.size(), 2u);
+  EXPECT_TRUE(fs::exists(dir / "out/parts.md"));
+  for (int k = 0; k < 2; ++k) {
+    const SceneConfig c = LoadSceneConfig(scenes[k]);
+    parts::RandomMouldParams p;
+    p.features = {2, 4};
+    const parts::RandomMould m = parts::MakeRandomMould(p, 40 + k);
+    EXPECT_EQ(c.workpiece.parts.size(), 1 + m.meshes.size() + m.domes.size());
+    EXPECT_NEAR(c.scan.region_min.x(), m.region_min.x(), 1e-4);
+    EXPECT_NEAR(c.scan.region_max.y(), m.region_max.y(), 1e-4);
+    EXPECT_EQ(c.scan.speed_mm_s, 50);
+    // The scene's surface is the generator's, to the STL's float precision.
+    const RayCaster from_file(c.workpiece), made(m.ToWorkpiece());
+    for (double x = m.region_min.x(); x < m.region_max.x(); x += 3.1)
+      for (double y = m.region_min.y(); y < m.region_max.y(); y += 3.1) {
+        const auto a = from_file.Cast({x, y, 500}, {0, 0, -1});
+        const auto b = made.Cast({x, y, 500}, {0, 0, -1});
+        ASSERT_TRUE(a && b);
+        EXPECT_NEAR(a->p_W.z(), b->p_W.z(), 1e-3) << x << ", " << y;
+      }
+  }
+}
+
+TEST(PartsJobTest, RefusesWhatEachPartSets) {
+  const fs::path dir = test::TempDir("parts_bad");
+  auto refused = [&](const std::string& text, const std::string& what) {
+    try {
+      MakeParts(WriteParts(dir, text), dir / "out");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr(what));
+    }
+  };
+  refused(PartsText(", region: { min: [0, 0], max: [1, 1] }"), "its own scan region");
+  refused(PartsText() + "  workpiece: { parts: [] }\n", "its own workpiece");
+  refused(PartsText("", ", holes: 3"), "holes");
+  refused("random_moulds: {}\n", "scene");
+  refused(PartsText(", pass_overlap: 7"), "scan.pass_overlap");  // checked as any scene file
+}
+
+StrategyRow Row(const char* name, double time_s, double coverage, double rms) {
+  StrategyRow r;
+  r.name = name;
+  r.time_s = time_s;
+  r.coverage = coverage;
+  r.rms = rms;
+  return r;
+}
+
+TEST(PartsJobTest, VerdictsHoldTheAdaptiveRowAgainstTheRasters) {
+  std::vector<StrategyRow> rows{Row("raster_y_o20", 5, 0.990, 0.002),
+                                Row("raster_x_o20", 4, 0.997, 0.004),
+                                Row("raster_x_o40", 3, 0.999, 0.001),
+                                Row("spiral", 1, 1.0, 0.0),
+                                Row("adaptive", 2.5, 0.996, 0.003)};
+  StrategyVerdict v = JudgeStrategies(rows, robot::PassAxis::kY);
+  ASSERT_TRUE(v.cheapest_any);
+  EXPECT_EQ(v.cheapest_any->name, "raster_x_o40");
+  EXPECT_FALSE(v.cheapest_along);   // raster_y_o20 covers less
+  EXPECT_FALSE(v.CoverageHolds());  // 99.6 % but raster_x_o40 covers 99.9 %
+  EXPECT_TRUE(v.TimeHoldsAny());    // 2.5 <= 3
+  EXPECT_FALSE(v.TimeHoldsAny(0.7));
+  EXPECT_TRUE(v.TimeHoldsAlong());  // no raster along y reaches it
+  ASSERT_TRUE(v.RmsHolds());
+  EXPECT_FALSE(*v.RmsHolds());  // 0.003 against raster_x_o40's 0.001
+  rows[1].coverage = 0.995;     // now no raster reaches 99.6 %: RMS against the best-covering one
+  rows[2].coverage = 0.99;
+  v = JudgeStrategies(rows, robot::PassAxis::kY);
+  EXPECT_TRUE(v.CoverageHolds());
+  EXPECT_EQ(v.rms_reference->name, "raster_x_o20");
+  EXPECT_TRUE(*v.RmsHolds());
+  rows.back().rms = NAN;  // predicted
+  EXPECT_FALSE(JudgeStrategies(rows, robot::PassAxis::kY).RmsHolds());
+  rows.pop_back();
+  EXPECT_THROW(JudgeStrategies(rows, robot::PassAxis::kY), Error);
+}
+
+TEST(PartsJobTest, StudyTablesCountTheTargetsHeld) {
+  const std::vector<StrategyRow> a{Row("raster_y_o20", 5, 0.990, 0.002),
+                                   Row("adaptive", 3, 0.999, 0.001)};
+  const std::vector<StrategyRow> b{Row("raster_y_o20", 2, 1.0, 0.002),
+                                   Row("adaptive", 3, 0.999, 0.004)};
+  const std::vector<PartResult> parts{
+      {"s/part_00/scene.yaml", JudgeStrategies(a, robot::PassAxis::kY)},
+      {"s/part_01/scene.yaml", JudgeStrategies(b, robot::PassAxis::kY)}};
+  const StrategyTables t = TabulatePartsStudy(parts, false);
+  EXPECT_THAT(t.markdown, testing::HasSubstr("at least the best raster's: 1 of 2"));
+  EXPECT_THAT(t.markdown, testing::HasSubstr("reaching the adaptive coverage: 1 of 2"));
+  EXPECT_THAT(t.markdown, testing::HasSubstr("RMS <= that raster's: 1 of 2"));
+  EXPECT_THAT(t.markdown, testing::HasSubstr("1.50 / 1.50 / 1.50 (1 parts where one does)"));
+  EXPECT_THAT(t.markdown, testing::HasSubstr("| part_00 | 99.90 % | 99.00 % | 3.00 | none |"));
+  EXPECT_EQ(std::count(t.csv.begin(), t.csv.end(), '\n'), 3);
+  EXPECT_THAT(TabulatePartsStudy(parts, true).markdown, testing::HasSubstr("R RMS: not measured"));
+}
+
+TEST(PartsJobTest, PredictedRowsAreThoseOfPovscanPlan) {
+  const SceneConfig c =
+      LoadSceneConfig(test::SourceDir() / "tests/pipeline/data/tiny_compare.yaml");
+  const fs::path dir = test::TempDir("predict_rows");
+  const std::vector<StrategyRow> rows = PredictStrategies(c, dir);
+  ASSERT_EQ(rows.size(), StrategyNames(c).size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].name, StrategyNames(c)[i]);
+    EXPECT_TRUE(std::isnan(rows[i].rms));
+    EXPECT_GT(rows[i].coverage, 0);
+    EXPECT_LE(rows[i].coverage, 1);
+    EXPECT_GT(rows[i].time_s, 0);
+  }
+  EXPECT_THAT(ReadText(dir / "strategies.md"),
+              testing::HasSubstr("Predicted on the scene's exact"));
+  // The adaptive row is the plan `povscan plan --strategy adaptive` makes.
+  PlanOnly(c, robot::ScanPattern::kAdaptive, dir / "plan");
+  const auto report = nlohmann::json::parse(ReadText(dir / "plan/plan_report.json"));
+  EXPECT_NEAR(rows.back().time_s, report["scan_time_s"].get<double>(), 1e-9);
+  EXPECT_EQ(rows.back().frames, report["frames"].get<int>());
+}
+
+}  // namespace
+}  // namespace povscan::pipeline
