@@ -49,16 +49,16 @@ Polygon OffsetConvex(const Polygon& poly, double d) {
     // The meeting point of both edges moved by d: v + d (n0 + n1) / (1 + n0.n1).
     out[i] = poly[i] + d * (n0 + n1) / (1 + n0.dot(n1));
   }
-  for (size_t i = 0; i < n; ++i) {
-    const Vector2d e = poly[(i + 1) % n] - poly[i], e2 = out[(i + 1) % n] - out[i];
-    POVSCAN_THROW_UNLESS(e.dot(e2) > 0 && ConvexCounterClockwise(out),
-                         "OffsetConvex",
-                         "an inset of ",
-                         d,
-                         " mm is past the outline's inradius ",
-                         Inradius(poly),
-                         " mm");
-  }
+  bool edges_kept = true;
+  for (size_t i = 0; i < n; ++i)
+    edges_kept = edges_kept && (poly[(i + 1) % n] - poly[i]).dot(out[(i + 1) % n] - out[i]) > 0;
+  POVSCAN_THROW_UNLESS(edges_kept && ConvexCounterClockwise(out),
+                       "OffsetConvex",
+                       "an inset of ",
+                       d,
+                       " mm is past the outline's inradius ",
+                       Inradius(poly),
+                       " mm");
   return out;
 }
 
@@ -131,6 +131,10 @@ MeshSolid RingStack(const std::vector<Ring>& rings) {
 }
 
 std::vector<Vector2d> ProfilePoints(const SideProfile& s) {
+  POVSCAN_THROW_UNLESS(s.arc_steps >= 1 && s.arc_steps <= 1000,
+                       "ProfilePoints",
+                       "arc_steps must lie in [1, 1000]; got ",
+                       s.arc_steps);
   const double a = DegToRad(s.draft_deg), r_f = s.foot_fillet_mm, r_t = s.top_fillet_mm;
   std::vector<Vector2d> pts;
   auto add = [&](const Vector2d& p) {
@@ -219,6 +223,37 @@ bool IsClosedManifold(const MeshSolid& mesh) {
     if (back == directed.end() || back->second != 1) return false;
   }
   return true;
+}
+
+MeshSolid Dome(const Vector2d& centre, double radius, double cap_mm, double floor_z, int sides) {
+  POVSCAN_THROW_UNLESS(radius > 0 && cap_mm > 0 && cap_mm <= radius && sides >= 3,
+                       "Dome",
+                       "needs 0 < cap <= radius and 3 sides or more; got radius ",
+                       radius,
+                       ", cap ",
+                       cap_mm,
+                       ", ",
+                       sides,
+                       " sides");
+  // Rings at equal steps of the polar angle from the floor's circle towards the apex; the last
+  // is a small flat top. The bottom ring, 1 mm down, keeps the floor's radius.
+  const double cz = floor_z + cap_mm - radius;
+  const double theta0 = std::acos((radius - cap_mm) / radius);  // the floor circle's polar angle
+  const int steps = std::max(3, static_cast<int>(std::ceil(theta0 / DegToRad(6))));
+  std::vector<Ring> rings{{RegularPolygon(centre, radius * std::sin(theta0), sides), floor_z - 1}};
+  for (int i = 0; i < steps; ++i) {
+    const double t = theta0 * (1 - static_cast<double>(i) / steps);
+    rings.push_back(
+        {RegularPolygon(centre, radius * std::sin(t), sides), cz + radius * std::cos(t)});
+  }
+  // The top ring 0.01 mm below the apex: the flat top is a cap of the cap, not a plateau.
+  const double t_top = std::acos(1 - 0.01 / radius);
+  if (t_top < theta0 / steps)
+    rings.push_back(
+        {RegularPolygon(centre, radius * std::sin(t_top), sides), cz + radius * std::cos(t_top)});
+  MeshSolid m = RingStack(rings);
+  m.source = "dome";
+  return m;
 }
 
 }  // namespace povscan::parts

@@ -70,6 +70,13 @@ std::vector<MeshSolid> PocketFrame(const Eigen::Vector2d& centre,
                                    double outer_draft_deg,
                                    double floor_z);
 
+/// A spherical cap of `radius` on the floor at `floor_z`, `cap_mm` high, its base circle about
+/// `centre`: rings of `sides` vertices every 6 degrees of polar angle (at least 3), a flat top
+/// 0.01 mm below the apex, the bottom 1 mm below the floor. Faceted: the mesh is the part, and the
+/// truth.
+MeshSolid Dome(
+    const Eigen::Vector2d& centre, double radius, double cap_mm, double floor_z, int sides = 32);
+
 /// The mesh's signed volume (positive when closed and facing outwards).
 double SignedVolume(const MeshSolid& mesh);
 

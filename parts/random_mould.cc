@@ -41,11 +41,11 @@ void RandomMouldParams::Check(const std::string& source) const {
   };
   POVSCAN_THROW_UNLESS(
       count >= 1 && count <= 10000, source, "'count' must lie in [1, 10000]; got ", count);
-  range(size_mm, 40, 1000, "size_mm");
+  range(size_mm, 50, 1000, "size_mm");
   range(features, 0, 50, "features");
   range(height_mm, 1, 100, "height_mm");
   range(draft_deg, 0, 30, "draft_deg");
-  range(fillet_mm, 0, 10, "fillet_mm");
+  range(fillet_mm, 0, 5, "fillet_mm");
   POVSCAN_THROW_UNLESS(std::isfinite(plate_mm) && plate_mm > 0 && plate_mm <= 100,
                        source,
                        "'plate_mm' must lie in (0, 100]; got ",
@@ -174,9 +174,19 @@ class Builder {
   double Floor() const { return p_.plate_mm; }
   double Fit() const { return 0.45 * std::min(sx_, sy_); }  // largest footprint radius
 
-  // A centre that keeps a footprint of radius `reach` on the plate (1 mm inside its edges).
+  // A centre that keeps a footprint of radius `reach` on the plate, 1 mm inside its edges (the
+  // features are sized to fit first: a feature off the plate is a bug, not a draw).
   Vector2d Place(double reach) {
-    const double hx = std::max(0.0, sx_ / 2 - reach - 1), hy = std::max(0.0, sy_ / 2 - reach - 1);
+    const double hx = sx_ / 2 - reach - 1, hy = sy_ / 2 - reach - 1;
+    POVSCAN_THROW_UNLESS(hx >= 0 && hy >= 0,
+                         "random mould",
+                         "a feature reaching ",
+                         reach,
+                         " mm does not fit on the plate (",
+                         sx_,
+                         " x ",
+                         sy_,
+                         " mm)");
     return {d_.In(-hx, hx), d_.In(-hy, hy)};
   }
 
@@ -189,7 +199,7 @@ class Builder {
     return s;
   }
 
-  std::string Describe(const SideProfile& s) const {
+  static std::string Describe(const SideProfile& s) {
     return Str("height ",
                Fmt(s.height_mm),
                ", draft ",
@@ -201,66 +211,65 @@ class Builder {
                " mm");
   }
 
+  static std::string At(const Vector2d& c) {
+    return Str(" at (", Fmt(c.x()), ", ", Fmt(c.y()), ")");
+  }
+
+  // A block standing on the floor: `foot` (about the origin, reaching `reach` from it) swept up
+  // `s` fitted to the footprint, placed on the plate; `what` begins its description.
+  void AddBlock(Polygon foot, double reach, SideProfile s, const std::string& what) {
+    s = FitProfile(s, Inradius(foot));
+    // A foot round flares the outline out by up to its radius (sqrt 2 of it at a square corner).
+    const Vector2d c = Place(reach + std::sqrt(2.0) * s.foot_fillet_mm);
+    for (auto& v : foot) v += c;
+    m_.meshes.push_back(Boss(foot, s, Floor()));
+    m_.features.push_back(Str(what, At(c), ", ", Describe(s)));
+  }
+
   void AddBoss() {
     const bool round = d_.Coin();
     const double angle = d_.In(0, M_PI);
     Vector2d half(d_.In(5, 20), d_.In(5, 20));
-    const double radius = std::max(3.0, std::min(d_.In(5, 18), Fit() - p_.fillet_mm[1]));
-    SideProfile s = DrawProfile(d_.In(p_.height_mm));
-    const double reach_scale = std::min(1.0, (Fit() - p_.fillet_mm[1]) / half.norm());
-    half *= reach_scale;
-    Polygon foot = round ? RegularPolygon({0, 0}, radius, 24) : Rectangle({0, 0}, half, angle);
-    s = FitProfile(s, Inradius(foot));
-    const Vector2d c = Place((round ? radius : half.norm()) + s.foot_fillet_mm);
-    for (auto& v : foot) v += c;
-    m_.meshes.push_back(Boss(foot, s, Floor()));
-    m_.features.push_back(round ? Str("boss, round, radius ",
-                                      Fmt(radius),
-                                      " mm at (",
-                                      Fmt(c.x()),
-                                      ", ",
-                                      Fmt(c.y()),
-                                      "), ",
-                                      Describe(s))
-                                : Str("boss, ",
-                                      Fmt(2 * half.x()),
-                                      " x ",
-                                      Fmt(2 * half.y()),
-                                      " mm turned ",
-                                      Fmt(RadToDeg(angle)),
-                                      " deg at (",
-                                      Fmt(c.x()),
-                                      ", ",
-                                      Fmt(c.y()),
-                                      "), ",
-                                      Describe(s)));
+    const double room = Fit() - std::sqrt(2.0) * p_.fillet_mm[1];  // for the footprint itself
+    const double radius = std::min(d_.In(5, 18), room);
+    const SideProfile s = DrawProfile(d_.In(p_.height_mm));
+    half *= std::min(1.0, room / half.norm());
+    if (round)
+      AddBlock(RegularPolygon({0, 0}, radius, 24),
+               radius,
+               s,
+               Str("boss, round, radius ", Fmt(radius), " mm"));
+    else
+      AddBlock(Rectangle({0, 0}, half, angle),
+               half.norm(),
+               s,
+               Str("boss, ",
+                   Fmt(2 * half.x()),
+                   " x ",
+                   Fmt(2 * half.y()),
+                   " mm turned ",
+                   Fmt(RadToDeg(angle)),
+                   " deg"));
   }
 
   // A rib or a wall: a long thin block at any angle in plan.
   void AddBlade(const char* what, double half_width, double half_length, double height) {
     const double angle = d_.In(0, M_PI);
-    SideProfile s = DrawProfile(height);
-    half_length =
-        std::max(2 * half_width, std::min(half_length, Fit() - half_width - p_.fillet_mm[1]));
+    const SideProfile s = DrawProfile(height);
+    const double room = Fit() - std::sqrt(2.0) * p_.fillet_mm[1];
+    half_length = std::min(half_length, std::sqrt(room * room - half_width * half_width));
     const Vector2d half(half_length, half_width);
-    Polygon foot = Rectangle({0, 0}, half, angle);
-    s = FitProfile(s, half_width);
-    const Vector2d c = Place(half.norm() + s.foot_fillet_mm);
-    for (auto& v : foot) v += c;
-    m_.meshes.push_back(Boss(foot, s, Floor()));
-    m_.features.push_back(Str(what,
-                              ", ",
-                              Fmt(2 * half_length),
-                              " x ",
-                              Fmt(2 * half_width),
-                              " mm turned ",
-                              Fmt(RadToDeg(angle)),
-                              " deg at (",
-                              Fmt(c.x()),
-                              ", ",
-                              Fmt(c.y()),
-                              "), ",
-                              Describe(s)));
+    AddBlock(Rectangle({0, 0}, half, angle),
+             half.norm(),
+             s,
+             Str(what,
+                 ", ",
+                 Fmt(2 * half_length),
+                 " x ",
+                 Fmt(2 * half_width),
+                 " mm turned ",
+                 Fmt(RadToDeg(angle)),
+                 " deg"));
   }
 
   void AddPocket() {
@@ -271,12 +280,13 @@ class Builder {
     // Keep at least 1.5 mm of wall at the top: scale both drafts' run down together.
     const double run = depth * (std::tan(DegToRad(inner)) + std::tan(DegToRad(outer)));
     if (run > wall - 1.5) {
-      const double k = std::max(0.0, wall - 1.5) / run;
+      const double k = (wall - 1.5) / run;
       inner = RadToDeg(std::atan(k * std::tan(DegToRad(inner))));
       outer = RadToDeg(std::atan(k * std::tan(DegToRad(outer))));
     }
-    const double reach = (half + Vector2d(wall, wall)).norm();
-    if (reach > Fit()) half *= std::max(0.2, (Fit() - wall * 1.5) / half.norm());
+    // The frame's outer corner reaches |half| + sqrt 2 wall; shrink the pocket until it fits.
+    const double room = Fit() - std::sqrt(2.0) * wall;
+    half *= std::min(1.0, room / half.norm());
     const Vector2d c = Place((half + Vector2d(wall, wall)).norm());
     for (auto& side : PocketFrame(c, half, angle, wall, depth, inner, outer, Floor()))
       m_.meshes.push_back(std::move(side));
@@ -286,11 +296,9 @@ class Builder {
                               Fmt(2 * half.y()),
                               " mm turned ",
                               Fmt(RadToDeg(angle)),
-                              " deg at (",
-                              Fmt(c.x()),
-                              ", ",
-                              Fmt(c.y()),
-                              "), depth ",
+                              " deg",
+                              At(c),
+                              ", depth ",
                               Fmt(depth),
                               ", walls ",
                               Fmt(wall),
@@ -306,14 +314,12 @@ class Builder {
     const double cap = std::min(d_.In(p_.height_mm), 0.9 * radius);
     const double foot = std::sqrt(radius * radius - (radius - cap) * (radius - cap));
     const Vector2d c = Place(foot);
-    m_.domes.push_back({Vector3d(c.x(), c.y(), Floor() + cap - radius), radius});
+    m_.meshes.push_back(Dome(c, radius, cap, Floor()));
     m_.features.push_back(Str("dome, sphere radius ",
                               Fmt(radius),
-                              " mm at (",
-                              Fmt(c.x()),
+                              " mm",
+                              At(c),
                               ", ",
-                              Fmt(c.y()),
-                              "), ",
                               Fmt(cap),
                               " mm above the floor, ",
                               Fmt(2 * foot),
@@ -332,7 +338,6 @@ Workpiece RandomMould::ToWorkpiece() const {
   Workpiece w;
   w.parts.push_back(plate);
   for (const auto& m : meshes) w.parts.push_back(m);
-  for (const auto& s : domes) w.parts.push_back(s);
   return w;
 }
 

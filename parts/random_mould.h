@@ -3,8 +3,10 @@
 // handful of features on it, each drawn from ranges: bosses (rectangular or round, drafted, with
 // a convex round at the top and a concave one at the foot), ribs, walls at any angle in plan,
 // pockets walled by a mitred frame with drafted faces, and spherical domes. Everything is exact
-// geometry (closed meshes, boxes, spheres), so the truth of every point is known. The same seed
-// gives the same part on every machine (the draws use mt19937_64's standard sequence only).
+// geometry (a box and closed meshes), so the truth of every point is known. The draws use
+// mt19937_64's standard sequence only (not std::uniform_*_distribution, which differ between
+// standard libraries), so a seed draws the same features everywhere; the vertices go through libm
+// and may differ in their last bits between platforms.
 
 #include <cstdint>
 #include <string>
@@ -19,9 +21,9 @@ namespace povscan::parts {
 enum class FeatureKind {
   kBoss,    ///< A rectangular or round block: draft, top round, foot round.
   kRib,     ///< A thin blade 2-5 mm wide, at any angle in plan.
-  kWall,    ///< A long wall 6-12 mm thick, at any angle in plan, as tall as the tallest features.
+  kWall,    ///< A long wall 6-12 mm thick, at any angle in plan, in the upper half of the heights.
   kPocket,  ///< A rectangular pocket walled by a mitred frame; inner and outer faces drafted.
-  kDome,    ///< A spherical cap (freeform).
+  kDome,    ///< A spherical cap, faceted (freeform).
 };
 /// Names: boss, rib, wall, pocket, dome.
 const EnumNames<FeatureKind>& FeatureKindNames();
@@ -44,7 +46,7 @@ struct RandomMouldParams {
                                  FeatureKind::kDome};  ///< Drawn from with equal odds.
 
   /// Throws Error at `source` for an empty or inverted range or values outside what the
-  /// generator can build (a plate under 40 mm, features over 50, heights over 100 mm).
+  /// generator can build (a plate under 50 mm, rounds over 5, features over 50, heights over 100).
   void Check(const std::string& source) const;
 };
 
@@ -53,14 +55,13 @@ RandomMouldParams LoadRandomMouldParams(const YamlNode& node);
 
 /// One generated part.
 struct RandomMould {
-  uint64_t seed{0};
-  BoxSolid plate;                     ///< The base plate, its top at z = plate_mm.
-  std::vector<MeshSolid> meshes;      ///< Bosses, ribs, walls, pocket frames.
-  std::vector<SphereSolid> domes;     ///< Spherical caps (the sphere's centre below the floor).
-  std::vector<std::string> features;  ///< One line per feature, for the part's README.
+  uint64_t seed{0};                        ///< The seed it was drawn with.
+  BoxSolid plate;                          ///< The base plate, its top at z = plate_mm.
+  std::vector<MeshSolid> meshes;           ///< Bosses, ribs, walls, pocket frames, domes.
+  std::vector<std::string> features;       ///< One line per feature, for the part's README.
   Eigen::Vector2d region_min, region_max;  ///< The scan region: the plate less the margin.
 
-  /// Plate, meshes and domes as one workpiece (Lambertian, albedo 0.6).
+  /// Plate and meshes as one workpiece (Lambertian, albedo 0.6).
   Workpiece ToWorkpiece() const;
 };
 

@@ -98,6 +98,8 @@ class StageRunner {
     Stage1();
     Supplementary();
     Stage2();
+    for (int round = 0; round < c_.adaptive.repair_rounds && Repair(round); ++round) {
+    }
     return std::move(run_);
   }
 
@@ -201,6 +203,46 @@ class StageRunner {
     POVSCAN_THROW_UNLESS(why.empty(), "adaptive plan", "the combined motion is refused: ", why);
     for (size_t i = 0; i < s2.size(); ++i)
       Scan(Str("stage2/", PassName("pass", static_cast<int>(i))), s2[i], w2[i]);
+  }
+
+  // A repair round (adaptive.repair_rounds, beyond the paper): the cells of the planning grid
+  // that no pass has measured yet, on the model of every point so far, each area given a pass as
+  // stage 1's occlusions are, at stage 2's resolution. False once there is nothing to repair.
+  bool Repair(int round) {
+    cloud::PointCloud all;
+    for (const auto& d : run_.data) all.insert(all.end(), d.cloud.begin(), d.cloud.end());
+    const planner::HeightMap map = planner::BuildHeightMap(all, ctx_.grid);
+    auto holes = planner::FindHoles(map, c_.adaptive.min_hole_cells);
+    std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) {
+      return a.cells.size() > b.cells.size();
+    });
+    if (holes.size() > 12) holes.resize(12);  // the largest; the next round takes the rest
+    if (holes.empty()) return false;
+    const RayCaster model(Workpiece{0.6, {map.ToMesh(FloorZ())}, {}});
+    auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
+    std::vector<robot::PassSpec> passes =
+        planner::SupplementaryPasses(model, ctx_, holes, ctx_.grid, accept, 2);
+    passes = planner::OrderPasses(passes,
+                                  robot::LimitsOf(c_.scan, c_.table),
+                                  c_.scan.turn_round,
+                                  accept,
+                                  robot::PassPose(run_.records.back().spec, true));
+    if (passes.empty()) return false;
+    std::vector<robot::PassSpec> all_passes;
+    for (const auto& r : run_.records) all_passes.push_back(r.spec);
+    all_passes.insert(all_passes.end(), passes.begin(), passes.end());
+    planner::CheckPassesSize(ctx_, all_passes, c_.table);
+    run_.combined = PlanOf(c_, all_passes);
+    const std::string why = Vet(c_, run_.combined);
+    POVSCAN_THROW_UNLESS(why.empty(), "adaptive plan", "the repair passes are refused: ", why);
+    for (size_t k = 0; k < passes.size(); ++k) {
+      const planner::PassWindow w =
+          planner::FitPassWindow(ctx_, planner::PredictPass(model, ctx_, passes[k]), &passes[k]);
+      Scan(Str("stage2/", PassName(Str("repair", round).c_str(), static_cast<int>(k))),
+           passes[k],
+           w);
+    }
+    return true;
   }
 
   double FloorZ() const { return z_low_ - 20; }

@@ -83,12 +83,6 @@ YAML::Node WorkpieceNode(const parts::RandomMould& m, const fs::path& part_dir) 
     mesh["mesh"]["file"] = name;
     list.push_back(mesh);
   }
-  for (const auto& s : m.domes) {
-    YAML::Node sphere;
-    sphere["sphere"]["center"] = Seq({s.center.x(), s.center.y(), s.center.z()});
-    sphere["sphere"]["radius"] = Mm(s.radius);
-    list.push_back(sphere);
-  }
   w["parts"] = list;
   return w;
 }
@@ -144,7 +138,11 @@ std::vector<fs::path> MakeParts(const fs::path& parts_file,
     out << scene;
     text << out.c_str() << "\n";
     WriteText(part_dir / "scene.yaml", text.str());
-    LoadSceneConfig(part_dir / "scene.yaml", limits);  // a part is a scene like any other
+    try {
+      LoadSceneConfig(part_dir / "scene.yaml", limits);  // a part is a scene like any other
+    } catch (const Error& e) {
+      throw Error(Str(parts_file.string(), " key 'scene'"), Str("as written to ", e.what()));
+    }
     md << "\n## " << PartName(k, pf.params.count) << " (seed " << seed << ")\n\n- " << PlateLine(m)
        << "\n";
     for (const auto& f : m.features) md << "- " << f << "\n";
@@ -156,24 +154,69 @@ std::vector<fs::path> MakeParts(const fs::path& parts_file,
 
 namespace {
 
-std::string Num(double v, int precision) {
-  if (std::isnan(v)) return "-";
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(precision) << v;
-  return os.str();
-}
-
 // min / median / max of `v` ("-" if empty).
 std::string Spread(std::vector<double> v, int precision, double scale = 1) {
   if (v.empty()) return "-";
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  return Str(Num(scale * v.front(), precision),
+  return Str(FixedOrDash(scale * v.front(), precision),
              " / ",
-             Num(scale * median, precision),
+             FixedOrDash(scale * median, precision),
              " / ",
-             Num(scale * v.back(), precision));
+             FixedOrDash(scale * v.back(), precision));
+}
+
+}  // namespace
+
+namespace {
+
+// The study's counts and spreads over its parts.
+struct StudyTally {
+  int coverage{0}, any{0}, any_vacuous{0}, along{0}, along_vacuous{0}, rms{0}, rms_known{0};
+  std::vector<double> coverages, ratio_any, ratio_along, ratio_best;
+
+  void Add(const StrategyVerdict& v) {
+    coverage += v.CoverageHolds();
+    any += v.TimeHoldsAny();
+    any_vacuous += !v.cheapest_any;
+    along += v.TimeHoldsAlong();
+    along_vacuous += !v.cheapest_along;
+    if (const auto ok = v.RmsHolds()) rms += *ok, ++rms_known;
+    coverages.push_back(v.adaptive_coverage);
+    if (v.cheapest_any) ratio_any.push_back(v.adaptive_time_s / v.cheapest_any->time_s);
+    if (v.cheapest_along) ratio_along.push_back(v.adaptive_time_s / v.cheapest_along->time_s);
+    if (v.best_raster) ratio_best.push_back(v.adaptive_time_s / v.best_raster->time_s);
+  }
+
+  std::string Summary(size_t n, bool predicted) const {
+    std::ostringstream md;
+    md << "\nTargets (#18), held on: C coverage >= 99.5 % and at least the best raster's: "
+       << coverage << " of " << n
+       << "; T time <= 1.0 x the cheapest raster reaching the adaptive coverage: " << any << " of "
+       << n << " (" << any_vacuous << " of them because no raster reaches it)"
+       << "; A time <= 0.7 x the cheapest such raster along the scene's pass direction: " << along
+       << " of " << n << " (" << along_vacuous << " because none reaches it); ";
+    if (predicted)
+      md << "R RMS: not measured (predicted rows have no cloud).\n";
+    else
+      md << "R RMS <= that raster's (or the best-covering one's): " << rms << " of " << rms_known
+         << ".\n";
+    md << "\nmin / median / max over the parts: adaptive coverage " << Spread(coverages, 2, 100)
+       << " %; time ratio to the cheapest raster reaching it " << Spread(ratio_any, 2) << " ("
+       << ratio_any.size() << " parts where one does); along the scene's direction "
+       << Spread(ratio_along, 2) << " (" << ratio_along.size()
+       << " parts); to the best-covering raster " << Spread(ratio_best, 2) << ".\n";
+    return md.str();
+  }
+};
+
+std::string RasterCell(const std::optional<StrategyRow>& r) {
+  return r ? Str(r->name, ", ", FixedOrDash(r->time_s, 2), " s") : std::string("none");
+}
+
+double Ratio(const StrategyVerdict& v, const std::optional<StrategyRow>& r) {
+  return r ? v.adaptive_time_s / r->time_s : NAN;
 }
 
 }  // namespace
@@ -181,62 +224,41 @@ std::string Spread(std::vector<double> v, int precision, double scale = 1) {
 StrategyTables TabulatePartsStudy(const std::vector<PartResult>& parts, bool predicted) {
   std::ostringstream csv, md;
   csv << std::setprecision(10)
-      << "part,adaptive_coverage,adaptive_time_s,adaptive_rms_mm,best_raster_coverage,"
-         "cheapest_any,cheapest_any_time_s,time_ratio_any,cheapest_along,cheapest_along_time_s,"
-         "time_ratio_along,rms_reference,rms_reference_mm,coverage_holds,time_any_holds,"
-         "time_along_holds,rms_holds\n";
+      << "part,adaptive_coverage,adaptive_time_s,adaptive_rms_mm,best_raster,best_raster_coverage,"
+         "best_raster_time_s,cheapest_any,cheapest_any_time_s,time_ratio_any,cheapest_along,"
+         "cheapest_along_time_s,time_ratio_along,rms_reference,rms_reference_mm,coverage_holds,"
+         "time_any_holds,time_along_holds,rms_holds\n";
   md << "| part | adaptive coverage | best raster | adaptive time (s) | cheapest raster reaching "
         "it "
         "| ratio | along the scene | ratio | RMS adaptive / raster (mm) | targets |\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  int cov = 0, any = 0, along = 0, rms = 0, rms_known = 0;
-  std::vector<double> coverages, ratio_any, ratio_along;
+  StudyTally tally;
   for (const PartResult& p : parts) {
     const StrategyVerdict& v = p.verdict;
     const std::string name = p.scene.parent_path().filename().string();
-    const double ra = v.cheapest_any ? v.adaptive_time_s / v.cheapest_any->time_s : NAN;
-    const double rl = v.cheapest_along ? v.adaptive_time_s / v.cheapest_along->time_s : NAN;
     const double ref_rms = v.rms_reference ? v.rms_reference->rms : NAN;
     const std::optional<bool> rms_ok = v.RmsHolds();
+    auto name_of = [](const std::optional<StrategyRow>& r) { return r ? r->name : ""; };
+    auto time_of = [](const std::optional<StrategyRow>& r) { return r ? r->time_s : NAN; };
     csv << name << ',' << v.adaptive_coverage << ',' << v.adaptive_time_s << ',' << v.adaptive_rms
-        << ',' << v.best_raster_coverage << ',' << (v.cheapest_any ? v.cheapest_any->name : "")
-        << ',' << (v.cheapest_any ? v.cheapest_any->time_s : NAN) << ',' << ra << ','
-        << (v.cheapest_along ? v.cheapest_along->name : "") << ','
-        << (v.cheapest_along ? v.cheapest_along->time_s : NAN) << ',' << rl << ','
-        << (v.rms_reference ? v.rms_reference->name : "") << ',' << ref_rms << ','
+        << ',' << name_of(v.best_raster) << ',' << v.best_raster_coverage << ','
+        << time_of(v.best_raster) << ',' << name_of(v.cheapest_any) << ','
+        << time_of(v.cheapest_any) << ',' << Ratio(v, v.cheapest_any) << ','
+        << name_of(v.cheapest_along) << ',' << time_of(v.cheapest_along) << ','
+        << Ratio(v, v.cheapest_along) << ',' << name_of(v.rms_reference) << ',' << ref_rms << ','
         << v.CoverageHolds() << ',' << v.TimeHoldsAny() << ',' << v.TimeHoldsAlong() << ','
         << (rms_ok ? (*rms_ok ? "1" : "0") : "") << '\n';
-    auto raster = [](const std::optional<StrategyRow>& r) {
-      return r ? Str(r->name, ", ", Num(r->time_s, 2), " s") : std::string("none");
-    };
-    md << "| " << name << " | " << Num(100 * v.adaptive_coverage, 2) << " % | "
-       << Num(100 * v.best_raster_coverage, 2) << " % | " << Num(v.adaptive_time_s, 2) << " | "
-       << raster(v.cheapest_any) << " | " << Num(ra, 2) << " | " << raster(v.cheapest_along)
-       << " | " << Num(rl, 2) << " | " << Num(v.adaptive_rms, 4) << " / " << Num(ref_rms, 4)
-       << " | " << (v.CoverageHolds() ? "C" : "-") << (v.TimeHoldsAny() ? "T" : "-")
-       << (v.TimeHoldsAlong() ? "A" : "-") << (rms_ok ? (*rms_ok ? "R" : "-") : "") << " |\n";
-    cov += v.CoverageHolds();
-    any += v.TimeHoldsAny();
-    along += v.TimeHoldsAlong();
-    if (rms_ok) rms += *rms_ok, ++rms_known;
-    coverages.push_back(v.adaptive_coverage);
-    if (v.cheapest_any) ratio_any.push_back(ra);
-    if (v.cheapest_along) ratio_along.push_back(rl);
+    md << "| " << name << " | " << FixedOrDash(100 * v.adaptive_coverage, 2) << " % | "
+       << FixedOrDash(100 * v.best_raster_coverage, 2) << " % | "
+       << FixedOrDash(v.adaptive_time_s, 2) << " | " << RasterCell(v.cheapest_any) << " | "
+       << FixedOrDash(Ratio(v, v.cheapest_any), 2) << " | " << RasterCell(v.cheapest_along) << " | "
+       << FixedOrDash(Ratio(v, v.cheapest_along), 2) << " | " << FixedOrDash(v.adaptive_rms, 4)
+       << " / " << FixedOrDash(ref_rms, 4) << " | " << (v.CoverageHolds() ? "C" : "-")
+       << (v.TimeHoldsAny() ? "T" : "-") << (v.TimeHoldsAlong() ? "A" : "-")
+       << (rms_ok ? (*rms_ok ? "R" : "-") : "") << " |\n";
+    tally.Add(v);
   }
-  const size_t n = parts.size();
-  md << "\nTargets (#18), held on: C coverage >= 99.5 % and at least the best raster's: " << cov
-     << " of " << n
-     << "; T time <= 1.0 x the cheapest raster reaching the adaptive coverage: " << any << " of "
-     << n << "; A time <= 0.7 x the cheapest such raster along the scene's pass "
-     << "direction: " << along << " of " << n << "; ";
-  if (predicted)
-    md << "R RMS: not measured (predicted rows have no cloud).\n";
-  else
-    md << "R RMS <= that raster's: " << rms << " of " << rms_known << ".\n";
-  md << "\nmin / median / max over the parts: adaptive coverage " << Spread(coverages, 2, 100)
-     << " %; time ratio to the cheapest raster reaching it " << Spread(ratio_any, 2) << " ("
-     << ratio_any.size() << " parts where one does); along the scene's direction "
-     << Spread(ratio_along, 2) << " (" << ratio_along.size() << " parts).\n";
+  md << tally.Summary(parts.size(), predicted);
   return {csv.str(), md.str()};
 }
 
@@ -263,13 +285,14 @@ std::string RunPartsStudy(const fs::path& parts_file,
     results.push_back({scenes[i], JudgeStrategies(rows, c.scan.pass_direction)});
     if (o.scan.progress) {
       const StrategyVerdict& v = results.back().verdict;
-      std::cerr << "parts-study: " << scenes[i].parent_path().filename().string() << ": adaptive "
-                << Num(100 * v.adaptive_coverage, 2) << " % in " << Num(v.adaptive_time_s, 2)
-                << " s; cheapest raster reaching it: "
-                << (v.cheapest_any
-                        ? Str(v.cheapest_any->name, " ", Num(v.cheapest_any->time_s, 2), " s")
-                        : std::string("none"))
-                << "\n";
+      std::cerr
+          << "parts-study: " << scenes[i].parent_path().filename().string() << ": adaptive "
+          << FixedOrDash(100 * v.adaptive_coverage, 2) << " % in "
+          << FixedOrDash(v.adaptive_time_s, 2) << " s; cheapest raster reaching it: "
+          << (v.cheapest_any
+                  ? Str(v.cheapest_any->name, " ", FixedOrDash(v.cheapest_any->time_s, 2), " s")
+                  : std::string("none"))
+          << "\n";
     }
   }
   const StrategyTables t = TabulatePartsStudy(results, o.predict);

@@ -38,11 +38,13 @@ StrategyVerdict JudgeStrategies(const std::vector<StrategyRow>& rows,
   v.adaptive_time_s = ad.time_s;
   v.adaptive_rms = ad.rms;
   const std::string along = Str("raster_", NameOf(robot::PassAxisNames(), pass_direction), "_");
-  std::optional<StrategyRow> best;
+  std::optional<StrategyRow>& best = v.best_raster;
   for (const auto& r : rows) {
     if (r.name.rfind("raster_", 0) != 0) continue;
     const bool is_along = r.name.rfind(along, 0) == 0;
-    if (!best || r.coverage > best->coverage) best = r;
+    if (!best || r.coverage > best->coverage ||
+        (r.coverage == best->coverage && r.time_s < best->time_s))
+      best = r;
     v.best_raster_coverage = std::max(v.best_raster_coverage, r.coverage);
     if (is_along) v.best_along_coverage = std::max(v.best_along_coverage, r.coverage);
     if (r.coverage < ad.coverage) continue;
@@ -54,15 +56,14 @@ StrategyVerdict JudgeStrategies(const std::vector<StrategyRow>& rows,
   return v;
 }
 
-namespace {
-
-// "1.2345", or "-" for NaN (a predicted row has no RMS).
-std::string Rms(double rms) {
-  if (std::isnan(rms)) return "-";
+std::string FixedOrDash(double v, int precision) {
+  if (std::isnan(v)) return "-";
   std::ostringstream os;
-  os << std::fixed << std::setprecision(4) << rms;
+  os << std::fixed << std::setprecision(precision) << v;
   return os.str();
 }
+
+namespace {
 
 std::string VerdictLine(const std::string& which,
                         const std::optional<StrategyRow>& cheapest,
@@ -96,8 +97,8 @@ StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
         << ',' << r.time_s << ',' << r.coverage << ',' << r.rms << '\n';
     md << std::fixed << "| " << r.name << " | " << r.passes << " | " << r.frames << " | "
        << r.points << " | " << std::setprecision(0) << r.path_mm << " | " << std::setprecision(2)
-       << r.time_s << " | " << std::setprecision(2) << 100 * r.coverage << " % | " << Rms(r.rms)
-       << " |\n";
+       << r.time_s << " | " << std::setprecision(2) << 100 * r.coverage << " % | "
+       << FixedOrDash(r.rms, 4) << " |\n";
   }
   const std::string axis = NameOf(robot::PassAxisNames(), pass_direction);
   md << "\n"

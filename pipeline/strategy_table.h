@@ -30,11 +30,14 @@ struct StrategyVerdict {
   /// scene's pass direction (none if no raster reaches it).
   std::optional<StrategyRow> cheapest_any, cheapest_along;
   double best_along_coverage{0};  ///< Over the rasters along the pass direction.
+  /// The raster covering most, in either direction (the cheaper of equals): what the adaptive
+  /// time is fairly held against where no raster reaches the adaptive coverage.
+  std::optional<StrategyRow> best_raster;
 
   /// Coverage >= `target` (0.995) and at least the best raster's.
   bool CoverageHolds(double target = 0.995) const;
-  /// Time <= `ratio` x the cheapest raster in either direction reaching the coverage (true if
-  /// none reaches it).
+  /// Time <= `ratio` x the cheapest raster in either direction reaching the coverage (true, and
+  /// vacuous, if none reaches it: see best_raster).
   bool TimeHoldsAny(double ratio = 1.0) const;
   /// Time <= `ratio` x the cheapest raster along the pass direction reaching it (true if none).
   bool TimeHoldsAlong(double ratio = 0.7) const;
@@ -51,8 +54,12 @@ StrategyVerdict JudgeStrategies(const std::vector<StrategyRow>& rows,
 
 /// The comparison as CSV and Markdown.
 struct StrategyTables {
-  std::string csv, markdown;
+  std::string csv;       ///< One row per strategy (or part), every number in full.
+  std::string markdown;  ///< The table rounded for reading, and the verdicts.
 };
+
+/// `v` in fixed notation with `precision` decimals, or "-" for NaN (a predicted row's RMS).
+std::string FixedOrDash(double v, int precision);
 
 /// The table of `rows` (the adaptive strategy's last) and, in the Markdown, the verdicts: the
 /// cheapest raster with at least the adaptive coverage along `pass_direction` and in either

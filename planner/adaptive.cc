@@ -40,6 +40,7 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   m.Get("min_hole_cells", &p.min_hole_cells, {1, 1e9});
   m.Get("transit_overhead_s", &p.transit_overhead_s, NonNegative());
   m.Get("window_margin_mm", &p.window_margin_mm, NonNegative());
+  m.Get("repair_rounds", &p.repair_rounds, {0, 5});
   m.GetEnum("pass_timing", &p.pass_timing, PassTimingNames());
   m.GetEnum("stage1_direction", &p.stage1_direction, Stage1DirectionNames());
   m.GetEnum("stage2_directions", &p.stage2_directions, Stage2DirectionsNames());
@@ -383,7 +384,8 @@ std::vector<char> HoleMask(const PlanningContext& ctx, const Hole& hole, const G
 std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
                                                  const PlanningContext& ctx,
                                                  const Hole& hole,
-                                                 const Grid& hole_grid) {
+                                                 const Grid& hole_grid,
+                                                 int stage) {
   CheckSupplementarySize(ctx);
   const std::vector<char> mask = HoleMask(ctx, hole, hole_grid);
   std::vector<robot::PassSpec> cands;
@@ -393,14 +395,16 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
     const double centre = 0.5 * (hole.min[across] + hole.max[across]);
     for (int k = -3; k <= 3; ++k)
       for (double lean : Leans(ctx.params)) {
-        robot::PassSpec p = AimedPass(c,
-                                      centre + k * ctx.params.offset_step_mm,
-                                      ctx.params.stage1_standoff_mm,
-                                      lean,
-                                      true,
-                                      ctx.params.stage1_speed_mm_s,
-                                      ctx.params.stage1_frame_rate_hz,
-                                      1);
+        const bool coarse = stage == 1;
+        robot::PassSpec p =
+            AimedPass(c,
+                      centre + k * ctx.params.offset_step_mm,
+                      coarse ? ctx.params.stage1_standoff_mm : ctx.scan.standoff_mm,
+                      lean,
+                      true,
+                      coarse ? ctx.params.stage1_speed_mm_s : ctx.params.stage2_speed_mm_s,
+                      coarse ? ctx.params.stage1_frame_rate_hz : ctx.params.stage2_frame_rate_hz,
+                      stage);
         // Only over the hole's length (and a little more), not the whole region.
         const double margin = 2 * ctx.grid.cell.maxCoeff() + 5;
         p.a[along] = std::max(ctx.scan.region_min[along], hole.min[along] - margin);
@@ -412,6 +416,7 @@ std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
   const auto pred = PredictAll(model, ctx, cands);
   int best = -1, best_n = 0;
   for (size_t i = 0; i < cands.size(); ++i) {
+    if (stage != 1) FitPassWindow(ctx, pred[i], &cands[i]);  // its own window, rate and speed
     const int n = CountIn(pred[i].cells, mask);
     if (n > best_n) {
       best_n = n;
@@ -427,7 +432,8 @@ std::vector<robot::PassSpec> SupplementaryPasses(
     const PlanningContext& ctx,
     const std::vector<Hole>& holes,
     const Grid& hole_grid,
-    const std::function<std::string(const robot::PassSpec&)>& accept) {
+    const std::function<std::string(const robot::PassSpec&)>& accept,
+    int stage) {
   // A group: holes served by one pass, with what each hole's own pass measured in it.
   struct Group {
     robot::PassSpec pass;
@@ -439,7 +445,7 @@ std::vector<robot::PassSpec> SupplementaryPasses(
   for (size_t h = 0; h < holes.size(); ++h) {
     masks.push_back(HoleMask(ctx, holes[h], hole_grid));
     own.push_back(0);
-    auto p = SupplementaryPass(model, ctx, holes[h], hole_grid);
+    auto p = SupplementaryPass(model, ctx, holes[h], hole_grid, stage);
     if (!p || (accept && !accept(*p).empty())) continue;
     own[h] = CountIn(PredictPass(model, ctx, *p).cells, masks[h]);
     if (own[h] > 0) groups.push_back({*p, {h}});
@@ -1009,7 +1015,8 @@ std::vector<char> ScannableCells(const RayCaster& truth,
   const Vector2d hi =
       lo + Vector2d(ctx.grid.nx * ctx.grid.cell.x(), ctx.grid.ny * ctx.grid.cell.y());
   std::vector<char> mask(ctx.grid.Size(), 0);
-  for (const auto& s : SampleScannableSurface(truth, *ctx.probe, lo, hi, ctx.scan.standoff_mm, p))
+  for (const auto& s :
+       SampleScannableSurface(truth, *ctx.probe, lo, hi, ctx.scan.standoff_mm, p, ctx.scan.budget))
     if (const int k = ctx.grid.IndexOf(s.p.x(), s.p.y()); k >= 0 && s.scannable) mask[k] = 1;
   return mask;
 }

@@ -72,6 +72,8 @@ struct AdaptiveParams {
   int min_hole_cells{2};            ///< Smaller unmeasured areas are not occlusions.
   double transit_overhead_s{0.5};   ///< Per pass, for the set cover's cost.
   double window_margin_mm{8};       ///< A pass's window: its predicted depths +- this much.
+  int repair_rounds{0};             ///< After stage 2, rounds of passes over the cells still
+                                    ///< unmeasured (beyond the paper; 0: none).
   PassTiming pass_timing{PassTiming::kWindow};  ///< Stage 2's frame rate and speed per pass.
   /// Stage 1's passes run along x, y, scan (scan.pass_direction) or auto: the region's longer
   /// side, for fewer passes and turns.
@@ -167,22 +169,27 @@ std::optional<robot::PassSpec> Stage1Pass(const PlanningContext& ctx,
                                           std::optional<double> last_detected,
                                           double previous_centre);
 
-/// The supplementary pass that best covers `hole` (cells of `hole_grid`, the stage-1 grid) on
-/// `model`; nullopt if no candidate reaches it.
+/// The supplementary pass that best covers `hole` (cells of `hole_grid`) on `model`; nullopt if
+/// no candidate reaches it. Stage 1: at stage 1's standoff, speed and rate; otherwise (a repair
+/// pass after stage 2) at the scan's standoff and stage 2's speed and rate, each candidate in its
+/// own window (FitPassWindow).
 std::optional<robot::PassSpec> SupplementaryPass(const RayCaster& model,
                                                  const PlanningContext& ctx,
                                                  const Hole& hole,
-                                                 const Grid& hole_grid);
+                                                 const Grid& hole_grid,
+                                                 int stage = 1);
 
 /// Stage 1's supplementary passes for `holes`: each hole's SupplementaryPass (if `accept`, a
 /// reach and collision check, takes it), then, while it saves time, two passes replaced by one
 /// lengthened over both stretches if it measures at least 90 % of what each hole's own pass did.
+/// `stage` as SupplementaryPass's.
 std::vector<robot::PassSpec> SupplementaryPasses(
     const RayCaster& model,
     const PlanningContext& ctx,
     const std::vector<Hole>& holes,
     const Grid& hole_grid,
-    const std::function<std::string(const robot::PassSpec&)>& accept);
+    const std::function<std::string(const robot::PassSpec&)>& accept,
+    int stage = 1);
 
 /// The cells of `ctx.grid` whose centres fall in `hole`'s cells of `hole_grid`.
 std::vector<char> HoleMask(const PlanningContext& ctx, const Hole& hole, const Grid& hole_grid);

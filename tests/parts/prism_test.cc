@@ -53,10 +53,22 @@ TEST(PrismTest, ProfileFilletsAreTangentToFloorSideAndTop) {
   // The straight part between the rounds leans 10 degrees inwards.
   const Vector2d side = pts[9] - pts[8];
   EXPECT_NEAR(RadToDeg(std::atan2(side.x(), side.y())), 10, 1e-9);
-  // Tangency: the first segment is nearly flat, the last nearly flat, heights increase.
-  EXPECT_LT(std::abs((pts[1] - pts[0]).normalized().y()), 0.2);
-  EXPECT_LT(std::abs((pts[17] - pts[16]).normalized().y()), 0.2);
+  // Tangency: both ends of the straight side lie on the drafted line through the foot offset by
+  // the foot round's flare, every arc point is its radius from its centre, the arcs' end chords
+  // turn by the arc step only, heights increase.
+  const double t = std::tan(DegToRad(10));
+  const Vector2d foot_centre(-2 * (1 - std::sin(DegToRad(10))) / std::cos(DegToRad(10)), 2);
+  const Vector2d top_centre(17 * t + 3 / std::cos(DegToRad(10)), 17);
+  for (int i = 0; i <= 8; ++i) {
+    EXPECT_NEAR((pts[i] - foot_centre).norm(), 2, 1e-9);
+    EXPECT_NEAR((pts[9 + i] - top_centre).norm(), 3, 1e-9);
+  }
+  EXPECT_NEAR(pts[8].x() - pts[8].y() * t, pts[9].x() - pts[9].y() * t, 1e-9);  // one line
+  EXPECT_NEAR(pts[8].x() - pts[8].y() * t, 0, 1e-9);  // ...through the foot (0, 0)
+  EXPECT_NEAR(pts[0].x(), foot_centre.x(), 1e-12);    // the floor's tangent point
+  EXPECT_NEAR(pts[17].x(), top_centre.x(), 1e-12);    // the top's tangent point
   for (size_t i = 1; i < pts.size(); ++i) EXPECT_GT(pts[i].y(), pts[i - 1].y());
+  EXPECT_THROW(ProfilePoints({20, 10, 3, 2, 0}), Error);
   // Without rounds: foot at 0, top edge at h tan(draft).
   const auto plain = ProfilePoints({20, 10, 0, 0, 4});
   ASSERT_EQ(plain.size(), 2u);
@@ -83,6 +95,23 @@ TEST(PrismTest, BossSeenByTheRayCasterHasItsDraftAndHeight) {
   EXPECT_THROW(Boss(foot, {15, 30, 0, 0, 4}, 10), Error);  // the draft passes the inradius
 }
 
+TEST(PrismTest, DomeIsACapOfTheSphere) {
+  const MeshSolid d = Dome({3, 4}, 20, 8, 10);
+  EXPECT_TRUE(IsClosedManifold(d));
+  EXPECT_GT(SignedVolume(d), 0);
+  double top = -1e9, foot = 0;
+  for (const auto& v : d.vertices) {
+    top = std::max(top, v.z());
+    if (std::abs(v.z() - 10) < 1e-9) foot = std::max(foot, (v.head<2>() - Vector2d(3, 4)).norm());
+    if (v.z() > 10) {  // on the sphere about (3, 4, 10 + 8 - 20)
+      EXPECT_NEAR((v - Vector3d(3, 4, -2)).norm(), 20, 1e-9);
+    }
+  }
+  EXPECT_NEAR(top, 18 - 0.01, 1e-9);  // the flat top 0.01 mm below the apex
+  EXPECT_NEAR(foot, std::sqrt(20.0 * 20 - 12 * 12), 1e-9);
+  EXPECT_THROW(Dome({0, 0}, 5, 6, 0), Error);
+}
+
 TEST(PrismTest, PocketFrameWallsAPocketWithDraftedFaces) {
   const auto sides = PocketFrame({5, -3}, {12, 8}, 0.4, 6, 20, 5, 3, 10);
   ASSERT_EQ(sides.size(), 4u);
@@ -94,10 +123,14 @@ TEST(PrismTest, PocketFrameWallsAPocketWithDraftedFaces) {
   }
   const RayCaster rc(w);
   // The pocket's floor at its centre is the plate's top; the rim 20 mm above it.
-  EXPECT_NEAR(rc.Cast({5, -3, 100}, {0, 0, -1})->p_W.z(), 10, 1e-4);
+  const auto floor = rc.Cast({5, -3, 100}, {0, 0, -1});
+  ASSERT_TRUE(floor);
+  EXPECT_NEAR(floor->p_W.z(), 10, 1e-4);
   const Eigen::Rotation2Dd R(0.4);
   const Vector2d rim = Vector2d(5, -3) + R * Vector2d(12 + 3, 0);  // on top of the +x wall
-  EXPECT_NEAR(rc.Cast({rim.x(), rim.y(), 100}, {0, 0, -1})->p_W.z(), 30, 1e-4);
+  const auto top = rc.Cast({rim.x(), rim.y(), 100}, {0, 0, -1});
+  ASSERT_TRUE(top);
+  EXPECT_NEAR(top->p_W.z(), 30, 1e-4);
   // The inner face of the +x wall at mid depth: 12 + 10 tan(5 deg) from the centre, along u.
   const Vector2d u = R * Vector2d(1, 0);
   const Vector3d o(5, -3, 20);

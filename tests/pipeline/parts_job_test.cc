@@ -47,7 +47,7 @@ TEST(PartsJobTest, ScenesAreTheGeneratorsParts) {
     parts::RandomMouldParams p;
     p.features = {2, 4};
     const parts::RandomMould m = parts::MakeRandomMould(p, 40 + k);
-    EXPECT_EQ(c.workpiece.parts.size(), 1 + m.meshes.size() + m.domes.size());
+    EXPECT_EQ(c.workpiece.parts.size(), 1 + m.meshes.size());
     EXPECT_NEAR(c.scan.region_min.x(), m.region_min.x(), 1e-4);
     EXPECT_NEAR(c.scan.region_max.y(), m.region_max.y(), 1e-4);
     EXPECT_EQ(c.scan.speed_mm_s, 50);
@@ -127,8 +127,13 @@ TEST(PartsJobTest, StudyTablesCountTheTargetsHeld) {
       {"s/part_01/scene.yaml", JudgeStrategies(b, robot::PassAxis::kY)}};
   const StrategyTables t = TabulatePartsStudy(parts, false);
   EXPECT_THAT(t.markdown, testing::HasSubstr("at least the best raster's: 1 of 2"));
-  EXPECT_THAT(t.markdown, testing::HasSubstr("reaching the adaptive coverage: 1 of 2"));
-  EXPECT_THAT(t.markdown, testing::HasSubstr("RMS <= that raster's: 1 of 2"));
+  EXPECT_THAT(
+      t.markdown,
+      testing::HasSubstr(
+          "reaching the adaptive coverage: 1 of 2 (1 of them because no raster reaches it)"));
+  EXPECT_THAT(t.markdown, testing::HasSubstr("to the best-covering raster 0.60 / 1.05 / 1.50"));
+  EXPECT_THAT(t.markdown,
+              testing::HasSubstr("RMS <= that raster's (or the best-covering one's): 1 of 2"));
   EXPECT_THAT(t.markdown, testing::HasSubstr("1.50 / 1.50 / 1.50 (1 parts where one does)"));
   EXPECT_THAT(t.markdown, testing::HasSubstr("| part_00 | 99.90 % | 99.00 % | 3.00 | none |"));
   EXPECT_EQ(std::count(t.csv.begin(), t.csv.end(), '\n'), 3);
@@ -155,6 +160,33 @@ TEST(PartsJobTest, PredictedRowsAreThoseOfPovscanPlan) {
   const auto report = nlohmann::json::parse(ReadText(dir / "plan/plan_report.json"));
   EXPECT_NEAR(rows.back().time_s, report["scan_time_s"].get<double>(), 1e-9);
   EXPECT_EQ(rows.back().frames, report["frames"].get<int>());
+}
+
+// adaptive.repair_rounds: after stage 2, passes over what no pass has measured (beyond the paper),
+// on a random mould whose drafted flanks stage 2's model misses.
+TEST(PartsJobTest, RepairRoundsMeasureWhatStage2Left) {
+  const fs::path dir = test::TempDir("parts_repair");
+  const std::string text =
+      Str("random_moulds: { count: 1, seed: 40, size_mm: [60, 70], features: "
+          "[3, 4] }\nscene:\n  probe: ",
+          (test::SourceDir() / "examples/probes/paper_probe.yaml").string(),
+          "\n  scan: { pattern: raster, standoff: 140, speed: 50, frame_rate: "
+          "100 }\n");
+  SceneConfig c = LoadSceneConfig(MakeParts(WriteParts(dir, text), dir / "out").at(0));
+  auto plan = [&](int rounds, const std::string& name) {
+    c.adaptive.repair_rounds = rounds;
+    PlanOnly(c, robot::ScanPattern::kAdaptive, dir / name);
+    return nlohmann::json::parse(ReadText(dir / name / "plan_report.json"));
+  };
+  const auto without = plan(0, "r0"), with = plan(1, "r1");
+  int repairs = 0;
+  for (const auto& p : with["pass_details"])
+    repairs += p["name"].get<std::string>().rfind("stage2/repair0_", 0) == 0;
+  EXPECT_GE(repairs, 1);
+  EXPECT_EQ(with["passes"].get<int>(), without["passes"].get<int>() + repairs);
+  EXPECT_GT(with["predicted_scannable_coverage"].get<double>(),
+            without["predicted_scannable_coverage"].get<double>() + 0.001);
+  EXPECT_GT(with["scan_time_s"].get<double>(), without["scan_time_s"].get<double>());
 }
 
 }  // namespace
