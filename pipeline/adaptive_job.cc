@@ -454,6 +454,7 @@ Json AdaptiveReport(const SceneConfig& c,
   if (ground_truth) {
     report["coverage"] = CoverageJson(s.coverage, c.coverage);
     report["ground_truth"] = GroundTruthJson(s.errors);
+    report["ground_truth_every_point"] = GroundTruthJson(s.errors_every_point);
   }
   report["stages"] = StagesJson(run.records);
   report["occlusions_found"] = s.holes_found;
@@ -482,6 +483,9 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   AdaptiveRun run = RunStages(c, truth, RealPasses(c, dir, opt, &s), opt.progress);
   MergedPasses m = Merge(run.data);
   s.points_merged = m.cloud.size();
+  if (opt.ground_truth)
+    s.errors_every_point =
+        cloud::SummarizeErrors(cloud::PointErrors(m.cloud, c.probe, m.poses, truth));
   s.redundant_removed =
       planner::RemoveRedundant(c.adaptive.redundancy_cell_mm, c.probe, m.origins, &m.cloud);
   s.points = m.cloud.size();
@@ -527,7 +531,8 @@ std::string AdaptiveSummary::BriefReport() const {
      << reconstruct_seconds << " s\n";
   if (errors.points)
     os << std::setprecision(4) << "ground truth: rms " << errors.rms_mm << " mm, p95 "
-       << errors.p95_mm << " mm, " << errors.outliers << " outliers\n";
+       << errors.p95_mm << " mm, " << errors.outliers << " outliers (every merged point: rms "
+       << errors_every_point.rms_mm << " mm)\n";
   if (coverage.samples)
     os << std::setprecision(2) << "coverage: " << 100 * coverage.Fraction() << " % of "
        << coverage.scannable << " scannable surface samples\n";
@@ -662,7 +667,8 @@ StrategyRow ScanStrategy(const SceneConfig& c,
           plan.path_length_mm,
           plan.scan_time_s,
           s.reconstruct.coverage ? s.reconstruct.coverage->Fraction() : 0,
-          s.reconstruct.errors.rms_mm};
+          s.reconstruct.errors.rms_mm,
+          s.reconstruct.errors.rms_mm};  // a raster keeps every point
 }
 
 }  // namespace
@@ -720,6 +726,7 @@ void WriteRow(const StrategyRow& r, const fs::path& file) {
   j["time_s"] = r.time_s;
   j["coverage"] = r.coverage;
   j["rms_mm"] = r.rms;
+  j["rms_every_point_mm"] = r.rms_every_point;
   WriteJson(j, file);
 }
 
@@ -740,7 +747,8 @@ StrategyRow ReadRow(const fs::path& file, const std::string& name) {
                   j.at("path_mm").get<double>(),
                   j.at("time_s").get<double>(),
                   j.at("coverage").get<double>(),
-                  j.at("rms_mm").get<double>()};
+                  j.at("rms_mm").get<double>(),
+                  j.value("rms_every_point_mm", j.at("rms_mm").get<double>())};
     POVSCAN_THROW_UNLESS(
         r.name == name, file.string(), "holds strategy '", r.name, "', not '", name, "'");
     return r;
@@ -783,7 +791,8 @@ StrategyRow RunCheckedStrategy(const SceneConfig& c,
            a.path_length_mm,
            a.scan_time_s,
            a.coverage.Fraction(),
-           a.errors.rms_mm};
+           a.errors.rms_mm,
+           a.errors_every_point.rms_mm};
     fs::copy_file(dir / "adaptive" / "coverage.png",
                   dir / "coverage_adaptive.png",
                   fs::copy_options::overwrite_existing);
@@ -862,6 +871,7 @@ StrategyRow PredictedRow(const SceneConfig& c0,
           p.plan.path_length_mm,
           p.plan.scan_time_s,
           planner::PredictedCoverage(truth, ctx, p.predictions, scannable),
+          std::numeric_limits<double>::quiet_NaN(),
           std::numeric_limits<double>::quiet_NaN()};
 }
 

@@ -45,6 +45,8 @@ struct AdaptiveSummary {
   double path_length_mm{0}, scan_time_s{0};  ///< Of the whole motion, transits and turns included.
   double render_seconds{0}, reconstruct_seconds{0};
   cloud::ErrorStats errors;  ///< Of the final cloud against the truth.
+  /// Of every merged point, before the redundant ones are removed (as a raster keeps them all).
+  cloud::ErrorStats errors_every_point;
   planner::CoverageResult coverage;
   double min_clearance_mm{0};
   /// A few lines for the terminal.

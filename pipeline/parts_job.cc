@@ -174,6 +174,7 @@ namespace {
 // The study's counts and spreads over its parts.
 struct StudyTally {
   int coverage{0}, any{0}, any_vacuous{0}, along{0}, along_vacuous{0}, rms{0}, rms_known{0};
+  int rms_every{0};
   std::vector<double> coverages, ratio_any, ratio_along, ratio_best;
 
   void Add(const StrategyVerdict& v) {
@@ -183,6 +184,7 @@ struct StudyTally {
     along += v.TimeHoldsAlong();
     along_vacuous += !v.cheapest_along;
     if (const auto ok = v.RmsHolds()) rms += *ok, ++rms_known;
+    if (const auto ok = v.RmsHoldsEveryPoint()) rms_every += *ok;
     coverages.push_back(v.adaptive_coverage);
     if (v.cheapest_any) ratio_any.push_back(v.adaptive_time_s / v.cheapest_any->time_s);
     if (v.cheapest_along) ratio_along.push_back(v.adaptive_time_s / v.cheapest_along->time_s);
@@ -201,7 +203,8 @@ struct StudyTally {
       md << "R RMS: not measured (predicted rows have no cloud).\n";
     else
       md << "R RMS <= that raster's (or the best-covering one's): " << rms << " of " << rms_known
-         << ".\n";
+         << " (over every merged adaptive point, before redundant ones are removed: " << rms_every
+         << " of " << rms_known << ").\n";
     md << "\nmin / median / max over the parts: adaptive coverage " << Spread(coverages, 2, 100)
        << " %; time ratio to the cheapest raster reaching it " << Spread(ratio_any, 2) << " ("
        << ratio_any.size() << " parts where one does); along the scene's direction "
@@ -227,7 +230,7 @@ StrategyTables TabulatePartsStudy(const std::vector<PartResult>& parts, bool pre
       << "part,adaptive_coverage,adaptive_time_s,adaptive_rms_mm,best_raster,best_raster_coverage,"
          "best_raster_time_s,cheapest_any,cheapest_any_time_s,time_ratio_any,cheapest_along,"
          "cheapest_along_time_s,time_ratio_along,rms_reference,rms_reference_mm,coverage_holds,"
-         "time_any_holds,time_along_holds,rms_holds\n";
+         "time_any_holds,time_along_holds,rms_holds,adaptive_rms_every_point_mm\n";
   md << "| part | adaptive coverage | best raster | adaptive time (s) | cheapest raster reaching "
         "it "
         "| ratio | along the scene | ratio | RMS adaptive / raster (mm) | targets |\n"
@@ -247,7 +250,7 @@ StrategyTables TabulatePartsStudy(const std::vector<PartResult>& parts, bool pre
         << name_of(v.cheapest_along) << ',' << time_of(v.cheapest_along) << ','
         << Ratio(v, v.cheapest_along) << ',' << name_of(v.rms_reference) << ',' << ref_rms << ','
         << v.CoverageHolds() << ',' << v.TimeHoldsAny() << ',' << v.TimeHoldsAlong() << ','
-        << (rms_ok ? (*rms_ok ? "1" : "0") : "") << '\n';
+        << (rms_ok ? (*rms_ok ? "1" : "0") : "") << ',' << v.adaptive_rms_every_point << '\n';
     md << "| " << name << " | " << FixedOrDash(100 * v.adaptive_coverage, 2) << " % | "
        << FixedOrDash(100 * v.best_raster_coverage, 2) << " % | "
        << FixedOrDash(v.adaptive_time_s, 2) << " | " << RasterCell(v.cheapest_any) << " | "

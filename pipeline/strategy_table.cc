@@ -27,6 +27,12 @@ std::optional<bool> StrategyVerdict::RmsHolds() const {
   return adaptive_rms <= rms_reference->rms;
 }
 
+std::optional<bool> StrategyVerdict::RmsHoldsEveryPoint() const {
+  if (std::isnan(adaptive_rms_every_point) || !rms_reference || std::isnan(rms_reference->rms))
+    return std::nullopt;
+  return adaptive_rms_every_point <= rms_reference->rms;
+}
+
 StrategyVerdict JudgeStrategies(const std::vector<StrategyRow>& rows,
                                 robot::PassAxis pass_direction) {
   POVSCAN_THROW_UNLESS(!rows.empty() && rows.back().name == "adaptive",
@@ -37,6 +43,7 @@ StrategyVerdict JudgeStrategies(const std::vector<StrategyRow>& rows,
   v.adaptive_coverage = ad.coverage;
   v.adaptive_time_s = ad.time_s;
   v.adaptive_rms = ad.rms;
+  v.adaptive_rms_every_point = ad.rms_every_point;
   const std::string along = Str("raster_", NameOf(robot::PassAxisNames(), pass_direction), "_");
   std::optional<StrategyRow>& best = v.best_raster;
   for (const auto& r : rows) {
@@ -87,14 +94,15 @@ StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
                                   robot::PassAxis pass_direction) {
   const StrategyVerdict v = JudgeStrategies(rows, pass_direction);
   std::ostringstream csv, md;
-  csv << "strategy,passes,frames,points,path_length_mm,scan_time_s,coverage,rms_mm\n"
+  csv << "strategy,passes,frames,points,path_length_mm,scan_time_s,coverage,rms_mm,"
+         "rms_every_point_mm\n"
       << std::setprecision(10);
   md << "| strategy | passes | frames | points | path (mm) | scan time (s) | coverage | RMS (mm) "
         "|\n"
      << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : rows) {
     csv << r.name << ',' << r.passes << ',' << r.frames << ',' << r.points << ',' << r.path_mm
-        << ',' << r.time_s << ',' << r.coverage << ',' << r.rms << '\n';
+        << ',' << r.time_s << ',' << r.coverage << ',' << r.rms << ',' << r.rms_every_point << '\n';
     md << std::fixed << "| " << r.name << " | " << r.passes << " | " << r.frames << " | "
        << r.points << " | " << std::setprecision(0) << r.path_mm << " | " << std::setprecision(2)
        << r.time_s << " | " << std::setprecision(2) << 100 * r.coverage << " % | "
@@ -104,6 +112,10 @@ StrategyTables TabulateStrategies(const std::vector<StrategyRow>& rows,
   md << "\n"
      << VerdictLine("along " + axis, v.cheapest_along, v.best_along_coverage, v) << "\n"
      << VerdictLine("in either direction", v.cheapest_any, v.best_raster_coverage, v);
+  if (!std::isnan(v.adaptive_rms_every_point))
+    md << "\nThe adaptive cloud keeps one point per redundancy cell (RMS above); over every merged "
+          "point, as a raster keeps them, its RMS is "
+       << FixedOrDash(v.adaptive_rms_every_point, 4) << " mm.\n";
   return {csv.str(), md.str()};
 }
 

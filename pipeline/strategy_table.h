@@ -3,6 +3,7 @@
 // strategy's coverage, time and RMS against the cheapest raster that reaches its coverage, along
 // the scene's pass direction and in either direction.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,12 +21,15 @@ struct StrategyRow {
   double time_s{0};          ///< Scan time of the simulated motion.
   double coverage{0};        ///< Share (0-1) of the scannable surface covered.
   double rms{0};             ///< RMS error against the truth, mm (NaN: predicted, no cloud).
+  /// The RMS over every point before redundant ones are removed (adaptive; a raster keeps all).
+  double rms_every_point{std::numeric_limits<double>::quiet_NaN()};
 };
 
 /// The adaptive row against the rasters (#18's targets).
 struct StrategyVerdict {
   double adaptive_coverage{0}, adaptive_time_s{0}, adaptive_rms{0};
-  double best_raster_coverage{0};  ///< Over the rasters in either direction.
+  double adaptive_rms_every_point{0};  ///< Before its redundant points are removed.
+  double best_raster_coverage{0};      ///< Over the rasters in either direction.
   /// The cheapest raster with at least the adaptive coverage, in either direction / along the
   /// scene's pass direction (none if no raster reaches it).
   std::optional<StrategyRow> cheapest_any, cheapest_along;
@@ -44,6 +48,8 @@ struct StrategyVerdict {
   /// RMS <= that of the cheapest raster reaching the coverage in either direction (if none, the
   /// best-covering raster's); nullopt when the rows are predicted (no RMS).
   std::optional<bool> RmsHolds() const;
+  /// RmsHolds over every merged adaptive point (the cloud a raster's is like).
+  std::optional<bool> RmsHoldsEveryPoint() const;
   /// The raster the RMS is held against.
   std::optional<StrategyRow> rms_reference;
 };

@@ -43,6 +43,10 @@ TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
   EXPECT_EQ(a.errors.outliers, 0u);
   EXPECT_GT(a.redundant_removed, 0u);
   EXPECT_EQ(a.points + a.redundant_removed, a.points_merged);
+  // Every merged point is compared with the truth too (as a raster's cloud is, none removed).
+  EXPECT_LT(a.errors_every_point.rms_mm, 0.1);
+  EXPECT_GT(a.errors_every_point.rms_mm, 0);
+  EXPECT_NE(a.errors_every_point.rms_mm, a.errors.rms_mm);
   EXPECT_EQ(cloud::ReadPly(dir / "adaptive" / "cloud.ply").size(), a.points);
   EXPECT_GT(a.scan_time_s, 0);
   const std::string report = Slurp(dir / "adaptive" / "report.json");
@@ -51,7 +55,8 @@ TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
                           "\"passes\"",
                           "\"path_length_mm\"",
                           "\"scan_time_s\"",
-                          "\"redundant_removed\""})
+                          "\"redundant_removed\"",
+                          "\"ground_truth_every_point\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
   const auto settings = nlohmann::json::parse(report).at("settings");
   ASSERT_EQ(settings.size(), 2u);
