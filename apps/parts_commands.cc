@@ -13,7 +13,7 @@ namespace {
 
 struct PartsArgs {
   std::string config, dir;
-  bool predict{false};
+  bool predict{false}, tabulate{false};
   ScanFlags flags;
   CLI::App* sub{nullptr};
 };
@@ -27,7 +27,9 @@ int RunMakeParts(const PartsArgs& a) {
 
 int RunPartsStudy(const PartsArgs& a) {
   pipeline::PartsStudyOptions o;
-  o.predict = a.predict;
+  o.mode = a.predict    ? pipeline::PartsStudyMode::kPredict
+           : a.tabulate ? pipeline::PartsStudyMode::kTabulate
+                        : pipeline::PartsStudyMode::kScan;
   o.scan = ToScanOptions(a.flags, *a.sub);
   std::cout << pipeline::RunPartsStudy(a.config, a.dir, o);
   std::cout << "wrote " << a.dir << "/parts_study.{csv,md}\n";
@@ -54,9 +56,14 @@ void AddPartsCommands(Commands& commands) {
   study->add_option("CONFIG", s->config, "Parts file (YAML: random_moulds: and scene:)")
       ->required();
   study->add_option("-o,--out", s->dir, "Output folder")->required();
-  study->add_flag("--predict",
-                  s->predict,
-                  "Predict every strategy on the exact geometry (no renders, seconds a part)");
+  auto* predict = study->add_flag(
+      "--predict", s->predict, "Predict every strategy on the exact geometry (no renders)");
+  study
+      ->add_flag("--tabulate",
+                 s->tabulate,
+                 "Only tabulate the strategies already run in DIR/part_NN/compare/ "
+                 "(compare-strategies --only, or povscan slurm per part)")
+      ->excludes(predict);
   study->add_option("-j,--processes", s->flags.processes, "povray processes at once")
       ->check(CLI::Range(1, 1024));
   study->add_flag("-q,--quiet", s->flags.quiet, "No progress");

@@ -265,6 +265,25 @@ StrategyTables TabulatePartsStudy(const std::vector<PartResult>& parts, bool pre
   return {csv.str(), md.str()};
 }
 
+namespace {
+
+std::string ProgressLine(const PartResult& p) {
+  const StrategyVerdict& v = p.verdict;
+  return Str("parts-study: ",
+             p.scene.parent_path().filename().string(),
+             ": adaptive ",
+             FixedOrDash(100 * v.adaptive_coverage, 2),
+             " % in ",
+             FixedOrDash(v.adaptive_time_s, 2),
+             " s; cheapest raster reaching it: ",
+             v.cheapest_any
+                 ? Str(v.cheapest_any->name, " ", FixedOrDash(v.cheapest_any->time_s, 2), " s")
+                 : std::string("none"),
+             "\n");
+}
+
+}  // namespace
+
 std::string RunPartsStudy(const fs::path& parts_file,
                           const fs::path& dir,
                           const PartsStudyOptions& o) {
@@ -279,32 +298,23 @@ std::string RunPartsStudy(const fs::path& parts_file,
     const SceneConfig& c = configs[i];
     const fs::path out = scenes[i].parent_path() / "compare";
     std::vector<StrategyRow> rows;
-    if (o.predict) {
+    if (o.mode == PartsStudyMode::kPredict) {
       rows = PredictStrategies(c, out);
     } else {
-      CompareStrategies(c, out, o.scan);
+      if (o.mode == PartsStudyMode::kScan) CompareStrategies(c, out, o.scan);
       rows = ReadStrategyRows(c, out);
     }
     results.push_back({scenes[i], JudgeStrategies(rows, c.scan.pass_direction)});
-    if (o.scan.progress) {
-      const StrategyVerdict& v = results.back().verdict;
-      std::cerr
-          << "parts-study: " << scenes[i].parent_path().filename().string() << ": adaptive "
-          << FixedOrDash(100 * v.adaptive_coverage, 2) << " % in "
-          << FixedOrDash(v.adaptive_time_s, 2) << " s; cheapest raster reaching it: "
-          << (v.cheapest_any
-                  ? Str(v.cheapest_any->name, " ", FixedOrDash(v.cheapest_any->time_s, 2), " s")
-                  : std::string("none"))
-          << "\n";
-    }
+    if (o.scan.progress) std::cerr << ProgressLine(results.back());
   }
-  const StrategyTables t = TabulatePartsStudy(results, o.predict);
-  const std::string head =
-      Str("# Strategies on ",
-          results.size(),
-          " random moulds\n\n",
-          o.predict ? "Predicted on each part's exact geometry (compare-strategies --predict).\n\n"
-                    : "Scanned for real (compare-strategies).\n\n");
+  const bool predicted = o.mode == PartsStudyMode::kPredict;
+  const StrategyTables t = TabulatePartsStudy(results, predicted);
+  const char* how =
+      predicted ? "Predicted on each part's exact geometry (compare-strategies --predict).\n\n"
+      : o.mode == PartsStudyMode::kScan
+          ? "Scanned for real (compare-strategies).\n\n"
+          : "Scanned for real, tabulated from each part's compare/ folder.\n\n";
+  const std::string head = Str("# Strategies on ", results.size(), " random moulds\n\n", how);
   WriteText(dir / "parts_study.csv", t.csv);
   WriteText(dir / "parts_study.md", head + t.markdown);
   return head + t.markdown;

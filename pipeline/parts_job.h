@@ -35,10 +35,18 @@ struct PartResult {
   StrategyVerdict verdict;
 };
 
+/// How `parts-study` gets each part's strategy rows.
+enum class PartsStudyMode {
+  kScan,      ///< compare-strategies on the part, rendered and reconstructed.
+  kPredict,   ///< Predicted on the part's exact geometry (compare-strategies --predict).
+  kTabulate,  ///< Read from DIR/part_NN/compare/, run before (compare-strategies --only NAME,
+              ///< or a Slurm array per part).
+};
+
 /// What `parts-study` does with each part.
 struct PartsStudyOptions {
-  bool predict{false};  ///< Predicted on the exact geometry (no renders), or scanned for real.
-  ScanOptions scan;     ///< For real scans: processes, progress, limits.
+  PartsStudyMode mode{PartsStudyMode::kScan};
+  ScanOptions scan;  ///< For real scans: processes, progress, limits.
 };
 
 /// `povscan parts-study`: MakeParts, then compare-strategies on every part (every part's work

@@ -365,6 +365,10 @@ refused "scene sets scan.region" "scan.region" "$POVSCAN" make-parts \
   "$(parts_file pr 'count: 1' ', region: { min: [0, 0], max: [9, 9] }')" -o "$TMP/mp"
 refused "parts-study, huge raster" "key 'scan." "$POVSCAN" parts-study \
   "$(parts_file pl 'count: 2, size_mm: [1000, 1000]' ', speed: 1e-3')" -o "$TMP/mp" --predict
+refused "parts-study --predict --tabulate" "--tabulate" "$POVSCAN" parts-study "$(parts_file pt 'count: 1')" \
+  -o "$TMP/mp" --predict --tabulate
+refused "parts-study --tabulate, nothing run" "has not been run" "$POVSCAN" parts-study \
+  "$(parts_file pn 'count: 1')" -o "$TMP/mp_none" --tabulate
 refused "parts-study --predict -j 0" "--processes" "$POVSCAN" parts-study "$(parts_file pj 'count: 1')" -o "$TMP/mp" \
   --predict -j 0
 

@@ -162,6 +162,52 @@ TEST(PartsJobTest, PredictedRowsAreThoseOfPovscanPlan) {
   EXPECT_EQ(rows.back().frames, report["frames"].get<int>());
 }
 
+// parts-study --tabulate: the rows each part's strategies wrote (by compare-strategies --only, or a
+// Slurm task each), read back and judged, nothing rendered; a strategy not run is named.
+TEST(PartsJobTest, TabulateReadsEachPartsRows) {
+  const fs::path dir = test::TempDir("parts_tab");
+  const fs::path file = WriteParts(dir, PartsText());
+  PartsStudyOptions o;
+  o.mode = PartsStudyMode::kTabulate;
+  o.scan.progress = false;
+  try {
+    RunPartsStudy(file, dir / "out", o);
+    ADD_FAILURE() << "tabulated rows that were never run";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("strategy 'raster_y_o20' has not been run"));
+  }
+  const auto scenes = MakeParts(file, dir / "out");
+  for (const auto& scene : scenes)
+    for (const std::string& name : StrategyNames(LoadSceneConfig(scene))) {
+      const bool adaptive = name == "adaptive";
+      const fs::path row = scene.parent_path() / "compare" / name / "strategy_row.json";
+      fs::create_directories(row.parent_path());
+      WriteText(row,
+                Str("{\"name\": \"",
+                    name,
+                    "\", \"passes\": 2, \"frames\": 100, \"points\": 5, ",
+                    "\"path_mm\": 100, \"time_s\": ",
+                    adaptive ? 2 : 4,
+                    ", \"coverage\": ",
+                    adaptive ? 0.999 : 0.99,
+                    ", \"rms_mm\": ",
+                    adaptive ? 0.003 : 0.002,
+                    ", \"rms_every_point_mm\": 0.002}"));
+    }
+  const std::string md = RunPartsStudy(file, dir / "out", o);
+  EXPECT_THAT(md, testing::HasSubstr("tabulated from each part's compare/ folder"));
+  EXPECT_THAT(md, testing::HasSubstr("at least the best raster's: 2 of 2"));
+  EXPECT_THAT(md,
+              testing::HasSubstr("reaching the adaptive coverage: 2 of 2 (2 of them because no "
+                                 "raster reaches it)"));
+  EXPECT_THAT(md,
+              testing::HasSubstr("R RMS <= that raster's (or the best-covering one's): 0 of 2 "
+                                 "(over every merged adaptive point, before redundant ones "
+                                 "are removed: 2 of 2)"));
+  const std::string csv = ReadText(dir / "out/parts_study.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header and two parts
+}
+
 // adaptive.repair_rounds: after stage 2, passes over what no pass has measured (beyond the paper),
 // on a random mould whose drafted flanks stage 2's model misses.
 TEST(PartsJobTest, RepairRoundsMeasureWhatStage2Left) {
