@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "core/error.h"
@@ -22,14 +23,13 @@ const EnumNames<FeatureKind>& FeatureKindNames() {
   return names;
 }
 
-void RandomMouldParams::Check(const std::string& source) const {
+void RandomMouldParams::Check(
+    const std::function<std::string(const std::string&)>& source_of) const {
   auto range = [&](const Eigen::Vector2d& r, double lo, double hi, const char* key) {
     POVSCAN_THROW_UNLESS(
         std::isfinite(r[0]) && std::isfinite(r[1]) && r[0] <= r[1] && r[0] >= lo && r[1] <= hi,
-        source,
-        "'",
-        key,
-        "' must be [min, max] with ",
+        source_of(key),
+        "must be [min, max] with ",
         lo,
         " <= min <= max <= ",
         hi,
@@ -40,23 +40,23 @@ void RandomMouldParams::Check(const std::string& source) const {
         "]");
   };
   POVSCAN_THROW_UNLESS(
-      count >= 1 && count <= 10000, source, "'count' must lie in [1, 10000]; got ", count);
+      count >= 1 && count <= 10000, source_of("count"), "must lie in [1, 10000]; got ", count);
   range(size_mm, 50, 1000, "size_mm");
   range(features, 0, 50, "features");
   range(height_mm, 1, 100, "height_mm");
   range(draft_deg, 0, 30, "draft_deg");
   range(fillet_mm, 0, 5, "fillet_mm");
   POVSCAN_THROW_UNLESS(std::isfinite(plate_mm) && plate_mm > 0 && plate_mm <= 100,
-                       source,
-                       "'plate_mm' must lie in (0, 100]; got ",
+                       source_of("plate_mm"),
+                       "must lie in (0, 100]; got ",
                        plate_mm);
   POVSCAN_THROW_UNLESS(std::isfinite(margin_mm) && margin_mm >= 0 && margin_mm <= size_mm[0] / 4,
-                       source,
-                       "'margin_mm' must lie in [0, size_mm min / 4 = ",
+                       source_of("margin_mm"),
+                       "must lie in [0, size_mm min / 4 = ",
                        size_mm[0] / 4,
                        "]; got ",
                        margin_mm);
-  POVSCAN_THROW_UNLESS(!kinds.empty(), source, "'kinds' lists no feature kind");
+  POVSCAN_THROW_UNLESS(!kinds.empty(), source_of("kinds"), "lists no feature kind");
 }
 
 RandomMouldParams LoadRandomMouldParams(const YamlNode& node) {
@@ -95,7 +95,10 @@ RandomMouldParams LoadRandomMouldParams(const YamlNode& node) {
                          node.Child("features").Source(),
                          "feature counts must be whole numbers; got ",
                          v);
-  p.Check(node.Source());
+  p.Check([&](const std::string& key) {
+    const YamlNode c = node.Child(key);
+    return c.Defined() ? c.Source() : node.Source();
+  });
   return p;
 }
 
@@ -342,7 +345,7 @@ Workpiece RandomMould::ToWorkpiece() const {
 }
 
 RandomMould MakeRandomMould(const RandomMouldParams& params, uint64_t seed) {
-  params.Check("random_moulds");
+  params.Check([](const std::string& key) { return Str("random_moulds key '", key, "'"); });
   return Builder(params, seed).Build();
 }
 

@@ -9,6 +9,7 @@
 // and may differ in their last bits between platforms.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,9 +46,10 @@ struct RandomMouldParams {
                                  FeatureKind::kPocket,
                                  FeatureKind::kDome};  ///< Drawn from with equal odds.
 
-  /// Throws Error at `source` for an empty or inverted range or values outside what the
-  /// generator can build (a plate under 50 mm, rounds over 5, features over 50, heights over 100).
-  void Check(const std::string& source) const;
+  /// Throws Error at `source_of(key)` (the key's file:line) for an empty or inverted range or
+  /// values outside what the generator can build (a plate under 50 mm, rounds over 5, features
+  /// over 50, heights over 100).
+  void Check(const std::function<std::string(const std::string& key)>& source_of) const;
 };
 
 /// Loads `random_moulds:` (unknown keys are errors) and checks it.

@@ -41,7 +41,7 @@ PartsFile LoadPartsFile(const fs::path& file) {
                        scene.Child("workpiece").Source(),
                        "each part sets its own workpiece; remove it");
   const YamlNode scan = scene.Child("scan");
-  POVSCAN_THROW_UNLESS(scan.IsMap(), scene.Source(), "needs a 'scan:' map");
+  POVSCAN_THROW_UNLESS(scan.Defined() && scan.IsMap(), scene.Source(), "needs a 'scan:' map");
   POVSCAN_THROW_UNLESS(!scan.Child("region").Defined(),
                        scan.Child("region").Source(),
                        "each part sets its own scan region; remove it");
@@ -67,8 +67,12 @@ YAML::Node Seq(std::initializer_list<double> v) {
   return n;
 }
 
-// The part's `workpiece:`, its meshes written beside the scene as feature_KK.stl.
-YAML::Node WorkpieceNode(const parts::RandomMould& m, const fs::path& part_dir) {
+std::string FeatureFile(size_t k) {
+  return Str("feature_", std::setw(2), std::setfill('0'), k, ".stl");
+}
+
+// The part's `workpiece:`: the plate, and each mesh from feature_KK.stl beside the scene.
+YAML::Node WorkpieceNode(const parts::RandomMould& m) {
   YAML::Node w;
   w["albedo"] = Mm(0.6);
   YAML::Node list(YAML::NodeType::Sequence);
@@ -77,10 +81,8 @@ YAML::Node WorkpieceNode(const parts::RandomMould& m, const fs::path& part_dir) 
   box["box"]["max"] = Seq({m.plate.max.x(), m.plate.max.y(), m.plate.max.z()});
   list.push_back(box);
   for (size_t k = 0; k < m.meshes.size(); ++k) {
-    const std::string name = Str("feature_", std::setw(2), std::setfill('0'), k, ".stl");
-    WriteBinaryStl(m.meshes[k], part_dir / name);
     YAML::Node mesh;
-    mesh["mesh"]["file"] = name;
+    mesh["mesh"]["file"] = FeatureFile(k);
     list.push_back(mesh);
   }
   w["parts"] = list;
@@ -111,44 +113,104 @@ std::string PlateLine(const parts::RandomMould& m) {
 
 }  // namespace
 
+namespace {
+
+// One part as it is written: its scene text (below the first line, which names the parts file)
+// and its meshes.
+struct DrawnPart {
+  std::string name, first_line, body;
+  parts::RandomMould mould;
+};
+
+DrawnPart DrawPart(const PartsFile& pf, int k) {
+  DrawnPart d;
+  const uint64_t seed = pf.params.seed + static_cast<uint64_t>(k);
+  d.mould = parts::MakeRandomMould(pf.params, seed);
+  d.name = PartName(k, pf.params.count);
+  YAML::Node scene = YAML::Clone(pf.scene);
+  scene["workpiece"] = WorkpieceNode(d.mould);
+  scene["scan"]["region"]["min"] = Seq({d.mould.region_min.x(), d.mould.region_min.y()});
+  scene["scan"]["region"]["max"] = Seq({d.mould.region_max.x(), d.mould.region_max.y()});
+  d.first_line = Str("# Random mould (povscan make-parts ", pf.file.string(), ")\n");
+  std::ostringstream text;
+  text << "# seed " << seed << ": " << PlateLine(d.mould) << "\n";
+  for (const auto& f : d.mould.features) text << "#   " << f << "\n";
+  YAML::Emitter out;
+  out << scene;
+  text << out.c_str() << "\n";
+  d.body = text.str();
+  return d;
+}
+
+// Throws Error unless DIR/NAME/scene.yaml is absent (if `may_be_absent`) or holds this part.
+void CheckSamePart(const DrawnPart& d,
+                   const fs::path& dir,
+                   const PartsFile& pf,
+                   bool may_be_absent) {
+  const fs::path file = dir / d.name / "scene.yaml";
+  if (!fs::exists(file)) {
+    POVSCAN_THROW_UNLESS(may_be_absent,
+                         file.string(),
+                         "no such part: make it first (povscan make-parts ",
+                         pf.file.string(),
+                         " -o ",
+                         dir.string(),
+                         ")");
+    return;
+  }
+  const std::string text = ReadText(file);
+  const size_t eol = text.find('\n');
+  POVSCAN_THROW_UNLESS(eol != std::string::npos && text.substr(eol + 1) == d.body,
+                       file.string(),
+                       "holds another part than ",
+                       pf.file.string(),
+                       " draws there: write to another folder (-o), or remove it");
+}
+
+}  // namespace
+
 std::vector<fs::path> MakeParts(const fs::path& parts_file,
                                 const fs::path& dir,
                                 const WorkLimits& limits) {
   const PartsFile pf = LoadPartsFile(parts_file);
+  std::vector<DrawnPart> drawn;
+  for (int k = 0; k < pf.params.count; ++k) {
+    drawn.push_back(DrawPart(pf, k));
+    CheckSamePart(drawn.back(), dir, pf, true);  // before anything is written
+  }
   fs::create_directories(dir);
   std::ostringstream md;
   md << "# Random moulds\n\nFrom `" << parts_file.string() << "`: " << pf.params.count
-     << " parts, seeds " << pf.params.seed << " to " << pf.params.seed + pf.params.count - 1
-     << " (parts/random_mould.h).\n";
+     << (pf.params.count == 1 ? " part" : " parts") << ", seeds " << pf.params.seed << " to "
+     << pf.params.seed + pf.params.count - 1 << " (parts/random_mould.h).\n";
   std::vector<fs::path> scenes;
-  for (int k = 0; k < pf.params.count; ++k) {
-    const uint64_t seed = pf.params.seed + static_cast<uint64_t>(k);
-    const parts::RandomMould m = parts::MakeRandomMould(pf.params, seed);
-    const fs::path part_dir = dir / PartName(k, pf.params.count);
+  for (const DrawnPart& d : drawn) {
+    const fs::path part_dir = dir / d.name;
     fs::create_directories(part_dir);
-    YAML::Node scene = YAML::Clone(pf.scene);
-    scene["workpiece"] = WorkpieceNode(m, part_dir);
-    scene["scan"]["region"]["min"] = Seq({m.region_min.x(), m.region_min.y()});
-    scene["scan"]["region"]["max"] = Seq({m.region_max.x(), m.region_max.y()});
-    std::ostringstream text;
-    text << "# Random mould, seed " << seed << " (povscan make-parts " << parts_file.string()
-         << "): " << PlateLine(m) << "\n";
-    for (const auto& f : m.features) text << "#   " << f << "\n";
-    YAML::Emitter out;
-    out << scene;
-    text << out.c_str() << "\n";
-    WriteText(part_dir / "scene.yaml", text.str());
+    for (size_t k = 0; k < d.mould.meshes.size(); ++k)
+      WriteBinaryStl(d.mould.meshes[k], part_dir / FeatureFile(k));
+    WriteText(part_dir / "scene.yaml", d.first_line + d.body);
     try {
       LoadSceneConfig(part_dir / "scene.yaml", limits);  // a part is a scene like any other
     } catch (const Error& e) {
       throw Error(Str(parts_file.string(), " key 'scene'"), Str("as written to ", e.what()));
     }
-    md << "\n## " << PartName(k, pf.params.count) << " (seed " << seed << ")\n\n- " << PlateLine(m)
-       << "\n";
-    for (const auto& f : m.features) md << "- " << f << "\n";
+    md << "\n## " << d.name << " (seed " << d.mould.seed << ")\n\n- " << PlateLine(d.mould) << "\n";
+    for (const auto& f : d.mould.features) md << "- " << f << "\n";
     scenes.push_back(part_dir / "scene.yaml");
   }
   WriteText(dir / "parts.md", md.str());
+  return scenes;
+}
+
+std::vector<fs::path> FindParts(const fs::path& parts_file, const fs::path& dir) {
+  const PartsFile pf = LoadPartsFile(parts_file);
+  std::vector<fs::path> scenes;
+  for (int k = 0; k < pf.params.count; ++k) {
+    const DrawnPart d = DrawPart(pf, k);
+    CheckSamePart(d, dir, pf, false);
+    scenes.push_back(dir / d.name / "scene.yaml");
+  }
   return scenes;
 }
 
@@ -170,6 +232,8 @@ std::string Spread(std::vector<double> v, int precision, double scale = 1) {
 }  // namespace
 
 namespace {
+
+std::string Parts(size_t n) { return Str(n, n == 1 ? " part" : " parts"); }
 
 // The study's counts and spreads over its parts.
 struct StudyTally {
@@ -207,9 +271,9 @@ struct StudyTally {
          << " of " << rms_known << ").\n";
     md << "\nmin / median / max over the parts: adaptive coverage " << Spread(coverages, 2, 100)
        << " %; time ratio to the cheapest raster reaching it " << Spread(ratio_any, 2) << " ("
-       << ratio_any.size() << " parts where one does); along the scene's direction "
-       << Spread(ratio_along, 2) << " (" << ratio_along.size()
-       << " parts); to the best-covering raster " << Spread(ratio_best, 2) << ".\n";
+       << Parts(ratio_any.size()) << " where one does); along the scene's direction "
+       << Spread(ratio_along, 2) << " (" << Parts(ratio_along.size())
+       << "); to the best-covering raster " << Spread(ratio_best, 2) << ".\n";
     return md.str();
   }
 };
@@ -230,11 +294,18 @@ StrategyTables TabulatePartsStudy(const std::vector<PartResult>& parts, bool pre
       << "part,adaptive_coverage,adaptive_time_s,adaptive_rms_mm,best_raster,best_raster_coverage,"
          "best_raster_time_s,cheapest_any,cheapest_any_time_s,time_ratio_any,cheapest_along,"
          "cheapest_along_time_s,time_ratio_along,rms_reference,rms_reference_mm,coverage_holds,"
-         "time_any_holds,time_along_holds,rms_holds,adaptive_rms_every_point_mm\n";
-  md << "| part | adaptive coverage | best raster | adaptive time (s) | cheapest raster reaching "
+         "time_any_holds,time_along_holds,rms_holds,adaptive_rms_every_point_mm,"
+         "time_any_vacuous,time_along_vacuous,time_ratio_best\n";
+  md << "Targets: C coverage >= 99.5 % and at least the best raster's; T time <= 1.0 x the "
+        "cheapest raster reaching the adaptive coverage (either direction); A time <= 0.7 x the "
+        "cheapest such raster along the scene's pass direction; R RMS <= that raster's (or the "
+        "best-covering one's; scanned rows only). Lower-case t, a: held only because no raster "
+        "reaches the adaptive coverage; - not held.\n\n"
+     << "| part | adaptive coverage | best raster | adaptive time (s) | cheapest raster reaching "
         "it "
-        "| ratio | along the scene | ratio | RMS adaptive / raster (mm) | targets |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "| ratio | along the scene | ratio | ratio to the best raster | RMS adaptive / raster (mm) "
+        "| targets |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   StudyTally tally;
   for (const PartResult& p : parts) {
     const StrategyVerdict& v = p.verdict;
@@ -250,14 +321,21 @@ StrategyTables TabulatePartsStudy(const std::vector<PartResult>& parts, bool pre
         << name_of(v.cheapest_along) << ',' << time_of(v.cheapest_along) << ','
         << Ratio(v, v.cheapest_along) << ',' << name_of(v.rms_reference) << ',' << ref_rms << ','
         << v.CoverageHolds() << ',' << v.TimeHoldsAny() << ',' << v.TimeHoldsAlong() << ','
-        << (rms_ok ? (*rms_ok ? "1" : "0") : "") << ',' << v.adaptive_rms_every_point << '\n';
+        << (rms_ok ? (*rms_ok ? "1" : "0") : "") << ',' << v.adaptive_rms_every_point << ','
+        << !v.cheapest_any << ',' << !v.cheapest_along << ',' << Ratio(v, v.best_raster) << '\n';
     md << "| " << name << " | " << FixedOrDash(100 * v.adaptive_coverage, 2) << " % | "
        << FixedOrDash(100 * v.best_raster_coverage, 2) << " % | "
        << FixedOrDash(v.adaptive_time_s, 2) << " | " << RasterCell(v.cheapest_any) << " | "
        << FixedOrDash(Ratio(v, v.cheapest_any), 2) << " | " << RasterCell(v.cheapest_along) << " | "
-       << FixedOrDash(Ratio(v, v.cheapest_along), 2) << " | " << FixedOrDash(v.adaptive_rms, 4)
+       << FixedOrDash(Ratio(v, v.cheapest_along), 2) << " | "
+       << FixedOrDash(Ratio(v, v.best_raster), 2) << " | " << FixedOrDash(v.adaptive_rms, 4)
        << " / " << FixedOrDash(ref_rms, 4) << " | " << (v.CoverageHolds() ? "C" : "-")
-       << (v.TimeHoldsAny() ? "T" : "-") << (v.TimeHoldsAlong() ? "A" : "-")
+       << (!v.TimeHoldsAny() ? "-"
+           : v.cheapest_any  ? "T"
+                             : "t")
+       << (!v.TimeHoldsAlong() ? "-"
+           : v.cheapest_along  ? "A"
+                               : "a")
        << (rms_ok ? (*rms_ok ? "R" : "-") : "") << " |\n";
     tally.Add(v);
   }
@@ -287,7 +365,10 @@ std::string ProgressLine(const PartResult& p) {
 std::string RunPartsStudy(const fs::path& parts_file,
                           const fs::path& dir,
                           const PartsStudyOptions& o) {
-  const std::vector<fs::path> scenes = MakeParts(parts_file, dir, o.scan.limits);
+  // --tabulate writes nothing but the tables: the parts must be there, and be this file's.
+  const std::vector<fs::path> scenes = o.mode == PartsStudyMode::kTabulate
+                                           ? FindParts(parts_file, dir)
+                                           : MakeParts(parts_file, dir, o.scan.limits);
   std::vector<SceneConfig> configs;
   for (const auto& s : scenes) {
     configs.push_back(LoadSceneConfig(s, o.scan.limits));
@@ -314,7 +395,10 @@ std::string RunPartsStudy(const fs::path& parts_file,
       : o.mode == PartsStudyMode::kScan
           ? "Scanned for real (compare-strategies).\n\n"
           : "Scanned for real, tabulated from each part's compare/ folder.\n\n";
-  const std::string head = Str("# Strategies on ", results.size(), " random moulds\n\n", how);
+  const std::string head = Str("# Strategies on ",
+                               results.size(),
+                               results.size() == 1 ? " random mould\n\n" : " random moulds\n\n",
+                               how);
   WriteText(dir / "parts_study.csv", t.csv);
   WriteText(dir / "parts_study.md", head + t.markdown);
   return head + t.markdown;

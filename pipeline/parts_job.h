@@ -24,10 +24,16 @@
 namespace povscan::pipeline {
 
 /// `povscan make-parts`: writes the parts file's random moulds as scene files (each loaded back
-/// and checked as any scene file is, against `limits`). Returns the scene files in order.
+/// and checked as any scene file is, against `limits`). Refuses, before writing, a folder whose
+/// part_NN holds another part. Returns the scene files in order.
 std::vector<std::filesystem::path> MakeParts(const std::filesystem::path& parts_file,
                                              const std::filesystem::path& dir,
                                              const WorkLimits& limits = {});
+
+/// The scene files of the parts `parts_file` draws, already in `dir` (nothing is written). Throws
+/// Error naming the first part that is missing or is not the one the file draws.
+std::vector<std::filesystem::path> FindParts(const std::filesystem::path& parts_file,
+                                             const std::filesystem::path& dir);
 
 /// One part's comparison.
 struct PartResult {

@@ -367,8 +367,12 @@ refused "parts-study, huge raster" "key 'scan." "$POVSCAN" parts-study \
   "$(parts_file pl 'count: 2, size_mm: [1000, 1000]' ', speed: 1e-3')" -o "$TMP/mp" --predict
 refused "parts-study --predict --tabulate" "--tabulate" "$POVSCAN" parts-study "$(parts_file pt 'count: 1')" \
   -o "$TMP/mp" --predict --tabulate
-refused "parts-study --tabulate, nothing run" "has not been run" "$POVSCAN" parts-study \
+refused "parts-study --tabulate, no parts" "no such part" "$POVSCAN" parts-study \
   "$(parts_file pn 'count: 1')" -o "$TMP/mp_none" --tabulate
+[ -e "$TMP/mp_none" ] && fail "parts-study --tabulate wrote $TMP/mp_none"
+printf 'random_moulds: { count: 1 }\nscene:\n  probe: %s\n' "$SRC/examples/probes/paper_probe.yaml" \
+  >"$TMP/noscan.yaml"
+refused "scene: without scan:" "needs a 'scan:' map" "$POVSCAN" make-parts "$TMP/noscan.yaml" -o "$TMP/mp"
 refused "parts-study --predict -j 0" "--processes" "$POVSCAN" parts-study "$(parts_file pj 'count: 1')" -o "$TMP/mp" \
   --predict -j 0
 

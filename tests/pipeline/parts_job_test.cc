@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
@@ -134,7 +135,7 @@ TEST(PartsJobTest, StudyTablesCountTheTargetsHeld) {
   EXPECT_THAT(t.markdown, testing::HasSubstr("to the best-covering raster 0.60 / 1.05 / 1.50"));
   EXPECT_THAT(t.markdown,
               testing::HasSubstr("RMS <= that raster's (or the best-covering one's): 1 of 2"));
-  EXPECT_THAT(t.markdown, testing::HasSubstr("1.50 / 1.50 / 1.50 (1 parts where one does)"));
+  EXPECT_THAT(t.markdown, testing::HasSubstr("1.50 / 1.50 / 1.50 (1 part where one does)"));
   EXPECT_THAT(t.markdown, testing::HasSubstr("| part_00 | 99.90 % | 99.00 % | 3.00 | none |"));
   EXPECT_EQ(std::count(t.csv.begin(), t.csv.end(), '\n'), 3);
   EXPECT_THAT(TabulatePartsStudy(parts, true).markdown, testing::HasSubstr("R RMS: not measured"));
@@ -170,13 +171,23 @@ TEST(PartsJobTest, TabulateReadsEachPartsRows) {
   PartsStudyOptions o;
   o.mode = PartsStudyMode::kTabulate;
   o.scan.progress = false;
-  try {
-    RunPartsStudy(file, dir / "out", o);
-    ADD_FAILURE() << "tabulated rows that were never run";
-  } catch (const Error& e) {
-    EXPECT_THAT(e.what(), testing::HasSubstr("strategy 'raster_y_o20' has not been run"));
-  }
+  auto refused = [&](const fs::path& parts_file, const std::string& what) {
+    try {
+      RunPartsStudy(parts_file, dir / "out", o);
+      ADD_FAILURE() << "tabulated what is not there";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr(what));
+    }
+  };
+  refused(file, "no such part: make it first");
+  EXPECT_FALSE(fs::exists(dir / "out"));  // --tabulate writes nothing but its tables
   const auto scenes = MakeParts(file, dir / "out");
+  refused(file, "strategy 'raster_y_o20' has not been run");
+  // Another parts file's parts are not this one's: neither tabulated nor written over.
+  const std::string other = std::regex_replace(PartsText(), std::regex("seed: 40"), "seed: 9");
+  const fs::path other_file = WriteParts(dir / "other", other);
+  refused(other_file, "holds another part than");
+  EXPECT_THROW(MakeParts(other_file, dir / "out"), Error);
   for (const auto& scene : scenes)
     for (const std::string& name : StrategyNames(LoadSceneConfig(scene))) {
       const bool adaptive = name == "adaptive";
