@@ -159,14 +159,29 @@ YamlMap::YamlMap(const YamlNode& node) : node_(node) {
       node.raw().IsMap(), node.Source(), "expected a map of keys, got ", ScalarText(node.raw()));
 }
 
+namespace {
+
+// A key written with nothing after it (`count:`) is YAML's null: refused, not read as absent,
+// so that a value left out by mistake does not silently become the default.
+void RefuseEmpty(const YamlNode& c) {
+  POVSCAN_THROW_UNLESS(!(c.raw().IsDefined() && c.raw().IsNull()),
+                       c.Source(),
+                       "has no value; give one, or remove the key for its default");
+}
+
+}  // namespace
+
 bool YamlMap::Has(const std::string& key) {
   known_.insert(key);
-  return node_.Child(key).Defined();
+  const YamlNode c = node_.Child(key);
+  RefuseEmpty(c);
+  return c.Defined();
 }
 
 YamlNode YamlMap::Need(const std::string& key) {
   known_.insert(key);
   YamlNode c = node_.Child(key);
+  RefuseEmpty(c);
   POVSCAN_THROW_UNLESS(c.Defined(), node_.Source(), "missing required key '", c.key_path(), "'");
   return c;
 }

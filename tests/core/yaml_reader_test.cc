@@ -45,6 +45,20 @@ TEST(YamlReaderTest, DefaultsAndValues) {
   EXPECT_EQ(p.v, Eigen::Vector3d(1, 2, 3));
 }
 
+TEST(YamlReaderTest, AKeyWithNoValueIsAnErrorNotTheDefault) {
+  // `count:` with nothing after it is YAML's null; reading it as absent would silently give the
+  // default to a value the user meant to write.
+  for (const char* text : {"speed: 1\ncount:\n", "{count: }", "count: ~\n", "count: null\n"}) {
+    const std::string msg = ErrorOf([&] { Load(text); });
+    EXPECT_THAT(msg,
+                AllOf(HasSubstr("test.yaml:"), HasSubstr("key 'count'"), HasSubstr("has no value")))
+        << text;
+  }
+  const YamlNode root = LoadYamlString("speed:\n", "test.yaml");
+  YamlMap m(root);
+  EXPECT_THAT(ErrorOf([&] { m.Need("speed"); }), HasSubstr("has no value"));
+}
+
 TEST(YamlReaderTest, UnknownKeyNamesFileLineAndKey) {
   const std::string msg = ErrorOf([] { Load("speed: 1\nsped: 2\n"); });
   EXPECT_THAT(msg,
