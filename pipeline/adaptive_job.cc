@@ -621,9 +621,6 @@ std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const f
   const std::vector<char> scannable = planner::ScannableCells(truth, ctx, c.coverage);
   report["predicted_scannable_coverage"] =
       planner::PredictedCoverage(truth, ctx, p.predictions, &scannable);
-  planner::WriteCoverageMap(planner::PredictedSamples(truth, ctx, p.predictions, &scannable),
-                            ctx.grid.MinCell(),
-                            dir / "coverage_predicted.png");
   if (p.stage2) report["stage2"] = CoverJson(*p.stage2);
   report["coverage_model"] =
       "the scene's exact geometry, on a " + Str(ctx.grid.MinCell()) + " mm grid";

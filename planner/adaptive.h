@@ -251,7 +251,7 @@ double PredictedCoverage(const RayCaster& model,
 
 /// One sample per surface cell of ctx.grid (its centre's vertical ray on `model`): covered if a
 /// prediction measures the cell, scannable as `scannable` marks it (every cell if null); for
-/// PredictedCoverage and the predicted coverage map.
+/// PredictedCoverage, or a map of them (planner/coverage.h CoverageMapPng).
 std::vector<SurfaceSample> PredictedSamples(const RayCaster& model,
                                             const PlanningContext& ctx,
                                             const std::vector<Prediction>& predictions,
