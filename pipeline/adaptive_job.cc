@@ -71,6 +71,14 @@ struct AdaptiveRun {
   std::vector<std::string> notes;  ///< ScanNotes: what the configuration cannot deliver.
 };
 
+// The 12 largest of `holes`, largest first: each gets a supplementary pass.
+void KeepLargest(std::vector<planner::Hole>* holes) {
+  std::sort(holes->begin(), holes->end(), [](const auto& a, const auto& b) {
+    return a.cells.size() > b.cells.size();
+  });
+  if (holes->size() > 12) holes->resize(12);
+}
+
 // The two stages in order, each pass scanned (for real or by prediction) before the next one is
 // placed: stage 1 by the next-pass rule, a supplementary pass per occlusion, then stage 2's cover.
 class StageRunner {
@@ -158,10 +166,7 @@ class StageRunner {
     const planner::HeightMap map = planner::BuildHeightMap(stage1_, g1);
     auto holes = planner::FindHoles(map, c_.adaptive.min_hole_cells);
     run_.holes = static_cast<int>(holes.size());
-    std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) {
-      return a.cells.size() > b.cells.size();
-    });
-    if (holes.size() > 12) holes.resize(12);  // the largest; stage 2 covers what remains
+    KeepLargest(&holes);  // stage 2 covers what remains
     const RayCaster model(Workpiece{0.6, {map.ToMesh(FloorZ())}, {}});
     auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
     std::vector<robot::PassSpec> supp =
@@ -213,10 +218,7 @@ class StageRunner {
     for (const auto& d : run_.data) all.insert(all.end(), d.cloud.begin(), d.cloud.end());
     const planner::HeightMap map = planner::BuildHeightMap(all, ctx_.grid);
     auto holes = planner::FindHoles(map, c_.adaptive.min_hole_cells);
-    std::sort(holes.begin(), holes.end(), [](const auto& a, const auto& b) {
-      return a.cells.size() > b.cells.size();
-    });
-    if (holes.size() > 12) holes.resize(12);  // the largest; the next round takes the rest
+    KeepLargest(&holes);  // the next round takes the rest
     if (holes.empty()) return false;
     const RayCaster model(Workpiece{0.6, {map.ToMesh(FloorZ())}, {}});
     auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
