@@ -1,5 +1,6 @@
 #include "calib/target_detection.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -24,6 +25,57 @@ double Sample(const cv::Mat& img, const Vector2d& p) {
 Vector2d Map(const cv::Mat& H, double x, double y) {
   const cv::Mat q = H * (cv::Mat_<double>(3, 1) << x, y, 1);
   return {q.at<double>(0) / q.at<double>(2), q.at<double>(1) / q.at<double>(2)};
+}
+
+// Keys' (1981) cubic convolution kernel (a = -0.5) and its derivative.
+double Keys(double x) {
+  x = std::abs(x);
+  if (x < 1) return (1.5 * x - 2.5) * x * x + 1;
+  if (x < 2) return ((-0.5 * x + 2.5) * x - 4) * x + 2;
+  return 0;
+}
+double KeysDerivative(double x) {
+  const double s = x < 0 ? -1 : 1;
+  x = std::abs(x);
+  if (x < 1) return s * (4.5 * x - 5) * x;
+  if (x < 2) return s * ((-1.5 * x + 5) * x - 4);
+  return 0;
+}
+
+// The bicubic interpolant of `f` (CV_32FC1) at `p` and its gradient; false where its 4 x 4 taps
+// leave the image.
+bool SampleCubic(const cv::Mat& f, const Vector2d& p, double* value, Vector2d* gradient) {
+  const int x0 = static_cast<int>(std::floor(p.x())), y0 = static_cast<int>(std::floor(p.y()));
+  if (x0 < 1 || y0 < 1 || x0 + 2 >= f.cols || y0 + 2 >= f.rows) return false;
+  double wx[4], dx[4], wy[4], dy[4];
+  for (int i = 0; i < 4; ++i) {
+    wx[i] = Keys(p.x() - (x0 - 1 + i)), dx[i] = KeysDerivative(p.x() - (x0 - 1 + i));
+    wy[i] = Keys(p.y() - (y0 - 1 + i)), dy[i] = KeysDerivative(p.y() - (y0 - 1 + i));
+  }
+  double v = 0, gx = 0, gy = 0;
+  for (int j = 0; j < 4; ++j) {
+    const float* row = f.ptr<float>(y0 - 1 + j) + (x0 - 1);
+    double rv = 0, rd = 0;
+    for (int i = 0; i < 4; ++i) rv += wx[i] * row[i], rd += dx[i] * row[i];
+    v += wy[j] * rv, gx += wy[j] * rd, gy += dy[j] * rv;
+  }
+  *value = v;
+  *gradient = Vector2d(gx, gy);
+  return true;
+}
+
+// The offsets d of the symmetry cost, one of each pair (d, -d), and their weights: a biweight
+// taper (1 - |d|^2 / r^2)^2, so that what enters at the window's rim weighs little.
+std::vector<std::pair<Vector2d, double>> SymmetryOffsets(double radius) {
+  std::vector<std::pair<Vector2d, double>> out;
+  const int r = static_cast<int>(std::floor(radius));
+  for (int dy = 0; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      if (dy == 0 && dx <= 0) continue;
+      const double q = (dx * dx + dy * dy) / (radius * radius);
+      if (q < 1) out.push_back({Vector2d(dx, dy), (1 - q) * (1 - q)});
+    }
+  return out;
 }
 
 // The smallest blob area that keeps a grid of n discs: an eighth of the area of the (n-1)-th
@@ -106,12 +158,122 @@ bool RefineDiscCentres(const cv::Mat& image, int cols, std::vector<cv::Point2f>*
   return true;
 }
 
+// The closest distance between neighbouring corners of a found grid, along its rows and columns.
+double MinCornerSpacing(const std::vector<cv::Point2f>& found, int cols, int rows) {
+  double spacing = 1e300;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const cv::Point2f& p = found[r * cols + c];
+      if (c + 1 < cols)
+        spacing = std::min(spacing, static_cast<double>(cv::norm(found[r * cols + c + 1] - p)));
+      if (r + 1 < rows)
+        spacing = std::min(spacing, static_cast<double>(cv::norm(found[(r + 1) * cols + c] - p)));
+    }
+  return spacing;
+}
+
+// Refines a chessboard's corners in place as `refinement` says; false if one cannot be refined
+// (the symmetry fit singular or leaving its window: the board is then not taken as found).
+bool RefineCorners(const cv::Mat& image,
+                   const CalibrationTarget& t,
+                   CornerRefinement refinement,
+                   std::vector<cv::Point2f>* found) {
+  if (refinement == CornerRefinement::kNone) return true;
+  const double spacing = MinCornerSpacing(*found, t.cols, t.rows);
+  cv::Mat f;
+  image.convertTo(f, CV_32F);
+  if (refinement == CornerRefinement::kSubPix) {
+    // A window of a third of the closest corner spacing: the corner's own four squares only.
+    const int half = std::clamp(static_cast<int>(spacing / 3), 2, 12);
+    cv::cornerSubPix(f,
+                     *found,
+                     cv::Size(half, half),
+                     cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-5));
+    return true;
+  }
+  // Within 0.4 of the spacing the window holds the corner's two edges only (the squares' far
+  // sides lie a spacing away, times the sine of their angle, near 1 in any usable view); the
+  // smoothing's 3 sigma stays inside the squares too (0.4 + 0.3 < 1). Near the image's edge both
+  // shrink so that the window fits in the image; a corner closer than 8 px to it keeps the
+  // detector's position (no window of 2.5 px fits there).
+  const double radius = std::min(20.0, 0.4 * spacing), sigma = std::min(2.0, 0.1 * spacing);
+  for (cv::Point2f& p : *found) {
+    const double edge = std::min({p.x, p.y, f.cols - 1 - p.x, f.rows - 1 - p.y});
+    const double s = std::min(sigma, std::max(0.5, (edge - 6) / 6));
+    const double r = std::min(radius, edge - std::ceil(3 * s) - 4);
+    if (r < 2.5) continue;
+    const auto c = RefineCornerBySymmetry(f, Vector2d(p.x, p.y), r, s);
+    if (!c) return false;
+    p = cv::Point2f(static_cast<float>(c->x()), static_cast<float>(c->y()));
+  }
+  return true;
+}
+
 }  // namespace
 
 const EnumNames<CornerRefinement>& CornerRefinementNames() {
   static const EnumNames<CornerRefinement> names = {{"none", CornerRefinement::kNone},
-                                                    {"subpix", CornerRefinement::kSubPix}};
+                                                    {"subpix", CornerRefinement::kSubPix},
+                                                    {"symmetry", CornerRefinement::kSymmetry}};
   return names;
+}
+
+std::optional<Vector2d> RefineCornerBySymmetry(const cv::Mat& image,
+                                               const Vector2d& start,
+                                               double radius_px,
+                                               double sigma_px) {
+  if (!(radius_px >= 2) || !(sigma_px >= 0)) return std::nullopt;
+  // The image around the corner's reach, smoothed; the taps stay `margin` inside it, where the
+  // smoothing has seen no border. Near the image's edge the pairs that leave it are dropped: each
+  // pair's term vanishes at the centre of symmetry on its own, so dropping some biases nothing.
+  const double reach = std::max(2.0, 0.5 * radius_px);
+  const int margin = static_cast<int>(std::ceil(3 * sigma_px)) + 1;
+  const int half = static_cast<int>(std::ceil(radius_px + reach)) + margin + 3;
+  const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(start.x())) - half,
+                                static_cast<int>(std::floor(start.y())) - half,
+                                2 * half + 1,
+                                2 * half + 1) &
+                       cv::Rect(0, 0, image.cols, image.rows);
+  if (roi.width <= 2 * margin + 4 || roi.height <= 2 * margin + 4) return std::nullopt;
+  cv::Mat smooth;
+  image(roi).convertTo(smooth, CV_32F);
+  if (sigma_px > 0) cv::GaussianBlur(smooth, smooth, cv::Size(0, 0), sigma_px);
+  const cv::Mat patch =
+      smooth(cv::Rect(margin, margin, roi.width - 2 * margin, roi.height - 2 * margin));
+  const Vector2d origin(roi.x + margin, roi.y + margin);
+  const auto offsets = SymmetryOffsets(radius_px);
+  double total_weight = 0;
+  for (const auto& o : offsets) total_weight += o.second;
+  double lo, hi;
+  cv::minMaxLoc(patch, &lo, &hi);
+  const double contrast = hi - lo;  // a flat patch has no corner to find
+  if (!(contrast > 1e-3 * std::max(std::abs(lo), std::abs(hi)))) return std::nullopt;
+  Vector2d c = start - origin;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+    Vector2d g = Vector2d::Zero();
+    double used = 0;
+    for (const auto& [d, w] : offsets) {
+      double v1, v2;
+      Vector2d g1, g2;
+      if (!SampleCubic(patch, c + d, &v1, &g1) || !SampleCubic(patch, c - d, &v2, &g2)) continue;
+      const Vector2d J = g1 - g2;
+      H += w * J * J.transpose();
+      g += w * (v1 - v2) * J;
+      used += w;
+    }
+    if (used < 0.5 * total_weight) return std::nullopt;
+    // Two edges crossing give gradients of the order of the contrast in both directions; a
+    // flat patch or a single edge (no curvature along it) does not.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(H);
+    if (!(eig.eigenvalues()(0) > 1e-4 * used * contrast * contrast)) return std::nullopt;
+    const Vector2d step = -H.ldlt().solve(g);
+    c += step;
+    if (!((c + origin - start).norm() <= reach)) return std::nullopt;
+    if (step.norm() < 1e-6) return c + origin;
+  }
+  return std::nullopt;  // no convergence in 30 steps: not a clean X-junction
 }
 
 std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
@@ -148,23 +310,8 @@ std::optional<std::vector<Vector2d>> DetectTarget(const cv::Mat& image,
       ok = RefineDiscCentres(image, t.cols, &found);
   }
   if (!ok || found.size() != static_cast<size_t>(t.cols * t.rows)) return std::nullopt;
-  if (t.pattern == TargetPattern::kChessboard && refinement == CornerRefinement::kSubPix) {
-    // A window of a third of the closest corner spacing: the corner's own four squares only.
-    double spacing = 1e300;
-    for (int r = 0; r < t.rows; ++r)
-      for (int c = 0; c + 1 < t.cols; ++c)
-        spacing = std::min(
-            spacing,
-            static_cast<double>(cv::norm(found[r * t.cols + c + 1] - found[r * t.cols + c])));
-    const int half = std::clamp(static_cast<int>(spacing / 3), 2, 12);
-    cv::Mat f;
-    image.convertTo(f, CV_32F);
-    cv::cornerSubPix(f,
-                     found,
-                     cv::Size(half, half),
-                     cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-5));
-  }
+  if (t.pattern == TargetPattern::kChessboard && !RefineCorners(image, t, refinement, &found))
+    return std::nullopt;
   // The four walks of the grid: feature (r, c) of the target is found[index(r, c)].
   const std::vector<Eigen::Vector3d> f_T = t.Features_T();
   std::vector<cv::Point2f> plane(f_T.size());

@@ -642,30 +642,41 @@ std::vector<Vector3d> LaserPointsOnChain(const CalibrateConfig& c,
   return pts;
 }
 
-// The laser plane's errors against the truth, as `prefix`laser_plane.normal and .offset_at_150mm.
+// The normal's angle (deg) and the offset (um) at 150 mm from O on the true plane of the laser
+// plane `est` against the probe's y_P = 0, both in one frame A, X_AP being the true probe in A.
+std::pair<double, double> PlaneErrors(const calib::Plane& est, const RigidTransform& X_AP) {
+  const calib::Plane truth(X_AP.linear() * Vector3d::UnitY(), X_AP.translation());
+  const double normal =
+      std::acos(std::min(1.0, std::abs(est.normal().dot(truth.normal())))) * 180 / M_PI;
+  return {normal, 1000 * std::abs(est.signedDistance(X_AP * Vector3d(0, 0, 150)))};
+}
+
+// The laser plane's errors against the truth: `prefix`laser_plane.normal and .offset_at_150mm in
+// the flange frame, through the estimated camera 0 on the flange X_FC0 (what a scan triangulates
+// with), and `prefix`laser_plane.camera0.* in camera 0's frame, estimated against true. The
+// second holds camera 0's own rotation error too: a principal point d px off is matched by a turn
+// of the camera of d / f, which moves the plane 150 mm out by 150 d / f (10 um for 0.1 px).
 void ScorePlaneOf(const std::string& prefix,
                   const calib::Plane& plane_C0,
+                  const RigidTransform& X_FC0,
                   const Probe& truth,
                   std::vector<Scored>* scores) {
-  const RigidTransform X_C0P = truth.cameras[0].X_PC.inverse();
-  const calib::Plane true_plane(X_C0P.linear() * Vector3d::UnitY(), X_C0P.translation());
-  const double normal_err =
-      std::acos(std::min(1.0, std::abs(plane_C0.normal().dot(true_plane.normal())))) * 180 / M_PI;
-  Add(scores, prefix + "laser_plane.normal", 0, 0, "deg", normal_err);
-  const Vector3d at150 = X_C0P * Vector3d(0, 0, 150);  // on the true plane, 150 mm from O
-  Add(scores,
-      prefix + "laser_plane.offset_at_150mm",
-      0,
-      0,
-      "um",
-      1000 * std::abs(plane_C0.signedDistance(at150)));
+  const calib::Plane plane_F(X_FC0.linear() * plane_C0.normal(),
+                             X_FC0 * (-plane_C0.offset() * plane_C0.normal()));
+  const auto [normal_F, offset_F] = PlaneErrors(plane_F, truth.X_FP);
+  Add(scores, prefix + "laser_plane.normal", 0, 0, "deg", normal_F);
+  Add(scores, prefix + "laser_plane.offset_at_150mm", 0, 0, "um", offset_F);
+  const auto [normal_C, offset_C] = PlaneErrors(plane_C0, truth.cameras[0].X_PC.inverse());
+  Add(scores, prefix + "laser_plane.camera0.normal", 0, 0, "deg", normal_C);
+  Add(scores, prefix + "laser_plane.camera0.offset_at_150mm", 0, 0, "um", offset_C);
 }
 
 void ScorePlane(const calib::PlaneFit& fit,
+                const RigidTransform& X_FC0,
                 const Probe& truth,
                 size_t points,
                 std::vector<Scored>* scores) {
-  ScorePlaneOf("", fit.plane, truth, scores);
+  ScorePlaneOf("", fit.plane, X_FC0, truth, scores);
   Add(scores,
       "laser_plane.points",
       static_cast<double>(fit.inliers),
@@ -795,7 +806,7 @@ std::optional<calib::SheetOfLightState> RunChessboard(const CalibrateConfig& c,
   // The laser plane in camera 0.
   const auto pts = LaserPointsOnChain(c, stations, X_BF, chain, dir);
   const calib::PlaneFit fit = calib::FitPlane(pts, c.plane, src + " key 'laser_plane'");
-  ScorePlane(fit, truth, pts.size(), &out.scores);
+  ScorePlane(fit, chain.X_FC0, truth, pts.size(), &out.scores);
   // The calibrated probe frame, the cameras in it and the tool.
   const RigidTransform X_PC0 = calib::ProbeFrameFromPlane(fit.plane, truth.cameras[0].X_PC);
   const RigidTransform X_PC1 = X_PC0 * X_C0C1;
@@ -842,7 +853,7 @@ void RunSheetOfLight(const CalibrateConfig& c,
                                               c.file.string() + " key 'sheet_of_light'");
   const std::string p = "sheet_of_light.";
   const RigidTransform true_FC0 = truth.X_FP * truth.cameras[0].X_PC;
-  ScorePlaneOf(p + "start.", start.plane_C0, truth, &out.scores);
+  ScorePlaneOf(p + "start.", start.plane_C0, start.X_FC[0], truth, &out.scores);
   AddPose(&out.scores, p + "start.hand_eye", start.X_FC[0], true_FC0);
   Add(&out.scores, p + "rms", 1000 * r.rms_mm, 0, "um");
   Add(&out.scores,
@@ -856,7 +867,7 @@ void RunSheetOfLight(const CalibrateConfig& c,
     Add(&out.scores, cam + "rms", 1000 * r.camera_rms_mm[k], 0, "um");
     AddIntrinsics(&out.scores, cam, r.estimate.cameras[k], truth.cameras[k], std::nullopt);
   }
-  ScorePlaneOf(p, r.estimate.plane_C0, truth, &out.scores);
+  ScorePlaneOf(p, r.estimate.plane_C0, r.estimate.X_FC[0], truth, &out.scores);
   AddPose(&out.scores, p + "hand_eye", r.estimate.X_FC[0], true_FC0);
   // The probe frame, the cameras in it and the tool, as the chessboard procedure defines them.
   const RigidTransform X_PC0 =

@@ -18,7 +18,7 @@
 //   laser_plane: { inlier_mm: 0.05, iterations: 500 }
 //   bundle: { refine_intrinsics: true, fix_k3: true, max_iterations: 100 }
 //   flood_irradiance: 0.9
-//   corner_refinement: none        # or subpix (cv::cornerSubPix on the float image)
+//   corner_refinement: symmetry    # or none (findChessboardCornersSB's own), subpix (cornerSubPix)
 //   render: {...}, sensor: {...}   # optional: replace the scene's for the calibration images
 //   method: chessboard             # chessboard | sheet_of_light | both
 //   sheet_of_light: {...}          # with sheet_of_light or both (pipeline/sheet_of_light_job.h)
@@ -72,8 +72,9 @@ struct CalibrateConfig {
   calib::PlaneFitParams plane;             ///< `laser_plane:`
   calib::RobotBundleParams bundle;         ///< `bundle:` the refinement with the robot's poses
   double flood_irradiance{0.9};            ///< `flood_irradiance:`
-  /// `corner_refinement:` none | subpix (calib/target_detection.h).
-  calib::CornerRefinement corner_refinement{calib::CornerRefinement::kNone};
+  /// `corner_refinement:` symmetry | none | subpix (calib/target_detection.h); symmetry's
+  /// corners are 3 x closer to the truth on the renders than findChessboardCornersSB's.
+  calib::CornerRefinement corner_refinement{calib::CornerRefinement::kSymmetry};
   /// `sheet_of_light:` required by method sheet_of_light and both, refused otherwise.
   std::optional<SheetOfLightConfig> sheet_of_light;
 };

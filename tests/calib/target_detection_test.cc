@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <opencv2/imgproc.hpp>
 
 #include "image_proc/sensor_model.h"
@@ -65,6 +66,104 @@ TEST(TargetDetectionTest, CircleGridThroughTheSensorModel) {
       EXPECT_LT(worst, 0.2) << "seed " << seed << (img == &ideal ? " ideal" : " noisy");
     }
   }
+}
+
+// A board of `cols` x `rows` inner corners at integer board coordinates (0..cols-1, 0..rows-1),
+// with a light margin around its squares, seen through the homography `H` (board plane to image)
+// and area-sampled k x k per pixel: the image of a printed board in perspective. Square (i, j)
+// (x in [i, i + 1]) is light when i + j is even; values 0.1 and 0.9.
+cv::Mat ChessboardThrough(const Eigen::Matrix3d& H, cv::Size size, int cols, int rows, int k = 8) {
+  const Eigen::Matrix3d Hinv = H.inverse();
+  cv::Mat img(size, CV_32FC1);
+  for (int v = 0; v < size.height; ++v)
+    for (int u = 0; u < size.width; ++u) {
+      double sum = 0;
+      for (int b = 0; b < k; ++b)
+        for (int a = 0; a < k; ++a) {
+          const Eigen::Vector3d q =
+              Hinv * Eigen::Vector3d(u - 0.5 + (a + 0.5) / k, v - 0.5 + (b + 0.5) / k, 1);
+          const double x = q.x() / q.z(), y = q.y() / q.z();
+          const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
+          const bool board = i >= -1 && i < cols && j >= -1 && j < rows;
+          sum += !board || (i + j + 2) % 2 == 0 ? 0.9 : 0.1;
+        }
+      img.at<float>(v, u) = static_cast<float>(sum / (k * k));
+    }
+  return img;
+}
+
+// The image of board point (x, y) under H.
+Eigen::Vector2d Through(const Eigen::Matrix3d& H, double x, double y) {
+  const Eigen::Vector3d q = H * Eigen::Vector3d(x, y, 1);
+  return q.head<2>() / q.z();
+}
+
+// The RMS distance of each found corner from the nearest true one (the walk is tested above).
+double CornerRms(const std::vector<Eigen::Vector2d>& found,
+                 const Eigen::Matrix3d& H,
+                 int cols,
+                 int rows) {
+  double ss = 0;
+  for (const auto& p : found) {
+    double best = 1e300;
+    for (int j = 0; j < rows; ++j)
+      for (int i = 0; i < cols; ++i) best = std::min(best, (p - Through(H, i, j)).squaredNorm());
+    ss += best;
+  }
+  return std::sqrt(ss / static_cast<double>(found.size()));
+}
+
+// A board turned, sheared and in strong perspective (its squares 24-36 px): the symmetry fit puts
+// each corner within 0.005 px of the truth from a start 1.5 px off; through DetectTarget the whole
+// board's RMS is far below findChessboardCornersSB's own (0.0015 against 0.050 px here), and
+// through industrial_cmos's noise still lower (0.124 against 0.164 px).
+TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
+  CalibrationTarget t;
+  t.cols = 7;
+  t.rows = 6;
+  t.pitch_mm = 4;
+  const double a = 0.4;
+  Eigen::Matrix3d H;
+  H << 30 * std::cos(a), -33 * std::sin(a + 0.1), 151.3, 30 * std::sin(a), 33 * std::cos(a + 0.1),
+      57.8, 0.0015, -0.002, 1;
+  const cv::Mat ideal = ChessboardThrough(H, cv::Size(400, 360), t.cols, t.rows);
+  double worst = 0;
+  for (int j = 0; j < t.rows; ++j)
+    for (int i = 0; i < t.cols; ++i) {
+      const Eigen::Vector2d truth = Through(H, i, j);
+      const auto c = RefineCornerBySymmetry(ideal, truth + Eigen::Vector2d(1.2, -0.9), 10);
+      ASSERT_TRUE(c) << i << "," << j;
+      worst = std::max(worst, (*c - truth).norm());
+    }
+  EXPECT_LT(worst, 0.005);
+  const auto sensor = image_proc::SensorPreset("industrial_cmos");
+  const cv::Mat noisy =
+      image_proc::NormalizeDigital(image_proc::ApplySensor(ideal, sensor, 7), sensor.bit_depth);
+  for (const cv::Mat* img : {&ideal, &noisy}) {
+    const auto plain = DetectTarget(*img, t, CornerRefinement::kNone);
+    const auto refined = DetectTarget(*img, t, CornerRefinement::kSymmetry);
+    ASSERT_TRUE(plain && refined);
+    const double e_plain = CornerRms(*plain, H, t.cols, t.rows),
+                 e_refined = CornerRms(*refined, H, t.cols, t.rows);
+    std::cout << (img == &ideal ? "ideal" : "noisy") << ": findChessboardCornersSB " << e_plain
+              << " px, symmetry " << e_refined << " px\n";
+    EXPECT_LT(e_refined, img == &ideal ? 0.005 : 0.85 * e_plain);
+  }
+}
+
+// A start too far from any corner (inside a square, on a single edge), too close to the border or
+// with too small a window is refused.
+TEST(TargetDetectionTest, SymmetryRefinementRefusesWhatIsNotACorner) {
+  Eigen::Matrix3d H;
+  H << 30, 0, 100, 0, 30, 100, 0, 0, 1;
+  const cv::Mat img = ChessboardThrough(H, cv::Size(240, 240), 5, 5, 4);
+  EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(115, 115), 10));  // inside a square
+  EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(115, 130), 10));  // on one edge
+  EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(5, 100), 10));
+  EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(130, 130), 1.5));
+  const auto c = RefineCornerBySymmetry(img, Eigen::Vector2d(130.6, 129.5), 10);
+  ASSERT_TRUE(c);
+  EXPECT_LT((*c - Eigen::Vector2d(130, 130)).norm(), 0.005);
 }
 
 }  // namespace
