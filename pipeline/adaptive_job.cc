@@ -559,6 +559,7 @@ PredictedPlan PredictAdaptive(const SceneConfig& c,
     PassData d;
     const auto pr = planner::PredictPass(truth, ctx, p, 0, true);
     for (const auto& q : pr.points) d.cloud.push_back({q});
+    d.frames = static_cast<int>(PlanOf(c, {p}).frames.size());  // the laser frames it would fly
     out.predictions.push_back(pr);
     return d;
   };
@@ -592,6 +593,9 @@ PredictedPlan PredictPattern(const SceneConfig& c,
     PassRecord r;
     r.name = PassName("pass", static_cast<int>(i));
     r.spec = out.plan.pass_specs[i];
+    r.frames = static_cast<int>(std::count_if(out.plan.frames.begin(),
+                                              out.plan.frames.end(),
+                                              [&](const auto& f) { return f.pass == int(i); }));
     r.window = {fixed,
                 r.spec.frame_rate_hz,
                 r.spec.speed_mm_s,

@@ -85,6 +85,14 @@ TEST(AdaptiveJobTest, PlanOnlyWritesThePlanAndItsPrediction) {
     EXPECT_NE(report.find(Str("\"strategy\": \"", s, "\"")), std::string::npos) << s;
     EXPECT_TRUE(fs::exists(dir / s / "plan.yaml")) << s;
     EXPECT_TRUE(fs::exists(dir / s / "plan_report.json")) << s;
+    // Each pass tells the laser frames it would fly; together they are the plan's.
+    const auto j = nlohmann::json::parse(report);
+    int frames = 0;
+    for (const auto& pass : j.at("pass_details")) {
+      EXPECT_GT(pass.at("frames").get<int>(), 0) << s << " " << pass.at("name");
+      frames += pass.at("frames").get<int>();
+    }
+    if (!j.at("pass_details").empty()) EXPECT_EQ(frames, j.at("frames").get<int>()) << s;
   }
 }
 
