@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "core/error.h"
@@ -72,14 +73,31 @@ double YamlNode::AsDouble() const {
   return v;
 }
 
-long long YamlNode::AsInt() const {
+long long YamlNode::AsIntIn(long long lo, long long hi) const {
   const double v = AsDouble();
-  POVSCAN_THROW_UNLESS(v == std::floor(v) && std::abs(v) < 9e15,
+  POVSCAN_THROW_UNLESS(
+      v == std::floor(v), Source(), "value '", node_.Scalar(), "' is not a whole number");
+  POVSCAN_THROW_UNLESS(v >= static_cast<double>(lo) && v <= static_cast<double>(hi),
                        Source(),
                        "value '",
                        node_.Scalar(),
-                       "' is not a whole number");
+                       "' is out of the representable range; expected a whole number in [",
+                       lo,
+                       ", ",
+                       hi,
+                       "]");
   return static_cast<long long>(v);
+}
+
+long long YamlNode::AsInt() const {
+  // Past 2^53 - 1 a double no longer holds every whole number: 2^53 + 1 would read as 2^53.
+  constexpr long long kMaxExact = (1LL << 53) - 1;
+  return AsIntIn(-kMaxExact, kMaxExact);
+}
+
+int YamlNode::AsInt32() const {
+  return static_cast<int>(
+      AsIntIn(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
 }
 
 bool YamlNode::AsBool() const {
@@ -154,9 +172,37 @@ void CheckRange(const YamlNode& node, double value, const NumberRange& range) {
                        range.Describe());
 }
 
+namespace {
+
+// "a.b" + "c" -> "a.b.c"; "" + "c" -> "c".
+std::string JoinKey(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// Throws Error at the second of two equal keys of the map `map`. yaml-cpp keeps both pairs and a
+// lookup finds the first, so `speed: 10` then `speed: 20` would silently read 10.
+void RefuseDuplicatesIn(const YamlNode& map) {
+  std::map<std::string, int> first_line;  // 0 for a node built in code, with no mark
+  for (const auto& kv : map.raw()) {
+    if (!kv.first.IsScalar()) continue;  // YamlMap::Finish refuses a key that is no plain name
+    const std::string& key = kv.first.Scalar();
+    const auto [it, first] = first_line.emplace(key, kv.first.Mark().line + 1);
+    if (first) continue;
+    throw Error(YamlNode(kv.first, map.file(), JoinKey(map.key_path(), key)).Source(),
+                Str("duplicate key '",
+                    key,
+                    "'",
+                    it->second > 0 ? Str(" (first at line ", it->second, ")") : "",
+                    "; give each key once"));
+  }
+}
+
+}  // namespace
+
 YamlMap::YamlMap(const YamlNode& node) : node_(node) {
   POVSCAN_THROW_UNLESS(
       node.raw().IsMap(), node.Source(), "expected a map of keys, got ", ScalarText(node.raw()));
+  RefuseDuplicatesIn(node);
 }
 
 namespace {
@@ -200,15 +246,9 @@ void YamlMap::Get(const std::string& key, double* out, NumberRange range) {
 
 void YamlMap::Get(const std::string& key, int* out, NumberRange range) {
   if (auto c = Maybe(key)) {
-    const long long v = c->AsInt();
-    CheckRange(*c, static_cast<double>(v), range);
-    POVSCAN_THROW_UNLESS(
-        v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max(),
-        c->Source(),
-        "value ",
-        v,
-        " does not fit an int");
-    *out = static_cast<int>(v);
+    // The range first: it names the values that make sense, the int's bounds only what fits.
+    CheckRange(*c, c->AsDouble(), range);
+    *out = c->AsInt32();
   }
 }
 
@@ -271,9 +311,60 @@ void YamlMap::Finish() const {
     if (known_.count(key)) continue;
     std::string list;
     for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
-    const YamlNode bad(
-        kv.first, node_.file(), node_.key_path().empty() ? key : node_.key_path() + "." + key);
+    const YamlNode bad(kv.first, node_.file(), JoinKey(node_.key_path(), key));
     throw Error(bad.Source(), Str("unknown key '", key, "'; expected one of: ", list));
+  }
+}
+
+namespace {
+
+// The maps and lists already walked: an alias is the very node of its anchor, so without this a
+// few lines of nested aliases would make a walk of billions of nodes.
+class SeenNodes {
+ public:
+  // True the first time `node` is offered.
+  bool Insert(const YAML::Node& node) {
+    std::vector<YAML::Node>& same_place = by_position_[node.Mark().pos];
+    for (const YAML::Node& n : same_place)
+      if (n.is(node)) return false;
+    same_place.push_back(node);
+    return true;
+  }
+
+ private:
+  std::map<int, std::vector<YAML::Node>> by_position_;
+};
+
+// The maps and lists directly under `node`, in document order.
+std::vector<YamlNode> Containers(const YamlNode& node) {
+  std::vector<YamlNode> out;
+  const YAML::Node& raw = node.raw();
+  auto add = [&](const YAML::Node& child, const std::string& path) {
+    if (child.IsMap() || child.IsSequence()) out.emplace_back(child, node.file(), path);
+  };
+  if (raw.IsMap()) {
+    for (const auto& kv : raw)
+      if (kv.first.IsScalar()) add(kv.second, JoinKey(node.key_path(), kv.first.Scalar()));
+  } else if (raw.IsSequence()) {
+    for (size_t i = 0; i < raw.size(); ++i) add(raw[i], Str(node.key_path(), "[", i, "]"));
+  }
+  return out;
+}
+
+}  // namespace
+
+void RefuseDuplicateKeys(const YamlNode& root) {
+  // Depth first without recursion (yaml-cpp allows 2000 levels), the first duplicate in the text
+  // first.
+  std::vector<YamlNode> todo = {root};
+  SeenNodes seen;
+  while (!todo.empty()) {
+    const YamlNode node = todo.back();
+    todo.pop_back();
+    if (!(node.IsMap() || node.IsSequence()) || !seen.Insert(node.raw())) continue;
+    if (node.IsMap()) RefuseDuplicatesIn(node);
+    const std::vector<YamlNode> children = Containers(node);
+    todo.insert(todo.end(), children.rbegin(), children.rend());
   }
 }
 
@@ -291,7 +382,9 @@ YamlNode LoadYamlFile(const std::filesystem::path& file) {
                        "no such file (or not a regular file)",
                        SystemReason(ec));
   try {
-    return YamlNode(YAML::LoadFile(file.string()), file, "");
+    YamlNode root(YAML::LoadFile(file.string()), file, "");
+    RefuseDuplicateKeys(root);
+    return root;
   } catch (const YAML::DeepRecursion& e) {
     throw Error(Str(file.string(), ":", e.mark.line + 1), DeepMessage(e));
   } catch (const YAML::Exception& e) {
@@ -301,7 +394,9 @@ YamlNode LoadYamlFile(const std::filesystem::path& file) {
 
 YamlNode LoadYamlString(const std::string& text, const std::string& name) {
   try {
-    return YamlNode(YAML::Load(text), name, "");
+    YamlNode root(YAML::Load(text), name, "");
+    RefuseDuplicateKeys(root);
+    return root;
   } catch (const YAML::DeepRecursion& e) {
     throw Error(Str(name, ":", e.mark.line + 1), DeepMessage(e));
   } catch (const YAML::Exception& e) {

@@ -1,6 +1,8 @@
 #pragma once
 // Strict YAML reading for parameter structs. Every value read names its file, line and key path in
 // errors; every map must be read through a YamlMap, whose Finish() refuses keys nobody asked for.
+// A key given twice in one map is refused on loading (and again by YamlMap), never read as the
+// first.
 //
 //   YamlMap m(node);
 //   m.Get("speed", &params.speed, Positive());
@@ -82,8 +84,12 @@ class YamlNode {
   bool Defined() const { return node_.IsDefined() && !node_.IsNull(); }
 
   /// Reads the scalar as a double / integer / bool / string, with a clear error on a wrong type.
+  /// AsInt refuses a whole number a double cannot hold exactly (|v| > 2^53 - 1) as "out of the
+  /// representable range", and a fraction as "not a whole number".
   double AsDouble() const;
   long long AsInt() const;
+  /// Like AsInt, but the number must also fit an int ("out of the representable range" if not).
+  int AsInt32() const;
   bool AsBool() const;
   std::string AsString() const;
   /// Reads a sequence of exactly N numbers.
@@ -94,6 +100,7 @@ class YamlNode {
 
  private:
   std::vector<double> AsNumbers(size_t n) const;
+  long long AsIntIn(long long lo, long long hi) const;
   YAML::Node node_;
   std::filesystem::path file_;
   std::string key_path_;
@@ -169,6 +176,11 @@ class YamlMap {
 YamlNode LoadYamlFile(const std::filesystem::path& file);
 /// Parses YAML text; `name` stands in for the file in messages, relative paths resolve against cwd.
 YamlNode LoadYamlString(const std::string& text, const std::string& name = "<string>");
+
+/// Throws Error at the second occurrence ("file:line key 'a.b'") of a key given twice in any map
+/// under `root`, lists and aliases included. LoadYamlFile and LoadYamlString call it; a loader
+/// that parses YAML by other means must call it too.
+void RefuseDuplicateKeys(const YamlNode& root);
 
 /// Throws Error at node's source unless value lies in range.
 void CheckRange(const YamlNode& node, double value, const NumberRange& range);

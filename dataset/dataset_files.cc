@@ -89,7 +89,7 @@ Manifest ReadManifest(const fs::path& file) {
                        kDatasetSchema,
                        "')");
   Manifest m;
-  m.schema_version = static_cast<int>(y.Need("schema_version").AsInt());
+  m.schema_version = y.Need("schema_version").AsInt32();
   POVSCAN_THROW_UNLESS(
       m.schema_version >= kOldestDatasetSchemaVersion && m.schema_version <= kDatasetSchemaVersion,
       y.Need("schema_version").Source(),

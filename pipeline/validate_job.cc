@@ -82,7 +82,7 @@ void SetAxis(ValidateCondition* c, const std::string& axis, const YamlNode& v) {
     c->skew_deg = v.AsDouble();
     CheckRange(v, c->skew_deg, Between(-45, 45));
   } else if (axis == "average_px") {
-    c->average_px = static_cast<int>(v.AsInt());
+    c->average_px = v.AsInt32();
     CheckRange(v, c->average_px, Between(1, 400));
   } else {
     throw Error(v.Source(), Str("unknown sweep axis '", axis, "'"));

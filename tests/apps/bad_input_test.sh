@@ -384,5 +384,14 @@ refused "shadow_margin_mm: 1e300" "shadow_margin_mm" \
 refused "reselect: maybe" "reselect" \
   scan_q "$(scene rs 's|^x||' 'robust: { two_camera: { reselect: maybe } }')"
 
+echo "== a key given twice (yaml-cpp would silently read the first)"
+refused "scan.speed given twice" \
+  "step.yaml:12 key 'scan.speed': duplicate key 'speed' (first at line 11)" \
+  scan_q "$(scene step 's|^  speed: 50|  speed: 50\n  speed: 20|')"
+# scene: in a parts file is no YamlMap's until each part's scene is written: refused on loading.
+refused "scene.scan.standoff twice (make-parts)" \
+  "pd.yaml:4 key 'scene.scan.standoff': duplicate key 'standoff'" \
+  "$POVSCAN" make-parts "$(parts_file pd 'count: 1' ', standoff: 150')" -o "$TMP/mp"
+
 [ $FAILED -eq 0 ] || exit 1
 echo "bad_input_test: all checks passed"

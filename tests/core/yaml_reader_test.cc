@@ -65,6 +65,47 @@ TEST(YamlReaderTest, UnknownKeyNamesFileLineAndKey) {
               AllOf(HasSubstr("test.yaml:2"), HasSubstr("unknown key 'sped'"), HasSubstr("speed")));
 }
 
+TEST(YamlReaderTest, ADuplicateKeyIsAnErrorNotTheFirstValue) {
+  // yaml-cpp keeps both pairs and a lookup finds the first: `speed: 10` then `speed: 20` read 10.
+  EXPECT_EQ(ErrorOf([] { Load("speed: 10\ncount: 2\nspeed: 20\n"); }),
+            "test.yaml:3 key 'speed': duplicate key 'speed' (first at line 1); give each key once");
+  EXPECT_THAT(ErrorOf([] { Load("{speed: 1, \"speed\": 2}"); }),
+              HasSubstr("test.yaml:1 key 'speed': duplicate key 'speed'"));
+  // The same key in two maps is no duplicate.
+  EXPECT_NO_THROW(LoadYamlString("a: {k: 1}\nb: {k: 2}\nc: [{k: 1}, {k: 2}]\n"));
+}
+
+TEST(YamlReaderTest, ADuplicateKeyInANestedMapIsAnErrorOnLoading) {
+  // Refused when the file is read, whether or not a YamlMap ever reads that map.
+  EXPECT_EQ(ErrorOf([] { LoadYamlString("scan:\n  speed: 10\n  speed: 20\n", "s.yaml"); }),
+            "s.yaml:3 key 'scan.speed': duplicate key 'speed' (first at line 2); give each key "
+            "once");
+  EXPECT_THAT(ErrorOf([] {
+                LoadYamlString("parts:\n  - box: {min: 1, max: 2}\n  - box: {min: 1, min: 2}\n",
+                               "s.yaml");
+              }),
+              HasSubstr("s.yaml:3 key 'parts[1].box.min': duplicate key 'min' (first at line 3)"));
+  EXPECT_THAT(ErrorOf([] { LoadYamlString("a: &x {k: 1, k: 2}\nb: *x\n", "s.yaml"); }),
+              HasSubstr("s.yaml:1 key 'a.k': duplicate key 'k'"));
+  // A node built without the loader's check is refused by YamlMap itself.
+  const YamlNode raw(YAML::Load("speed: 1\nspeed: 2\n"), "raw.yaml", "scan");
+  EXPECT_THAT(ErrorOf([&] { YamlMap m(raw); }),
+              HasSubstr("raw.yaml:2 key 'scan.speed': duplicate key 'speed'"));
+}
+
+TEST(YamlReaderTest, TheDuplicateCheckWalksEachAliasedNodeOnce) {
+  // 40 levels of 10 aliases: 10^40 paths through a few kB of text.
+  std::string text = "l0: &l0 [1, 2]\n";
+  for (int i = 1; i <= 40; ++i) {
+    text += Str("l", i, ": &l", i, " [");
+    for (int j = 0; j < 10; ++j) text += Str(j ? ", " : "", "*l", i - 1);
+    text += "]\n";
+  }
+  EXPECT_NO_THROW(LoadYamlString(text + "top: {a: *l40, b: *l40}\n"));
+  EXPECT_THAT(ErrorOf([&] { LoadYamlString(text + "top: {a: *l40, a: *l40}\n", "al.yaml"); }),
+              HasSubstr("al.yaml:42 key 'top.a': duplicate key 'a'"));
+}
+
 TEST(YamlReaderTest, AKeyThatIsNoNameIsAnError) {
   // Found by the probe fuzz target: a tagged empty key, a list or a map as key reached yaml-cpp's
   // string conversion, which threw its own exception past every catch.
@@ -93,6 +134,37 @@ TEST(YamlReaderTest, WrongTypes) {
   EXPECT_THAT(ErrorOf([] { Load("speed: [1]"); }), HasSubstr("expected a number"));
   EXPECT_THAT(ErrorOf([] { Load("mode: c"); }), HasSubstr("'c' is not one of: a | b"));
   EXPECT_THAT(ErrorOf([] { Load("speed: .nan"); }), HasSubstr("not finite"));
+}
+
+TEST(YamlReaderTest, AWholeNumberTooLargeIsOutOfRangeNotAFraction) {
+  auto read_int = [](const std::string& text) {
+    int n = 0;
+    YamlMap m(LoadYamlString(text, "test.yaml"));
+    m.Get("count", &n);
+    return n;
+  };
+  EXPECT_EQ(read_int("count: 2147483647"), 2147483647);
+  EXPECT_EQ(ErrorOf([&] { read_int("count: 99999999999"); }),
+            "test.yaml:1 key 'count': value '99999999999' is out of the representable range; "
+            "expected a whole number in [-2147483648, 2147483647]");
+  for (const char* v : {"count: -2147483649", "count: 1e16"})
+    EXPECT_THAT(ErrorOf([&] { read_int(v); }),
+                HasSubstr("is out of the representable range; expected a whole number in "
+                          "[-2147483648, 2147483647]"))
+        << v;
+  // Past 2^53 - 1 a double would round it: 9007199254740993 would read as ...992.
+  const auto as_int = [](const std::string& v) { return LoadYamlString(v, "n.yaml").AsInt(); };
+  EXPECT_EQ(as_int("9007199254740991"), 9007199254740991LL);
+  for (const char* v : {"9007199254740992", "99999999999999999", "1e300", "-1e16"})
+    EXPECT_THAT(ErrorOf([&] { as_int(v); }),
+                AllOf(HasSubstr("n.yaml:1: value '"),
+                      HasSubstr("' is out of the representable range; expected a whole number in "
+                                "[-9007199254740991, 9007199254740991]")))
+        << v;
+  EXPECT_THAT(ErrorOf([&] { read_int("count: 1.5"); }),
+              HasSubstr("test.yaml:1 key 'count': value '1.5' is not a whole number"));
+  EXPECT_THAT(ErrorOf([&] { read_int("count: abc"); }),
+              HasSubstr("test.yaml:1 key 'count': value 'abc' is not a number"));
 }
 
 TEST(YamlReaderTest, DenormalsAreNumbersAndHugeValuesAreNotFinite) {
