@@ -92,7 +92,9 @@ TEST(AdaptiveJobTest, PlanOnlyWritesThePlanAndItsPrediction) {
       EXPECT_GT(pass.at("frames").get<int>(), 0) << s << " " << pass.at("name");
       frames += pass.at("frames").get<int>();
     }
-    if (!j.at("pass_details").empty()) EXPECT_EQ(frames, j.at("frames").get<int>()) << s;
+    if (!j.at("pass_details").empty()) {
+      EXPECT_EQ(frames, j.at("frames").get<int>()) << s;
+    }
   }
 }
 
