@@ -194,15 +194,22 @@ bool RefineCorners(const cv::Mat& image,
   }
   // Within 0.4 of the spacing the window holds the corner's two edges only (the squares' far
   // sides lie a spacing away, times the sine of their angle, near 1 in any usable view); the
-  // smoothing's 3 sigma stays inside the squares too (0.4 + 0.3 < 1). Near the image's edge both
-  // shrink so that the window fits in the image; a corner closer than 8 px to it keeps the
-  // detector's position (no window of 2.5 px fits there).
+  // smoothing's 3 sigma stays inside the squares too (0.4 + 0.3 < 1). Near the image's edge the
+  // window shrinks so that it and the smoothing's 4 sigma fit, with sigma down to 1 px if need
+  // be; where no window of 4 px fits (about 12 px from the edge), or none of 2.5 px on a small
+  // board, the corner keeps the detector's position: smaller windows were measured worse than
+  // findChessboardCornersSB (TargetDetectionTest.SymmetryRefinementNearTheImageEdge).
   const double radius = std::min(20.0, 0.4 * spacing), sigma = std::min(2.0, 0.1 * spacing);
+  const double smallest = std::min(4.0, std::max(2.5, radius));
   for (cv::Point2f& p : *found) {
     const double edge = std::min({p.x, p.y, f.cols - 1 - p.x, f.rows - 1 - p.y});
-    const double s = std::min(sigma, std::max(0.5, (edge - 6) / 6));
-    const double r = std::min(radius, edge - std::ceil(3 * s) - 4);
-    if (r < 2.5) continue;
+    double s = 0, r = 0;
+    for (double try_sigma : {sigma, std::min(sigma, 1.5), std::min(sigma, 1.0)}) {
+      s = try_sigma;
+      r = std::min(radius, edge - std::ceil(4 * s) - 4);
+      if (r >= smallest) break;
+    }
+    if (r < smallest) continue;
     const auto c = RefineCornerBySymmetry(f, Vector2d(p.x, p.y), r, s);
     if (!c) return false;
     p = cv::Point2f(static_cast<float>(c->x()), static_cast<float>(c->y()));
@@ -219,16 +226,45 @@ const EnumNames<CornerRefinement>& CornerRefinementNames() {
   return names;
 }
 
+namespace {
+
+// One Gauss-Newton system of the symmetry cost at c (patch coordinates): H and g over the pairs
+// whose taps lie in the patch; returns the weight of those pairs.
+double SymmetrySystem(const cv::Mat& patch,
+                      const std::vector<std::pair<Vector2d, double>>& offsets,
+                      const Vector2d& c,
+                      Eigen::Matrix2d* H,
+                      Vector2d* g) {
+  H->setZero();
+  g->setZero();
+  double used = 0;
+  for (const auto& [d, w] : offsets) {
+    double v1, v2;
+    Vector2d g1, g2;
+    if (!SampleCubic(patch, c + d, &v1, &g1) || !SampleCubic(patch, c - d, &v2, &g2)) continue;
+    const Vector2d J = g1 - g2;
+    *H += w * J * J.transpose();
+    *g += w * (v1 - v2) * J;
+    used += w;
+  }
+  return used;
+}
+
+}  // namespace
+
 std::optional<Vector2d> RefineCornerBySymmetry(const cv::Mat& image,
                                                const Vector2d& start,
                                                double radius_px,
                                                double sigma_px) {
-  if (!(radius_px >= 2) || !(sigma_px >= 0)) return std::nullopt;
+  if (!start.allFinite() || !(radius_px >= 2 && radius_px <= 100) ||
+      !(sigma_px >= 0 && sigma_px <= 20))
+    return std::nullopt;
   // The image around the corner's reach, smoothed; the taps stay `margin` inside it, where the
-  // smoothing has seen no border. Near the image's edge the pairs that leave it are dropped: each
-  // pair's term vanishes at the centre of symmetry on its own, so dropping some biases nothing.
+  // smoothing (OpenCV's kernel reaches 4 sigma on float images) has seen no border. Near the
+  // image's edge the pairs that leave it are dropped: each pair's term vanishes at the centre of
+  // symmetry on its own, so dropping some biases nothing.
   const double reach = std::max(2.0, 0.5 * radius_px);
-  const int margin = static_cast<int>(std::ceil(3 * sigma_px)) + 1;
+  const int margin = static_cast<int>(std::ceil(4 * sigma_px)) + 1;
   const int half = static_cast<int>(std::ceil(radius_px + reach)) + margin + 3;
   const cv::Rect roi = cv::Rect(static_cast<int>(std::floor(start.x())) - half,
                                 static_cast<int>(std::floor(start.y())) - half,
@@ -247,22 +283,13 @@ std::optional<Vector2d> RefineCornerBySymmetry(const cv::Mat& image,
   for (const auto& o : offsets) total_weight += o.second;
   double lo, hi;
   cv::minMaxLoc(patch, &lo, &hi);
-  const double contrast = hi - lo;  // a flat patch has no corner to find
+  const double contrast = hi - lo;  // a flat patch has no corner to find; NaN and inf fail here
   if (!(contrast > 1e-3 * std::max(std::abs(lo), std::abs(hi)))) return std::nullopt;
   Vector2d c = start - origin;
   for (int iteration = 0; iteration < 30; ++iteration) {
-    Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
-    Vector2d g = Vector2d::Zero();
-    double used = 0;
-    for (const auto& [d, w] : offsets) {
-      double v1, v2;
-      Vector2d g1, g2;
-      if (!SampleCubic(patch, c + d, &v1, &g1) || !SampleCubic(patch, c - d, &v2, &g2)) continue;
-      const Vector2d J = g1 - g2;
-      H += w * J * J.transpose();
-      g += w * (v1 - v2) * J;
-      used += w;
-    }
+    Eigen::Matrix2d H;
+    Vector2d g;
+    const double used = SymmetrySystem(patch, offsets, c, &H, &g);
     if (used < 0.5 * total_weight) return std::nullopt;
     // Two edges crossing give gradients of the order of the contrast in both directions; a
     // flat patch or a single edge (no curvature along it) does not.

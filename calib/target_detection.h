@@ -18,19 +18,15 @@ enum class CornerRefinement {
   kNone,      ///< findChessboardCornersSB's own (accuracy flag) on the 8-bit image it is given.
   kSubPix,    ///< cv::cornerSubPix (Forstner and Gulch 1987) on the float image, window from the
               ///< corner spacing.
-  kSymmetry,  ///< The centre of point symmetry of the corner's X-junction on the float image
-              ///< (RefineCornerBySymmetry).
+  kSymmetry,  ///< RefineCornerBySymmetry on the float image. Corners within 8.5 px of the image's
+              ///< edge, and all of a board whose corners lie under 6.25 px apart, stay as found.
 };
 /// Names: none, subpix, symmetry.
 const EnumNames<CornerRefinement>& CornerRefinementNames();
 
-/// The centre of point symmetry of the X-junction near `start` in `image` (CV_32FC1): the c that
-/// minimises sum_d w(d) (I(c + d) - I(c - d))^2 over offsets |d| <= `radius_px`, by Gauss-Newton
-/// on a bicubic interpolant of the image smoothed by a Gaussian of `sigma_px` (Schops et al. 2020,
-/// "Why having 10,000 parameters in your camera model is better than twelve", s.4.2, the
-/// symmetry cost with a translation only). Two straight edges crossing stay an exact X-junction
-/// under any perspective, and symmetric blur keeps it point-symmetric, so the cost's minimum is the
-/// corner whatever the view. nullopt if the fit is singular or leaves the window.
+/// The corner near `start` in `image` (CV_32FC1) as the X-junction's centre of point symmetry:
+/// the symmetry cost of Schops et al. 2020 (s.4.2), translation only (docs/calibration.md). nullopt
+/// for a flat patch, a single edge, no convergence, or a window (`radius_px`) not in the image.
 std::optional<Eigen::Vector2d> RefineCornerBySymmetry(const cv::Mat& image,
                                                       const Eigen::Vector2d& start,
                                                       double radius_px,

@@ -13,8 +13,9 @@ views:                          # probe poses per target, all checked for reach 
   azimuths: 4                   # tilt directions per non-zero tilt
   roll_deg: 15                  # turns about the probe's axis, alternately + and -
 laser_plane: { inlier_mm: 0.05, iterations: 500 }
-# Intrinsics refined with the robot's poses, k3 held at 0: with k3 free, calibrateCamera trades
-# k1 against k2 and k3 over this narrow field (k3 = 8.7, k1 11 % off; docs/calibration.md).
+# Intrinsics refined with the robot's poses, k3 held at 0: over this narrow field calibrateCamera
+# with k3 free trades it against k1 and k2 (k3 = 0.55 against the truth 0 at these settings, 8.7
+# at 1 x 1 samples with k1 11 % off; docs/calibration.md).
 bundle: { refine_intrinsics: true }
 flood_irradiance: 0.9           # the flood light's image value on a white normal face
 # 2 x 2 samples per pixel: the mesh camera's lens include holds one face per sample (1.2 M faces,

@@ -445,8 +445,9 @@ std::string TargetOf(const Scored& s) {
   if (ends(".fx") || ends(".fy")) return "<= 0.05 %";
   if (ends(".cx") || ends(".cy")) return "<= 0.3 px";
   if (ends(".k1") && s.truth != 0) return "<= 2 %";
-  if (s.name == "laser_plane.normal") return "<= 0.01 deg";
-  if (s.name == "laser_plane.offset_at_150mm") return "<= 5 um";
+  if (s.name == "laser_plane.normal" || s.name == "laser_plane.flange.normal") return "<= 0.01 deg";
+  if (s.name == "laser_plane.offset_at_150mm" || s.name == "laser_plane.flange.offset_at_150mm")
+    return "<= 5 um";
   return "";
 }
 
@@ -652,10 +653,9 @@ std::pair<double, double> PlaneErrors(const calib::Plane& est, const RigidTransf
 }
 
 // The laser plane's errors against the truth: `prefix`laser_plane.normal and .offset_at_150mm in
-// the flange frame, through the estimated camera 0 on the flange X_FC0 (what a scan triangulates
-// with), and `prefix`laser_plane.camera0.* in camera 0's frame, estimated against true. The
-// second holds camera 0's own rotation error too: a principal point d px off is matched by a turn
-// of the camera of d / f, which moves the plane 150 mm out by 150 d / f (10 um for 0.1 px).
+// camera 0's frame (estimated against true), and `prefix`laser_plane.flange.* in the flange frame
+// through the estimated camera 0 on the flange X_FC0, the plane a scan triangulates with. The
+// first's normal equals cam0.X_PC.rotation (X_PC is built from the plane, ProbeFrameFromPlane).
 void ScorePlaneOf(const std::string& prefix,
                   const calib::Plane& plane_C0,
                   const RigidTransform& X_FC0,
@@ -663,12 +663,12 @@ void ScorePlaneOf(const std::string& prefix,
                   std::vector<Scored>* scores) {
   const calib::Plane plane_F(X_FC0.linear() * plane_C0.normal(),
                              X_FC0 * (-plane_C0.offset() * plane_C0.normal()));
-  const auto [normal_F, offset_F] = PlaneErrors(plane_F, truth.X_FP);
-  Add(scores, prefix + "laser_plane.normal", 0, 0, "deg", normal_F);
-  Add(scores, prefix + "laser_plane.offset_at_150mm", 0, 0, "um", offset_F);
   const auto [normal_C, offset_C] = PlaneErrors(plane_C0, truth.cameras[0].X_PC.inverse());
-  Add(scores, prefix + "laser_plane.camera0.normal", 0, 0, "deg", normal_C);
-  Add(scores, prefix + "laser_plane.camera0.offset_at_150mm", 0, 0, "um", offset_C);
+  Add(scores, prefix + "laser_plane.normal", 0, 0, "deg", normal_C);
+  Add(scores, prefix + "laser_plane.offset_at_150mm", 0, 0, "um", offset_C);
+  const auto [normal_F, offset_F] = PlaneErrors(plane_F, truth.X_FP);
+  Add(scores, prefix + "laser_plane.flange.normal", 0, 0, "deg", normal_F);
+  Add(scores, prefix + "laser_plane.flange.offset_at_150mm", 0, 0, "um", offset_F);
 }
 
 void ScorePlane(const calib::PlaneFit& fit,

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "image_proc/sensor_model.h"
@@ -113,10 +115,10 @@ double CornerRms(const std::vector<Eigen::Vector2d>& found,
   return std::sqrt(ss / static_cast<double>(found.size()));
 }
 
-// A board turned, sheared and in strong perspective (its squares 24-36 px): the symmetry fit puts
-// each corner within 0.005 px of the truth from a start 1.5 px off; through DetectTarget the whole
-// board's RMS is far below findChessboardCornersSB's own (0.0015 against 0.050 px here), and
-// through industrial_cmos's noise still lower (0.124 against 0.164 px).
+// A board turned, sheared and in perspective (w from 0.90 to 1.07 over it, squares 25-40 px): the
+// symmetry fit puts each corner within 0.015 px of the truth from a start 1.5 px off (measured
+// 0.011); through DetectTarget the board's RMS is far below findChessboardCornersSB's own (0.0032
+// against 0.047 px), and through industrial_cmos's noise still lower (0.136 against 0.195 px).
 TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
   CalibrationTarget t;
   t.cols = 7;
@@ -125,7 +127,7 @@ TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
   const double a = 0.4;
   Eigen::Matrix3d H;
   H << 30 * std::cos(a), -33 * std::sin(a + 0.1), 151.3, 30 * std::sin(a), 33 * std::cos(a + 0.1),
-      57.8, 0.0015, -0.002, 1;
+      57.8, 0.012, -0.02, 1;
   const cv::Mat ideal = ChessboardThrough(H, cv::Size(400, 360), t.cols, t.rows);
   double worst = 0;
   for (int j = 0; j < t.rows; ++j)
@@ -135,7 +137,7 @@ TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
       ASSERT_TRUE(c) << i << "," << j;
       worst = std::max(worst, (*c - truth).norm());
     }
-  EXPECT_LT(worst, 0.005);
+  EXPECT_LT(worst, 0.015);
   const auto sensor = image_proc::SensorPreset("industrial_cmos");
   const cv::Mat noisy =
       image_proc::NormalizeDigital(image_proc::ApplySensor(ideal, sensor, 7), sensor.bit_depth);
@@ -151,6 +153,32 @@ TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
   }
 }
 
+// A board whose first column of corners lies 10-18 px from the image's left edge: those corners
+// get a smaller window and smoothing, or keep the detector's position under 12 px, and every
+// corner is within 0.03 px of the truth (measured 0.024), the board closer than
+// findChessboardCornersSB's on the whole.
+TEST(TargetDetectionTest, SymmetryRefinementNearTheImageEdge) {
+  CalibrationTarget t;
+  t.cols = 7;
+  t.rows = 6;
+  t.pitch_mm = 4;
+  Eigen::Matrix3d H;
+  H << 30, 1.5, 10.6, -1.2, 30, 40.3, 0, 0, 1;
+  const cv::Mat img = ChessboardThrough(H, cv::Size(260, 230), t.cols, t.rows);
+  const auto refined = DetectTarget(img, t, CornerRefinement::kSymmetry);
+  const auto plain = DetectTarget(img, t, CornerRefinement::kNone);
+  ASSERT_TRUE(refined && plain);
+  double worst = 0;
+  for (const auto& p : *refined) {
+    double best = 1e300;
+    for (int j = 0; j < t.rows; ++j)
+      for (int i = 0; i < t.cols; ++i) best = std::min(best, (p - Through(H, i, j)).norm());
+    worst = std::max(worst, best);
+  }
+  EXPECT_LT(worst, 0.03);
+  EXPECT_LT(CornerRms(*refined, H, t.cols, t.rows), CornerRms(*plain, H, t.cols, t.rows));
+}
+
 // A start too far from any corner (inside a square, on a single edge), too close to the border or
 // with too small a window is refused.
 TEST(TargetDetectionTest, SymmetryRefinementRefusesWhatIsNotACorner) {
@@ -159,6 +187,11 @@ TEST(TargetDetectionTest, SymmetryRefinementRefusesWhatIsNotACorner) {
   const cv::Mat img = ChessboardThrough(H, cv::Size(240, 240), 5, 5, 4);
   EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(115, 115), 10));  // inside a square
   EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(115, 130), 10));  // on one edge
+  EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(std::nan(""), 130), 10));
+  EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(130, 130), 1e9));
+  cv::Mat bad = img.clone();
+  bad.at<float>(130, 131) = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(RefineCornerBySymmetry(bad, Eigen::Vector2d(130, 130), 10));
   EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(5, 100), 10));
   EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(130, 130), 1.5));
   const auto c = RefineCornerBySymmetry(img, Eigen::Vector2d(130.6, 129.5), 10);

@@ -53,6 +53,10 @@ TEST(CalibrateJobTest, CalibratesFromRendersAndScoresAgainstTheTruth) {
   }
   EXPECT_LT(s.Score("laser_plane.normal").error, 0.1);
   EXPECT_LT(s.Score("laser_plane.offset_at_150mm").error, 100);  // um
+  EXPECT_LT(s.Score("laser_plane.flange.normal").error, 0.1);
+  EXPECT_LT(s.Score("laser_plane.flange.offset_at_150mm").error, 100);  // um
+  // Camera 0's pose in P is built from the plane, so their errors are one turn.
+  EXPECT_NEAR(s.Score("laser_plane.normal").error, s.Score("cam0.X_PC.rotation").error, 1e-9);
   EXPECT_LT(s.Score("hand_eye." + s.hand_eye_best[0] + ".rotation").error, 0.2);
   EXPECT_LT(s.Score("hand_eye.refined.rotation").error, 0.2);
   EXPECT_LT(s.Score("hand_eye.refined.translation").error, 0.5);
