@@ -40,7 +40,7 @@ struct SheetOfLightParams {
   double outlier_mm{0.05};  ///< Samples further from the surface at an assignment are left out...
   double start_outlier_mm{2.0};  ///< ...from this gate at the first round, halved each round.
   double edge_mm{0.3};           ///< Samples this close to a face's edge are left out (ambiguous).
-  int rounds{12};                 ///< Face assignments (ICP rounds) at most.
+  int rounds{12};                ///< Face assignments (ICP rounds) at most.
   int max_evaluations{20000};    ///< Residual evaluations per round (MINPACK's maxfev).
   size_t min_samples{300};       ///< Fewer assigned samples than this are refused.
 };

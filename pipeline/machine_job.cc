@@ -11,8 +11,8 @@
 
 #include "cloud/ply_io.h"
 #include "core/error.h"
-#include "core/system_reason.h"
 #include "core/ray_caster.h"
+#include "core/system_reason.h"
 #include "machining/finishing.h"
 #include "machining/gcode.h"
 #include "machining/stock_sim.h"

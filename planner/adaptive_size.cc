@@ -72,7 +72,8 @@ void CheckSizes(const PlanningContext& ctx,
                 const std::vector<std::pair<WorkKind, double AdaptiveSize::*>>& sizes) {
   const AdaptiveSize size = PredictAdaptiveSize(ctx);
   for (const auto& [kind, m] : sizes) {
-    const auto member = m;  // A structured binding cannot be captured before C++20's P1091 (clang 14).
+    // A structured binding cannot be captured before C++20's P1091 (clang 14).
+    const auto member = m;
     if (WithinLimit(ctx.scan.budget.limits, kind, size.*member)) continue;
     std::string key = DrivingKey(
         ctx,

@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "core/error.h"
 #include "core/ray_caster.h"

@@ -10,9 +10,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
-#include "tests/test_utilities/error_of.h"
 #include "planner/coverage.h"
 #include "tests/test_utilities/eigen_matchers.h"
+#include "tests/test_utilities/error_of.h"
 #include "tests/test_utilities/paper_probe.h"
 
 namespace povscan::planner {

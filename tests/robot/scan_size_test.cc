@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "core/error.h"
-#include "tests/test_utilities/error_of.h"
 #include "robot/scan_path.h"
+#include "tests/test_utilities/error_of.h"
 
 namespace povscan::robot {
 namespace {
