@@ -125,6 +125,20 @@ cv::Point2f DiscCentroid(const cv::Mat& f, cv::Point2f p, double radius, int* da
   return {static_cast<float>(sx / sw), static_cast<float>(sy / sw)};
 }
 
+// The closest distance between neighbouring corners of a found grid, along its rows and columns.
+double MinCornerSpacing(const std::vector<cv::Point2f>& found, int cols, int rows) {
+  double spacing = 1e300;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const cv::Point2f& p = found[r * cols + c];
+      if (c + 1 < cols)
+        spacing = std::min(spacing, static_cast<double>(cv::norm(found[r * cols + c + 1] - p)));
+      if (r + 1 < rows)
+        spacing = std::min(spacing, static_cast<double>(cv::norm(found[(r + 1) * cols + c] - p)));
+    }
+  return spacing;
+}
+
 // Refines each disc's centre (DiscCentroid over 0.45 x the grid's spacing, twice: the blob
 // detector's centre is a mean over thresholds of a noisy outline) and checks that every feature
 // is a disc of the grid's size: false if one not at a corner of the grid is darker over less than
@@ -135,14 +149,7 @@ bool RefineDiscCentres(const cv::Mat& image, int cols, std::vector<cv::Point2f>*
   image.convertTo(f, CV_32F);
   std::vector<cv::Point2f>& c = *centres;
   const int n = static_cast<int>(c.size()), rows = n / cols;
-  double spacing = 1e300;
-  for (int i = 0; i < n; ++i) {  // the nearest neighbours along the rows and the columns
-    if ((i + 1) % cols != 0)
-      spacing = std::min(spacing, static_cast<double>(cv::norm(c[i + 1] - c[i])));
-    if (i + cols < n)
-      spacing = std::min(spacing, static_cast<double>(cv::norm(c[i + cols] - c[i])));
-  }
-  const double radius = 0.45 * spacing;
+  const double radius = 0.45 * MinCornerSpacing(c, cols, rows);
   if (!(radius >= 2)) return true;
   std::vector<int> dark(n);
   for (int i = 0; i < n; ++i)
@@ -156,20 +163,6 @@ bool RefineDiscCentres(const cv::Mat& image, int cols, std::vector<cv::Point2f>*
     if (dark[i] < (corner ? 0.1 : 0.5) * median) return false;
   }
   return true;
-}
-
-// The closest distance between neighbouring corners of a found grid, along its rows and columns.
-double MinCornerSpacing(const std::vector<cv::Point2f>& found, int cols, int rows) {
-  double spacing = 1e300;
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) {
-      const cv::Point2f& p = found[r * cols + c];
-      if (c + 1 < cols)
-        spacing = std::min(spacing, static_cast<double>(cv::norm(found[r * cols + c + 1] - p)));
-      if (r + 1 < rows)
-        spacing = std::min(spacing, static_cast<double>(cv::norm(found[(r + 1) * cols + c] - p)));
-    }
-  return spacing;
 }
 
 // Refines a chessboard's corners in place as `refinement` says; false if one cannot be refined

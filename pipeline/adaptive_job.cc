@@ -551,6 +551,14 @@ struct PredictedPlan {
   std::optional<planner::CoverPlan> stage2;  ///< The adaptive plan's set cover.
 };
 
+// Each record's laser frames in `plan`, whose pass i is records[i] (nothing is rendered in a
+// prediction, so the plan is what tells them).
+void CountFrames(const robot::ScanPlan& plan, std::vector<PassRecord>* records) {
+  for (auto& r : *records) r.frames = 0;
+  for (const auto& f : plan.frames)
+    if (f.pass >= 0 && f.pass < static_cast<int>(records->size())) ++(*records)[f.pass].frames;
+}
+
 PredictedPlan PredictAdaptive(const SceneConfig& c,
                               const RayCaster& truth,
                               const planner::PlanningContext& ctx) {
@@ -559,12 +567,12 @@ PredictedPlan PredictAdaptive(const SceneConfig& c,
     PassData d;
     const auto pr = planner::PredictPass(truth, ctx, p, 0, true);
     for (const auto& q : pr.points) d.cloud.push_back({q});
-    d.frames = static_cast<int>(PlanOf(c, {p}).frames.size());  // the laser frames it would fly
     out.predictions.push_back(pr);
     return d;
   };
   AdaptiveRun run = RunStages(c, truth, predict, false);
   out.records = run.records;
+  CountFrames(run.combined, &out.records);
   out.plan = run.combined;
   out.stage2 = run.stage2;
   return out;
@@ -593,9 +601,6 @@ PredictedPlan PredictPattern(const SceneConfig& c,
     PassRecord r;
     r.name = PassName("pass", static_cast<int>(i));
     r.spec = out.plan.pass_specs[i];
-    r.frames = static_cast<int>(std::count_if(out.plan.frames.begin(),
-                                              out.plan.frames.end(),
-                                              [&](const auto& f) { return f.pass == int(i); }));
     r.window = {fixed,
                 r.spec.frame_rate_hz,
                 r.spec.speed_mm_s,
@@ -604,6 +609,7 @@ PredictedPlan PredictPattern(const SceneConfig& c,
                                           planner::LineStepAt(c.probe, fixed.depth_far_mm))};
     out.records.push_back(r);
   }
+  CountFrames(out.plan, &out.records);
   return out;
 }
 

@@ -319,6 +319,10 @@ refused "chessboard of 300 mm squares" "key 'targets[0]'" \
   calibrate_q "$(calib c calibrate.yaml 's|pitch_mm: 4,|pitch_mm: 300,|')"
 refused "chessboard at -2e9 mm" "key 'targets[0].pose'" \
   calibrate_q "$(calib c calibrate.yaml 's|xyz: \[-20, -14, 0\]|xyz: [-2e9, -14, 0]|')"
+refused "corner_refinement: saddle" "key 'corner_refinement'" \
+  calibrate_q "$(calib c calibrate.yaml '$ a corner_refinement: saddle')"
+refused "the distorted probe's calibration at 1e9 samples" "key 'render.supersample'" \
+  calibrate_q "$(calib d calibrate_distorted.yaml 's|supersample: 2,|supersample: 1e9,|')"
 
 echo "== paths the file system refuses (flags)"
 SB=$SRC/examples/step_block.yaml
