@@ -165,6 +165,93 @@ bool RefineDiscCentres(const cv::Mat& image, int cols, std::vector<cv::Point2f>*
   return true;
 }
 
+// A corner's symmetry window: its radius (0: the corner keeps the detector's position) and
+// smoothing.
+struct CornerWindow {
+  double radius{0};
+  double sigma{0};
+};
+
+// The window at `p`: `radius` and `sigma`, shrunk near the image's edge so that the window and the
+// smoothing's 4 sigma fit, with sigma down to 1 px if need be; none under `smallest`.
+CornerWindow WindowAt(cv::Point2f p, cv::Size image, double radius, double sigma, double smallest) {
+  const double edge = std::min({p.x, p.y, image.width - 1 - p.x, image.height - 1 - p.y});
+  for (double s : {sigma, std::min(sigma, 1.5), std::min(sigma, 1.0)}) {
+    const double r = std::min(radius, edge - std::ceil(4 * s) - 4);
+    if (r >= smallest) return {r, s};
+  }
+  return {};
+}
+
+// The shading over a board: log L(p) = a + q(p - mean), q a quadratic, fitted to the light
+// squares' centres. A Lambertian plate under a point light is lit by a smooth L(p), and the shading
+// of a corner's window is b = grad log L there.
+struct BoardShading {
+  Vector2d mean{0, 0};
+  double scale{1};  // px of the unit of (p - mean)
+  Eigen::Matrix<double, 5, 1> q{Eigen::Matrix<double, 5, 1>::Zero()};  // u, v, uu, uv, vv
+  Vector2d At(const Vector2d& p) const {
+    const Vector2d x = (p - mean) / scale;
+    return Vector2d(q(0) + 2 * q(2) * x.x() + q(3) * x.y(),
+                    q(1) + q(3) * x.x() + 2 * q(4) * x.y()) /
+           scale;
+  }
+};
+
+// The mean of `f` over the disc of `radius` at `p`; 0 if it leaves the image.
+double DiscMean(const cv::Mat& f, const Vector2d& p, double radius) {
+  const int r = static_cast<int>(std::ceil(radius));
+  const int x0 = static_cast<int>(std::lround(p.x())), y0 = static_cast<int>(std::lround(p.y()));
+  if (x0 - r < 0 || y0 - r < 0 || x0 + r >= f.cols || y0 + r >= f.rows) return 0;
+  double sum = 0;
+  int n = 0;
+  for (int y = y0 - r; y <= y0 + r; ++y)
+    for (int x = x0 - r; x <= x0 + r; ++x)
+      if (std::hypot(x - p.x(), y - p.y()) <= radius) sum += f.at<float>(y, x), ++n;
+  return n ? sum / n : 0;
+}
+
+// BoardShading from the light inner squares of the found grid (`cols` corners a row; the colour
+// whose squares are brighter on average), each sampled over a disc of a fifth of the corner
+// spacing at the mean of its four corners: the light squares carry the most signal, and a
+// sensor's dark level matters least there. None (b = 0) from fewer than 8 light squares.
+BoardShading FitBoardShading(const cv::Mat& f,
+                             const std::vector<cv::Point2f>& found,
+                             int cols,
+                             double spacing) {
+  const int rows = static_cast<int>(found.size()) / cols;
+  std::vector<std::pair<Vector2d, double>> squares[2];  // (centre, value) by colour
+  double sum[2] = {0, 0};
+  for (int j = 0; j + 1 < rows; ++j)
+    for (int i = 0; i + 1 < cols; ++i) {
+      Vector2d c(0, 0);
+      for (int k : {j * cols + i, j * cols + i + 1, (j + 1) * cols + i, (j + 1) * cols + i + 1})
+        c += 0.25 * Vector2d(found[k].x, found[k].y);
+      const double v = DiscMean(f, c, 0.2 * spacing);
+      if (!(v > 0)) continue;
+      squares[(i + j) % 2].push_back({c, v});
+      sum[(i + j) % 2] += v;
+    }
+  const auto& light = sum[0] / std::max<size_t>(1, squares[0].size()) >=
+                              sum[1] / std::max<size_t>(1, squares[1].size())
+                          ? squares[0]
+                          : squares[1];
+  BoardShading out;
+  const int n = static_cast<int>(light.size());
+  if (n < 8) return out;
+  for (const auto& s : light) out.mean += s.first / n;
+  for (const auto& s : light) out.scale = std::max(out.scale, (s.first - out.mean).norm());
+  Eigen::MatrixXd A(n, 6);
+  Eigen::VectorXd y(n);
+  for (int k = 0; k < n; ++k) {
+    const Vector2d x = (light[k].first - out.mean) / out.scale;
+    A.row(k) << 1, x.x(), x.y(), x.x() * x.x(), x.x() * x.y(), x.y() * x.y();
+    y(k) = std::log(light[k].second);
+  }
+  out.q = A.colPivHouseholderQr().solve(y).tail<5>();
+  return out;
+}
+
 // Refines a chessboard's corners in place as `refinement` says; false if one cannot be refined
 // (the symmetry fit singular or leaving its window: the board is then not taken as found).
 bool RefineCorners(const cv::Mat& image,
@@ -192,20 +279,20 @@ bool RefineCorners(const cv::Mat& image,
   // be; where no window of 4 px fits (about 12 px from the edge), or none of 2.5 px on a small
   // board, the corner keeps the detector's position: smaller windows were measured worse than
   // findChessboardCornersSB (TargetDetectionTest.SymmetryRefinementNearTheImageEdge).
+  // Each corner is refined under the board's shading (FitBoardShading), which the squares' own
+  // brightness measures. Fitted corner by corner instead, with the corner, it moved A's camera-0
+  // plane offset (#13) from 6.97 to 18.6 um: in windows of 5-10 px the shading is poorly held
+  // (docs/calibration.md).
   const double radius = std::min(20.0, 0.4 * spacing), sigma = std::min(2.0, 0.1 * spacing);
   const double smallest = std::min(4.0, std::max(2.5, radius));
+  const BoardShading shading = FitBoardShading(f, *found, t.cols, spacing);
   for (cv::Point2f& p : *found) {
-    const double edge = std::min({p.x, p.y, f.cols - 1 - p.x, f.rows - 1 - p.y});
-    double s = 0, r = 0;
-    for (double try_sigma : {sigma, std::min(sigma, 1.5), std::min(sigma, 1.0)}) {
-      s = try_sigma;
-      r = std::min(radius, edge - std::ceil(4 * s) - 4);
-      if (r >= smallest) break;
-    }
-    if (r < smallest) continue;
-    const auto c = RefineCornerBySymmetry(f, Vector2d(p.x, p.y), r, s);
+    const CornerWindow w = WindowAt(p, f.size(), radius, sigma, smallest);
+    if (!w.radius) continue;
+    const Vector2d start(p.x, p.y);
+    const auto c = RefineCornerBySymmetry(f, start, w.radius, w.sigma, shading.At(start));
     if (!c) return false;
-    p = cv::Point2f(static_cast<float>(c->x()), static_cast<float>(c->y()));
+    p = cv::Point2f(static_cast<float>(c->corner.x()), static_cast<float>(c->corner.y()));
   }
   return true;
 }
@@ -221,36 +308,65 @@ const EnumNames<CornerRefinement>& CornerRefinementNames() {
 
 namespace {
 
-// One Gauss-Newton system of the symmetry cost at c (patch coordinates): H and g over the pairs
-// whose taps lie in the patch; returns the weight of those pairs.
+// One Gauss-Newton system of the symmetry cost under shading at x = (c, b) (c in patch
+// coordinates, b the relative brightness gradient per px): pair d's residual is
+// I(c + d)(1 - b.d) - I(c - d)(1 + b.d), zero where a point-symmetric pattern is lit by
+// 1 + b.(p - c) (both sides are then R(d)(1 - (b.d)^2); docs/calibration.md). H and g over the
+// pairs whose taps lie in the patch; returns the weight of those pairs.
 double SymmetrySystem(const cv::Mat& patch,
                       const std::vector<std::pair<Vector2d, double>>& offsets,
-                      const Vector2d& c,
-                      Eigen::Matrix2d* H,
-                      Vector2d* g) {
+                      const Eigen::Vector4d& x,
+                      Eigen::Matrix4d* H,
+                      Eigen::Vector4d* g) {
   H->setZero();
   g->setZero();
+  const Vector2d c = x.head<2>(), b = x.tail<2>();
   double used = 0;
   for (const auto& [d, w] : offsets) {
     double v1, v2;
     Vector2d g1, g2;
     if (!SampleCubic(patch, c + d, &v1, &g1) || !SampleCubic(patch, c - d, &v2, &g2)) continue;
-    const Vector2d J = g1 - g2;
+    const double s = b.dot(d);
+    Eigen::Vector4d J;
+    J << g1 * (1 - s) - g2 * (1 + s), -(v1 + v2) * d;
     *H += w * J * J.transpose();
-    *g += w * (v1 - v2) * J;
+    *g += w * (v1 * (1 - s) - v2 * (1 + s)) * J;
     used += w;
   }
   return used;
 }
 
+// One Gauss-Newton step of x = (c, b), b held if `hold_shading`; nullopt if the corner's block of
+// the system is singular. Two edges crossing give gradients of the order of the contrast in both
+// directions, a flat patch or a single edge (no curvature along it) does not; with b fitted, the
+// corner's block with b eliminated (its Schur complement) must say so.
+std::optional<Eigen::Vector4d> SymmetryStep(const Eigen::Matrix4d& H,
+                                            const Eigen::Vector4d& g,
+                                            bool hold_shading,
+                                            double floor) {
+  Eigen::Matrix2d Hcc = H.topLeftCorner<2, 2>();
+  if (!hold_shading)
+    Hcc -= H.topRightCorner<2, 2>() * H.bottomRightCorner<2, 2>().inverse() *
+           H.bottomLeftCorner<2, 2>();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(Hcc);
+  if (!(eig.eigenvalues()(0) > floor)) return std::nullopt;
+  Eigen::Vector4d step = Eigen::Vector4d::Zero();
+  if (hold_shading)
+    step.head<2>() = -H.topLeftCorner<2, 2>().ldlt().solve(g.head<2>());
+  else
+    step = -H.ldlt().solve(g);
+  return step;
+}
+
 }  // namespace
 
-std::optional<Vector2d> RefineCornerBySymmetry(const cv::Mat& image,
-                                               const Vector2d& start,
-                                               double radius_px,
-                                               double sigma_px) {
+std::optional<SymmetricCorner> RefineCornerBySymmetry(const cv::Mat& image,
+                                                      const Vector2d& start,
+                                                      double radius_px,
+                                                      double sigma_px,
+                                                      const std::optional<Vector2d>& shading) {
   if (!start.allFinite() || !(radius_px >= 2 && radius_px <= 100) ||
-      !(sigma_px >= 0 && sigma_px <= 20))
+      !(sigma_px >= 0 && sigma_px <= 20) || (shading && !shading->allFinite()))
     return std::nullopt;
   // The image around the corner's reach, smoothed; the taps stay `margin` inside it, where the
   // smoothing (OpenCV's kernel reaches 4 sigma on float images) has seen no border. Near the
@@ -278,20 +394,20 @@ std::optional<Vector2d> RefineCornerBySymmetry(const cv::Mat& image,
   cv::minMaxLoc(patch, &lo, &hi);
   const double contrast = hi - lo;  // a flat patch has no corner to find; NaN and inf fail here
   if (!(contrast > 1e-3 * std::max(std::abs(lo), std::abs(hi)))) return std::nullopt;
-  Vector2d c = start - origin;
+  Eigen::Vector4d x;
+  x << start - origin, shading.value_or(Vector2d::Zero());
   for (int iteration = 0; iteration < 30; ++iteration) {
-    Eigen::Matrix2d H;
-    Vector2d g;
-    const double used = SymmetrySystem(patch, offsets, c, &H, &g);
+    Eigen::Matrix4d H;
+    Eigen::Vector4d g;
+    const double used = SymmetrySystem(patch, offsets, x, &H, &g);
     if (used < 0.5 * total_weight) return std::nullopt;
-    // Two edges crossing give gradients of the order of the contrast in both directions; a
-    // flat patch or a single edge (no curvature along it) does not.
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(H);
-    if (!(eig.eigenvalues()(0) > 1e-4 * used * contrast * contrast)) return std::nullopt;
-    const Vector2d step = -H.ldlt().solve(g);
-    c += step;
-    if (!((c + origin - start).norm() <= reach)) return std::nullopt;
-    if (step.norm() < 1e-6) return c + origin;
+    const auto step = SymmetryStep(H, g, shading.has_value(), 1e-4 * used * contrast * contrast);
+    if (!step) return std::nullopt;
+    x += *step;
+    if (!((x.head<2>() + origin - start).norm() <= reach) ||
+        !(x.tail<2>().norm() < 0.5 / radius_px))
+      return std::nullopt;
+    if (step->head<2>().norm() < 1e-6) return SymmetricCorner{x.head<2>() + origin, x.tail<2>()};
   }
   return std::nullopt;  // no convergence in 30 steps: not a clean X-junction
 }

@@ -115,27 +115,40 @@ double CornerRms(const std::vector<Eigen::Vector2d>& found,
   return std::sqrt(ss / static_cast<double>(found.size()));
 }
 
-// A board turned, sheared and in perspective (w from 0.90 to 1.07 over it, squares 25-40 px): the
-// symmetry fit puts each corner within 0.015 px of the truth from a start 1.5 px off (measured
-// 0.011); through DetectTarget the board's RMS is far below findChessboardCornersSB's own (0.0032
-// against 0.047 px), and through industrial_cmos's noise still lower (0.136 against 0.195 px).
-TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
+// A 7 x 6 corner board of 4 mm squares.
+CalibrationTarget SmallBoard() {
   CalibrationTarget t;
   t.cols = 7;
   t.rows = 6;
   t.pitch_mm = 4;
+  return t;
+}
+
+// The board turned, sheared and in perspective (w from 0.90 to 1.07 over it, squares 25-40 px).
+Eigen::Matrix3d PerspectiveView() {
   const double a = 0.4;
   Eigen::Matrix3d H;
   H << 30 * std::cos(a), -33 * std::sin(a + 0.1), 151.3, 30 * std::sin(a), 33 * std::cos(a + 0.1),
       57.8, 0.012, -0.02, 1;
+  return H;
+}
+
+// A board turned, sheared and in perspective (w from 0.90 to 1.07 over it, squares 25-40 px): the
+// symmetry fit puts each corner within 0.015 px of the truth from a start 1.5 px off (measured
+// 0.011); through DetectTarget the board's RMS is far below findChessboardCornersSB's own (0.0032
+// against 0.047 px), and through industrial_cmos's noise still lower (0.133 against 0.195 px).
+TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
+  const CalibrationTarget t = SmallBoard();
+  const Eigen::Matrix3d H = PerspectiveView();
   const cv::Mat ideal = ChessboardThrough(H, cv::Size(400, 360), t.cols, t.rows);
   double worst = 0;
   for (int j = 0; j < t.rows; ++j)
     for (int i = 0; i < t.cols; ++i) {
       const Eigen::Vector2d truth = Through(H, i, j);
-      const auto c = RefineCornerBySymmetry(ideal, truth + Eigen::Vector2d(1.2, -0.9), 10);
+      const auto c = RefineCornerBySymmetry(
+          ideal, truth + Eigen::Vector2d(1.2, -0.9), 10, 2, Eigen::Vector2d::Zero());
       ASSERT_TRUE(c) << i << "," << j;
-      worst = std::max(worst, (*c - truth).norm());
+      worst = std::max(worst, (c->corner - truth).norm());
     }
   EXPECT_LT(worst, 0.015);
   const auto sensor = image_proc::SensorPreset("industrial_cmos");
@@ -151,6 +164,40 @@ TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
               << " px, symmetry " << e_refined << " px\n";
     EXPECT_LT(e_refined, img == &ideal ? 0.005 : 0.85 * e_plain);
   }
+}
+
+// The perspective board lit unevenly, as the flood light at the probe lights a tilted plate: a
+// brightness falling off by 1e-3 of itself per px across the image (0.15 over 150 px, three times
+// the median gradient fitted on #13's views). Held at no shading, the fit's centre of symmetry
+// moves by about 26 g px (measured 0.027 px worst); fitted with each corner, every corner stays
+// within the unshaded tolerance (0.010). Through DetectTarget, under the shading its squares
+// measure, the board is 0.0048 px RMS off (0.0032 unshaded; 0.021 with the shading held at 0).
+TEST(TargetDetectionTest, SymmetryRefinementFitsTheShading) {
+  const CalibrationTarget t = SmallBoard();
+  const Eigen::Matrix3d H = PerspectiveView();
+  cv::Mat img = ChessboardThrough(H, cv::Size(400, 360), t.cols, t.rows);
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u)
+      img.at<float>(v, u) *= static_cast<float>(1 - 1e-3 * (0.8 * (u - 200) + 0.6 * (v - 180)));
+  double worst_fitted = 0, worst_held = 0;
+  for (int j = 0; j < t.rows; ++j)
+    for (int i = 0; i < t.cols; ++i) {
+      const Eigen::Vector2d truth = Through(H, i, j), start = truth + Eigen::Vector2d(-0.7, 1.1);
+      const auto fitted = RefineCornerBySymmetry(img, start, 10);
+      const auto held = RefineCornerBySymmetry(img, start, 10, 2, Eigen::Vector2d::Zero());
+      ASSERT_TRUE(fitted && held) << i << "," << j;
+      worst_fitted = std::max(worst_fitted, (fitted->corner - truth).norm());
+      worst_held = std::max(worst_held, (held->corner - truth).norm());
+    }
+  std::cout << "shaded board: worst corner " << worst_fitted << " px fitted, " << worst_held
+            << " px held at no shading\n";
+  EXPECT_LT(worst_fitted, 0.015);
+  EXPECT_GT(worst_held, 0.02);
+  const auto found = DetectTarget(img, t, CornerRefinement::kSymmetry);
+  ASSERT_TRUE(found);
+  const double rms = CornerRms(*found, H, t.cols, t.rows);
+  std::cout << "shaded board through DetectTarget: " << rms << " px\n";
+  EXPECT_LT(rms, 0.006);
 }
 
 // A board whose first column of corners lies 10-18 px from the image's left edge: those corners
@@ -175,6 +222,7 @@ TEST(TargetDetectionTest, SymmetryRefinementNearTheImageEdge) {
       for (int i = 0; i < t.cols; ++i) best = std::min(best, (p - Through(H, i, j)).norm());
     worst = std::max(worst, best);
   }
+  std::cout << "near the edge: worst corner " << worst << " px\n";
   EXPECT_LT(worst, 0.03);
   EXPECT_LT(CornerRms(*refined, H, t.cols, t.rows), CornerRms(*plain, H, t.cols, t.rows));
 }
@@ -196,7 +244,7 @@ TEST(TargetDetectionTest, SymmetryRefinementRefusesWhatIsNotACorner) {
   EXPECT_FALSE(RefineCornerBySymmetry(img, Eigen::Vector2d(130, 130), 1.5));
   const auto c = RefineCornerBySymmetry(img, Eigen::Vector2d(130.6, 129.5), 10);
   ASSERT_TRUE(c);
-  EXPECT_LT((*c - Eigen::Vector2d(130, 130)).norm(), 0.005);
+  EXPECT_LT((c->corner - Eigen::Vector2d(130, 130)).norm(), 0.005);
 }
 
 }  // namespace
