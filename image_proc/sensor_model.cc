@@ -81,7 +81,12 @@ SensorParams LoadSensorParams(const YamlNode& node) {
                          " is not a bit depth; expected 8, 10, 12 or 16");
     p.bit_depth = static_cast<int>(b);
   }
-  if (auto n = m.Maybe("seed")) p.seed = static_cast<uint64_t>(n->AsInt());
+  if (auto n = m.Maybe("seed")) {
+    const long long seed = n->AsInt();  // |seed| < 2^53: AsInt refuses what a double cannot hold
+    POVSCAN_THROW_UNLESS(
+        seed >= 0, n->Source(), "value ", seed, " is not a seed; expected a whole number >= 0");
+    p.seed = static_cast<uint64_t>(seed);
+  }
   m.Finish();
   POVSCAN_THROW_UNLESS(p.read_noise_e == 0 || p.full_well_e > 0,
                        node.Source(),

@@ -33,7 +33,7 @@ struct SensorParams {
   double speckle_contrast{0};  ///< Speckle contrast (std of the multiplicative factor).
   double speckle_grain_px{1};  ///< Speckle correlation length, px.
   int bit_depth{16};           ///< 8, 10, 12 or 16 bits.
-  uint64_t seed{1};            ///< Base seed of every draw.
+  uint64_t seed{1};            ///< Base seed of every draw (in YAML a whole number 0 .. 2^53 - 1).
 };
 
 /// True when `params` change nothing: no blur, no ambient, no noise, no offset, 16 bits.
