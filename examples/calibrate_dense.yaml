@@ -1,9 +1,9 @@
 # povscan calibrate examples/calibrate_dense.yaml -o out/calib_dense
 # examples/calibrate.yaml with more and steeper views: 39 poses per target (tilts of 15 and 30 deg
 # in six directions, against 20 deg in four), of which 25 show the whole chessboard to both
-# cameras. Camera 0 then lands so that the laser plane in its frame meets #13's 5 um, and the step
-# block reconstructs to 0.53 um (docs/calibration.md, "A denser view set"). The rest as
-# calibrate.yaml; about 3 x its render time.
+# cameras. Its estimate reconstructs the step block to 0.53 um, and the laser plane in camera 0's
+# frame meets #13's 5 um (0.37 um), though not robustly: with rolls of 10 deg it was 17.4 um
+# (docs/calibration.md, "A denser view set"). The rest as calibrate.yaml; 3 x its render time.
 scene: step_block.yaml          # the scanner: probe, robot, sensor, render settings
 targets:
   # The main target: every estimate comes from it. 11 x 8 inner corners of 4 mm (cols + rows odd
