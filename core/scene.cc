@@ -34,6 +34,32 @@ Eigen::AlignedBox3d Workpiece::Bounds() const {
   return b;
 }
 
+const EnumNames<AlbedoPattern>& AlbedoPatternNames() {
+  static const EnumNames<AlbedoPattern> names = {{"none", AlbedoPattern::kNone},
+                                                 {"stripes", AlbedoPattern::kStripes},
+                                                 {"checker", AlbedoPattern::kChecker}};
+  return names;
+}
+
+double AlbedoTexture::At(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3d q = p_W - origin;
+  switch (pattern) {
+    case AlbedoPattern::kNone:
+      return 0;
+    case AlbedoPattern::kStripes:
+      return std::sin(2 * M_PI * direction.dot(q) / period_mm);
+    case AlbedoPattern::kChecker: {
+      const Eigen::Vector3d c = (q / period_mm).array().floor();
+      return std::fmod(std::abs(c.sum()), 2.0) < 0.5 ? 1 : -1;
+    }
+  }
+  return 0;
+}
+
+double Material::AlbedoAt(const Eigen::Vector3d& p_W) const {
+  return albedo * (1 + texture.contrast * texture.At(p_W));
+}
+
 Material Workpiece::PartMaterial(size_t k) const {
   if (k < materials.size()) return materials[k];
   Material m;
@@ -43,13 +69,18 @@ Material Workpiece::PartMaterial(size_t k) const {
 
 bool Workpiece::UniformLambertian() const {
   for (size_t k = 0; k < materials.size(); ++k)
-    if (!materials[k].Lambertian() || materials[k].albedo != albedo) return false;
+    if (!materials[k].Lambertian() || materials[k].albedo != albedo ||
+        materials[k].texture.pattern != AlbedoPattern::kNone)
+      return false;
   return true;
 }
 
 double Workpiece::PeakResponse() const {
   double peak = materials.empty() ? albedo : 0;
-  for (const Material& m : materials) peak = std::max(peak, m.albedo + m.specular);
+  for (const Material& m : materials) {
+    const double swing = m.texture.pattern == AlbedoPattern::kNone ? 0 : m.texture.contrast;
+    peak = std::max(peak, m.albedo * (1 + swing) + m.specular);
+  }
   return peak;
 }
 
@@ -100,6 +131,30 @@ RigidTransform ReadPose(const YamlNode& node) {
   return ToTransform({xyz.x(), xyz.y(), xyz.z(), ypr.x(), ypr.y(), ypr.z()});
 }
 
+namespace {
+
+// A material's `texture:` over `base` (each key optional; `direction` is made unit).
+AlbedoTexture ReadAlbedoTexture(const YamlNode& node, const AlbedoTexture& base) {
+  AlbedoTexture t = base;
+  YamlMap m(node);
+  m.GetEnum("pattern", &t.pattern, AlbedoPatternNames());
+  m.Get("period_mm", &t.period_mm, {1e-3, kWorldLimitMm, true, true});
+  m.Get("contrast", &t.contrast, Between(0, 1));
+  m.Get("direction", &t.direction);
+  m.Get("origin", &t.origin);
+  m.Finish();
+  POVSCAN_THROW_UNLESS(t.direction.allFinite() && t.direction.norm() > 1e-9,
+                       node.Source(),
+                       "key 'direction': [",
+                       t.direction.transpose(),
+                       "] is not a direction; expected a non-zero vector");
+  t.direction.normalize();
+  if (m.Has("origin")) CheckInWorld(node.Child("origin"), t.origin);
+  return t;
+}
+
+}  // namespace
+
 Material ReadMaterial(const YamlNode& node, const Material& base) {
   Material out = base;
   YamlMap m(node);
@@ -108,7 +163,18 @@ Material ReadMaterial(const YamlNode& node, const Material& base) {
   m.Get("roughness", &out.roughness, {0, 1, false, true});
   m.Get("metal_colour", &out.metal_colour, {0, 1, false, true});
   m.Get("reflection", &out.reflection, Between(0, 1));
+  if (auto t = m.Maybe("texture")) out.texture = ReadAlbedoTexture(*t, base.texture);
   m.Finish();
+  const double swing = out.texture.pattern == AlbedoPattern::kNone ? 0 : out.texture.contrast;
+  POVSCAN_THROW_UNLESS(out.albedo * (1 + swing) <= 1,
+                       node.Source(),
+                       "albedo ",
+                       out.albedo,
+                       " with texture contrast ",
+                       swing,
+                       " reaches ",
+                       out.albedo * (1 + swing),
+                       "; expected albedo x (1 + contrast) <= 1");
   return out;
 }
 

@@ -40,6 +40,27 @@ using Solid = std::variant<BoxSolid, SphereSolid, CylinderSolid, MeshSolid>;
 
 /// How a part's surface answers light: POV-Ray 3.7's finish terms (docs/materials.md derives how
 /// each follows the laser sheet). The default is the Lambertian surface of albedo 0.6.
+/// How a part's albedo varies over it (#14 s.2: paint, machining marks).
+enum class AlbedoPattern {
+  kNone,     ///< Uniform albedo.
+  kStripes,  ///< t = sin(2 pi (d.(p - origin)) / period): parallel marks across d.
+  kChecker,  ///< t = +1 or -1 on the cubes of edge `period` from `origin` (sharp albedo edges).
+};
+/// Names: none, stripes, checker.
+const EnumNames<AlbedoPattern>& AlbedoPatternNames();
+
+/// An albedo texture fixed to the part: albedo x (1 + contrast t(p_W)), t in [-1, 1].
+struct AlbedoTexture {
+  AlbedoPattern pattern{AlbedoPattern::kNone};  ///< kNone: no texture.
+  double period_mm{2};                          ///< The stripes' period or the checker's edge.
+  double contrast{0.5};                         ///< 0..1; albedo x (1 + contrast) must be <= 1.
+  Eigen::Vector3d direction{1, 0, 0};           ///< Stripes: across them (unit, world frame).
+  Eigen::Vector3d origin{0, 0, 0};              ///< Where t's phase (or a cube's corner) starts.
+
+  /// t(p_W), in [-1, 1] (0 with no pattern).
+  double At(const Eigen::Vector3d& p_W) const;
+};
+
 struct Material {
   double albedo{0.6};      ///< Lambertian (diffuse) reflectance, 0..1.
   double specular{0};      ///< Highlight strength (POV-Ray `specular`, Blinn's lobe), 0..100.
@@ -47,7 +68,10 @@ struct Material {
   double metal_colour{1};  ///< The highlight's colour at normal incidence (POV-Ray `metallic`),
                            ///< (0, 1]; 1 = the laser's own colour, as a dielectric's highlight.
   double reflection{0};    ///< Mirror reflectance (POV-Ray `reflection`), 0..1.
+  AlbedoTexture texture;   ///< The albedo's variation over the part (none by default).
 
+  /// The albedo at world point p_W: albedo x (1 + contrast t(p_W)).
+  double AlbedoAt(const Eigen::Vector3d& p_W) const;
   /// True if only the Lambertian term is on (no highlight, no mirror).
   bool Lambertian() const { return specular == 0 && reflection == 0; }
 };

@@ -69,6 +69,31 @@ std::string SolidText(const Solid& s) {
 // POV-Ray warns on a union of one object; an empty union member keeps it quiet.
 const char* kLoneUnionFiller = "  sphere { <0, -1e6, 0>, 0.001 }\n";
 
+// A texture's pattern as a POV-Ray function of POV-Ray coordinates (x, y, z) = world (x, z, y),
+// 0.5 + t / 4 with t = AlbedoTexture::At in [-1, 1]: the range Povscan_Sheet_Texture_Albedo's
+// colour map spans, clear of the wrap at 0 and 1.
+std::string AlbedoFunction(const AlbedoTexture& t) {
+  std::ostringstream os;
+  os << std::setprecision(17);
+  const Vector3d o = PovFromWorld(t.origin);
+  auto shifted = [](const char* axis, double origin) {
+    std::ostringstream a;
+    a << std::setprecision(17) << "(" << axis << " - " << origin << ")";
+    return a.str();
+  };
+  const std::string X = shifted("x", o.x()), Y = shifted("y", o.y()), Z = shifted("z", o.z());
+  if (t.pattern == AlbedoPattern::kStripes) {
+    const Vector3d d = PovFromWorld(t.direction) * (2 * M_PI / t.period_mm);
+    os << "function { 0.5 + 0.25 * sin(" << d.x() << " * " << X << " + " << d.y() << " * " << Y
+       << " + " << d.z() << " * " << Z << ") }\n";
+  } else {
+    const double p = t.period_mm;
+    os << "function { 0.5 + 0.25 * (1 - 2 * abs(mod(floor(" << X << " / " << p << ") + floor(" << Y
+       << " / " << p << ") + floor(" << Z << " / " << p << "), 2))) }\n";
+  }
+  return os.str();
+}
+
 // The include of a workpiece whose parts have their own materials: each part declared once,
 // the plain union of them (Povscan_Workpiece, for overviews) and the macro that unites them with
 // their materials under the sheet (Povscan_Workpiece_Materials, docs/materials.md).
@@ -82,13 +107,20 @@ std::string MaterialsInclude(const Workpiece& w) {
   os << "#declare Povscan_Workpiece = union {\n";
   for (size_t k = 0; k < w.parts.size(); ++k) os << "  object { Povscan_Part_" << k << " }\n";
   os << filler << "}\n";
+  for (size_t k = 0; k < w.parts.size(); ++k)
+    if (w.PartMaterial(k).texture.pattern != AlbedoPattern::kNone)
+      os << "#declare Povscan_Albedo_" << k << " = " << AlbedoFunction(w.PartMaterial(k).texture);
   os << "// Needs Povscan_Sheet and Povscan_ProbeToPov (the frame declares them).\n"
      << "#macro Povscan_Workpiece_Materials()\nunion {\n";
   for (size_t k = 0; k < w.parts.size(); ++k) {
     const Material m = w.PartMaterial(k);
-    os << "  object { Povscan_Part_" << k << " Povscan_Sheet_Texture(" << m.albedo << ", "
-       << m.specular << ", " << m.roughness << ", " << m.metal_colour << ", " << m.reflection
-       << ") }\n";
+    const bool textured = m.texture.pattern != AlbedoPattern::kNone;
+    os << "  object { Povscan_Part_" << k
+       << (textured ? " Povscan_Sheet_Texture_Albedo(" : " Povscan_Sheet_Texture(") << m.albedo
+       << ", " << m.specular << ", " << m.roughness << ", " << m.metal_colour << ", "
+       << m.reflection;
+    if (textured) os << ", Povscan_Albedo_" << k << ", " << m.texture.contrast;
+    os << ") }\n";
   }
   os << filler << "}\n#end\n";
   return os.str();

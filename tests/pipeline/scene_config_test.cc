@@ -83,6 +83,15 @@ TEST(SceneConfigTest, ExamplesLoad) {
     ASSERT_EQ(w->materials.size(), w->parts.size());
     for (const Material& m : w->materials) EXPECT_GT(m.specular, 0);
   }
+  // The painted step block: Lambertian, its albedo a checker between 0.2 and 0.8.
+  const SceneConfig painted =
+      LoadSceneConfig(test::SourceDir() / "examples/painted_step_block.yaml");
+  EXPECT_FALSE(painted.workpiece.UniformLambertian());
+  for (const Material& m : painted.workpiece.materials) {
+    EXPECT_TRUE(m.Lambertian());
+    EXPECT_EQ(m.texture.pattern, AlbedoPattern::kChecker);
+  }
+  EXPECT_DOUBLE_EQ(painted.workpiece.PeakResponse(), 0.8);
 }
 
 // The robust reconstruction is on unless the scene turns it off; its keys are checked.

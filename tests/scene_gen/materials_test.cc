@@ -98,6 +98,43 @@ TEST(MaterialsTest, MaterialKeysLoadAndAreChecked) {
               AllOf(HasSubstr("w.yaml:2"), HasSubstr("albedo is given twice")));
 }
 
+// A texture loads from the workpiece's or a part's material, is checked key by key, and t(p)
+// is the documented pattern: sin along the unit direction, +-1 on the cubes from the origin.
+TEST(MaterialsTest, AlbedoTextureKeysLoadAndAreChecked) {
+  const Workpiece w = Load(
+      "material: { albedo: 0.5, texture: { pattern: stripes, period_mm: 4, contrast: 0.3,\n"
+      "            direction: [0, 2, 0] } }\nparts:\n"
+      "  - box: { min: [0, 0, 0], max: [1, 1, 1] }\n"
+      "  - box: { min: [0, 0, 1], max: [1, 1, 2], material: { texture: { pattern: checker,\n"
+      "           origin: [0.5, 0, 0] } } }\n");
+  const AlbedoTexture& a = w.materials[0].texture;
+  EXPECT_EQ(a.pattern, AlbedoPattern::kStripes);
+  EXPECT_TRUE(test::CompareMatrices(a.direction, Vector3d(0, 1, 0), 1e-15));
+  EXPECT_NEAR(a.At(Vector3d(7, 1, -3)), 1, 1e-12);  // a quarter period along y
+  EXPECT_NEAR(w.materials[0].AlbedoAt(Vector3d(0, 3, 0)), 0.5 * (1 - 0.3), 1e-12);
+  const AlbedoTexture& b = w.materials[1].texture;  // the part's pattern over the workpiece's
+  EXPECT_EQ(b.pattern, AlbedoPattern::kChecker);
+  EXPECT_EQ(b.period_mm, 4);
+  EXPECT_EQ(b.At(Vector3d(0.6, 0.1, 0.1)), 1);
+  EXPECT_EQ(b.At(Vector3d(0.4, 0.1, 0.1)), -1);
+  EXPECT_EQ(b.At(Vector3d(4.6, 4.1, 0.1)), 1);
+  EXPECT_FALSE(w.UniformLambertian());
+  EXPECT_DOUBLE_EQ(w.PeakResponse(), 0.5 * 1.3);
+  const std::string part = "parts:\n  - box: { min: [0, 0, 0], max: [1, 1, 1], material: ";
+  EXPECT_THAT(ErrorOf(part + "{ texture: { pattern: marble } } }\n"),
+              AllOf(HasSubstr("w.yaml:2"), HasSubstr("marble"), HasSubstr("stripes")));
+  EXPECT_THAT(ErrorOf(part + "{ texture: { pattern: stripes, contrast: 1.5 } } }\n"),
+              AllOf(HasSubstr("w.yaml:2"), HasSubstr("contrast"), HasSubstr("1.5")));
+  EXPECT_THAT(ErrorOf(part + "{ albedo: 0.8, texture: { pattern: stripes } } }\n"),
+              AllOf(HasSubstr("w.yaml:2"), HasSubstr("reaches 1.2")));
+  EXPECT_THAT(ErrorOf(part + "{ texture: { pattern: stripes, direction: [0, 0, 0] } } }\n"),
+              AllOf(HasSubstr("w.yaml:2"), HasSubstr("not a direction")));
+  EXPECT_THAT(ErrorOf(part + "{ texture: { pattern: checker, period_mm: 0 } } }\n"),
+              HasSubstr("period_mm"));
+  EXPECT_THAT(ErrorOf(part + "{ texture: { grain: 3 } } }\n"),
+              AllOf(HasSubstr("w.yaml:2"), HasSubstr("unknown key 'grain'")));
+}
+
 // A plane through p0 whose normal bisects the directions to O and to camera 0 there, so that the
 // highlight peaks on the sheet: a closed 300 x 300 x 20 mm slab (as validate's target).
 struct TiltedPlane {
@@ -252,6 +289,59 @@ double RowsMax(const cv::Mat& image, int first, int last) {
   double m = 0;
   cv::minMaxLoc(image.rowRange(first, last + 1), nullptr, &m);
   return m;
+}
+
+// Rendered with an albedo texture, the plane is the uniform plane times 1 + contrast t(p) at each
+// pixel's point p on it (stripes running across the laser line, and a checker), within 2 counts
+// of 65535, and dark wherever the sheet does not reach; checker pixels within 0.02 mm of a cell's
+// face are left out (there the pixel's ray may fall on either side).
+TEST(MaterialsRenderTest, AlbedoTextureScalesTheDiffuseTermWherePredicted) {
+  const Probe p = test::PaperProbe();
+  const RigidTransform X_WP = ProbePose();
+  const TiltedPlane plane = PlaneFacingTheHighlight(p, X_WP);
+  const int v0 = static_cast<int>(p.cameras[0].Project(Vector3d(X_WP.inverse() * plane.p0)).y());
+  const int first = v0 - 20, last = v0 + 20;
+  Material diffuse;
+  diffuse.albedo = 0.5;
+  const auto dir = test::TempDir("albedo_texture");
+  const cv::Mat D = Render(p, X_WP, OnePart(plane.Slab(), diffuse), dir / "uniform", first, last);
+  const RigidTransform X_WC = X_WP * p.cameras[0].X_PC;
+  for (AlbedoPattern pattern : {AlbedoPattern::kStripes, AlbedoPattern::kChecker}) {
+    Material m = diffuse;
+    m.texture.pattern = pattern;
+    m.texture.contrast = 0.4;
+    m.texture.period_mm = 3;
+    m.texture.direction = X_WP.linear().col(0);  // along the laser line
+    m.texture.origin = plane.p0 + Vector3d(0.31, 0.17, 0.05);
+    const cv::Mat T = Render(
+        p, X_WP, OnePart(plane.Slab(), m), dir / Str(static_cast<int>(pattern)), first, last);
+    double worst = 0;
+    int compared = 0, low = 0;
+    for (int v = first; v <= last; ++v)
+      for (int u = 0; u < D.cols; ++u) {
+        const double d = D.at<double>(v, u), t = T.at<double>(v, u);
+        if (d == 0) {
+          EXPECT_EQ(t, 0) << "light off the sheet at " << u << " " << v;
+          continue;
+        }
+        const Vector3d ray = X_WC.linear() * p.cameras[0].RayCamera(u, v);
+        const Vector3d q = X_WC.translation() +
+                           ray * (plane.n.dot(plane.p0 - X_WC.translation()) / plane.n.dot(ray));
+        if (pattern == AlbedoPattern::kChecker) {
+          const Eigen::Array3d f = (q - m.texture.origin).array() / m.texture.period_mm;
+          if (((f - f.round()).abs() * m.texture.period_mm < 0.02).any()) continue;
+        }
+        worst = std::max(worst, std::abs(t - d * m.AlbedoAt(q) / m.albedo));
+        ++compared;
+        low += m.texture.At(q) < -0.5;
+      }
+    std::cout << "pattern " << static_cast<int>(pattern) << ": " << compared
+              << " lit pixels, worst |measured - "
+              << "predicted| " << worst << " counts\n";
+    EXPECT_GT(compared, D.cols);
+    EXPECT_GT(low, compared / 10);  // the dark parts of the pattern are in the window
+    EXPECT_LT(worst, 2);
+  }
 }
 
 TEST(MaterialsRenderTest, MirrorWallShowsTheStripeAsAGhost) {
