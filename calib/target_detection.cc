@@ -214,7 +214,8 @@ double DiscMean(const cv::Mat& f, const Vector2d& p, double radius) {
 // BoardShading from the light inner squares of the found grid (`cols` corners a row; the colour
 // whose squares are brighter on average), each sampled over a disc of a fifth of the corner
 // spacing at the mean of its four corners: the light squares carry the most signal, and a
-// sensor's dark level matters least there. None (b = 0) from fewer than 8 light squares.
+// sensor's dark level matters least there. None (b = 0) from fewer than 12 light squares or
+// centres that do not determine a quadratic.
 BoardShading FitBoardShading(const cv::Mat& f,
                              const std::vector<cv::Point2f>& found,
                              int cols,
@@ -238,7 +239,7 @@ BoardShading FitBoardShading(const cv::Mat& f,
                           : squares[1];
   BoardShading out;
   const int n = static_cast<int>(light.size());
-  if (n < 8) return out;
+  if (n < 12) return out;
   for (const auto& s : light) out.mean += s.first / n;
   for (const auto& s : light) out.scale = std::max(out.scale, (s.first - out.mean).norm());
   Eigen::MatrixXd A(n, 6);
@@ -248,7 +249,9 @@ BoardShading FitBoardShading(const cv::Mat& f,
     A.row(k) << 1, x.x(), x.y(), x.x() * x.x(), x.x() * x.y(), x.y() * x.y();
     y(k) = std::log(light[k].second);
   }
-  out.q = A.colPivHouseholderQr().solve(y).tail<5>();
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+  if (qr.rank() < 6) return BoardShading{};  // the squares do not span a quadratic (one row)
+  out.q = qr.solve(y).tail<5>();
   return out;
 }
 
@@ -290,7 +293,11 @@ bool RefineCorners(const cv::Mat& image,
     const CornerWindow w = WindowAt(p, f.size(), radius, sigma, smallest);
     if (!w.radius) continue;
     const Vector2d start(p.x, p.y);
-    const auto c = RefineCornerBySymmetry(f, start, w.radius, w.sigma, shading.At(start));
+    // A board-wide fit extrapolated past its squares may say more than a window can hold: such a
+    // corner is refined at even lighting rather than refused.
+    Vector2d b = shading.At(start);
+    if (!(b.norm() < 0.25 / w.radius)) b.setZero();
+    const auto c = RefineCornerBySymmetry(f, start, w.radius, w.sigma, b);
     if (!c) return false;
     p = cv::Point2f(static_cast<float>(c->corner.x()), static_cast<float>(c->corner.y()));
   }
@@ -407,7 +414,11 @@ std::optional<SymmetricCorner> RefineCornerBySymmetry(const cv::Mat& image,
     if (!((x.head<2>() + origin - start).norm() <= reach) ||
         !(x.tail<2>().norm() < 0.5 / radius_px))
       return std::nullopt;
-    if (step->head<2>().norm() < 1e-6) return SymmetricCorner{x.head<2>() + origin, x.tail<2>()};
+    // The smoothing moves a shaded junction's centre of symmetry: G * (R (1 + b.p)) is, to first
+    // order in b, (1 + b.p) times G * R shifted by sigma^2 b (Gaussian's first moment), so the
+    // fit lands sigma^2 b short of the corner.
+    if (step->head<2>().norm() < 1e-6)
+      return SymmetricCorner{x.head<2>() + origin + sigma_px * sigma_px * x.tail<2>(), x.tail<2>()};
   }
   return std::nullopt;  // no convergence in 30 steps: not a clean X-junction
 }

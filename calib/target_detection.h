@@ -33,8 +33,9 @@ struct SymmetricCorner {
 
 /// The corner near `start` in `image` (CV_32FC1) as the X-junction's centre of point symmetry:
 /// Schops et al. 2020's symmetry cost (s.4.2), translation only, under a linear shading b fitted
-/// with it, or held at `shading` if given (docs/calibration.md). nullopt for a flat patch, a
-/// single edge, no convergence, a shading above 0.5 / radius, or a window not in the image.
+/// with it, or held at `shading` if given (DetectTarget holds the board's; fitted per corner it
+/// was measured worse, docs/calibration.md). nullopt for a flat patch, a single edge, no
+/// convergence, a shading above 0.5 / radius, or a window not in the image.
 std::optional<SymmetricCorner> RefineCornerBySymmetry(
     const cv::Mat& image,
     const Eigen::Vector2d& start,

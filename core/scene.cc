@@ -79,7 +79,8 @@ double Workpiece::PeakResponse() const {
   double peak = materials.empty() ? albedo : 0;
   for (const Material& m : materials) {
     const double swing = m.texture.pattern == AlbedoPattern::kNone ? 0 : m.texture.contrast;
-    peak = std::max(peak, m.albedo * (1 + swing) + m.specular);
+    const double tint = m.metal_colour < 1 ? std::max(1.0, m.metal_colour * (1 + swing)) : 1.0;
+    peak = std::max(peak, m.albedo * (1 + swing) + m.specular * tint);
   }
   return peak;
 }
@@ -143,12 +144,14 @@ AlbedoTexture ReadAlbedoTexture(const YamlNode& node, const AlbedoTexture& base)
   m.Get("direction", &t.direction);
   m.Get("origin", &t.origin);
   m.Finish();
-  POVSCAN_THROW_UNLESS(t.direction.allFinite() && t.direction.norm() > 1e-9,
-                       node.Source(),
-                       "key 'direction': [",
-                       t.direction.transpose(),
-                       "] is not a direction; expected a non-zero vector");
-  t.direction.normalize();
+  const Eigen::Vector3d unit = t.direction.stableNormalized();
+  POVSCAN_THROW_UNLESS(
+      t.direction.allFinite() && unit.allFinite() && std::abs(unit.norm() - 1) < 1e-9,
+      m.Has("direction") ? node.Child("direction").Source() : node.Source(),
+      "key 'direction': [",
+      t.direction.transpose(),
+      "] is not a direction; expected a non-zero vector");
+  t.direction = unit;
   if (m.Has("origin")) CheckInWorld(node.Child("origin"), t.origin);
   return t;
 }
@@ -168,7 +171,7 @@ Material ReadMaterial(const YamlNode& node, const Material& base) {
   const double swing = out.texture.pattern == AlbedoPattern::kNone ? 0 : out.texture.contrast;
   POVSCAN_THROW_UNLESS(out.albedo * (1 + swing) <= 1,
                        node.Source(),
-                       "albedo ",
+                       "key 'texture.contrast': albedo ",
                        out.albedo,
                        " with texture contrast ",
                        swing,

@@ -38,8 +38,6 @@ struct MeshSolid {
 /// One solid of the workpiece union.
 using Solid = std::variant<BoxSolid, SphereSolid, CylinderSolid, MeshSolid>;
 
-/// How a part's surface answers light: POV-Ray 3.7's finish terms (docs/materials.md derives how
-/// each follows the laser sheet). The default is the Lambertian surface of albedo 0.6.
 /// How a part's albedo varies over it (#14 s.2: paint, machining marks).
 enum class AlbedoPattern {
   kNone,     ///< Uniform albedo.
@@ -49,7 +47,8 @@ enum class AlbedoPattern {
 /// Names: none, stripes, checker.
 const EnumNames<AlbedoPattern>& AlbedoPatternNames();
 
-/// An albedo texture fixed to the part: albedo x (1 + contrast t(p_W)), t in [-1, 1].
+/// An albedo texture fixed to the part: albedo x (1 + contrast t(p)), t in [-1, 1], p in the
+/// workpiece's frame (the world's, or the rotary table's where there is one).
 struct AlbedoTexture {
   AlbedoPattern pattern{AlbedoPattern::kNone};  ///< kNone: no texture.
   double period_mm{2};                          ///< The stripes' period or the checker's edge.
@@ -61,6 +60,8 @@ struct AlbedoTexture {
   double At(const Eigen::Vector3d& p_W) const;
 };
 
+/// How a part's surface answers light: POV-Ray 3.7's finish terms (docs/materials.md derives how
+/// each follows the laser sheet). The default is the Lambertian surface of albedo 0.6.
 struct Material {
   double albedo{0.6};      ///< Lambertian (diffuse) reflectance, 0..1.
   double specular{0};      ///< Highlight strength (POV-Ray `specular`, Blinn's lobe), 0..100.
@@ -89,7 +90,8 @@ struct Workpiece {
   /// True if every part is Lambertian of `albedo`: the scene is written as before materials.
   bool UniformLambertian() const;
   /// The most light a part sends a camera per unit of the sheet's irradiance pattern: the
-  /// largest albedo + specular (the diffuse cosine and the lobe are at most 1).
+  /// largest albedo (1 + contrast) + specular x tint (the diffuse cosine and the lobe are at most
+  /// 1; a textured metal's highlight is tinted by its pigment, up to metal_colour (1 + contrast)).
   double PeakResponse() const;
   /// True if some part mirrors light (the camera may see the stripe off the lit surface).
   bool Reflects() const;

@@ -87,6 +87,7 @@ std::string AlbedoFunction(const AlbedoTexture& t) {
     os << "function { 0.5 + 0.25 * sin(" << d.x() << " * " << X << " + " << d.y() << " * " << Y
        << " + " << d.z() << " * " << Z << ") }\n";
   } else {
+    POVSCAN_THROW_UNLESS(t.pattern == AlbedoPattern::kChecker, "AlbedoFunction", "no pattern");
     const double p = t.period_mm;
     os << "function { 0.5 + 0.25 * (1 - 2 * abs(mod(floor(" << X << " / " << p << ") + floor(" << Y
        << " / " << p << ") + floor(" << Z << " / " << p << "), 2))) }\n";

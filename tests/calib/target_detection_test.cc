@@ -170,8 +170,9 @@ TEST(TargetDetectionTest, SymmetryRefinementFindsTheCornersUnderPerspective) {
 // brightness falling off by 1e-3 of itself per px across the image (0.15 over 150 px, three times
 // the median gradient fitted on #13's views). Held at no shading, the fit's centre of symmetry
 // moves by about 26 g px (measured 0.027 px worst); fitted with each corner, every corner stays
-// within the unshaded tolerance (0.010). Through DetectTarget, under the shading its squares
-// measure, the board is 0.0048 px RMS off (0.0032 unshaded; 0.021 with the shading held at 0).
+// within the unshaded tolerance (0.011). Through DetectTarget, under the shading its squares
+// measure, the board is as close as unshaded, 0.0032 px RMS (0.0048 before the smoothing's shift
+// of sigma^2 b was taken back; 0.021 with the shading held at 0).
 TEST(TargetDetectionTest, SymmetryRefinementFitsTheShading) {
   const CalibrationTarget t = SmallBoard();
   const Eigen::Matrix3d H = PerspectiveView();
@@ -197,7 +198,7 @@ TEST(TargetDetectionTest, SymmetryRefinementFitsTheShading) {
   ASSERT_TRUE(found);
   const double rms = CornerRms(*found, H, t.cols, t.rows);
   std::cout << "shaded board through DetectTarget: " << rms << " px\n";
-  EXPECT_LT(rms, 0.006);
+  EXPECT_LT(rms, 0.004);
 }
 
 // A board whose first column of corners lies 10-18 px from the image's left edge: those corners

@@ -129,6 +129,11 @@ TEST(MaterialsTest, AlbedoTextureKeysLoadAndAreChecked) {
               AllOf(HasSubstr("w.yaml:2"), HasSubstr("reaches 1.2")));
   EXPECT_THAT(ErrorOf(part + "{ texture: { pattern: stripes, direction: [0, 0, 0] } } }\n"),
               AllOf(HasSubstr("w.yaml:2"), HasSubstr("not a direction")));
+  for (const char* d : {"[1e200, 0, 0]", "[1e-160, 0, 0]"}) {  // scaled without overflow
+    const Workpiece v = Load(part + "{ texture: { pattern: stripes, direction: " + d + " } } }\n");
+    EXPECT_TRUE(test::CompareMatrices(v.materials[0].texture.direction, Vector3d(1, 0, 0), 1e-15))
+        << d;
+  }
   EXPECT_THAT(ErrorOf(part + "{ texture: { pattern: checker, period_mm: 0 } } }\n"),
               HasSubstr("period_mm"));
   EXPECT_THAT(ErrorOf(part + "{ texture: { grain: 3 } } }\n"),
@@ -310,8 +315,10 @@ TEST(MaterialsRenderTest, AlbedoTextureScalesTheDiffuseTermWherePredicted) {
     Material m = diffuse;
     m.texture.pattern = pattern;
     m.texture.contrast = 0.4;
-    m.texture.period_mm = 3;
-    m.texture.direction = X_WP.linear().col(0);  // along the laser line
+    m.texture.period_mm = 2.7;  // not a divisor of the probe's offsets
+    // Mostly along the laser line, with parts along the world's y and z: a y/z swap in the POV
+    // function, or a pattern left in the probe's frame, moves every stripe.
+    m.texture.direction = (X_WP.linear().col(0) + Vector3d(0, 0.3, 0.5)).normalized();
     m.texture.origin = plane.p0 + Vector3d(0.31, 0.17, 0.05);
     const cv::Mat T = Render(
         p, X_WP, OnePart(plane.Slab(), m), dir / Str(static_cast<int>(pattern)), first, last);
