@@ -21,6 +21,7 @@
 #include "planner/adaptive_size.h"
 #include "planner/coverage.h"
 #include "planner/height_map.h"
+#include "planner/plan_choice.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -63,7 +64,8 @@ using PassScanner = std::function<PassData(
 struct AdaptiveRun {
   std::vector<PassRecord> records;
   std::vector<PassData> data;
-  planner::CoverPlan stage2;
+  planner::CoverPlan stage2;                        ///< The passes flown after stage 1.
+  std::optional<planner::PlanChoiceResult> choice;  ///< With plan_choice: cost.
   int holes{0}, stage1{0}, supplementary{0};
   planner::HeightMap stage1_map;
   robot::ScanPlan combined;
@@ -190,8 +192,17 @@ class StageRunner {
   void Stage2() {
     const RayCaster model(Workpiece{0.6, {run_.stage1_map.ToMesh(FloorZ())}, {}});
     auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
-    run_.stage2 =
-        planner::PlanStage2(model, ctx_, accept, robot::PassPose(run_.records.back().spec, true));
+    const RigidTransform start = robot::PassPose(run_.records.back().spec, true);
+    if (c_.adaptive.plan_choice == planner::PlanChoice::kTwoStage) {
+      run_.stage2 = planner::PlanStage2(model, ctx_, accept, start);
+    } else {
+      std::vector<robot::PassSpec> flown;
+      for (const auto& r : run_.records) flown.push_back(r.spec);
+      run_.choice = planner::ChoosePlan(
+          model, ctx_, planner::WellSpacedCells(model, ctx_, flown), accept, start);
+      run_.stage2 = run_.choice->Chosen().plan;
+      if (progress_) std::cerr << "adaptive: plan " << run_.choice->Chosen().name << "\n";
+    }
     std::vector<robot::PassSpec> s2 = run_.stage2.passes;
     std::vector<planner::PassWindow> w2;
     for (auto& p : s2)
@@ -434,6 +445,32 @@ Json CoverJson(const planner::CoverPlan& p) {
           {"rejections", p.rejections}};
 }
 
+// The candidates ChoosePlan predicted after stage 1 and the one chosen; stage 1's time
+// (`stage1_end_s`, flown by every candidate) comes on top of each one's.
+Json ChoiceJson(const std::optional<planner::PlanChoiceResult>& choice, double stage1_end_s) {
+  if (!choice) return {{"mode", "two_stage"}};
+  const planner::PlanChoiceResult& r = *choice;
+  Json cands = Json::array();
+  for (size_t i = 0; i < r.candidates.size(); ++i) {
+    const planner::PlanCandidate& k = r.candidates[i];
+    cands.push_back({{"name", k.name},
+                     {"passes", k.plan.passes.size()},
+                     {"raster_passes", k.raster_passes},
+                     {"predicted_coverage", r.Fraction(i)},
+                     {"reaches_target", r.Reaches(i)},
+                     {"predicted_time_after_stage1_s", k.plan.predicted_time_s},
+                     {"predicted_total_s", stage1_end_s + k.plan.predicted_time_s},
+                     {"refused", k.refused}});
+  }
+  return {{"mode", "cost"},
+          {"chosen", r.Chosen().name},
+          {"target_fraction", r.target_fraction},
+          {"reference_cells", r.reference_cells},
+          {"pre_covered_cells", r.pre_covered_cells},
+          {"stage1_end_s", stage1_end_s},
+          {"candidates", cands}};
+}
+
 Json AdaptiveReport(const SceneConfig& c,
                     const AdaptiveSummary& s,
                     const AdaptiveRun& run,
@@ -461,6 +498,7 @@ Json AdaptiveReport(const SceneConfig& c,
   report["stages"] = StagesJson(run.records);
   report["occlusions_found"] = s.holes_found;
   report["stage2_cover"] = CoverJson(run.stage2);
+  report["plan_choice"] = ChoiceJson(run.choice, run.stage1_end_s);
   Json passes = Json::array();
   for (const auto& r : run.records) passes.push_back(PassJson(r));
   report["passes"] = passes;
@@ -505,6 +543,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   s.stage2_passes = static_cast<int>(run.stage2.passes.size());
   s.holes_found = run.holes;
   s.stage2 = run.stage2;
+  s.choice = run.choice;
   s.path_length_mm = run.combined.path_length_mm;
   s.scan_time_s = run.combined.scan_time_s;
   WritePlanYaml(robot::ScanPattern::kAdaptive, run.records, run.combined, dir / "plan.yaml");
@@ -526,6 +565,11 @@ std::string AdaptiveSummary::BriefReport() const {
   os << "adaptive: " << stage1_passes << " stage-1 passes, " << holes_found << " occluded areas -> "
      << supplementary_passes << " supplementary passes, " << stage2_passes << " stage-2 passes ("
      << stage2.candidates << " candidates, " << stage2.rejected << " refused)\n";
+  if (choice)
+    os << "after stage 1: " << choice->Chosen().name << ", the cheapest of "
+       << choice->candidates.size() << " candidates predicted to reach "
+       << 100 * choice->target_fraction << " % (" << choice->Chosen().plan.predicted_time_s
+       << " s)\n";
   os << frames << " frames, " << points << " points (" << redundant_removed
      << " redundant removed), path " << std::setprecision(0) << path_length_mm << " mm, scan time "
      << std::setprecision(2) << scan_time_s << " s\n";
@@ -549,6 +593,7 @@ struct PredictedPlan {
   robot::ScanPlan plan;
   std::vector<planner::Prediction> predictions;
   std::optional<planner::CoverPlan> stage2;  ///< The adaptive plan's set cover.
+  Json choice;                               ///< ChoiceJson (adaptive plans only).
 };
 
 // Each record's laser frames in `plan`, whose pass i is records[i] (nothing is rendered in a
@@ -575,6 +620,7 @@ PredictedPlan PredictAdaptive(const SceneConfig& c,
   CountFrames(run.combined, &out.records);
   out.plan = run.combined;
   out.stage2 = run.stage2;
+  out.choice = ChoiceJson(run.choice, run.stage1_end_s);
   return out;
 }
 
@@ -634,6 +680,7 @@ std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const f
   report["predicted_scannable_coverage"] =
       planner::PredictedCoverage(truth, ctx, p.predictions, &scannable);
   if (p.stage2) report["stage2"] = CoverJson(*p.stage2);
+  if (p.stage2) report["plan_choice"] = p.choice;
   report["coverage_model"] =
       "the scene's exact geometry, on a " + Str(ctx.grid.MinCell()) + " mm grid";
   report["passes"] = static_cast<int>(p.records.empty() ? p.plan.passes : p.records.size());

@@ -11,7 +11,8 @@
 //   DIR/height_map.png     stage 1's height map (grey) and unmeasured cells (red)
 //   DIR/coverage.png       covered / missed / unscannable surface
 //   DIR/report.json        coverage, stages, passes, path_length_mm, scan_time_s,
-//                          redundant_removed, ground truth of the merged cloud
+//                          redundant_removed, ground truth of the merged cloud, plan_choice (every
+//                          candidate predicted after stage 1 and the one flown)
 
 #include <filesystem>
 #include <string>
@@ -21,6 +22,7 @@
 #include "pipeline/strategy_table.h"
 #include "planner/adaptive.h"
 #include "planner/pass_window.h"
+#include "planner/plan_choice.h"
 
 namespace povscan::pipeline {
 
@@ -39,7 +41,9 @@ struct AdaptiveSummary {
   std::vector<PassRecord> passes;  ///< In scan order.
   int stage1_passes{0}, supplementary_passes{0}, stage2_passes{0};
   int holes_found{0};         ///< Occluded areas in the stage-1 height map.
-  planner::CoverPlan stage2;  ///< The set cover's figures.
+  planner::CoverPlan stage2;  ///< The passes flown after stage 1 and their predicted cover.
+  /// The candidates predicted after stage 1 and the one chosen (plan_choice: cost).
+  std::optional<planner::PlanChoiceResult> choice;
   int frames{0};
   size_t points_merged{0}, points{0}, redundant_removed{0};
   double path_length_mm{0}, scan_time_s{0};  ///< Of the whole motion, transits and turns included.

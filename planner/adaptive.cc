@@ -44,6 +44,7 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   m.GetEnum("pass_timing", &p.pass_timing, PassTimingNames());
   m.GetEnum("stage1_direction", &p.stage1_direction, Stage1DirectionNames());
   m.GetEnum("stage2_directions", &p.stage2_directions, Stage2DirectionsNames());
+  m.GetEnum("plan_choice", &p.plan_choice, PlanChoiceNames());
   m.Finish();
   return p;
 }
@@ -59,6 +60,12 @@ const EnumNames<Stage1Direction>& Stage1DirectionNames() {
 const EnumNames<PassTiming>& PassTimingNames() {
   static const EnumNames<PassTiming> names = {{"window", PassTiming::kWindow},
                                               {"fixed", PassTiming::kFixed}};
+  return names;
+}
+
+const EnumNames<PlanChoice>& PlanChoiceNames() {
+  static const EnumNames<PlanChoice> names = {{"cost", PlanChoice::kCost},
+                                              {"two_stage", PlanChoice::kTwoStage}};
   return names;
 }
 
@@ -518,33 +525,43 @@ namespace {
 
 using Accept = std::function<std::string(const robot::PassSpec&)>;
 
-// Stage 2's set cover over the candidates and what each is predicted to measure. PlanStage2 runs
-// its steps in turn: a greedy cover, a reverse delete, an exhaustive search of small covers, and
-// the chosen passes cut to what each adds. Cut passes join the candidates as the search goes.
+// Stage 2's set cover over the candidates and what each is predicted to measure, starting from
+// the cells `pre` marks as covered already (none if empty). CoverFrom runs its steps in turn: a
+// greedy cover, a reverse delete, an exhaustive search of small covers, and the chosen passes cut
+// to what each adds. Cut passes join the candidates as the search goes.
 class CoverSearch {
  public:
   CoverSearch(const PlanningContext& ctx,
-              std::vector<robot::PassSpec> cands,
-              std::vector<Prediction> pred,
+              const Stage2Candidates& cands,
+              const std::vector<char>& pre,
               const Accept& accept,
               const std::optional<RigidTransform>& start,
               CoverPlan* plan)
       : ctx_(ctx),
-        cands_(std::move(cands)),
-        pred_(std::move(pred)),
+        cands_(cands.passes),
+        pred_(cands.predictions),
+        pre_(pre.empty() ? std::vector<char>(ctx.grid.Size(), 0) : pre),
         accept_(accept),
         start_(start),
         plan_(*plan),
         limits_(robot::LimitsOf(ctx.scan, std::nullopt)),
         dead_(cands_.size(), 0),
         refused_(cands_.size(), 0) {
-    std::vector<char> coverable(ctx_.grid.Size(), 0);
+    POVSCAN_THROW_UNLESS(static_cast<int>(pre_.size()) == ctx.grid.Size(),
+                         "stage 2",
+                         "pre-covered cells: ",
+                         pre_.size(),
+                         " for a grid of ",
+                         ctx.grid.Size());
+    std::vector<char> coverable = pre_;
     for (const auto& p : pred_)
       for (int k : p.cells) coverable[k] = 1;
     plan_.candidates = static_cast<int>(cands_.size());
     plan_.target_cells = ctx_.grid.Size();
     plan_.coverable_cells = 0;
     for (char c : coverable) plan_.coverable_cells += c;
+    plan_.covered_cells = 0;
+    for (char c : pre_) plan_.covered_cells += c != 0;
   }
 
   // Takes the candidate with the most newly covered cells per second, cut to the stretch where it
@@ -615,10 +632,11 @@ class CoverSearch {
   bool Shorter(const robot::PassSpec& cut, size_t i) const {
     return (cut.b - cut.a).norm() < (cands_[i].b - cands_[i].a).norm() - 1e-6;
   }
-  // Cells the chosen passes cover together.
+  // Cells the chosen passes and the pre-covered cells cover together.
   int CoveredBy(const std::vector<size_t>& set) const {
-    std::vector<char> cov(ctx_.grid.Size(), 0);
+    std::vector<char> cov = pre_;
     int n = 0;
+    for (char c : cov) n += c != 0;
     for (size_t i : set)
       for (int k : pred_[i].cells) {
         n += !cov[k];
@@ -630,6 +648,7 @@ class CoverSearch {
   const PlanningContext& ctx_;
   std::vector<robot::PassSpec> cands_;
   std::vector<Prediction> pred_;
+  const std::vector<char> pre_;  // covered before the search (1), or not (0)
   const Accept& accept_;
   const std::optional<RigidTransform>& start_;
   CoverPlan& plan_;
@@ -639,7 +658,7 @@ class CoverSearch {
 };
 
 void CoverSearch::Greedy() {
-  std::vector<char> covered(ctx_.grid.Size(), 0);
+  std::vector<char> covered = pre_;
   while (plan_.covered_cells < ctx_.params.target_fraction * plan_.coverable_cells) {
     int best = -1;
     double best_score = 0;
@@ -677,7 +696,7 @@ void CoverSearch::ReverseDelete() {
   });
   std::vector<char> dropped(chosen_.size(), 0);
   for (size_t o : order) {
-    std::vector<int> count(ctx_.grid.Size(), 0);
+    std::vector<int> count(pre_.begin(), pre_.end());
     for (size_t i = 0; i < chosen_.size(); ++i)
       if (!dropped[i] && i != o)
         for (int k : pred_[chosen_[i]].cells) ++count[k];
@@ -730,16 +749,19 @@ void CoverSearch::Exhaustive() {
   std::vector<std::vector<uint64_t>> bits(nc, std::vector<uint64_t>(words, 0));
   for (size_t i = 0; i < nc; ++i)
     for (int k : pred_[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
+  std::vector<uint64_t> pre_bits(words, 0);
+  for (int k = 0; k < ctx_.grid.Size(); ++k)
+    if (pre_[k]) pre_bits[k / 64] |= uint64_t{1} << (k % 64);
   auto count = [&](std::initializer_list<size_t> set) {
     int n = 0;
     for (size_t w = 0; w < words; ++w) {
-      uint64_t u = 0;
+      uint64_t u = pre_bits[w];
       for (size_t i : set) u |= bits[i][w];
       n += __builtin_popcountll(u);
     }
     return n;
   };
-  auto in = [&](size_t i, int k) { return bits[i][k / 64] >> (k % 64) & 1; };
+  auto in = [&](size_t i, int k) { return (bits[i][k / 64] | pre_bits[k / 64]) >> (k % 64) & 1; };
   // Each candidate's cells in order along its axis, for cutting it to what it adds to another.
   std::vector<std::vector<int>> along_cells(nc);
   for (size_t i = 0; i < nc; ++i) {
@@ -830,7 +852,7 @@ void CoverSearch::Exhaustive() {
 
 void CoverSearch::CutToWhatEachAdds() {
   for (size_t x = 0; x < chosen_.size(); ++x) {
-    std::vector<char> others(ctx_.grid.Size(), 0);
+    std::vector<char> others = pre_;
     for (size_t y = 0; y < chosen_.size(); ++y)
       if (y != x)
         for (int k : pred_[chosen_[y]].cells) others[k] = 1;
@@ -844,12 +866,10 @@ void CoverSearch::CutToWhatEachAdds() {
 
 }  // namespace
 
-CoverPlan PlanStage2(const RayCaster& model,
-                     const PlanningContext& ctx,
-                     const Accept& accept,
-                     const std::optional<RigidTransform>& start) {
+Stage2Candidates PredictStage2Candidates(const RayCaster& model, const PlanningContext& ctx) {
   CheckStage2Size(ctx);
-  std::vector<robot::PassSpec> cands;
+  Stage2Candidates out;
+  std::vector<robot::PassSpec>& cands = out.passes;
   for (int along : CandidateAxes(ctx)) {
     const PlanningContext c = WithPassAxis(ctx, along);
     const int across = 1 - along;
@@ -870,18 +890,41 @@ CoverPlan PlanStage2(const RayCaster& model,
                                     ctx.params.stage2_frame_rate_hz,
                                     2));
   }
-  std::vector<Prediction> pred = PredictAll(model, ctx, cands);
+  out.predictions = PredictAll(model, ctx, cands);
   // Each candidate at the rate and speed its own window allows, so that the cover weighs the
   // time it will really take.
-  for (size_t i = 0; i < cands.size(); ++i) FitPassWindow(ctx, pred[i], &cands[i]);
+  for (size_t i = 0; i < cands.size(); ++i) FitPassWindow(ctx, out.predictions[i], &cands[i]);
+  return out;
+}
+
+CoverPlan CoverFrom(const PlanningContext& ctx,
+                    const Stage2Candidates& cands,
+                    const std::vector<char>& pre_covered,
+                    const Accept& accept,
+                    const std::optional<RigidTransform>& start) {
   CoverPlan plan;
-  CoverSearch search(ctx, std::move(cands), std::move(pred), accept, start, &plan);
+  CoverSearch search(ctx, cands, pre_covered, accept, start, &plan);
   search.Greedy();
   search.ReverseDelete();
   search.Exhaustive();
   search.CutToWhatEachAdds();
   search.Finish();
   return plan;
+}
+
+CoverPlan PlanStage2(const RayCaster& model,
+                     const PlanningContext& ctx,
+                     const Accept& accept,
+                     const std::optional<RigidTransform>& start) {
+  return CoverFrom(ctx, PredictStage2Candidates(model, ctx), {}, accept, start);
+}
+
+double PassesTime(const std::vector<robot::PassSpec>& passes,
+                  const robot::MotionLimits& limits,
+                  const std::optional<RigidTransform>& start) {
+  double t = TransitTime(passes, limits, start);
+  for (const auto& p : passes) t += PassDuration(p, limits);
+  return t;
 }
 
 double TransitTime(const std::vector<robot::PassSpec>& passes,

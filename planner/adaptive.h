@@ -52,6 +52,14 @@ enum class PassTiming {
 /// Names: window, fixed.
 const EnumNames<PassTiming>& PassTimingNames();
 
+/// How the passes after stage 1 are chosen (planner/plan_choice.h; issue #18 s.2).
+enum class PlanChoice {
+  kCost,      ///< The cheapest predicted candidate reaching the target: two-stage, raster, mixture.
+  kTwoStage,  ///< Always the paper's stage-2 set cover.
+};
+/// Names: cost, two_stage.
+const EnumNames<PlanChoice>& PlanChoiceNames();
+
 /// `adaptive:` in a scene file.
 struct AdaptiveParams {
   double stage1_speed_mm_s{150};    ///< Stage 1 flies fast...
@@ -80,6 +88,9 @@ struct AdaptiveParams {
   Stage1Direction stage1_direction{Stage1Direction::kAuto};
   /// Stage-2 and supplementary candidates: both pass directions, or only the scan's.
   Stage2Directions stage2_directions{Stage2Directions::kBoth};
+  /// After stage 1: the cheapest candidate predicted to reach target_fraction (cost), or always
+  /// the paper's two-stage plan (two_stage).
+  PlanChoice plan_choice{PlanChoice::kCost};
 };
 
 /// Loads `adaptive:` (unknown keys are errors).
@@ -212,14 +223,34 @@ struct CoverPlan {
   }
 };
 
-/// Greedy set cover over the candidates: the pass with the most newly covered cells per second,
-/// until `target_fraction` of the coverable cells are covered; then a reverse delete drops
-/// chosen passes (dearest first) that the others make unnecessary, and an exhaustive search of
-/// all single passes, pairs and (with three or more chosen) triples of the largest candidates
-/// replaces the cover with one that covers as many cells in less time (passes plus the transits
-/// of their best order from `start`), where there is one. `accept`
-/// vets each chosen pass (returns an empty string or the reason it is refused). Passes are then
-/// ordered by OrderPasses from `start`. Candidates run along CandidateAxes.
+/// Stage 2's candidate passes and what each is predicted to measure on the model.
+struct Stage2Candidates {
+  std::vector<robot::PassSpec> passes;  ///< Each at the rate and speed of its own window.
+  std::vector<Prediction> predictions;  ///< predictions[i]: what passes[i] measures.
+};
+
+/// Stage 2's candidates (offsets, standoffs and tilts along CandidateAxes) predicted on `model`,
+/// each fitted to its own window (FitPassWindow); sizes are checked first (CheckStage2Size).
+Stage2Candidates PredictStage2Candidates(const RayCaster& model, const PlanningContext& ctx);
+
+/// PlanStage2's set cover over `cands`, the cells `pre_covered` marks (one per grid cell; empty:
+/// none) counting as covered already and as coverable: a mixture's stage 2 covers only what its
+/// raster misses (issue #18 s.2). Its counts include the pre-covered cells.
+CoverPlan CoverFrom(const PlanningContext& ctx,
+                    const Stage2Candidates& cands,
+                    const std::vector<char>& pre_covered,
+                    const std::function<std::string(const robot::PassSpec&)>& accept,
+                    const std::optional<RigidTransform>& start = std::nullopt);
+
+/// Stage 2 of the paper's strategy: PredictStage2Candidates, then CoverFrom with nothing
+/// pre-covered. The cover is greedy (the pass with the most newly covered cells per second) until
+/// `target_fraction` of the coverable cells are covered; then a reverse delete drops chosen passes
+/// (dearest first) that the others make unnecessary, and an exhaustive search of all single
+/// passes, pairs and (with three or more chosen) triples of the largest candidates replaces the
+/// cover with one that covers as many cells in less time (passes plus the transits of their best
+/// order from `start`), where there is one. `accept` vets each chosen pass (returns an empty
+/// string or the reason it is refused). Passes are then ordered by OrderPasses from `start`.
+/// Candidates run along CandidateAxes.
 CoverPlan PlanStage2(const RayCaster& model,
                      const PlanningContext& ctx,
                      const std::function<std::string(const robot::PassSpec&)>& accept,
@@ -230,6 +261,12 @@ CoverPlan PlanStage2(const RayCaster& model,
 double TransitTime(const std::vector<robot::PassSpec>& passes,
                    const robot::MotionLimits& limits,
                    const std::optional<RigidTransform>& start = std::nullopt);
+
+/// The time to fly `passes` in the given order from `start` (if given): each pass's rest-to-rest
+/// trapezoid and the transits between them (TransitTime); what the set cover weighs.
+double PassesTime(const std::vector<robot::PassSpec>& passes,
+                  const robot::MotionLimits& limits,
+                  const std::optional<RigidTransform>& start = std::nullopt);
 
 /// The order and direction of travel of `passes` with the least transit time (a pass may run the
 /// other way, robot::Reversed with `turn_round`, if `accept` allows it), starting from the probe

@@ -198,6 +198,8 @@ refused "adaptive.standoffs x 30000" "key 'adaptive.standoffs'" \
   plan_q "$(adaptive a "$STANDOFFS")" adaptive
 refused "adaptive scan, tilt_step 1e-9" "key 'adaptive.tilt_step_deg'" \
   "$POVSCAN" scan "$(adaptive as 'tilt_step_deg: 1e-9')" -o "$TMP/o" -q
+refused "adaptive.plan_choice cheapest" "key 'adaptive.plan_choice'" \
+  plan_q "$(adaptive a 'plan_choice: cheapest')" adaptive
 
 echo "== the coverage measure and the sensor model"
 refused "coverage.sample_step_mm 1e-5" "key 'coverage.sample_step_mm'" \
