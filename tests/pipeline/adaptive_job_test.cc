@@ -98,6 +98,45 @@ TEST(AdaptiveJobTest, PlanOnlyWritesThePlanAndItsPrediction) {
   }
 }
 
+TEST(AdaptiveJobTest, PlanOnlyReportsThePlanChosenByPredictedCost) {
+  const fs::path dir = test::TempDir("plan_choice");
+  const SceneConfig c = LoadSceneConfig(kConfig);
+  ASSERT_EQ(c.adaptive.plan_choice, planner::PlanChoice::kCost);  // the default
+  const auto j = nlohmann::json::parse(PlanOnly(c, robot::ScanPattern::kAdaptive, dir / "cost"));
+  const auto& pc = j.at("plan_choice");
+  EXPECT_EQ(pc.at("mode"), "cost");
+  const auto& cands = pc.at("candidates");
+  ASSERT_GE(cands.size(), 7u);  // the two-stage plan and six rasters, perhaps mixtures
+  const nlohmann::json* chosen = nullptr;
+  for (const auto& k : cands)
+    if (k.at("name") == pc.at("chosen")) chosen = &k;
+  ASSERT_NE(chosen, nullptr);
+  EXPECT_TRUE(chosen->at("reaches_target").get<bool>());
+  for (const auto& k : cands) {
+    EXPECT_NEAR(
+        k.at("predicted_total_s").get<double>(),
+        pc.at("stage1_end_s").get<double>() + k.at("predicted_time_after_stage1_s").get<double>(),
+        1e-9);
+    if (!k.at("reaches_target").get<bool>() || k.at("refused") != "") continue;
+    EXPECT_LE(chosen->at("predicted_time_after_stage1_s").get<double>(),
+              k.at("predicted_time_after_stage1_s").get<double>() + 1e-9)
+        << k.at("name");
+  }
+  // The passes flown after stage 1 are the chosen candidate's.
+  int after = 0;
+  for (const auto& pass : j.at("pass_details"))
+    after += pass.at("name").get<std::string>().rfind("stage2/", 0) == 0;
+  EXPECT_EQ(after, chosen->at("passes").get<int>());
+  // plan_choice: two_stage flies the set cover, as the cost choice does when it picks it.
+  SceneConfig t = c;
+  t.adaptive.plan_choice = planner::PlanChoice::kTwoStage;
+  const auto k = nlohmann::json::parse(PlanOnly(t, robot::ScanPattern::kAdaptive, dir / "two"));
+  EXPECT_EQ(k.at("plan_choice").at("mode"), "two_stage");
+  if (pc.at("chosen") == "two_stage") {
+    EXPECT_EQ(Slurp(dir / "cost" / "plan.yaml"), Slurp(dir / "two" / "plan.yaml"));
+  }
+}
+
 TEST(CompareStrategiesTest, VerdictsNameTheCheapestRasterWithTheAdaptiveCoverage) {
   auto row = [](const char* name, double time_s, double coverage) {
     StrategyRow r;
