@@ -538,15 +538,14 @@ class CoverSearch {
               const std::optional<RigidTransform>& start,
               CoverPlan* plan)
       : ctx_(ctx),
-        cands_(cands.passes),
-        pred_(cands.predictions),
+        base_(cands),
         pre_(pre.empty() ? std::vector<char>(ctx.grid.Size(), 0) : pre),
         accept_(accept),
         start_(start),
         plan_(*plan),
         limits_(robot::LimitsOf(ctx.scan, std::nullopt)),
-        dead_(cands_.size(), 0),
-        refused_(cands_.size(), 0) {
+        dead_(cands.passes.size(), 0),
+        refused_(cands.passes.size(), 0) {
     POVSCAN_THROW_UNLESS(static_cast<int>(pre_.size()) == ctx.grid.Size(),
                          "stage 2",
                          "pre-covered cells: ",
@@ -554,9 +553,9 @@ class CoverSearch {
                          " for a grid of ",
                          ctx.grid.Size());
     std::vector<char> coverable = pre_;
-    for (const auto& p : pred_)
+    for (const auto& p : base_.predictions)
       for (int k : p.cells) coverable[k] = 1;
-    plan_.candidates = static_cast<int>(cands_.size());
+    plan_.candidates = static_cast<int>(base_.passes.size());
     plan_.target_cells = ctx_.grid.Size();
     plan_.coverable_cells = 0;
     for (char c : coverable) plan_.coverable_cells += c;
@@ -580,6 +579,16 @@ class CoverSearch {
   void Finish() { std::tie(plan_.passes, plan_.predicted_time_s) = Fly(chosen_, accept_); }
 
  private:
+  // Candidate i: one of the base's, or a cut pass added since.
+  size_t Size() const { return base_.passes.size() + cut_passes_.size(); }
+  const robot::PassSpec& Cand(size_t i) const {
+    const size_t n = base_.passes.size();
+    return i < n ? base_.passes[i] : cut_passes_[i - n];
+  }
+  const Prediction& Pred(size_t i) const {
+    const size_t n = base_.predictions.size();
+    return i < n ? base_.predictions[i] : cut_preds_[i - n];
+  }
   double Duration(const robot::PassSpec& p) const { return PassDuration(p, limits_); }
   // The greedy's cost of a pass: its duration and a transit allowance.
   double Cost(const robot::PassSpec& p) const {
@@ -587,7 +596,7 @@ class CoverSearch {
   }
   // Vets candidate i: false (and the refusal recorded) if `accept` refuses it.
   bool Vet(size_t i) {
-    const std::string why = accept_ ? accept_(cands_[i]) : "";
+    const std::string why = accept_ ? accept_(Cand(i)) : "";
     if (why.empty()) return true;
     refused_[i] = 1;
     ++plan_.rejected;
@@ -601,36 +610,37 @@ class CoverSearch {
     std::vector<robot::PassSpec> passes;
     double t = 0;
     for (size_t i : set) {
-      passes.push_back(cands_[i]);
-      t += Duration(cands_[i]);
+      passes.push_back(Cand(i));
+      t += Duration(Cand(i));
     }
     passes = OrderPasses(passes, limits_, ctx_.scan.turn_round, check, start_);
     return {passes, t + TransitTime(passes, limits_, start_)};
   }
   // Adds `cut`, candidate `from` cut short, as a candidate of its own (already decided on).
   size_t AddCut(const robot::PassSpec& cut, size_t from) {
-    cands_.push_back(cut);
-    pred_.push_back(CutPrediction(ctx_, cut, pred_[from]));
+    Prediction pred = CutPrediction(ctx_, cut, Pred(from));
+    cut_passes_.push_back(cut);
+    cut_preds_.push_back(std::move(pred));
     dead_.push_back(1);
     refused_.push_back(0);
-    return cands_.size() - 1;
+    return Size() - 1;
   }
   // Candidate i cut to the along-axis stretch of its cells that `skip` does not hold; nullopt if
   // it has none.
   template <typename Skip>
   std::optional<robot::PassSpec> CutTo(size_t i, Skip skip) const {
-    const int ax = AlongOf(cands_[i]);
+    const int ax = AlongOf(Cand(i));
     double lo = 1e300, hi = -1e300;
-    for (int k : pred_[i].cells)
+    for (int k : Pred(i).cells)
       if (!skip(k)) {
         lo = std::min(lo, ctx_.grid.Centre(k)[ax]);
         hi = std::max(hi, ctx_.grid.Centre(k)[ax]);
       }
     if (lo > hi) return std::nullopt;
-    return CutPass(ctx_, cands_[i], lo, hi);
+    return CutPass(ctx_, Cand(i), lo, hi);
   }
   bool Shorter(const robot::PassSpec& cut, size_t i) const {
-    return (cut.b - cut.a).norm() < (cands_[i].b - cands_[i].a).norm() - 1e-6;
+    return (cut.b - cut.a).norm() < (Cand(i).b - Cand(i).a).norm() - 1e-6;
   }
   // Cells the chosen passes and the pre-covered cells cover together.
   int CoveredBy(const std::vector<size_t>& set) const {
@@ -638,7 +648,7 @@ class CoverSearch {
     int n = 0;
     for (char c : cov) n += c != 0;
     for (size_t i : set)
-      for (int k : pred_[i].cells) {
+      for (int k : Pred(i).cells) {
         n += !cov[k];
         cov[k] = 1;
       }
@@ -646,8 +656,9 @@ class CoverSearch {
   }
 
   const PlanningContext& ctx_;
-  std::vector<robot::PassSpec> cands_;
-  std::vector<Prediction> pred_;
+  const Stage2Candidates& base_;             // the predicted candidates, then...
+  std::vector<robot::PassSpec> cut_passes_;  // ...the cut passes added as the search goes
+  std::vector<Prediction> cut_preds_;
   const std::vector<char> pre_;  // covered before the search (1), or not (0)
   const Accept& accept_;
   const std::optional<RigidTransform>& start_;
@@ -663,10 +674,10 @@ void CoverSearch::Greedy() {
     int best = -1;
     double best_score = 0;
     robot::PassSpec best_spec;
-    for (size_t i = 0; i < cands_.size(); ++i) {
+    for (size_t i = 0; i < Size(); ++i) {
       if (dead_[i]) continue;
       int gain = 0;
-      for (int k : pred_[i].cells) gain += !covered[k];
+      for (int k : Pred(i).cells) gain += !covered[k];
       if (gain == 0) continue;
       const robot::PassSpec t = *CutTo(i, [&](int k) { return covered[k] != 0; });
       const double score = gain / Cost(t);
@@ -681,7 +692,7 @@ void CoverSearch::Greedy() {
     if (Shorter(best_spec, best)) best = static_cast<int>(AddCut(best_spec, best));
     if (!Vet(best)) continue;
     chosen_.push_back(best);
-    for (int k : pred_[best].cells) {
+    for (int k : Pred(best).cells) {
       plan_.covered_cells += !covered[k];
       covered[k] = 1;
     }
@@ -692,14 +703,14 @@ void CoverSearch::ReverseDelete() {
   std::vector<size_t> order(chosen_.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-    return Cost(cands_[chosen_[x]]) > Cost(cands_[chosen_[y]]);
+    return Cost(Cand(chosen_[x])) > Cost(Cand(chosen_[y]));
   });
   std::vector<char> dropped(chosen_.size(), 0);
   for (size_t o : order) {
     std::vector<int> count(pre_.begin(), pre_.end());
     for (size_t i = 0; i < chosen_.size(); ++i)
       if (!dropped[i] && i != o)
-        for (int k : pred_[chosen_[i]].cells) ++count[k];
+        for (int k : Pred(chosen_[i]).cells) ++count[k];
     int covered_without = 0;
     for (int k = 0; k < ctx_.grid.Size(); ++k) covered_without += count[k] > 0;
     if (covered_without >= ctx_.params.target_fraction * plan_.coverable_cells) {
@@ -717,12 +728,12 @@ void CoverSearch::ReverseDelete() {
 void CoverSearch::Exhaustive() {
   if (chosen_.size() < 2) return;
   // Each candidate either way: its start and end poses, and the transit from the start.
-  const size_t nc = cands_.size();
+  const size_t nc = Size();
   std::vector<std::array<RigidTransform, 2>> head(nc), tail(nc);
   std::vector<std::array<double, 2>> lead(nc);
   for (size_t i = 0; i < nc; ++i)
     for (int o = 0; o < 2; ++o) {
-      const robot::PassSpec p = o ? robot::Reversed(cands_[i], ctx_.scan.turn_round) : cands_[i];
+      const robot::PassSpec p = o ? robot::Reversed(Cand(i), ctx_.scan.turn_round) : Cand(i);
       head[i][o] = robot::PassPose(p, false);
       tail[i][o] = robot::PassPose(p, true);
       lead[i][o] = start_ ? robot::TransitDuration(*start_, head[i][o], limits_) : 0;
@@ -742,13 +753,13 @@ void CoverSearch::Exhaustive() {
         best = std::min(best, t);
       }
     } while (std::next_permutation(perm.begin(), perm.end()));
-    for (size_t i : set) best += Duration(cands_[i]);
+    for (size_t i : set) best += Duration(Cand(i));
     return best;
   };
   const size_t words = (ctx_.grid.Size() + 63) / 64;
   std::vector<std::vector<uint64_t>> bits(nc, std::vector<uint64_t>(words, 0));
   for (size_t i = 0; i < nc; ++i)
-    for (int k : pred_[i].cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
+    for (int k : Pred(i).cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
   std::vector<uint64_t> pre_bits(words, 0);
   for (int k = 0; k < ctx_.grid.Size(); ++k)
     if (pre_[k]) pre_bits[k / 64] |= uint64_t{1} << (k % 64);
@@ -765,8 +776,8 @@ void CoverSearch::Exhaustive() {
   // Each candidate's cells in order along its axis, for cutting it to what it adds to another.
   std::vector<std::vector<int>> along_cells(nc);
   for (size_t i = 0; i < nc; ++i) {
-    const int ax = AlongOf(cands_[i]);
-    along_cells[i] = pred_[i].cells;
+    const int ax = AlongOf(Cand(i));
+    along_cells[i] = Pred(i).cells;
     std::stable_sort(along_cells[i].begin(), along_cells[i].end(), [&](int x, int y) {
       return ctx_.grid.Centre(x)[ax] < ctx_.grid.Centre(y)[ax];
     });
@@ -777,9 +788,9 @@ void CoverSearch::Exhaustive() {
   for (int attempt = 0; attempt < 5; ++attempt) {
     std::vector<size_t> ids;
     for (size_t i = 0; i < nc; ++i)
-      if (!refused_[i] && !pred_[i].cells.empty()) ids.push_back(i);
+      if (!refused_[i] && !Pred(i).cells.empty()) ids.push_back(i);
     std::sort(ids.begin(), ids.end(), [&](size_t x, size_t y) {
-      return pred_[x].cells.size() > pred_[y].cells.size();
+      return Pred(x).cells.size() > Pred(y).cells.size();
     });
     std::vector<size_t> best_set;
     double found = best_cost;
@@ -794,21 +805,21 @@ void CoverSearch::Exhaustive() {
       }
     };
     for (size_t a = 0; a < ids.size(); ++a) {
-      const double ca = Duration(cands_[ids[a]]);
+      const double ca = Duration(Cand(ids[a]));
       consider({ids[a]}, ca);
       for (size_t b = a + 1; b < ids.size(); ++b) {
-        const double cb = ca + Duration(cands_[ids[b]]);
+        const double cb = ca + Duration(Cand(ids[b]));
         consider({ids[a], ids[b]}, cb);
         if (chosen_.size() < 3 || a >= 150 || b >= 150) continue;
         for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c)
-          consider({ids[a], ids[b], ids[c]}, cb + Duration(cands_[ids[c]]));
+          consider({ids[a], ids[b], ids[c]}, cb + Duration(Cand(ids[c])));
       }
     }
     // A whole pass a and a pass b cut to the stretch where it adds cells to a.
     std::optional<robot::PassSpec> cut_b;
     size_t cut_a = 0, cut_from = 0;
     for (size_t a : ids) {
-      const double ca = Duration(cands_[a]);
+      const double ca = Duration(Cand(a));
       if (ca >= found) continue;
       for (size_t b : ids) {
         if (b == a || count({a, b}) < need) continue;
@@ -817,12 +828,12 @@ void CoverSearch::Exhaustive() {
         while (lo < hi && in(a, cells[lo])) ++lo;
         while (hi > lo && in(a, cells[hi - 1])) --hi;
         if (lo == hi) continue;  // b adds nothing: a alone was considered
-        const int ax = AlongOf(cands_[b]);
+        const int ax = AlongOf(Cand(b));
         const robot::PassSpec cut = CutPass(
-            ctx_, cands_[b], ctx_.grid.Centre(cells[lo])[ax], ctx_.grid.Centre(cells[hi - 1])[ax]);
+            ctx_, Cand(b), ctx_.grid.Centre(cells[lo])[ax], ctx_.grid.Centre(cells[hi - 1])[ax]);
         if (ca + Duration(cut) >= found) continue;
         const auto order =
-            OrderPasses({cands_[a], cut}, limits_, ctx_.scan.turn_round, nullptr, start_);
+            OrderPasses({Cand(a), cut}, limits_, ctx_.scan.turn_round, nullptr, start_);
         const double t = ca + Duration(cut) + TransitTime(order, limits_, start_);
         if (t < found) {
           found = t;
@@ -855,7 +866,7 @@ void CoverSearch::CutToWhatEachAdds() {
     std::vector<char> others = pre_;
     for (size_t y = 0; y < chosen_.size(); ++y)
       if (y != x)
-        for (int k : pred_[chosen_[y]].cells) others[k] = 1;
+        for (int k : Pred(chosen_[y]).cells) others[k] = 1;
     const size_t i = chosen_[x];
     const auto cut = CutTo(i, [&](int k) { return others[k] != 0; });
     if (!cut || !Shorter(*cut, i)) continue;
