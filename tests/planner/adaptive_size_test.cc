@@ -14,6 +14,7 @@
 #include "tests/test_utilities/eigen_matchers.h"
 #include "tests/test_utilities/error_of.h"
 #include "tests/test_utilities/paper_probe.h"
+#include "tests/test_utilities/step_block.h"
 
 namespace povscan::planner {
 namespace {
@@ -22,18 +23,10 @@ using ::testing::HasSubstr;
 
 using test::ErrorOf;
 
-Workpiece StepBlock() {
-  Workpiece w;
-  w.parts.push_back(BoxSolid{{-60, -40, 0}, {60, 40, 10}});
-  w.parts.push_back(BoxSolid{{-20, -40, 10}, {60, 40, 50}});
-  return w;
-}
+using test::StepBlock;
 
 robot::ScanParams Scan(const std::string& sources = "scan: {}\nadaptive: {}\n") {
-  robot::ScanParams s;
-  s.region_min = {-30, -40};
-  s.region_max = {60, 40};
-  s.standoff_mm = 150;
+  robot::ScanParams s = test::StepBlockScan();
   s.budget.sources = KeySources(LoadYamlString(sources, "s.yaml"));
   return s;
 }

@@ -10,6 +10,7 @@
 
 #include "tests/test_utilities/eigen_matchers.h"
 #include "tests/test_utilities/paper_probe.h"
+#include "tests/test_utilities/step_block.h"
 
 namespace povscan::planner {
 namespace {
@@ -17,20 +18,9 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-Workpiece StepBlock() {
-  Workpiece w;
-  w.parts.push_back(BoxSolid{{-60, -40, 0}, {60, 40, 10}});
-  w.parts.push_back(BoxSolid{{-20, -40, 10}, {60, 40, 50}});
-  return w;
-}
+using test::StepBlock;
 
-robot::ScanParams Scan() {
-  robot::ScanParams s;
-  s.region_min = {-30, -40};
-  s.region_max = {60, 40};
-  s.standoff_mm = 150;
-  return s;
-}
+robot::ScanParams Scan() { return test::StepBlockScan(); }
 
 TEST(HeightMapTest, HolesAreTheUnmeasuredAreas) {
   const Grid g = Grid::Over({-30, -10}, {30, 10}, {1, 1});

@@ -10,17 +10,12 @@
 #include "core/error.h"
 #include "planner/pass_window.h"
 #include "tests/test_utilities/paper_probe.h"
+#include "tests/test_utilities/step_block.h"
 
 namespace povscan::planner {
 namespace {
 
-// The step block: a 40 mm wall at x = -20 facing -x over a floor strip x in [-30, -20].
-Workpiece StepBlock() {
-  Workpiece w;
-  w.parts.push_back(BoxSolid{{-60, -40, 0}, {60, 40, 10}});
-  w.parts.push_back(BoxSolid{{-20, -40, 10}, {60, 40, 50}});
-  return w;
-}
+using test::StepBlock;
 
 Workpiece Plate() {
   Workpiece w;
@@ -28,13 +23,7 @@ Workpiece Plate() {
   return w;
 }
 
-robot::ScanParams Scan() {
-  robot::ScanParams s;
-  s.region_min = {-30, -40};
-  s.region_max = {60, 40};
-  s.standoff_mm = 150;
-  return s;
-}
+robot::ScanParams Scan() { return test::StepBlockScan(); }
 
 const Probe& TheProbe() {
   static const Probe probe = test::PaperProbe();
