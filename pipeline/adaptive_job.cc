@@ -40,10 +40,11 @@ robot::ScanPlan PlanOf(const SceneConfig& c, const std::vector<robot::PassSpec>&
   return robot::PlanPasses(passes, robot::LimitsOf(c.scan, c.table), c.table, c.scan.budget);
 }
 
-// The reach, joint-limit, singularity and collision checks of a plan: "" or why it is refused.
+// The reach, joint-limit, singularity and collision checks of a plan: "" or why it is refused
+// (the verdict only: the distance is measured where the margin could fail).
 std::string Vet(const SceneConfig& c, const robot::ScanPlan& plan) {
   try {
-    VetPlan(c, plan);
+    VetPlan(c, plan, robot::ClearanceQuery::kWhereMarginCouldFail);
     return "";
   } catch (const Error& e) {
     return e.what();

@@ -15,6 +15,7 @@
 #include "pipeline/scan_report.h"
 #include "pipeline/sync_run.h"
 #include "pipeline/work_checks.h"
+#include "robot/scan_size.h"
 
 namespace povscan::pipeline {
 namespace fs = std::filesystem;
@@ -59,7 +60,8 @@ robot::ScanPlan PlanForTop(const SceneConfig& c,
 
 robot::ClearanceReport CheckScanClearance(const SceneConfig& c,
                                           const robot::ScanPlan& plan,
-                                          const robot::ArmPlan* arm) {
+                                          const robot::ArmPlan* arm,
+                                          robot::ClearanceQuery query) {
   std::vector<std::string> names(c.workpiece.parts.size());
   if (c.table) names.back() = "the rotary table";
   const robot::CollisionWorld world(c.workpiece, names);
@@ -70,13 +72,15 @@ robot::ClearanceReport CheckScanClearance(const SceneConfig& c,
                                margin,
                                c.robot ? &*c.robot : nullptr,
                                c.probe.X_FP,
-                               arm);
+                               arm,
+                               robot::kClearanceStepS,
+                               query);
 }
 
-VettedPlan VetPlan(const SceneConfig& c, const robot::ScanPlan& plan) {
+VettedPlan VetPlan(const SceneConfig& c, const robot::ScanPlan& plan, robot::ClearanceQuery query) {
   VettedPlan v;
   if (c.robot) v.arm = robot::PlanArm(*c.robot, c.probe.X_FP, plan);
-  v.clearance = CheckScanClearance(c, plan, v.arm ? &*v.arm : nullptr);
+  v.clearance = CheckScanClearance(c, plan, v.arm ? &*v.arm : nullptr, query);
   return v;
 }
 

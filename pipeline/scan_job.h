@@ -87,10 +87,12 @@ robot::ScanPlan PlanForTop(const SceneConfig& config,
 
 /// Checks the probe housing and, with `robot:`, the arm along `plan` against the part and the
 /// table (margin `robot.clearance_mm`, 5 mm without a robot). Throws Error at the first pose that
-/// comes too close.
-robot::ClearanceReport CheckScanClearance(const SceneConfig& config,
-                                          const robot::ScanPlan& plan,
-                                          const robot::ArmPlan* arm);
+/// comes too close; `query` says at which poses the distance is measured.
+robot::ClearanceReport CheckScanClearance(
+    const SceneConfig& config,
+    const robot::ScanPlan& plan,
+    const robot::ArmPlan* arm,
+    robot::ClearanceQuery query = robot::ClearanceQuery::kEveryPose);
 
 /// A plan that passed the checks before anything renders.
 struct VettedPlan {
@@ -100,8 +102,11 @@ struct VettedPlan {
 
 /// The checks of `plan`: with `robot:` every frame reachable, within the joint limits and away
 /// from singularities (robot::PlanArm); then collisions (CheckScanClearance). Throws Error naming
-/// the first pose that fails.
-VettedPlan VetPlan(const SceneConfig& config, const robot::ScanPlan& plan);
+/// the first pose that fails. A caller that needs only the verdict passes
+/// ClearanceQuery::kWhereMarginCouldFail (the report's closest approach is then a bound).
+VettedPlan VetPlan(const SceneConfig& config,
+                   const robot::ScanPlan& plan,
+                   robot::ClearanceQuery query = robot::ClearanceQuery::kEveryPose);
 
 /// What rendering did.
 struct RenderSummary {

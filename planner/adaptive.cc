@@ -226,12 +226,16 @@ Prediction PredictPoses(const RayCaster& model,
   const Vector3d a = AcrossUnit(ctx);
   const Vector3d down(0, 0, -1);
   const double top_tol = 0.5 * ctx.grid.MinCell();
+  std::vector<Vector3d> rays_P(rays);  // the fan in P, the same at every pose
+  for (int r = 0; r < rays; ++r) {
+    const double phi = -fan + 2 * fan * r / (rays - 1);
+    rays_P[r] = Vector3d(std::sin(phi), 0, std::cos(phi));
+  }
   for (const RigidTransform& X : poses) {
     const Vector3d O = X.translation();
     const RigidTransform X_PW = X.inverse();
     for (int r = 0; r < rays; ++r) {
-      const double phi = -fan + 2 * fan * r / (rays - 1);
-      const Vector3d ray = X.linear() * Vector3d(std::sin(phi), 0, std::cos(phi));
+      const Vector3d ray = X.linear() * rays_P[r];
       const auto hit = model.Cast(O, ray);
       if (!hit) continue;
       const Vector3d p_P = X_PW * hit->p_W;
@@ -756,6 +760,8 @@ void CoverSearch::Exhaustive() {
     for (size_t i : set) best += Duration(Cand(i));
     return best;
   };
+  // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
+  const double need = plan_.covered_cells;
   const size_t words = (ctx_.grid.Size() + 63) / 64;
   std::vector<std::vector<uint64_t>> bits(nc, std::vector<uint64_t>(words, 0));
   for (size_t i = 0; i < nc; ++i)
@@ -763,7 +769,17 @@ void CoverSearch::Exhaustive() {
   std::vector<uint64_t> pre_bits(words, 0);
   for (int k = 0; k < ctx_.grid.Size(); ++k)
     if (pre_[k]) pre_bits[k / 64] |= uint64_t{1} << (k % 64);
+  // What each candidate adds to the pre-covered cells: a set of candidates covers at most the
+  // pre-covered cells and their sum, so most sets are refused without counting their union.
+  int pre_count = 0;
+  for (char c : pre_) pre_count += c != 0;
+  std::vector<int> adds(nc, 0);
+  for (size_t i = 0; i < nc; ++i)
+    for (int k : Pred(i).cells) adds[i] += !pre_[k];
   auto count = [&](std::initializer_list<size_t> set) {
+    int bound = pre_count;
+    for (size_t i : set) bound += adds[i];
+    if (bound < need) return bound;
     int n = 0;
     for (size_t w = 0; w < words; ++w) {
       uint64_t u = pre_bits[w];
@@ -782,8 +798,6 @@ void CoverSearch::Exhaustive() {
       return ctx_.grid.Centre(x)[ax] < ctx_.grid.Centre(y)[ax];
     });
   }
-  // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
-  const double need = plan_.covered_cells;
   double best_cost = Fly(chosen_, nullptr).second;
   for (int attempt = 0; attempt < 5; ++attempt) {
     std::vector<size_t> ids;

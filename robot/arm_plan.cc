@@ -153,6 +153,50 @@ ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const S
   return out;
 }
 
+namespace {
+
+// A lower bound on the bodies' distance to the obstacles at a new pose, from the last measured
+// pose: every point of a box or capsule moves by at most the largest move of the box's corners
+// or the capsule's end points (its points are their convex combinations, moved rigidly), and the
+// distance to a fixed set changes by at most the move (it is 1-Lipschitz).
+class DistanceBound {
+ public:
+  // True if the bodies are certainly further than `margin_mm` from every obstacle.
+  bool Holds(const OrientedBox& box, const std::vector<Capsule>& caps, double margin_mm) {
+    if (last_.empty() || !(distance_ > margin_mm)) return false;
+    Points(box, caps, &now_);
+    if (now_.size() != last_.size()) return false;
+    double moved = 0;
+    for (size_t k = 0; k < now_.size(); ++k) moved = std::max(moved, (now_[k] - last_[k]).norm());
+    return distance_ - moved > margin_mm;
+  }
+  // Records the distance measured at this pose.
+  void Measured(const OrientedBox& box, const std::vector<Capsule>& caps, double distance_mm) {
+    Points(box, caps, &last_);
+    distance_ = distance_mm;
+  }
+
+ private:
+  static void Points(const OrientedBox& box,
+                     const std::vector<Capsule>& caps,
+                     std::vector<Eigen::Vector3d>* out) {
+    out->clear();
+    for (int c = 0; c < 8; ++c)
+      out->push_back(box.X * Eigen::Vector3d((c & 1 ? 1 : -1) * box.half.x(),
+                                             (c & 2 ? 1 : -1) * box.half.y(),
+                                             (c & 4 ? 1 : -1) * box.half.z()));
+    for (const Capsule& cap : caps) {
+      out->push_back(cap.a);
+      out->push_back(cap.b);
+    }
+  }
+
+  std::vector<Eigen::Vector3d> last_, now_;
+  double distance_{0};
+};
+
+}  // namespace
+
 ClearanceReport CheckClearance(const ScanPlan& plan,
                                const OrientedBox& housing_P,
                                const CollisionWorld& world,
@@ -160,7 +204,8 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
                                const RobotPlacement* robot,
                                const RigidTransform& X_FP,
                                const ArmPlan* arm,
-                               double step_s) {
+                               double step_s,
+                               ClearanceQuery query) {
   POVSCAN_THROW_UNLESS(!robot || (arm && arm->samples.size() == plan.frames.size()),
                        "CheckClearance",
                        "the arm plan does not match the scan's frames");
@@ -188,6 +233,7 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
       timeline.begin(), timeline.end(), [](const Pose& a, const Pose& b) { return a.t < b.t; });
   Joints q = kReady;
   bool have_q = false;
+  DistanceBound skip;
   for (const Pose& p : timeline) {
     if (p.frame < 0 && !plan.frames.empty() && p.t > plan.frames.back().time_s) break;
     const RigidTransform X_WP = p.frame >= 0 ? plan.frames[p.frame].X_WP : PoseAt(plan, p.t);
@@ -225,8 +271,12 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
         c.b = X_TB * c.b;
       }
     }
-    const Clearance c = world.Query(caps, box);
     ++rep.poses_checked;
+    if (query == ClearanceQuery::kWhereMarginCouldFail && skip.Holds(box, caps, margin_mm))
+      continue;
+    const Clearance c = world.Query(caps, box);
+    ++rep.poses_measured;
+    skip.Measured(box, caps, c.distance_mm);
     if (c.distance_mm < rep.closest.distance_mm) {
       rep.closest = c;
       rep.time_s = p.t;

@@ -52,11 +52,21 @@ ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const S
 
 /// The closest approach along a whole scan.
 struct ClearanceReport {
-  Clearance closest;     ///< Distance, body and obstacle.
-  double time_s{0};      ///< When.
-  int frame{-1};         ///< The frame, or -1 during a transit.
-  int poses_checked{0};  ///< Frames plus transit samples.
-  double margin_mm{0};   ///< The margin it was checked against.
+  Clearance closest;      ///< Distance, body and obstacle.
+  double time_s{0};       ///< When.
+  int frame{-1};          ///< The frame, or -1 during a transit.
+  int poses_checked{0};   ///< Frames plus transit samples.
+  int poses_measured{0};  ///< Of those, the poses whose distance was computed.
+  double margin_mm{0};    ///< The margin it was checked against.
+};
+
+/// Which poses CheckClearance measures the distance at.
+enum class ClearanceQuery {
+  kEveryPose,  ///< Every pose: the report's closest approach is exact.
+  /// Only poses that could be closer than the margin: a pose is skipped when the last measured
+  /// distance, less how far any point of the bodies has moved since, stays above the margin. The
+  /// same poses fail (or none); the closest approach is the least of the measured ones.
+  kWhereMarginCouldFail,
 };
 
 /// Checks the probe housing (in P) and, with a robot, the arm's capsules against `world` (the
@@ -70,7 +80,8 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
                                const RobotPlacement* robot = nullptr,
                                const RigidTransform& X_FP = RigidTransform::Identity(),
                                const ArmPlan* arm = nullptr,
-                               double step_s = 0.02);
+                               double step_s = 0.02,
+                               ClearanceQuery query = ClearanceQuery::kEveryPose);
 
 /// Writes `time_s,pass,tool x..roll,flange x..roll,j1..j6,table_deg` for every frame (V+
 /// locations in the robot base frame: mm, degrees, Z-Y-Z).

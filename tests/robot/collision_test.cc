@@ -159,5 +159,60 @@ TEST(CheckClearanceTest, ArmHittingAnObstacleIsRefusedANearMissIsNot) {
   EXPECT_EQ(r.closest.obstacle, "workpiece part 1 (sphere)");
 }
 
+// Measuring only where the margin could fail gives every verdict of measuring everywhere: the
+// same first refused pose (the same message), or a pass; it measures fewer poses, and the closest
+// approach it reports is never below the true one.
+TEST(CheckClearanceTest, MeasuringWhereTheMarginCouldFailGivesTheSameVerdicts) {
+  Probe probe;
+  probe.cameras.resize(1);
+  const OrientedBox housing = ProbeHousing(probe, 20);
+  const ScanPlan plan = RasterOver(50);
+  RobotPlacement robot;
+  robot.arm = ArmByName("viper_s650");
+  robot.X_WB.translation() = Vector3d(-420, 0, 0);
+  const ArmPlan arm = PlanArm(robot, RigidTransform::Identity(), plan);
+  const double bottom = 200 - 20;  // the housing's bottom over the plate
+  int refused = 0, passed = 0, measured = 0, checked = 0;
+  // Posts under each pass and transit, from 3 mm into the margin to 4 mm clear of it.
+  for (double x : {-25.0, -8.0, 10.0, 27.0})
+    for (double y : {-38.0, 0.0, 33.0})
+      for (double gap : {2.0, 4.5, 5.5, 9.0}) {
+        Workpiece part = OneBox({-60, -60, 0}, {60, 60, 50});
+        part.parts.push_back(BoxSolid{{x - 4, y - 4, 50}, {x + 4, y + 4, bottom - gap}});
+        const CollisionWorld world(part);
+        for (const bool with_arm : {false, true}) {
+          const RobotPlacement* r = with_arm ? &robot : nullptr;
+          const ArmPlan* a = with_arm ? &arm : nullptr;
+          ClearanceReport every, bound;
+          auto refusal = [&](ClearanceQuery q, ClearanceReport* out) -> std::string {
+            try {
+              *out = CheckClearance(plan, housing, world, 5, r, {}, a, 0.02, q);
+              return "";
+            } catch (const Error& e) {
+              return e.what();
+            }
+          };
+          const std::string e_every = refusal(ClearanceQuery::kEveryPose, &every);
+          const std::string e_bound = refusal(ClearanceQuery::kWhereMarginCouldFail, &bound);
+          EXPECT_EQ(e_bound, e_every) << "post at " << x << ", " << y << ", gap " << gap;
+          if (!e_every.empty()) {
+            ++refused;
+            continue;
+          }
+          ++passed;
+          EXPECT_EQ(every.poses_measured, every.poses_checked);
+          EXPECT_EQ(bound.poses_checked, every.poses_checked);
+          EXPECT_LT(bound.poses_measured, every.poses_checked);
+          measured += bound.poses_measured;
+          checked += bound.poses_checked;
+          EXPECT_GE(bound.closest.distance_mm, every.closest.distance_mm - 1e-9);
+        }
+      }
+  // Both verdicts occur (the posts reach under the passes and between them).
+  EXPECT_GT(refused, 10);
+  EXPECT_GT(passed, 10);
+  EXPECT_LT(measured, checked / 2) << measured << " of " << checked << " poses measured";
+}
+
 }  // namespace
 }  // namespace povscan::robot
