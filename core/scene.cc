@@ -144,6 +144,15 @@ AlbedoTexture ReadAlbedoTexture(const YamlNode& node, const AlbedoTexture& base)
   m.Get("direction", &t.direction);
   m.Get("origin", &t.origin);
   m.Finish();
+  // With no pattern the other keys would do nothing: refused rather than ignored.
+  if (t.pattern == AlbedoPattern::kNone)
+    for (const char* key : {"period_mm", "contrast", "direction", "origin"})
+      POVSCAN_THROW_UNLESS(!m.Has(key),
+                           node.Child(key).Source(),
+                           "key '",
+                           key,
+                           "': has no effect with texture pattern none; remove it or give a "
+                           "pattern (stripes, checker)");
   const Eigen::Vector3d unit = t.direction.stableNormalized();
   POVSCAN_THROW_UNLESS(
       t.direction.allFinite() && unit.allFinite() && std::abs(unit.norm() - 1) < 1e-9,

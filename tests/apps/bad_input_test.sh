@@ -216,6 +216,8 @@ refused "sensor.seed -1" "key 'sensor.seed': value -1 is not a seed" \
   scan_q "$(scene s '' 'sensor: { seed: -1 }')"
 refused "texture contrast past full scale" "reaches 1.2" \
   scan_q "$(scene s 's|^  albedo: .*|  material: { albedo: 0.8, texture: { pattern: stripes } }|')"
+refused "texture keys without a pattern" "key 'period_mm': has no effect with texture pattern none" \
+  scan_q "$(scene s 's|^  albedo: .*|  material: { albedo: 0.5, texture: { period_mm: 2 } }|')"
 # 400 002 frames: 800 004 images fit the render limit, one overview picture per frame does not.
 refused "overview.every 1 (400 002 frames)" "key 'overview.every'" \
   "$POVSCAN" scan "$(scene s "$(set_key speed 0.04)" 'overview: { every: 1 }')" -o "$TMP/o" -q

@@ -138,6 +138,18 @@ TEST(MaterialsTest, AlbedoTextureKeysLoadAndAreChecked) {
               HasSubstr("period_mm"));
   EXPECT_THAT(ErrorOf(part + "{ texture: { grain: 3 } } }\n"),
               AllOf(HasSubstr("w.yaml:2"), HasSubstr("unknown key 'grain'")));
+  // Without a pattern (given, or the default) the other keys would do nothing: refused.
+  EXPECT_THAT(ErrorOf(part + "{ texture: { pattern: none, period_mm: 3 } } }\n"),
+              AllOf(HasSubstr("w.yaml:2"), HasSubstr("'period_mm'"), HasSubstr("no effect")));
+  EXPECT_THAT(ErrorOf(part + "{ texture: { contrast: 0.2 } } }\n"),
+              AllOf(HasSubstr("w.yaml:2"), HasSubstr("'contrast'"), HasSubstr("pattern none")));
+  // A part may turn off the workpiece's pattern.
+  const Workpiece off = Load(
+      "material: { albedo: 0.5, texture: { pattern: stripes, period_mm: 4, contrast: 0.3 } }\n"
+      "parts:\n  - box: { min: [0, 0, 0], max: [1, 1, 1], material: { texture: { pattern: none "
+      "} } }\n");
+  EXPECT_EQ(off.materials[0].texture.pattern, AlbedoPattern::kNone);
+  EXPECT_DOUBLE_EQ(off.materials[0].AlbedoAt(Vector3d(0, 3, 0)), 0.5);
 }
 
 // A plane through p0 whose normal bisects the directions to O and to camera 0 there, so that the
