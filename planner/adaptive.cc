@@ -529,6 +529,45 @@ namespace {
 
 using Accept = std::function<std::string(const robot::PassSpec&)>;
 
+// The candidates' cells as bit sets over the grid, with the pre-covered cells, for counting what
+// small sets of candidates cover.
+class CellBits {
+ public:
+  // `cells[i]`: candidate i's cells; `pre`: the grid's pre-covered cells (1).
+  CellBits(int grid_size,
+           const std::vector<char>& pre,
+           const std::vector<const std::vector<int>*>& cells);
+  // The cells `set` and the pre-covered cells cover together. Below `need` it may be only a bound
+  // (the pre-covered cells and what each candidate adds to them), which is as far below.
+  int Count(std::initializer_list<size_t> set, double need) const;
+  // Whether candidate i or the pre-covered cells hold cell k.
+  bool In(size_t i, int k) const { return (bits_[i][k / 64] | pre_bits_[k / 64]) >> (k % 64) & 1; }
+
+ private:
+  size_t words_;
+  std::vector<std::vector<uint64_t>> bits_;
+  std::vector<uint64_t> pre_bits_;
+  int pre_count_{0};
+  std::vector<int> adds_;  // candidate i's cells not pre-covered
+};
+
+// The ends of each candidate either way, for the least transit through small sets of them.
+class SmallTours {
+ public:
+  SmallTours(const std::vector<robot::PassSpec>& passes,
+             bool turn_round,
+             const robot::MotionLimits& limits,
+             const std::optional<RigidTransform>& start);
+  // The least transit time from the start through the passes `set` (up to three): every order,
+  // each pass either way.
+  double Transit(const std::vector<size_t>& set) const;
+
+ private:
+  robot::MotionLimits limits_;
+  std::vector<std::array<RigidTransform, 2>> head_, tail_;
+  std::vector<std::array<double, 2>> lead_;
+};
+
 // Stage 2's set cover over the candidates and what each is predicted to measure, starting from
 // the cells `pre` marks as covered already (none if empty). CoverFrom runs its steps in turn: a
 // greedy cover, a reverse delete, an exhaustive search of small covers, and the chosen passes cut
@@ -583,6 +622,29 @@ class CoverSearch {
   void Finish() { std::tie(plan_.passes, plan_.predicted_time_s) = Fly(chosen_, accept_); }
 
  private:
+  // The cheapest set found so far by one attempt of Exhaustive: whole candidates `set`, or
+  // candidate `whole` and `cut`, candidate `from` cut to what it adds.
+  struct Found {
+    double time;
+    std::vector<size_t> set;
+    std::optional<robot::PassSpec> cut;
+    size_t whole, from;
+  };
+  // Exhaustive's every single candidate, pair and (among the 150 first of `ids`) triple.
+  void SmallSets(const std::vector<size_t>& ids,
+                 const CellBits& bits,
+                 const SmallTours& tours,
+                 double need,
+                 Found* f) const;
+  // Exhaustive's every whole candidate with another cut to the stretch where it adds cells.
+  void WholeAndCut(const std::vector<size_t>& ids,
+                   const CellBits& bits,
+                   const std::vector<std::vector<int>>& along_cells,
+                   double need,
+                   Found* f) const;
+  // The first n candidates' cells, each in order along its pass.
+  std::vector<std::vector<int>> AlongCells(size_t n) const;
+
   // Candidate i: one of the base's, or a cut pass added since.
   size_t Size() const { return base_.passes.size() + cut_passes_.size(); }
   const robot::PassSpec& Cand(size_t i) const {
@@ -729,75 +791,148 @@ void CoverSearch::ReverseDelete() {
   chosen_.swap(kept);
 }
 
-void CoverSearch::Exhaustive() {
-  if (chosen_.size() < 2) return;
-  // Each candidate either way: its start and end poses, and the transit from the start.
-  const size_t nc = Size();
-  std::vector<std::array<RigidTransform, 2>> head(nc), tail(nc);
-  std::vector<std::array<double, 2>> lead(nc);
-  for (size_t i = 0; i < nc; ++i)
+CellBits::CellBits(int grid_size,
+                   const std::vector<char>& pre,
+                   const std::vector<const std::vector<int>*>& cells)
+    : words_((grid_size + 63) / 64),
+      bits_(cells.size(), std::vector<uint64_t>(words_, 0)),
+      pre_bits_(words_, 0),
+      adds_(cells.size(), 0) {
+  for (int k = 0; k < grid_size; ++k)
+    if (pre[k]) {
+      pre_bits_[k / 64] |= uint64_t{1} << (k % 64);
+      ++pre_count_;
+    }
+  for (size_t i = 0; i < cells.size(); ++i)
+    for (int k : *cells[i]) {
+      bits_[i][k / 64] |= uint64_t{1} << (k % 64);
+      adds_[i] += !pre[k];
+    }
+}
+
+int CellBits::Count(std::initializer_list<size_t> set, double need) const {
+  int bound = pre_count_;
+  for (size_t i : set) bound += adds_[i];
+  if (bound < need) return bound;
+  int n = 0;
+  for (size_t w = 0; w < words_; ++w) {
+    uint64_t u = pre_bits_[w];
+    for (size_t i : set) u |= bits_[i][w];
+    n += __builtin_popcountll(u);
+  }
+  return n;
+}
+
+SmallTours::SmallTours(const std::vector<robot::PassSpec>& passes,
+                       bool turn_round,
+                       const robot::MotionLimits& limits,
+                       const std::optional<RigidTransform>& start)
+    : limits_(limits), head_(passes.size()), tail_(passes.size()), lead_(passes.size()) {
+  for (size_t i = 0; i < passes.size(); ++i)
     for (int o = 0; o < 2; ++o) {
-      const robot::PassSpec p = o ? robot::Reversed(Cand(i), ctx_.scan.turn_round) : Cand(i);
-      head[i][o] = robot::PassPose(p, false);
-      tail[i][o] = robot::PassPose(p, true);
-      lead[i][o] = start_ ? robot::TransitDuration(*start_, head[i][o], limits_) : 0;
+      const robot::PassSpec p = o ? robot::Reversed(passes[i], turn_round) : passes[i];
+      head_[i][o] = robot::PassPose(p, false);
+      tail_[i][o] = robot::PassPose(p, true);
+      lead_[i][o] = start ? robot::TransitDuration(*start, head_[i][o], limits_) : 0;
     }
-  // The least time through a set of up to three passes: every order, each pass either way.
-  auto tour = [&](const std::vector<size_t>& set) {
-    std::vector<size_t> perm = set;
-    std::sort(perm.begin(), perm.end());
-    double best = 1e300;
-    const int n = static_cast<int>(perm.size());
-    do {
-      for (int dirs = 0; dirs < (1 << n); ++dirs) {
-        double t = lead[perm[0]][dirs & 1];
-        for (int k = 1; k < n; ++k)
-          t += robot::TransitDuration(
-              tail[perm[k - 1]][dirs >> (k - 1) & 1], head[perm[k]][dirs >> k & 1], limits_);
-        best = std::min(best, t);
-      }
-    } while (std::next_permutation(perm.begin(), perm.end()));
-    for (size_t i : set) best += Duration(Cand(i));
-    return best;
-  };
-  // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
-  const double need = plan_.covered_cells;
-  const size_t words = (ctx_.grid.Size() + 63) / 64;
-  std::vector<std::vector<uint64_t>> bits(nc, std::vector<uint64_t>(words, 0));
-  for (size_t i = 0; i < nc; ++i)
-    for (int k : Pred(i).cells) bits[i][k / 64] |= uint64_t{1} << (k % 64);
-  std::vector<uint64_t> pre_bits(words, 0);
-  for (int k = 0; k < ctx_.grid.Size(); ++k)
-    if (pre_[k]) pre_bits[k / 64] |= uint64_t{1} << (k % 64);
-  // What each candidate adds to the pre-covered cells: a set of candidates covers at most the
-  // pre-covered cells and their sum, so most sets are refused without counting their union.
-  int pre_count = 0;
-  for (char c : pre_) pre_count += c != 0;
-  std::vector<int> adds(nc, 0);
-  for (size_t i = 0; i < nc; ++i)
-    for (int k : Pred(i).cells) adds[i] += !pre_[k];
-  auto count = [&](std::initializer_list<size_t> set) {
-    int bound = pre_count;
-    for (size_t i : set) bound += adds[i];
-    if (bound < need) return bound;
-    int n = 0;
-    for (size_t w = 0; w < words; ++w) {
-      uint64_t u = pre_bits[w];
-      for (size_t i : set) u |= bits[i][w];
-      n += __builtin_popcountll(u);
+}
+
+double SmallTours::Transit(const std::vector<size_t>& set) const {
+  std::vector<size_t> perm = set;
+  std::sort(perm.begin(), perm.end());
+  double best = 1e300;
+  const int n = static_cast<int>(perm.size());
+  do {
+    for (int dirs = 0; dirs < (1 << n); ++dirs) {
+      double t = lead_[perm[0]][dirs & 1];
+      for (int k = 1; k < n; ++k)
+        t += robot::TransitDuration(
+            tail_[perm[k - 1]][dirs >> (k - 1) & 1], head_[perm[k]][dirs >> k & 1], limits_);
+      best = std::min(best, t);
     }
-    return n;
-  };
-  auto in = [&](size_t i, int k) { return (bits[i][k / 64] | pre_bits[k / 64]) >> (k % 64) & 1; };
-  // Each candidate's cells in order along its axis, for cutting it to what it adds to another.
-  std::vector<std::vector<int>> along_cells(nc);
-  for (size_t i = 0; i < nc; ++i) {
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+std::vector<std::vector<int>> CoverSearch::AlongCells(size_t n) const {
+  std::vector<std::vector<int>> out(n);
+  for (size_t i = 0; i < n; ++i) {
     const int ax = AlongOf(Cand(i));
-    along_cells[i] = Pred(i).cells;
-    std::stable_sort(along_cells[i].begin(), along_cells[i].end(), [&](int x, int y) {
+    out[i] = Pred(i).cells;
+    std::stable_sort(out[i].begin(), out[i].end(), [&](int x, int y) {
       return ctx_.grid.Centre(x)[ax] < ctx_.grid.Centre(y)[ax];
     });
   }
+  return out;
+}
+
+void CoverSearch::SmallSets(const std::vector<size_t>& ids,
+                            const CellBits& bits,
+                            const SmallTours& tours,
+                            double need,
+                            Found* f) const {
+  // The pass durations bound the time from below; the tour is costed only when they and the
+  // cells allow.
+  auto consider = [&](std::initializer_list<size_t> set, double lower) {
+    if (lower >= f->time || bits.Count(set, need) < need) return;
+    double t = tours.Transit(set);
+    for (size_t i : set) t += Duration(Cand(i));
+    if (t < f->time) *f = {t, set, std::nullopt, 0, 0};
+  };
+  for (size_t a = 0; a < ids.size(); ++a) {
+    const double ca = Duration(Cand(ids[a]));
+    consider({ids[a]}, ca);
+    for (size_t b = a + 1; b < ids.size(); ++b) {
+      const double cb = ca + Duration(Cand(ids[b]));
+      consider({ids[a], ids[b]}, cb);
+      if (chosen_.size() < 3 || a >= 150 || b >= 150) continue;
+      for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c)
+        consider({ids[a], ids[b], ids[c]}, cb + Duration(Cand(ids[c])));
+    }
+  }
+}
+
+void CoverSearch::WholeAndCut(const std::vector<size_t>& ids,
+                              const CellBits& bits,
+                              const std::vector<std::vector<int>>& along_cells,
+                              double need,
+                              Found* f) const {
+  for (size_t a : ids) {
+    const double ca = Duration(Cand(a));
+    if (ca >= f->time) continue;
+    for (size_t b : ids) {
+      if (b == a || bits.Count({a, b}, need) < need) continue;
+      const auto& cells = along_cells[b];
+      size_t lo = 0, hi = cells.size();
+      while (lo < hi && bits.In(a, cells[lo])) ++lo;
+      while (hi > lo && bits.In(a, cells[hi - 1])) --hi;
+      if (lo == hi) continue;  // b adds nothing: a alone was considered
+      const int ax = AlongOf(Cand(b));
+      const robot::PassSpec cut = CutPass(
+          ctx_, Cand(b), ctx_.grid.Centre(cells[lo])[ax], ctx_.grid.Centre(cells[hi - 1])[ax]);
+      if (ca + Duration(cut) >= f->time) continue;
+      const auto order =
+          OrderPasses({Cand(a), cut}, limits_, ctx_.scan.turn_round, nullptr, start_);
+      const double t = ca + Duration(cut) + TransitTime(order, limits_, start_);
+      if (t < f->time) *f = {t, {}, cut, a, b};
+    }
+  }
+}
+
+void CoverSearch::Exhaustive() {
+  if (chosen_.size() < 2) return;
+  const size_t nc = Size();
+  std::vector<robot::PassSpec> passes;
+  std::vector<const std::vector<int>*> cells;
+  for (size_t i = 0; i < nc; ++i) {
+    passes.push_back(Cand(i));
+    cells.push_back(&Pred(i).cells);
+  }
+  const SmallTours tours(passes, ctx_.scan.turn_round, limits_, start_);
+  const CellBits bits(ctx_.grid.Size(), pre_, cells);
+  const std::vector<std::vector<int>> along_cells = AlongCells(nc);
+  // As much as the greedy cover reaches (not merely the target): cheaper, not worse.
+  const double need = plan_.covered_cells;
   double best_cost = Fly(chosen_, nullptr).second;
   for (int attempt = 0; attempt < 5; ++attempt) {
     std::vector<size_t> ids;
@@ -806,70 +941,21 @@ void CoverSearch::Exhaustive() {
     std::sort(ids.begin(), ids.end(), [&](size_t x, size_t y) {
       return Pred(x).cells.size() > Pred(y).cells.size();
     });
-    std::vector<size_t> best_set;
-    double found = best_cost;
-    // The pass durations bound the time from below; the tour is costed only when they and the
-    // cells allow.
-    auto consider = [&](std::initializer_list<size_t> set, double lower) {
-      if (lower >= found || count(set) < need) return;
-      const double t = tour(set);
-      if (t < found) {
-        found = t;
-        best_set = set;
-      }
-    };
-    for (size_t a = 0; a < ids.size(); ++a) {
-      const double ca = Duration(Cand(ids[a]));
-      consider({ids[a]}, ca);
-      for (size_t b = a + 1; b < ids.size(); ++b) {
-        const double cb = ca + Duration(Cand(ids[b]));
-        consider({ids[a], ids[b]}, cb);
-        if (chosen_.size() < 3 || a >= 150 || b >= 150) continue;
-        for (size_t c = b + 1; c < std::min<size_t>(ids.size(), 150); ++c)
-          consider({ids[a], ids[b], ids[c]}, cb + Duration(Cand(ids[c])));
-      }
-    }
-    // A whole pass a and a pass b cut to the stretch where it adds cells to a.
-    std::optional<robot::PassSpec> cut_b;
-    size_t cut_a = 0, cut_from = 0;
-    for (size_t a : ids) {
-      const double ca = Duration(Cand(a));
-      if (ca >= found) continue;
-      for (size_t b : ids) {
-        if (b == a || count({a, b}) < need) continue;
-        const auto& cells = along_cells[b];
-        size_t lo = 0, hi = cells.size();
-        while (lo < hi && in(a, cells[lo])) ++lo;
-        while (hi > lo && in(a, cells[hi - 1])) --hi;
-        if (lo == hi) continue;  // b adds nothing: a alone was considered
-        const int ax = AlongOf(Cand(b));
-        const robot::PassSpec cut = CutPass(
-            ctx_, Cand(b), ctx_.grid.Centre(cells[lo])[ax], ctx_.grid.Centre(cells[hi - 1])[ax]);
-        if (ca + Duration(cut) >= found) continue;
-        const auto order =
-            OrderPasses({Cand(a), cut}, limits_, ctx_.scan.turn_round, nullptr, start_);
-        const double t = ca + Duration(cut) + TransitTime(order, limits_, start_);
-        if (t < found) {
-          found = t;
-          best_set.clear();
-          cut_b = cut;
-          cut_a = a;
-          cut_from = b;
-        }
-      }
-    }
-    if (cut_b) best_set = {cut_a, AddCut(*cut_b, cut_from)};
-    if (best_set.empty()) return;
+    Found f{best_cost, {}, std::nullopt, 0, 0};
+    SmallSets(ids, bits, tours, need, &f);
+    WholeAndCut(ids, bits, along_cells, need, &f);
+    if (f.cut) f.set = {f.whole, AddCut(*f.cut, f.from)};
+    if (f.set.empty()) return;
     bool ok = true;
-    for (size_t i : best_set)
+    for (size_t i : f.set)
       if (std::find(chosen_.begin(), chosen_.end(), i) == chosen_.end()) ok = Vet(i) && ok;
     if (!ok) {
-      if (cut_b) refused_[cut_from] = 1;  // not found again in the next attempt
+      if (f.cut) refused_[f.from] = 1;  // not found again in the next attempt
       continue;
     }
     plan_.improved_from = static_cast<int>(chosen_.size());
-    chosen_ = best_set;
-    best_cost = found;
+    chosen_ = f.set;
+    best_cost = f.time;
     plan_.covered_cells = CoveredBy(chosen_);
     return;
   }
