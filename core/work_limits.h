@@ -106,21 +106,23 @@ struct SizeDriver {
 /// The key among `drivers` that drives the size `predict(params)`: the first (drivers list rates,
 /// speeds and steps before extents such as the region) whose reset to its default brings the
 /// prediction within `limit`; if none does, the one whose reset shrinks it most (NaN counts as
-/// infinite). Used to name the key in a refusal.
+/// infinite); if no reset shrinks it, the last (the extent the size grows with). Used to name
+/// the key in a refusal.
 template <typename Params, typename Predict>
 std::string DrivingKey(const Params& params,
                        const std::vector<SizeDriver<Params>>& drivers,
                        Predict predict,
                        double limit) {
-  std::string best;
-  double best_size = 0;
+  if (drivers.empty()) return "";
+  auto finite = [](double x) { return x != x ? std::numeric_limits<double>::infinity() : x; };
+  std::string best = drivers.back().key;
+  double best_size = finite(predict(params));  // a reset must shrink the size to count
   for (const auto& d : drivers) {
     Params p = params;
     d.reset(&p);
-    double size = predict(p);
+    const double size = finite(predict(p));
     if (size <= limit) return d.key;
-    if (size != size) size = std::numeric_limits<double>::infinity();
-    if (best.empty() || size < best_size) {
+    if (size < best_size) {
       best = d.key;
       best_size = size;
     }

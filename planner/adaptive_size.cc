@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "planner/plan_choice.h"
 #include "robot/scan_size.h"
 
 namespace povscan::planner {
@@ -154,6 +155,19 @@ AdaptiveSize PredictAdaptiveSize(const PlanningContext& c) {
     s.ray_casts += (supp + cands) * RaysPerPass(c, extent[along]);
   }
   s.cover_cells = s.stage2_candidates * s.grid_cells;
+  // The plan choice predicts every raster pass (planner/plan_choice.h, RasterCandidate).
+  if (p.plan_choice == PlanChoice::kCost && c.probe)
+    for (int along : CandidateAxes(c))
+      for (double overlap : kRasterOverlaps) {
+        robot::ScanParams scan = c.scan;
+        scan.pass_direction = along == 1 ? robot::PassAxis::kY : robot::PassAxis::kX;
+        scan.pass_overlap = overlap;
+        scan.table_angles = {0};
+        const double n =
+            robot::PredictScanSize(scan, LineWidthAt(*c.probe, scan.standoff_mm)).passes;
+        s.raster_passes += n;
+        s.ray_casts += n * RaysPerPass(c, extent[along]);
+      }
   return s;
 }
 
@@ -175,6 +189,7 @@ void CheckSupplementarySize(const PlanningContext& ctx) {
 void CheckStage2Size(const PlanningContext& ctx) {
   CheckSizes(ctx,
              {{WorkKind::kCandidates, &AdaptiveSize::stage2_candidates},
+              {WorkKind::kPasses, &AdaptiveSize::raster_passes},
               {WorkKind::kCoverCells, &AdaptiveSize::cover_cells},
               {WorkKind::kRayCasts, &AdaptiveSize::ray_casts}});
 }

@@ -2,7 +2,8 @@
 // The size of the adaptive strategy's work, predicted from the configuration before stage 1
 // flies (core/work_limits.h): the planning and stage-1 grids, stage 1's passes and frames (upper
 // bounds: the next-pass rule advances at least a quarter of the line's half width per pass), the
-// supplementary and stage-2 candidates, the rays their predictions cast, and stage 2's cover table.
+// supplementary and stage-2 candidates, the plan choice's raster passes, the rays their predictions
+// cast, and stage 2's cover table.
 // Each check names the key whose reset to its default shrinks the prediction most.
 
 #include <vector>
@@ -22,7 +23,10 @@ struct AdaptiveSize {
   double supplementary_candidates{0};  ///< For the 12 largest occlusions.
   double stage2_candidates{0};         ///< Offsets x heights x tilts x directions.
   double cover_cells{0};               ///< Stage-2 candidates x planning-grid cells.
-  double ray_casts{0};                 ///< Laser rays of every candidate's prediction.
+  /// With plan_choice: cost, the passes of the rasters the choice predicts (along each candidate
+  /// axis at every overlap of kRasterOverlaps, at the scan's standoff); 0 with two_stage.
+  double raster_passes{0};
+  double ray_casts{0};  ///< Laser rays of every candidate's prediction (the rasters' too).
 };
 
 /// The cells of Grid::Over(lo, hi, cell) without building it (any size; inf if cell is 0).
@@ -41,8 +45,8 @@ void CheckAdaptiveSize(const PlanningContext& ctx);
 /// The supplementary candidates' part of CheckAdaptiveSize (SupplementaryPass runs it).
 void CheckSupplementarySize(const PlanningContext& ctx);
 
-/// The stage-2 part of CheckAdaptiveSize: candidates, cover table and their predictions' rays
-/// (PlanStage2 runs it before generating a candidate).
+/// The stage-2 part of CheckAdaptiveSize: candidates, the plan choice's raster passes, the cover
+/// table and their predictions' rays (PlanStage2 runs it before generating a candidate).
 void CheckStage2Size(const PlanningContext& ctx);
 
 /// Throws Error if the plan through `passes` (stage 1, supplementary and stage 2, as flown) is

@@ -96,7 +96,7 @@ struct Toy {
   double a{1}, b{1}, c{1};
 };
 
-TEST(WorkLimitsTest, DrivingKeyIsTheFirstResetThatFitsElseTheSmallest) {
+TEST(WorkLimitsTest, DrivingKeyIsTheFirstResetThatFitsElseTheSmallestElseTheExtent) {
   const std::vector<SizeDriver<Toy>> drivers = {{"a", [](Toy* t) { t->a = 1; }},
                                                 {"b", [](Toy* t) { t->b = 1; }},
                                                 {"c", [](Toy* t) { t->c = 1; }}};
@@ -109,6 +109,11 @@ TEST(WorkLimitsTest, DrivingKeyIsTheFirstResetThatFitsElseTheSmallest) {
     return t.c == 1 ? 5.0 : std::numeric_limits<double>::quiet_NaN();
   };
   EXPECT_EQ(DrivingKey(Toy{1, 1, 7}, drivers, nan_unless_c, 1), "c");
+  // No reset shrinks it (every key at its default already, or a reset that grows it): the last,
+  // the extent the size grows with, not the first.
+  EXPECT_EQ(DrivingKey(Toy{1, 1, 1}, drivers, size, 0.5), "c");
+  auto grows_if_a_reset = [](const Toy& t) { return t.a == 1 ? 1e6 : 1e3; };
+  EXPECT_EQ(DrivingKey(Toy{0.5, 1, 1}, drivers, grows_if_a_reset, 1), "c");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "planner/coverage.h"
+#include "planner/plan_choice.h"
 #include "tests/test_utilities/eigen_matchers.h"
 #include "tests/test_utilities/error_of.h"
 #include "tests/test_utilities/paper_probe.h"
@@ -19,6 +20,7 @@
 namespace povscan::planner {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 using test::ErrorOf;
@@ -47,6 +49,34 @@ TEST(AdaptiveSizeTest, Stage2CandidatesAreCountedExactly) {
     EXPECT_EQ(PredictAdaptiveSize(ctx).grid_cells, ctx.grid.Size());
     EXPECT_EQ(PredictAdaptiveSize(ctx).stage1_grid_cells, Stage1Grid(ctx).Size());
   }
+}
+
+// The plan choice predicts every pass of its rasters: counted exactly with plan_choice: cost,
+// their rays added, and refused past the passes limit before any is predicted.
+TEST(AdaptiveSizeTest, ThePlanChoicesRastersAreCountedAndChecked) {
+  const Probe probe = test::PaperProbe();
+  const RayCaster truth(StepBlock());
+  AdaptiveParams a;
+  const PlanningContext cost = MakeContext(probe, Scan(), a, 50, 10);
+  a.plan_choice = PlanChoice::kTwoStage;
+  const PlanningContext two = MakeContext(probe, Scan(), a, 50, 10);
+  int passes = 0;
+  for (int along : CandidateAxes(cost))
+    for (double overlap : kRasterOverlaps)
+      passes += static_cast<int>(RasterCandidate(truth, cost, along, overlap, nullptr).size());
+  const AdaptiveSize with = PredictAdaptiveSize(cost), without = PredictAdaptiveSize(two);
+  EXPECT_EQ(with.raster_passes, passes);
+  EXPECT_EQ(without.raster_passes, 0);
+  EXPECT_GT(with.ray_casts, without.ray_casts);
+  EXPECT_EQ(with.stage2_candidates, without.stage2_candidates);
+  // A passes limit that stage 1 fits but the rasters do not: refused with the choice, not without.
+  ASSERT_LT(with.stage1_passes, with.raster_passes);
+  PlanningContext tight = cost;
+  tight.scan.budget.limits.passes = with.raster_passes - 1;
+  EXPECT_THAT(ErrorOf([&] { CheckAdaptiveSize(tight); }),
+              AllOf(HasSubstr("passes"), HasSubstr("more than the limit of")));
+  tight.params.plan_choice = PlanChoice::kTwoStage;
+  EXPECT_NO_THROW(CheckAdaptiveSize(tight));
 }
 
 TEST(AdaptiveSizeTest, Stage1PassesAreBoundedEvenIfNothingIsDetected) {
