@@ -106,16 +106,17 @@ struct SizeDriver {
 /// The key among `drivers` that drives the size `predict(params)`: the first (drivers list rates,
 /// speeds and steps before extents such as the region) whose reset to its default brings the
 /// prediction within `limit`; if none does, the one whose reset shrinks it most (NaN counts as
-/// infinite); if no reset shrinks it, the last (the extent the size grows with). Used to name
-/// the key in a refusal.
+/// infinite); if no reset shrinks it, `fallback` (the extent the size grows with, where the
+/// caller knows one), else the first. Used to name the key in a refusal.
 template <typename Params, typename Predict>
 std::string DrivingKey(const Params& params,
                        const std::vector<SizeDriver<Params>>& drivers,
                        Predict predict,
-                       double limit) {
-  if (drivers.empty()) return "";
+                       double limit,
+                       const std::string& fallback = "") {
+  if (drivers.empty()) return fallback;
   auto finite = [](double x) { return x != x ? std::numeric_limits<double>::infinity() : x; };
-  std::string best = drivers.back().key;
+  std::string best = fallback.empty() ? drivers.front().key : fallback;
   double best_size = finite(predict(params));  // a reset must shrink the size to count
   for (const auto& d : drivers) {
     Params p = params;

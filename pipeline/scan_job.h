@@ -103,7 +103,8 @@ struct VettedPlan {
 /// The checks of `plan`: with `robot:` every frame reachable, within the joint limits and away
 /// from singularities (robot::PlanArm); then collisions (CheckScanClearance). Throws Error naming
 /// the first pose that fails. A caller that needs only the verdict passes
-/// ClearanceQuery::kWhereMarginCouldFail (the report's closest approach is then a bound).
+/// ClearanceQuery::kWhereMarginCouldFail (the report's closest approach is then an upper bound on
+/// the true one).
 VettedPlan VetPlan(const SceneConfig& config,
                    const robot::ScanPlan& plan,
                    robot::ClearanceQuery query = robot::ClearanceQuery::kEveryPose);

@@ -537,8 +537,8 @@ class CellBits {
   CellBits(int grid_size,
            const std::vector<char>& pre,
            const std::vector<const std::vector<int>*>& cells);
-  // The cells `set` and the pre-covered cells cover together. Below `need` it may be only a bound
-  // (the pre-covered cells and what each candidate adds to them), which is as far below.
+  // The cells `set` and the pre-covered cells cover together; or, if that bound is below `need`,
+  // the pre-covered cells plus what each candidate adds to them (still below `need`).
   int Count(std::initializer_list<size_t> set, double need) const;
   // Whether candidate i or the pre-covered cells hold cell k.
   bool In(size_t i, int k) const { return (bits_[i][k / 64] | pre_bits_[k / 64]) >> (k % 64) & 1; }

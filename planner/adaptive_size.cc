@@ -36,6 +36,24 @@ double RaysPerPass(const PlanningContext& c, double length) {
   return poses * rays;
 }
 
+// With plan_choice: cost, the passes of the rasters the choice predicts (RasterCandidate in
+// planner/plan_choice.h: rasters whatever the file's pattern, at table angle 0) and their rays.
+void AddRasterChoiceSize(const PlanningContext& c, AdaptiveSize* s) {
+  if (c.params.plan_choice != PlanChoice::kCost || !c.probe) return;
+  const Vector2d extent = c.scan.region_max - c.scan.region_min;
+  for (int along : CandidateAxes(c))
+    for (double overlap : kRasterOverlaps) {
+      robot::ScanParams scan = c.scan;
+      scan.pattern = robot::ScanPattern::kRaster;
+      scan.pass_direction = along == 1 ? robot::PassAxis::kY : robot::PassAxis::kX;
+      scan.pass_overlap = overlap;
+      scan.table_angles = {0};
+      const double n = robot::PredictScanSize(scan, LineWidthAt(*c.probe, scan.standoff_mm)).passes;
+      s->raster_passes += n;
+      s->ray_casts += n * RaysPerPass(c, extent[along]);
+    }
+}
+
 const std::vector<SizeDriver<PlanningContext>>& AdaptiveDrivers() {
   static const AdaptiveParams d;
   static const robot::ScanParams s;
@@ -76,11 +94,15 @@ void CheckSizes(const PlanningContext& ctx,
     // A structured binding cannot be captured before C++20's P1091 (clang 14).
     const auto member = m;
     if (WithinLimit(ctx.scan.budget.limits, kind, size.*member)) continue;
+    // Every size but the two below grows with the region.
+    const bool regional = member != &AdaptiveSize::stage2_pass_frames &&
+                          member != &AdaptiveSize::supplementary_candidates;
     std::string key = DrivingKey(
         ctx,
         AdaptiveDrivers(),
         [&](const PlanningContext& c) { return PredictAdaptiveSize(c).*member; },
-        ctx.scan.budget.limits.Of(kind));
+        ctx.scan.budget.limits.Of(kind),
+        regional ? "scan.region" : "");
     // Stage 2 flies at the scan's speed and frame rate unless `adaptive:` sets its own.
     const auto& src = ctx.scan.budget.sources;
     if (key == "adaptive.stage2_speed" && !src.Has(key)) key = "scan.speed";
@@ -155,19 +177,7 @@ AdaptiveSize PredictAdaptiveSize(const PlanningContext& c) {
     s.ray_casts += (supp + cands) * RaysPerPass(c, extent[along]);
   }
   s.cover_cells = s.stage2_candidates * s.grid_cells;
-  // The plan choice predicts every raster pass (planner/plan_choice.h, RasterCandidate).
-  if (p.plan_choice == PlanChoice::kCost && c.probe)
-    for (int along : CandidateAxes(c))
-      for (double overlap : kRasterOverlaps) {
-        robot::ScanParams scan = c.scan;
-        scan.pass_direction = along == 1 ? robot::PassAxis::kY : robot::PassAxis::kX;
-        scan.pass_overlap = overlap;
-        scan.table_angles = {0};
-        const double n =
-            robot::PredictScanSize(scan, LineWidthAt(*c.probe, scan.standoff_mm)).passes;
-        s.raster_passes += n;
-        s.ray_casts += n * RaysPerPass(c, extent[along]);
-      }
+  AddRasterChoiceSize(c, &s);
   return s;
 }
 

@@ -133,7 +133,8 @@ void CheckCoverageSize(const Vector2d& lo,
           const CoverageSize z = PredictCoverageSize(x.lo, x.hi, x.params, x.cameras);
           return cells ? z.samples : z.ray_casts;
         },
-        budget.limits.Of(kind));
+        budget.limits.Of(kind),
+        "scan.region");  // the samples and their rays grow with it
     CheckWork(budget, kind, value, key);
   }
 }

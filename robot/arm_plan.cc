@@ -156,19 +156,24 @@ ArmPlan PlanArm(const RobotPlacement& robot, const RigidTransform& X_FP, const S
 namespace {
 
 // A lower bound on the bodies' distance to the obstacles at a new pose, from the last measured
-// pose: every point of a box or capsule moves by at most the largest move of the box's corners
-// or the capsule's end points (its points are their convex combinations, moved rigidly), and the
-// distance to a fixed set changes by at most the move (it is 1-Lipschitz).
+// pose. A box's points are convex combinations of its corners, moved rigidly, so each moves by at
+// most the corners' largest move; a capsule is its segment grown by its radius, and the
+// segment's points move by at most its ends' largest move, so the grown set does too. The
+// distance to a fixed set changes by at most that move (it is 1-Lipschitz).
 class DistanceBound {
  public:
-  // True if the bodies are certainly further than `margin_mm` from every obstacle.
+  // True if the bodies are certainly further than `margin_mm` from every obstacle, with
+  // kSpareMm to spare for FCL's own tolerance (about 1e-6 mm).
   bool Holds(const OrientedBox& box, const std::vector<Capsule>& caps, double margin_mm) {
     if (last_.empty() || !(distance_ > margin_mm)) return false;
     Points(box, caps, &now_);
     if (now_.size() != last_.size()) return false;
     double moved = 0;
-    for (size_t k = 0; k < now_.size(); ++k) moved = std::max(moved, (now_[k] - last_[k]).norm());
-    return distance_ - moved > margin_mm;
+    for (size_t k = 0; k < now_.size(); ++k) {
+      const double d = (now_[k] - last_[k]).norm();
+      if (!(d <= moved)) moved = d;  // a NaN stays, and fails the test below
+    }
+    return distance_ - moved > margin_mm + kSpareMm;
   }
   // Records the distance measured at this pose.
   void Measured(const OrientedBox& box, const std::vector<Capsule>& caps, double distance_mm) {
@@ -191,9 +196,81 @@ class DistanceBound {
     }
   }
 
+  static constexpr double kSpareMm = 1e-3;
   std::vector<Eigen::Vector3d> last_, now_;
   double distance_{0};
 };
+
+// A pose the clearance check visits: a frame, or a transit sample (frame -1) at time t.
+struct TimelinePose {
+  double t;
+  int frame;
+};
+
+// Every frame of `plan`, and a sample every `step_s` along its transits, in time order.
+std::vector<TimelinePose> ClearanceTimeline(const ScanPlan& plan, double step_s) {
+  std::vector<TimelinePose> timeline;
+  size_t next_frame = 0;
+  for (const Move& m : plan.moves) {
+    const bool captures = std::find(m.capture.begin(), m.capture.end(), 1) != m.capture.end();
+    while (next_frame < plan.frames.size() && plan.frames[next_frame].time_s <= m.t1 + 1e-9 &&
+           captures)
+      timeline.push_back({plan.frames[next_frame].time_s, static_cast<int>(next_frame++)});
+    if (captures) continue;
+    // By index: on a long plan's clock a step may be too small to change t (the count is
+    // predicted and bounded by robot/scan_size.h).
+    const double n = std::ceil((m.t1 - m.t0) / step_s + 0.5);
+    for (double i = 0; i < n; ++i) timeline.push_back({std::min(m.t0 + i * step_s, m.t1), -1});
+  }
+  std::stable_sort(
+      timeline.begin(), timeline.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
+  return timeline;
+}
+
+// The arm's joints at pose p: the arm plan's at a frame; on a transit, the IK solution nearest to
+// `*q` (the joints so far, kReady before any), which it updates. Throws Error out of reach.
+Joints JointsAt(const RobotPlacement& robot,
+                const ArmPlan& arm,
+                const RigidTransform& X_FP,
+                const RigidTransform& X_WP,
+                const TimelinePose& p,
+                std::optional<Joints>* q) {
+  if (p.frame >= 0) {
+    *q = arm.samples[p.frame].q;
+    return **q;
+  }
+  const RigidTransform X_BF = robot.X_WB.inverse() * X_WP * X_FP.inverse();
+  IkSolution s;
+  // Between frames the arm may change branch (any solution nearest to where it is); the frames'
+  // joints are the arm plan's.
+  if (!NearestSolution(InverseKinematics(robot.arm, X_BF, robot.singularity_margin_deg),
+                       q->value_or(kReady),
+                       nullptr,
+                       &s))
+    throw Error(Str("transit at t = ",
+                    p.t,
+                    " s (flange at ",
+                    FormatVPlus(ToVPlus(X_BF), 1),
+                    " in the robot base)"),
+                "out of reach or outside the joint limits");
+  *q = s.q;
+  return s.q;
+}
+
+// The refusal of pose p, `c` closer than `margin_mm`.
+Error TooClose(const ScanPlan& plan, const TimelinePose& p, const Clearance& c, double margin_mm) {
+  return Error(
+      p.frame >= 0
+          ? Str("frame ", p.frame, " (pass ", plan.frames[p.frame].pass, ", t = ", p.t, " s)")
+          : Str("transit at t = ", p.t, " s"),
+      Str(c.inside             ? Str("collision: the ", c.body, " is inside ")
+          : c.distance_mm <= 0 ? Str("collision: the ", c.body, " overlaps ")
+                               : Str("too close: the ", c.body, " is ", c.distance_mm, " mm from "),
+          c.obstacle,
+          " (clearance margin ",
+          margin_mm,
+          " mm)"));
+}
 
 }  // namespace
 
@@ -211,30 +288,9 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
                        "the arm plan does not match the scan's frames");
   ClearanceReport rep;
   rep.margin_mm = margin_mm;
-  // The timeline: every frame, and transit samples between them.
-  struct Pose {
-    double t;
-    int frame;
-  };
-  std::vector<Pose> timeline;
-  size_t next_frame = 0;
-  for (const Move& m : plan.moves) {
-    const bool captures = std::find(m.capture.begin(), m.capture.end(), 1) != m.capture.end();
-    while (next_frame < plan.frames.size() && plan.frames[next_frame].time_s <= m.t1 + 1e-9 &&
-           captures)
-      timeline.push_back({plan.frames[next_frame].time_s, static_cast<int>(next_frame++)});
-    if (captures) continue;
-    // By index: on a long plan's clock a step may be too small to change t (the count is
-    // predicted and bounded by robot/scan_size.h).
-    const double n = std::ceil((m.t1 - m.t0) / step_s + 0.5);
-    for (double i = 0; i < n; ++i) timeline.push_back({std::min(m.t0 + i * step_s, m.t1), -1});
-  }
-  std::stable_sort(
-      timeline.begin(), timeline.end(), [](const Pose& a, const Pose& b) { return a.t < b.t; });
-  Joints q = kReady;
-  bool have_q = false;
+  std::optional<Joints> q;
   DistanceBound skip;
-  for (const Pose& p : timeline) {
+  for (const TimelinePose& p : ClearanceTimeline(plan, step_s)) {
     if (p.frame < 0 && !plan.frames.empty() && p.t > plan.frames.back().time_s) break;
     const RigidTransform X_WP = p.frame >= 0 ? plan.frames[p.frame].X_WP : PoseAt(plan, p.t);
     const double table = p.frame >= 0 ? plan.frames[p.frame].table_deg : TableAt(plan, p.t);
@@ -244,28 +300,8 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
     box.X = X_TW * X_WP * housing_P.X;
     std::vector<Capsule> caps;
     if (robot) {
-      if (p.frame >= 0) {
-        q = arm->samples[p.frame].q;
-      } else {
-        const RigidTransform X_BF = robot->X_WB.inverse() * X_WP * X_FP.inverse();
-        IkSolution s;
-        // Between frames the arm may change branch (any solution nearest to where it is); the
-        // frames' joints are the arm plan's.
-        if (!NearestSolution(InverseKinematics(robot->arm, X_BF, robot->singularity_margin_deg),
-                             have_q ? q : kReady,
-                             nullptr,
-                             &s))
-          throw Error(Str("transit at t = ",
-                          p.t,
-                          " s (flange at ",
-                          FormatVPlus(ToVPlus(X_BF), 1),
-                          " in the robot base)"),
-                      "out of reach or outside the joint limits");
-        q = s.q;
-      }
-      have_q = true;
       const RigidTransform X_TB = X_TW * robot->X_WB;
-      caps = ArmCapsules(robot->arm, q);
+      caps = ArmCapsules(robot->arm, JointsAt(*robot, *arm, X_FP, X_WP, p, &q));
       for (Capsule& c : caps) {
         c.a = X_TB * c.a;
         c.b = X_TB * c.b;
@@ -282,20 +318,7 @@ ClearanceReport CheckClearance(const ScanPlan& plan,
       rep.time_s = p.t;
       rep.frame = p.frame;
     }
-    if (c.distance_mm < margin_mm) {
-      throw Error(
-          p.frame >= 0
-              ? Str("frame ", p.frame, " (pass ", plan.frames[p.frame].pass, ", t = ", p.t, " s)")
-              : Str("transit at t = ", p.t, " s"),
-          Str(c.inside ? Str("collision: the ", c.body, " is inside ")
-              : c.distance_mm <= 0
-                  ? Str("collision: the ", c.body, " overlaps ")
-                  : Str("too close: the ", c.body, " is ", c.distance_mm, " mm from "),
-              c.obstacle,
-              " (clearance margin ",
-              margin_mm,
-              " mm)"));
-    }
+    if (c.distance_mm < margin_mm) throw TooClose(plan, p, c, margin_mm);
   }
   return rep;
 }

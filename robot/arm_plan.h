@@ -72,7 +72,8 @@ enum class ClearanceQuery {
 /// Checks the probe housing (in P) and, with a robot, the arm's capsules against `world` (the
 /// part in the table frame) at every frame of `plan` and every `step_s` along its transits.
 /// Throws Error naming the first pose closer than `margin_mm` (the body, the obstacle and the
-/// distance). `arm` gives the frames' joints; transits are solved nearest to them.
+/// distance). `arm` gives the frames' joints; transits are solved nearest to them. `query` says
+/// at which poses the distance is measured.
 ClearanceReport CheckClearance(const ScanPlan& plan,
                                const OrientedBox& housing_P,
                                const CollisionWorld& world,

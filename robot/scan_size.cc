@@ -238,7 +238,8 @@ std::string ScanSizeKey(const ScanParams& params,
       [&](const ScanInputs& x) {
         return SizeOf(PredictScanSize(x.scan, x.line_width_mm, x.table), kind);
       },
-      params.budget.limits.Of(kind));
+      params.budget.limits.Of(kind),
+      "scan.region");  // passes, frames and path samples all grow with it
 }
 
 void CheckScanSize(const ScanParams& params,

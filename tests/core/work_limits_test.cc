@@ -109,11 +109,14 @@ TEST(WorkLimitsTest, DrivingKeyIsTheFirstResetThatFitsElseTheSmallestElseTheExte
     return t.c == 1 ? 5.0 : std::numeric_limits<double>::quiet_NaN();
   };
   EXPECT_EQ(DrivingKey(Toy{1, 1, 7}, drivers, nan_unless_c, 1), "c");
-  // No reset shrinks it (every key at its default already, or a reset that grows it): the last,
-  // the extent the size grows with, not the first.
-  EXPECT_EQ(DrivingKey(Toy{1, 1, 1}, drivers, size, 0.5), "c");
+  // No reset shrinks it (every key at its default already, or a reset that grows it): the
+  // caller's fallback (the extent), else the first.
+  EXPECT_EQ(DrivingKey(Toy{1, 1, 1}, drivers, size, 0.5, "region"), "region");
+  EXPECT_EQ(DrivingKey(Toy{1, 1, 1}, drivers, size, 0.5), "a");
   auto grows_if_a_reset = [](const Toy& t) { return t.a == 1 ? 1e6 : 1e3; };
-  EXPECT_EQ(DrivingKey(Toy{0.5, 1, 1}, drivers, grows_if_a_reset, 1), "c");
+  EXPECT_EQ(DrivingKey(Toy{0.5, 1, 1}, drivers, grows_if_a_reset, 1, "region"), "region");
+  // A reset that shrinks it still wins over the fallback.
+  EXPECT_EQ(DrivingKey(Toy{1e9, 1e6, 3}, drivers, size, 100, "region"), "a");
 }
 
 }  // namespace

@@ -69,6 +69,11 @@ TEST(AdaptiveSizeTest, ThePlanChoicesRastersAreCountedAndChecked) {
   EXPECT_EQ(without.raster_passes, 0);
   EXPECT_GT(with.ray_casts, without.ray_casts);
   EXPECT_EQ(with.stage2_candidates, without.stage2_candidates);
+  // Rasters whatever the file's own pattern (compare-strategies sizes a spiral file's choice too).
+  robot::ScanParams spiral = Scan();
+  spiral.pattern = robot::ScanPattern::kSpiral;
+  EXPECT_EQ(PredictAdaptiveSize(MakeContext(probe, spiral, AdaptiveParams{}, 50, 10)).raster_passes,
+            passes);
   // A passes limit that stage 1 fits but the rasters do not: refused with the choice, not without.
   ASSERT_LT(with.stage1_passes, with.raster_passes);
   PlanningContext tight = cost;

@@ -7,6 +7,8 @@
 
 #include "core/error.h"
 #include "robot/arm_plan.h"
+#include "robot/rotary_table.h"
+#include "robot/scan_path.h"
 #include "tests/test_utilities/eigen_matchers.h"
 #include "tests/test_utilities/error_of.h"
 
@@ -212,6 +214,49 @@ TEST(CheckClearanceTest, MeasuringWhereTheMarginCouldFailGivesTheSameVerdicts) {
   EXPECT_GT(refused, 10);
   EXPECT_GT(passed, 10);
   EXPECT_LT(measured, checked / 2) << measured << " of " << checked << " poses measured";
+}
+
+// The same on a rotary table turning between its two angles (the part in the table frame), with
+// posts that are triangle meshes: refused at the same pose, or passed.
+TEST(CheckClearanceTest, MeasuringWhereTheMarginCouldFailHoldsOnATableWithMeshes) {
+  Probe probe;
+  probe.cameras.resize(1);
+  const OrientedBox housing = ProbeHousing(probe, 20);
+  ScanParams sp;
+  sp.region_min = {-30, -40};
+  sp.region_max = {30, 40};
+  sp.frame_rate_hz = 10;
+  sp.standoff_mm = 150;
+  sp.table_angles = {0, 90};
+  RotaryTable table;
+  table.top_z_mm = 0;
+  const ScanPlan plan = PlanScan(sp, 50, 55, table);
+  ASSERT_TRUE(plan.table.has_value());
+  const double bottom = 200 - 20;
+  int refused = 0, passed = 0;
+  for (double x : {-20.0, 12.0})
+    for (double y : {-30.0, 5.0})
+      for (double gap : {3.0, 6.0}) {
+        Workpiece part = OneBox({-60, -60, 0}, {60, 60, 50});
+        part.parts.push_back(
+            MakeBoxMesh({x - 4, y - 4, 50}, Eigen::Vector3d(8, 8, bottom - gap - 50).asDiagonal()));
+        part.parts.push_back(table.Disc());
+        const CollisionWorld world(part);
+        auto refusal = [&](ClearanceQuery q) -> std::string {
+          try {
+            CheckClearance(plan, housing, world, 5, nullptr, {}, nullptr, 0.02, q);
+            return "";
+          } catch (const Error& e) {
+            return e.what();
+          }
+        };
+        const std::string every = refusal(ClearanceQuery::kEveryPose);
+        EXPECT_EQ(refusal(ClearanceQuery::kWhereMarginCouldFail), every)
+            << "post at " << x << ", " << y << ", gap " << gap;
+        ++(every.empty() ? passed : refused);
+      }
+  EXPECT_GT(refused, 0);
+  EXPECT_GT(passed, 0);
 }
 
 }  // namespace
