@@ -680,8 +680,10 @@ std::string PlanOnly(const SceneConfig& c0, robot::ScanPattern strategy, const f
   const std::vector<char> scannable = planner::ScannableCells(truth, ctx, c.coverage);
   report["predicted_scannable_coverage"] =
       planner::PredictedCoverage(truth, ctx, p.predictions, &scannable);
-  if (p.stage2) report["stage2"] = CoverJson(*p.stage2);
-  if (p.stage2) report["plan_choice"] = p.choice;
+  if (p.stage2) {
+    report["stage2"] = CoverJson(*p.stage2);
+    report["plan_choice"] = p.choice;
+  }
   report["coverage_model"] =
       "the scene's exact geometry, on a " + Str(ctx.grid.MinCell()) + " mm grid";
   report["passes"] = static_cast<int>(p.records.empty() ? p.plan.passes : p.records.size());

@@ -37,17 +37,13 @@ double RaysPerPass(const PlanningContext& c, double length) {
 }
 
 // With plan_choice: cost, the passes of the rasters the choice predicts (RasterCandidate in
-// planner/plan_choice.h: rasters whatever the file's pattern, at table angle 0) and their rays.
+// planner/plan_choice.h) and their rays.
 void AddRasterChoiceSize(const PlanningContext& c, AdaptiveSize* s) {
   if (c.params.plan_choice != PlanChoice::kCost || !c.probe) return;
   const Vector2d extent = c.scan.region_max - c.scan.region_min;
   for (int along : CandidateAxes(c))
     for (double overlap : kRasterOverlaps) {
-      robot::ScanParams scan = c.scan;
-      scan.pattern = robot::ScanPattern::kRaster;
-      scan.pass_direction = along == 1 ? robot::PassAxis::kY : robot::PassAxis::kX;
-      scan.pass_overlap = overlap;
-      scan.table_angles = {0};
+      const robot::ScanParams scan = RasterCandidateScan(c, along, overlap);
       const double n = robot::PredictScanSize(scan, LineWidthAt(*c.probe, scan.standoff_mm)).passes;
       s->raster_passes += n;
       s->ray_casts += n * RaysPerPass(c, extent[along]);
@@ -87,27 +83,30 @@ const std::vector<SizeDriver<PlanningContext>>& AdaptiveDrivers() {
   return kDrivers;
 }
 
-void CheckSizes(const PlanningContext& ctx,
-                const std::vector<std::pair<WorkKind, double AdaptiveSize::*>>& sizes) {
+// One predicted size to check: its kind, and whether it grows with the region (the key named
+// when no reset of a key shrinks it).
+struct SizeCheck {
+  WorkKind kind;
+  double AdaptiveSize::*member;
+  bool regional{true};
+};
+
+void CheckSizes(const PlanningContext& ctx, const std::vector<SizeCheck>& sizes) {
   const AdaptiveSize size = PredictAdaptiveSize(ctx);
-  for (const auto& [kind, m] : sizes) {
-    // A structured binding cannot be captured before C++20's P1091 (clang 14).
-    const auto member = m;
-    if (WithinLimit(ctx.scan.budget.limits, kind, size.*member)) continue;
-    // Every size but the two below grows with the region.
-    const bool regional = member != &AdaptiveSize::stage2_pass_frames &&
-                          member != &AdaptiveSize::supplementary_candidates;
+  for (const SizeCheck& check : sizes) {
+    const auto member = check.member;
+    if (WithinLimit(ctx.scan.budget.limits, check.kind, size.*member)) continue;
     std::string key = DrivingKey(
         ctx,
         AdaptiveDrivers(),
         [&](const PlanningContext& c) { return PredictAdaptiveSize(c).*member; },
-        ctx.scan.budget.limits.Of(kind),
-        regional ? "scan.region" : "");
+        ctx.scan.budget.limits.Of(check.kind),
+        check.regional ? "scan.region" : "");
     // Stage 2 flies at the scan's speed and frame rate unless `adaptive:` sets its own.
     const auto& src = ctx.scan.budget.sources;
     if (key == "adaptive.stage2_speed" && !src.Has(key)) key = "scan.speed";
     if (key == "adaptive.stage2_frame_rate" && !src.Has(key)) key = "scan.frame_rate";
-    CheckWork(ctx.scan.budget, kind, size.*member, key);
+    CheckWork(ctx.scan.budget, check.kind, size.*member, key);
   }
 }
 
@@ -187,13 +186,13 @@ void CheckAdaptiveSize(const PlanningContext& ctx) {
               {WorkKind::kGridCells, &AdaptiveSize::stage1_grid_cells},
               {WorkKind::kPasses, &AdaptiveSize::stage1_passes},
               {WorkKind::kFrames, &AdaptiveSize::stage1_frames},
-              {WorkKind::kFrames, &AdaptiveSize::stage2_pass_frames}});
+              {WorkKind::kFrames, &AdaptiveSize::stage2_pass_frames, false}});
   CheckSupplementarySize(ctx);
   CheckStage2Size(ctx);
 }
 
 void CheckSupplementarySize(const PlanningContext& ctx) {
-  CheckSizes(ctx, {{WorkKind::kCandidates, &AdaptiveSize::supplementary_candidates}});
+  CheckSizes(ctx, {{WorkKind::kCandidates, &AdaptiveSize::supplementary_candidates, false}});
 }
 
 void CheckStage2Size(const PlanningContext& ctx) {

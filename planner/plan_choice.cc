@@ -123,15 +123,21 @@ std::optional<PlanCandidate> Mixture(const PlanningContext& ctx,
 
 }  // namespace
 
+robot::ScanParams RasterCandidateScan(const PlanningContext& ctx, int along, double overlap) {
+  robot::ScanParams scan = ctx.scan;
+  scan.pattern = robot::ScanPattern::kRaster;
+  scan.pass_direction = along == 1 ? robot::PassAxis::kY : robot::PassAxis::kX;
+  scan.pass_overlap = overlap;
+  scan.table_angles = {0};
+  return scan;
+}
+
 std::vector<robot::PassSpec> RasterCandidate(const RayCaster& model,
                                              const PlanningContext& ctx,
                                              int along,
                                              double overlap,
                                              std::vector<char>* cells) {
-  robot::ScanParams scan = ctx.scan;
-  scan.pass_direction = along == 1 ? robot::PassAxis::kY : robot::PassAxis::kX;
-  scan.pass_overlap = overlap;
-  scan.table_angles = {0};
+  const robot::ScanParams scan = RasterCandidateScan(ctx, along, overlap);
   std::vector<robot::PassSpec> passes = robot::RasterPasses(
       scan, ctx.z_top + scan.standoff_mm, LineWidthAt(*ctx.probe, scan.standoff_mm));
   for (auto& p : passes) {

@@ -55,6 +55,10 @@ struct PlanChoiceResult {
 /// The pass overlaps of the raster candidates.
 constexpr double kRasterOverlaps[] = {0.2, 0.4, 0.6};
 
+/// The scan parameters of the raster candidate along world axis `along` (0: x, 1: y) at
+/// `overlap`: ctx's scan as a raster at table angle 0 (RasterCandidate and its size check).
+robot::ScanParams RasterCandidateScan(const PlanningContext& ctx, int along, double overlap);
+
 /// A raster along world axis `along` (0: x, 1: y) at `overlap` over ctx's region, at the scan's
 /// standoff, speed and frame rate (robot::RasterPasses); each pass then as a stage-2 pass in its
 /// own window on `model` (FitPassWindow). `cells` (if given) gets the cells they measure.
