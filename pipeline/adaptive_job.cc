@@ -191,7 +191,7 @@ class StageRunner {
   // Stage 2: the set cover on the approximate model; the whole motion, transits and table turns
   // included, is checked once more before any stage-2 pass renders.
   void Stage2() {
-    const RayCaster model(Workpiece{0.6, {run_.stage1_map.ToMesh(FloorZ())}, {}});
+    const RayCaster model(Stage2Model());
     auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
     const RigidTransform start = robot::PassPose(run_.records.back().spec, true);
     if (c_.adaptive.plan_choice == planner::PlanChoice::kTwoStage) {
@@ -260,6 +260,24 @@ class StageRunner {
   }
 
   double FloorZ() const { return z_low_ - 20; }
+
+  // The part as stage 2 plans on it (adaptive.stage2_model), from stage 1's passes.
+  Workpiece Stage2Model() const {
+    std::vector<planner::ProfilePass> passes;
+    for (const auto& d : run_.data) {
+      planner::ProfilePass p{&d.cloud, {}};
+      for (const auto& X : d.poses_T) p.origins.push_back(X.translation());
+      passes.push_back(std::move(p));
+    }
+    const planner::HeightMap lowest =
+        planner::BuildHeightMap(stage1_, run_.stage1_map.grid, 2, planner::CellHeight::kLowest);
+    return planner::Stage2Workpiece(c_.adaptive.stage2_model,
+                                    run_.stage1_map,
+                                    lowest,
+                                    passes,
+                                    planner::ProfileViewLimitDeg(ctx_.max_incidence_deg),
+                                    FloorZ());
+  }
 
   const SceneConfig& c_;
   PassScanner scan_pass_;
@@ -612,7 +630,13 @@ PredictedPlan PredictAdaptive(const SceneConfig& c,
   PassScanner predict = [&](const std::string&, const robot::PassSpec& p, const SensorWindow&) {
     PassData d;
     const auto pr = planner::PredictPass(truth, ctx, p, 0, true);
-    for (const auto& q : pr.points) d.cloud.push_back({q});
+    // Each point as the pose and fan ray it came from: frame and column of one camera.
+    for (size_t i = 0; i < pr.points.size(); ++i)
+      d.cloud.push_back({pr.points[i],
+                         static_cast<uint32_t>(pr.point_at[i][0]),
+                         0,
+                         static_cast<uint16_t>(pr.point_at[i][1])});
+    d.poses_T = planner::PassPoses(ctx, p);
     out.predictions.push_back(pr);
     return d;
   };

@@ -45,6 +45,7 @@ AdaptiveParams LoadAdaptiveParams(const YamlNode& node) {
   m.GetEnum("stage1_direction", &p.stage1_direction, Stage1DirectionNames());
   m.GetEnum("stage2_directions", &p.stage2_directions, Stage2DirectionsNames());
   m.GetEnum("plan_choice", &p.plan_choice, PlanChoiceNames());
+  m.GetEnum("stage2_model", &p.stage2_model, Stage2ModelNames());
   m.Finish();
   return p;
 }
@@ -190,11 +191,7 @@ robot::PassSpec AimedPass(const PlanningContext& ctx,
   return forward ? p : robot::Reversed(p, ctx.scan.turn_round);
 }
 
-Prediction PredictPass(const RayCaster& model,
-                       const PlanningContext& ctx,
-                       const robot::PassSpec& pass,
-                       int rays,
-                       bool keep_points) {
+std::vector<RigidTransform> PassPoses(const PlanningContext& ctx, const robot::PassSpec& pass) {
   const Vector2d d = pass.b - pass.a;
   const double len = d.norm();
   const Vector2d dir = d / len, heading = robot::Heading(pass);
@@ -203,7 +200,15 @@ Prediction PredictPass(const RayCaster& model,
   for (int s = 0; s <= steps; ++s)
     poses.push_back(
         robot::ProbePoseAlong(pass.a + (len * s / steps) * dir, heading, pass.z_mm, pass.tilt_deg));
-  return PredictPoses(model, ctx, poses, rays, keep_points);
+  return poses;
+}
+
+Prediction PredictPass(const RayCaster& model,
+                       const PlanningContext& ctx,
+                       const robot::PassSpec& pass,
+                       int rays,
+                       bool keep_points) {
+  return PredictPoses(model, ctx, PassPoses(ctx, pass), rays, keep_points);
 }
 
 Prediction PredictPoses(const RayCaster& model,
@@ -231,7 +236,8 @@ Prediction PredictPoses(const RayCaster& model,
     const double phi = -fan + 2 * fan * r / (rays - 1);
     rays_P[r] = Vector3d(std::sin(phi), 0, std::cos(phi));
   }
-  for (const RigidTransform& X : poses) {
+  for (size_t pose = 0; pose < poses.size(); ++pose) {
+    const RigidTransform& X = poses[pose];
     const Vector3d O = X.translation();
     const RigidTransform X_PW = X.inverse();
     for (int r = 0; r < rays; ++r) {
@@ -261,7 +267,10 @@ Prediction PredictPoses(const RayCaster& model,
       out.cells.push_back(k);
       out.depth_min = std::min(out.depth_min, p_P.z());
       out.depth_max = std::max(out.depth_max, p_P.z());
-      if (keep_points) out.points.push_back(hit->p_W);
+      if (keep_points) {
+        out.points.push_back(hit->p_W);
+        out.point_at.emplace_back(static_cast<int>(pose), r);
+      }
     }
   }
   std::sort(out.cells.begin(), out.cells.end());

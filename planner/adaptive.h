@@ -22,6 +22,7 @@
 #include "planner/coverage.h"
 #include "planner/fov_model.h"
 #include "planner/height_map.h"
+#include "planner/profile_mesh.h"
 #include "robot/scan_path.h"
 
 namespace povscan::planner {
@@ -91,6 +92,10 @@ struct AdaptiveParams {
   /// After stage 1: the cheapest candidate predicted to reach target_fraction (cost), or always
   /// the paper's two-stage plan (two_stage).
   PlanChoice plan_choice{PlanChoice::kCost};
+  /// What stage 2 (and the plan choice) plans on: the mesh of stage 1's profiles in front of a
+  /// lowered height map (profile_mesh), or the stage-1 height map alone (height_map, the paper's
+  /// grid and the default before 2026-12-24); planner/profile_mesh.h.
+  Stage2Model stage2_model{Stage2Model::kProfileMesh};
 };
 
 /// Loads `adaptive:` (unknown keys are errors).
@@ -153,6 +158,7 @@ struct Prediction {
   double max_across{-1e300};  ///< Largest across-axis coordinate of a measured point.
   double depth_min{1e300}, depth_max{-1e300};  ///< Depth range along z_P of the measured points.
   std::vector<Eigen::Vector3d> points;         ///< The measured points themselves (if asked for).
+  std::vector<Eigen::Vector2i> point_at;       ///< With points: each one's (pose, fan ray) index.
 };
 
 /// As PredictPass, for arbitrary probe poses (a spiral's frames, say).
@@ -161,6 +167,9 @@ Prediction PredictPoses(const RayCaster& model,
                         const std::vector<RigidTransform>& poses,
                         int rays = 0,
                         bool keep_points = false);
+
+/// The probe poses PredictPass casts from: one every grid cell along the pass, both ends included.
+std::vector<RigidTransform> PassPoses(const PlanningContext& ctx, const robot::PassSpec& pass);
 
 /// Casts the laser fan every grid cell along the pass (`rays` rays across the part of the fan the
 /// trapezoid can hold; 0: enough for hits less than a cell apart); a hit counts if it is inside

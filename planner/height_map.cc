@@ -47,7 +47,10 @@ Vector2d Grid::Centre(int k) const {
   return origin + cell.cwiseProduct(Vector2d(k % nx + 0.5, k / nx + 0.5));
 }
 
-HeightMap BuildHeightMap(const cloud::PointCloud& cloud, const Grid& grid, int full_count) {
+HeightMap BuildHeightMap(const cloud::PointCloud& cloud,
+                         const Grid& grid,
+                         int full_count,
+                         CellHeight height) {
   HeightMap m;
   m.grid = grid;
   m.z.assign(grid.Size(), std::numeric_limits<double>::quiet_NaN());
@@ -56,7 +59,10 @@ HeightMap BuildHeightMap(const cloud::PointCloud& cloud, const Grid& grid, int f
     const int k = grid.IndexOf(q.p_W.x(), q.p_W.y());
     if (k < 0) continue;
     ++m.count[k];
-    m.z[k] = std::isnan(m.z[k]) ? q.p_W.z() : std::max(m.z[k], q.p_W.z());
+    const double z = q.p_W.z();
+    m.z[k] = std::isnan(m.z[k])               ? z
+             : height == CellHeight::kHighest ? std::max(m.z[k], z)
+                                              : std::min(m.z[k], z);
   }
   m.confidence.resize(grid.Size());
   for (int k = 0; k < grid.Size(); ++k)

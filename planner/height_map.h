@@ -35,8 +35,8 @@ struct Grid {
 /// Heights and confidence per cell.
 struct HeightMap {
   Grid grid;
-  std::vector<double> z;           ///< Highest point per cell; NaN where nothing was measured.
-  std::vector<int> count;          ///< Points per cell.
+  std::vector<double> z;   ///< Height per cell (CellHeight); NaN where nothing was measured.
+  std::vector<int> count;  ///< Points per cell.
   std::vector<double> confidence;  ///< 0 (no point) to 1 (at least `full_count` points).
 
   /// Whether cell k was measured.
@@ -53,8 +53,17 @@ void WriteHeightMapPlot(const HeightMap& map,
                         const std::string& title,
                         const std::filesystem::path& png);
 
+/// Which of a cell's points gives its height.
+enum class CellHeight {
+  kHighest,  ///< The highest: a wall's cell stands at its top (stage 1's map).
+  kLowest,   ///< The lowest: the map lies behind every point (stage 2's profile-mesh backstop).
+};
+
 /// Bins `cloud` (XY of each point) into `grid`; confidence = min(1, count / full_count).
-HeightMap BuildHeightMap(const cloud::PointCloud& cloud, const Grid& grid, int full_count = 2);
+HeightMap BuildHeightMap(const cloud::PointCloud& cloud,
+                         const Grid& grid,
+                         int full_count = 2,
+                         CellHeight height = CellHeight::kHighest);
 
 /// A connected area of unmeasured cells: an occlusion (or a place the passes did not reach).
 struct Hole {

@@ -38,6 +38,23 @@ fs::path WriteParts(const fs::path& dir, const std::string& text) {
   return dir / "parts.yaml";
 }
 
+// The one random mould that `ranges` (inside random_moulds' braces, count 1) draws, as a scene.
+SceneConfig OnePart(const fs::path& dir, const std::string& ranges) {
+  const std::string text =
+      Str("random_moulds: { count: 1, ",
+          ranges,
+          " }\nscene:\n  probe: ",
+          (test::SourceDir() / "examples/probes/paper_probe.yaml").string(),
+          "\n  scan: { pattern: raster, standoff: 140, speed: 50, frame_rate: 100 }\n");
+  return LoadSceneConfig(MakeParts(WriteParts(dir, text), dir / "out").at(0));
+}
+
+// `povscan plan --strategy adaptive` of c into dir: its plan_report.json.
+nlohmann::json AdaptivePlanReport(const SceneConfig& c, const fs::path& dir) {
+  PlanOnly(c, robot::ScanPattern::kAdaptive, dir);
+  return nlohmann::json::parse(ReadText(dir / "plan_report.json"));
+}
+
 TEST(PartsJobTest, ScenesAreTheGeneratorsParts) {
   const fs::path dir = test::TempDir("parts");
   const auto scenes = MakeParts(WriteParts(dir, PartsText()), dir / "out");
@@ -220,20 +237,13 @@ TEST(PartsJobTest, TabulateReadsEachPartsRows) {
 }
 
 // adaptive.repair_rounds: after stage 2, passes over what no pass has measured (beyond the paper),
-// on a random mould whose drafted flanks stage 2's model misses.
+// on a random mould with drafted flanks.
 TEST(PartsJobTest, RepairRoundsMeasureWhatStage2Left) {
   const fs::path dir = test::TempDir("parts_repair");
-  const std::string text =
-      Str("random_moulds: { count: 1, seed: 40, size_mm: [60, 70], features: "
-          "[3, 4] }\nscene:\n  probe: ",
-          (test::SourceDir() / "examples/probes/paper_probe.yaml").string(),
-          "\n  scan: { pattern: raster, standoff: 140, speed: 50, frame_rate: "
-          "100 }\n");
-  SceneConfig c = LoadSceneConfig(MakeParts(WriteParts(dir, text), dir / "out").at(0));
+  SceneConfig c = OnePart(dir, "seed: 40, size_mm: [60, 70], features: [3, 4]");
   auto plan = [&](int rounds, const std::string& name) {
     c.adaptive.repair_rounds = rounds;
-    PlanOnly(c, robot::ScanPattern::kAdaptive, dir / name);
-    return nlohmann::json::parse(ReadText(dir / name / "plan_report.json"));
+    return AdaptivePlanReport(c, dir / name);
   };
   const auto without = plan(0, "r0"), with = plan(1, "r1");
   int repairs = 0;
@@ -244,6 +254,25 @@ TEST(PartsJobTest, RepairRoundsMeasureWhatStage2Left) {
   EXPECT_GT(with["predicted_scannable_coverage"].get<double>(),
             without["predicted_scannable_coverage"].get<double>() + 0.001);
   EXPECT_GT(with["scan_time_s"].get<double>(), without["scan_time_s"].get<double>());
+}
+
+// Stage 2 on the mesh of stage 1's profiles (planner/profile_mesh.h) against the height map, on
+// a part whose features are all drafted 8-12 deg: the height map takes a flank cell for a flat
+// step that a vertical pass sees, the profiles keep its slope, so their plan covers more of the
+// scannable cells (predicted on the exact geometry).
+TEST(PartsJobTest, Stage2OnStage1sProfilesCoversMoreOfTheDraftedFlanks) {
+  const fs::path dir = test::TempDir("parts_profiles");
+  SceneConfig c = OnePart(dir,
+                          "seed: 41, size_mm: [70, 80], features: [3, 4], draft_deg: [8, 12], "
+                          "kinds: [boss, rib, wall]");
+  auto coverage = [&](planner::Stage2Model model, const std::string& name) {
+    c.adaptive.stage2_model = model;
+    return AdaptivePlanReport(c, dir / name)["predicted_scannable_coverage"].get<double>();
+  };
+  const double map = coverage(planner::Stage2Model::kHeightMap, "map");
+  const double profiles = coverage(planner::Stage2Model::kProfileMesh, "profiles");
+  EXPECT_GT(profiles, map + 0.003) << map;
+  EXPECT_GE(profiles, c.adaptive.target_fraction);  // #18's 99.5 %
 }
 
 }  // namespace
