@@ -191,7 +191,7 @@ class StageRunner {
   // Stage 2: the set cover on the approximate model; the whole motion, transits and table turns
   // included, is checked once more before any stage-2 pass renders.
   void Stage2() {
-    const RayCaster model(Stage2Model());
+    const RayCaster model(Stage2Part());
     auto accept = [&](const robot::PassSpec& p) { return Accept(p); };
     const RigidTransform start = robot::PassPose(run_.records.back().spec, true);
     if (c_.adaptive.plan_choice == planner::PlanChoice::kTwoStage) {
@@ -262,18 +262,16 @@ class StageRunner {
   double FloorZ() const { return z_low_ - 20; }
 
   // The part as stage 2 plans on it (adaptive.stage2_model), from stage 1's passes.
-  Workpiece Stage2Model() const {
+  Workpiece Stage2Part() const {
     std::vector<planner::ProfilePass> passes;
     for (const auto& d : run_.data) {
       planner::ProfilePass p{&d.cloud, {}};
       for (const auto& X : d.poses_T) p.origins.push_back(X.translation());
       passes.push_back(std::move(p));
     }
-    const planner::HeightMap lowest =
-        planner::BuildHeightMap(stage1_, run_.stage1_map.grid, 2, planner::CellHeight::kLowest);
     return planner::Stage2Workpiece(c_.adaptive.stage2_model,
                                     run_.stage1_map,
-                                    lowest,
+                                    stage1_,
                                     passes,
                                     planner::ProfileViewLimitDeg(ctx_.max_incidence_deg),
                                     FloorZ());
@@ -631,11 +629,17 @@ PredictedPlan PredictAdaptive(const SceneConfig& c,
     PassData d;
     const auto pr = planner::PredictPass(truth, ctx, p, 0, true);
     // Each point as the pose and fan ray it came from: frame and column of one camera.
-    for (size_t i = 0; i < pr.points.size(); ++i)
+    for (size_t i = 0; i < pr.points.size(); ++i) {
+      POVSCAN_THROW_UNLESS(pr.point_at[i][1] <= UINT16_MAX,
+                           "adaptive prediction",
+                           "fan ray ",
+                           pr.point_at[i][1],
+                           " does not fit a sensor column index");
       d.cloud.push_back({pr.points[i],
                          static_cast<uint32_t>(pr.point_at[i][0]),
                          0,
                          static_cast<uint16_t>(pr.point_at[i][1])});
+    }
     d.poses_T = planner::PassPoses(ctx, p);
     out.predictions.push_back(pr);
     return d;

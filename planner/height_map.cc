@@ -70,7 +70,7 @@ HeightMap BuildHeightMap(const cloud::PointCloud& cloud,
   return m;
 }
 
-MeshSolid HeightMap::ToMesh(double floor_z) const {
+MeshSolid HeightMap::ToMesh(double floor_z, bool flat_cells) const {
   const int nx = grid.nx, ny = grid.ny;
   std::vector<double> h = z;
   bool any = false;
@@ -100,6 +100,7 @@ MeshSolid HeightMap::ToMesh(double floor_z) const {
   // Height of cell (i, j) at its corner (ci, cj) (corner indices 0..nx, 0..ny).
   auto corner = [&](int i, int j, int ci, int cj) {
     const double own = at(i, j);
+    if (flat_cells) return own;
     double sum = 0;
     int n = 0;
     for (int jj = cj - 1; jj <= cj; ++jj)

@@ -43,8 +43,9 @@ struct HeightMap {
   bool Measured(int k) const { return count[k] > 0; }
   /// A closed-enough triangle mesh of the surface for ray casting: each connected unmeasured area
   /// takes the lowest measured height on its border (an occluded strip lies beside the wall that
-  /// hides it, on the lower level); a skirt closes the border down to `floor_z`.
-  MeshSolid ToMesh(double floor_z) const;
+  /// hides it, on the lower level); a skirt closes the border down to `floor_z`. With
+  /// `flat_cells` each cell is flat at its own height, with walls between (no corner smoothing).
+  MeshSolid ToMesh(double floor_z, bool flat_cells = false) const;
 };
 
 /// Writes `map` as a PNG figure (plot/map_plot.h): the height of each measured cell on a colour

@@ -76,19 +76,19 @@ MeshSolid ProfileMesh(const std::vector<ProfilePass>& passes, double max_view_de
 
 Workpiece Stage2Workpiece(Stage2Model model,
                           const HeightMap& highest,
-                          const HeightMap& lowest,
+                          const cloud::PointCloud& points,
                           const std::vector<ProfilePass>& passes,
                           double max_view_deg,
                           double floor_z) {
-  if (model == Stage2Model::kHeightMap) return Workpiece{0.6, {highest.ToMesh(floor_z)}, {}};
-  Workpiece w{0.6, {}, {}};
+  const Workpiece map{0.6, {highest.ToMesh(floor_z)}, {}};
+  if (model == Stage2Model::kHeightMap) return map;
   MeshSolid front = ProfileMesh(passes, max_view_deg);
-  if (!front.triangles.empty()) w.parts.push_back(std::move(front));
-  MeshSolid back = lowest.ToMesh(floor_z);
+  if (front.triangles.empty()) return map;
+  const HeightMap lowest = BuildHeightMap(points, highest.grid, 2, CellHeight::kLowest);
+  MeshSolid back = lowest.ToMesh(floor_z, true);
   for (auto& v : back.vertices) v.z() -= lowest.grid.MinCell();
-  back.source = "stage-1 height map (lowest points, lowered a cell)";
-  w.parts.push_back(std::move(back));
-  return w;
+  back.source = "stage-1 height map (lowest points, flat cells, lowered a cell)";
+  return Workpiece{0.6, {std::move(front), std::move(back)}, {}};
 }
 
 }  // namespace povscan::planner

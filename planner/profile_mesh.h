@@ -4,7 +4,8 @@
 // into triangles, so a drafted flank keeps the slope that stage 1 measured instead of the height
 // map's flat step at a cell's highest point. Where no triangle is kept (occlusions, depth
 // discontinuities) a height map of each cell's lowest point, lowered, stands behind it.
-// docs/adaptive.md, "Stage 2's model", gives the reasoning and the measurements.
+// docs/adaptive.md, "Stage 2" and "Stage 2 on stage 1's profiles", give the reasoning and the
+// measurements.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -43,12 +44,14 @@ struct ProfilePass {
 /// `max_view_deg` (a steeper one spans a depth discontinuity seen edge on, not a surface).
 MeshSolid ProfileMesh(const std::vector<ProfilePass>& passes, double max_view_deg);
 
-/// The workpiece stage 2 plans on: for kHeightMap the mesh of `highest`; for kProfileMesh the
-/// profile mesh of `passes` with the mesh of `lowest` (the same grid, each cell's lowest point)
-/// lowered by one cell behind it, both skirted down to `floor_z`.
+/// The workpiece stage 2 plans on. kHeightMap: the mesh of `highest`. kProfileMesh: the profile
+/// mesh of `passes` in front of a backstop, the height map of each cell's lowest point of
+/// `points` on `highest`'s grid, each cell flat (so it lies below every point in it) and lowered
+/// by the smaller cell side; its skirt reaches `floor_z` less that. No triangle kept (a single
+/// frame, say): the mesh of `highest`, as kHeightMap.
 Workpiece Stage2Workpiece(Stage2Model model,
                           const HeightMap& highest,
-                          const HeightMap& lowest,
+                          const cloud::PointCloud& points,
                           const std::vector<ProfilePass>& passes,
                           double max_view_deg,
                           double floor_z);

@@ -272,7 +272,7 @@ TEST(PartsJobTest, Stage2OnStage1sProfilesCoversMoreOfTheDraftedFlanks) {
   const double map = coverage(planner::Stage2Model::kHeightMap, "map");
   const double profiles = coverage(planner::Stage2Model::kProfileMesh, "profiles");
   EXPECT_GT(profiles, map + 0.003) << map;
-  EXPECT_GE(profiles, c.adaptive.target_fraction);  // #18's 99.5 %
+  EXPECT_GE(profiles, 0.995);  // #18's coverage target
 }
 
 }  // namespace

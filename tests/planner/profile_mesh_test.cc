@@ -110,39 +110,54 @@ TEST(ProfileMeshTest, JoinsOnlyConsecutiveFramesOfOneCamera) {
                   .triangles.empty());
 }
 
-TEST(ProfileMeshTest, Stage2WorkpieceIsTheHeightMapOrTheProfilesBeforeTheLoweredLowestMap) {
+TEST(ProfileMeshTest, Stage2WorkpieceIsTheHeightMapOrTheProfilesBeforeABackstopBelowThem) {
   const RayCaster truth(Ridge());
   cloud::PointCloud cloud;
   const ProfilePass pass = Scan(truth, &cloud);
-  const Grid g = Grid::Over({-10, -30}, {10, 30}, {1, 1});
+  // Stage 1's grid is coarser along its passes (x here) than across.
+  const Grid g = Grid::Over({-10, -30}, {10, 30}, {4, 1});
   const HeightMap highest = BuildHeightMap(cloud, g);
-  const HeightMap lowest = BuildHeightMap(cloud, g, 2, CellHeight::kLowest);
-  const Workpiece hm = Stage2Workpiece(
-      Stage2Model::kHeightMap, highest, lowest, {pass}, ProfileViewLimitDeg(80), -20);
-  ASSERT_EQ(hm.parts.size(), 1u);
-  const MeshSolid& only = std::get<MeshSolid>(hm.parts[0]);
-  const MeshSolid expected = highest.ToMesh(-20);
-  EXPECT_EQ(only.vertices, expected.vertices);
-  EXPECT_EQ(only.triangles, expected.triangles);
+  const double view = ProfileViewLimitDeg(80);
+  auto expect_height_map = [&](const Workpiece& w) {
+    ASSERT_EQ(w.parts.size(), 1u);
+    const MeshSolid& only = std::get<MeshSolid>(w.parts[0]);
+    const MeshSolid expected = highest.ToMesh(-20);
+    EXPECT_EQ(only.vertices, expected.vertices);
+    EXPECT_EQ(only.triangles, expected.triangles);
+  };
+  expect_height_map(Stage2Workpiece(Stage2Model::kHeightMap, highest, cloud, {pass}, view, -20));
+  // One frame alone has no triangle: the height map stands in.
+  cloud::PointCloud one;
+  for (const auto& q : cloud)
+    if (q.frame == 3) one.push_back(q);
+  expect_height_map(Stage2Workpiece(
+      Stage2Model::kProfileMesh, highest, one, {ProfilePass{&one, pass.origins}}, view, -20));
 
-  const RayCaster model(Stage2Workpiece(
-      Stage2Model::kProfileMesh, highest, lowest, {pass}, ProfileViewLimitDeg(80), -20));
+  const Workpiece w = Stage2Workpiece(Stage2Model::kProfileMesh, highest, cloud, {pass}, view, -20);
+  ASSERT_EQ(w.parts.size(), 2u);
+  const RayCaster model(w);
   const Vector3d down(0, 0, -1);
   // The profiles in front: the flank's slope, the top's height.
   const auto flank = model.Cast(Vector3d(0.3, -12, 100), down);
-  ASSERT_TRUE(flank);
-  EXPECT_NEAR(flank->p_W.z(), truth.Cast(Vector3d(0.3, -12, 100), down)->p_W.z(), 0.1);
+  const auto exact = truth.Cast(Vector3d(0.3, -12, 100), down);
+  ASSERT_TRUE(flank && exact);
+  EXPECT_NEAR(flank->p_W.z(), exact->p_W.z(), 0.1);
   EXPECT_LT(flank->n_W.z(), 0.5);
-  EXPECT_NEAR(model.Cast(Vector3d(0.3, 0, 100), down)->p_W.z(), kTop, 1e-6);
-  // In the shadow the lowest map, a cell below: its hole takes the lowest height on its border
-  // (the floor, 0), lowered by the 1 mm cell.
-  EXPECT_NEAR(model.Cast(Vector3d(0.3, 15, 100), down)->p_W.z(), -1, 1e-6);
-  // A height map of the lowest points lies below every sample.
+  const auto top = model.Cast(Vector3d(0.3, 0, 100), down);
+  ASSERT_TRUE(top);
+  EXPECT_NEAR(top->p_W.z(), kTop, 1e-6);
+  // In the shadow the backstop: its hole takes the lowest height on its border (the floor, 0),
+  // lowered by the 1 mm cell.
+  const auto shadow = model.Cast(Vector3d(0.3, 15, 100), down);
+  ASSERT_TRUE(shadow);
+  EXPECT_NEAR(shadow->p_W.z(), -1, 1e-6);
+  // The backstop alone lies below every sample, on the flank and beside it too.
+  const RayCaster back(Workpiece{0.6, {w.parts[1]}, {}});
   for (const auto& q : cloud) {
-    const int k = g.IndexOf(q.p_W.x(), q.p_W.y());
-    if (k >= 0) {
-      EXPECT_LE(lowest.z[k], q.p_W.z());
-    }
+    if (std::abs(q.p_W.x()) > 9.99 || std::abs(q.p_W.y()) > 29.99) continue;  // the grid's edge
+    const auto hit = back.Cast(Vector3d(q.p_W.x(), q.p_W.y(), 100), down);
+    ASSERT_TRUE(hit);
+    EXPECT_LT(hit->p_W.z(), q.p_W.z() - 0.5) << q.p_W.transpose();
   }
 }
 
