@@ -237,10 +237,12 @@ TEST(PartsJobTest, TabulateReadsEachPartsRows) {
 }
 
 // adaptive.repair_rounds: after stage 2, passes over what no pass has measured (beyond the paper),
-// on a random mould with drafted flanks.
+// on a random mould whose drafted flanks stage 2 misses on the height map. (On the profile mesh it
+// misses less: there the gain is 0.2 points in a release build, 0.03 in the sanitizer build.)
 TEST(PartsJobTest, RepairRoundsMeasureWhatStage2Left) {
   const fs::path dir = test::TempDir("parts_repair");
   SceneConfig c = OnePart(dir, "seed: 40, size_mm: [60, 70], features: [3, 4]");
+  c.adaptive.stage2_model = planner::Stage2Model::kHeightMap;
   auto plan = [&](int rounds, const std::string& name) {
     c.adaptive.repair_rounds = rounds;
     return AdaptivePlanReport(c, dir / name);
