@@ -183,6 +183,8 @@ refused "adaptive.cell_mm 1e-4" "key 'adaptive.cell_mm'" \
   plan_q "$(adaptive a 'cell_mm: 1e-4')" adaptive
 refused "adaptive.cell_mm 0.05" "key 'adaptive.cell_mm'" \
   plan_q "$(adaptive a 'cell_mm: 0.05')" adaptive
+refused "adaptive.stage2_model mesh" "key 'adaptive.stage2_model'" \
+  plan_q "$(adaptive a 'stage2_model: mesh')" adaptive
 refused "adaptive.stage1_speed 1e-9" "key 'adaptive.stage1_speed'" \
   plan_q "$(adaptive a 'stage1_speed: 1e-9')" adaptive
 refused "adaptive.stage1_frame_rate 1e9" "key 'adaptive.stage1_frame_rate'" \
