@@ -96,27 +96,23 @@ void HitCylinder(
   }
 }
 
-/// Moller-Trumbore in double; returns t or +inf.
-double TriangleT(const Vector3d& o,
-                 const Vector3d& d,
-                 const Vector3d& v0,
-                 const Vector3d& v1,
-                 const Vector3d& v2,
-                 Vector3d* normal) {
-  const Vector3d e1 = v1 - v0, e2 = v2 - v0;
-  const Vector3d p = d.cross(e2);
-  const double det = e1.dot(p);
-  if (std::abs(det) < 1e-300) return kInf;
-  const double inv = 1.0 / det;
-  const Vector3d s = o - v0;
-  const double u = s.dot(p) * inv;
-  const Vector3d q = s.cross(e1);
-  const double v = d.dot(q) * inv;
-  // Embree already decided the triangle is hit; allow a float-sized tolerance on the barycentrics.
-  constexpr double kTol = 1e-5;
-  if (u < -kTol || v < -kTol || u + v > 1 + kTol) return kInf;
-  *normal = e1.cross(e2).normalized();
-  return e2.dot(q) * inv;
+/// The distance along o + t d to the plane of the triangle (v0, v1, v2), in double, with the
+/// triangle's unit normal; +inf if the ray runs parallel to it. Embree's watertight test in float
+/// has already decided that the ray meets this triangle, so its barycentrics are not tested
+/// again: in double, a ray within a float's error of a shared edge can fall just outside the
+/// triangle Embree chose, by more than any fixed tolerance on a small triangle (1e-4 of a 0.1 mm
+/// triangle 150 mm from the origin), and refusing it would let the ray through the mesh.
+double PlaneT(const Vector3d& o,
+              const Vector3d& d,
+              const Vector3d& v0,
+              const Vector3d& v1,
+              const Vector3d& v2,
+              Vector3d* normal) {
+  const Vector3d n = (v1 - v0).cross(v2 - v0);
+  const double dn = d.dot(n);
+  if (std::abs(dn) < 1e-300) return kInf;
+  *normal = n.normalized();
+  return (v0 - o).dot(n) / dn;
 }
 
 /// One Embree ray query from o along d over [t_near, t_far].
@@ -238,7 +234,7 @@ std::optional<RayHit> RayCaster::Cast(const Vector3d& o,
       const Eigen::Vector3i tri = mesh.triangles[rh.hit.primID];
       Vector3d n = Vector3d::Zero();
       const double t =
-          TriangleT(o, d, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]], &n);
+          PlaneT(o, d, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]], &n);
       if (t > t_min && t < best.t) {
         best.t = t;
         best.n = n.dot(d) > 0 ? Vector3d(-n) : n;  // face the ray

@@ -1,8 +1,8 @@
 #pragma once
 // Exact ray casting of the true workpiece geometry, the source of every ground truth in povscan.
 // Boxes, spheres and cylinders are intersected analytically in double precision; meshes go
-// through an Embree BVH and the hit triangle is re-intersected in double (Moller & Trumbore,
-// "Fast, minimum storage ray-triangle intersection", JGT 2(1), 1997).
+// through Embree's watertight BVH in float, and the ray is re-intersected in double with the
+// plane of the triangle Embree found (so no ray slips through a shared edge).
 
 #include <Eigen/Core>
 #include <limits>

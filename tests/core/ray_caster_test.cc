@@ -97,6 +97,51 @@ TEST(RayCasterTest, MeshHitIsRefinedInDouble) {
   }
 }
 
+TEST(RayCasterTest, NoRaySlipsThroughTheEdgesOfAFineMesh) {
+  // A height field of 0.1 mm triangles 150 mm from the origin, where a float's error is 1e-4 of a
+  // triangle: every ray from above must meet it, on the surface. Half the rays fall vertically on
+  // a vertex column's line, along the edges two triangles share. (Refusing Embree's triangle when
+  // the double barycentrics fell outside it by more than 1e-5 let 24 of these rays through.)
+  constexpr int kCells = 200;
+  constexpr double kCell = 0.1, kOffset = 150;
+  auto height = [](double x, double y) { return 10 + 3 * std::sin(0.37 * x) * std::cos(0.23 * y); };
+  MeshSolid m;
+  for (int j = 0; j <= kCells; ++j)
+    for (int i = 0; i <= kCells; ++i) {
+      const double x = kOffset + i * kCell, y = kOffset + j * kCell;
+      m.vertices.push_back(Vector3d(x, y, height(x, y)));
+    }
+  for (int j = 0; j < kCells; ++j)
+    for (int i = 0; i < kCells; ++i) {
+      const int a = j * (kCells + 1) + i, b = a + 1, c = a + kCells + 1, d = c + 1;
+      m.triangles.push_back({a, b, d});
+      m.triangles.push_back({a, d, c});
+    }
+  Workpiece w;
+  w.parts.push_back(m);
+  const RayCaster rc(w);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.05 * kCells * kCell, 0.95 * kCells * kCell);
+  int missed = 0, off_surface = 0;
+  for (int k = 0; k < 200000; ++k) {
+    Vector3d o(kOffset + u(rng), kOffset + u(rng), 300);
+    Vector3d d = (Vector3d(kOffset + u(rng), kOffset + u(rng), 0) - o).normalized();
+    if (k % 2) {
+      o.x() = kOffset + std::round((o.x() - kOffset) / kCell) * kCell;
+      d = Vector3d(0, 0, -1);
+    }
+    const auto h = rc.Cast(o, d);
+    if (!h) {
+      ++missed;
+      continue;
+    }
+    // Within a triangle the mesh is linear; the sine bends away from it by under 0.005 mm.
+    off_surface += std::abs(h->p_W.z() - height(h->p_W.x(), h->p_W.y())) > 0.01;
+  }
+  EXPECT_EQ(missed, 0);
+  EXPECT_EQ(off_surface, 0);
+}
+
 }  // namespace
 }  // namespace povscan
 
