@@ -232,21 +232,37 @@ Prediction PredictPoses(const RayCaster& model,
   const Vector3d down(0, 0, -1);
   const double top_tol = 0.5 * ctx.grid.MinCell();
   std::vector<Vector3d> rays_P(rays);  // the fan in P, the same at every pose
+  std::vector<double> t_far(rays);     // where each ray leaves the depth range (1 um spare)
   for (int r = 0; r < rays; ++r) {
     const double phi = -fan + 2 * fan * r / (rays - 1);
     rays_P[r] = Vector3d(std::sin(phi), 0, std::cos(phi));
+    t_far[r] = (t.far_mm + 1e-3) / std::cos(phi);
   }
+  // The cells counted so far. Without points to keep, a hit that could change nothing (its cell
+  // counted, its depth inside the range and its across coordinate inside what is known) is not
+  // tested for visibility: the prediction is the same, for a fraction of the ray casts.
+  std::vector<char> counted(keep_points ? 0 : ctx.grid.Size(), 0);
+  auto changes_nothing = [&](int k, double across, double depth) {
+    return !keep_points && across <= out.max_across &&
+           (k < 0 || (counted[k] && depth >= out.depth_min && depth <= out.depth_max));
+  };
   for (size_t pose = 0; pose < poses.size(); ++pose) {
     const RigidTransform& X = poses[pose];
     const Vector3d O = X.translation();
     const RigidTransform X_PW = X.inverse();
     for (int r = 0; r < rays; ++r) {
       const Vector3d ray = X.linear() * rays_P[r];
-      const auto hit = model.Cast(O, ray);
+      const auto hit = model.Cast(O, ray, 0, t_far[r]);  // a hit beyond is outside the trapezoid
       if (!hit) continue;
       const Vector3d p_P = X_PW * hit->p_W;
       if (!ctx.fov.Contains({p_P.x(), -p_P.z()})) continue;
       if (-ray.dot(hit->n_W) < cos_max) continue;
+      const int k = ctx.grid.IndexOf(hit->p_W.x(), hit->p_W.y());
+      if (changes_nothing(k, hit->p_W.dot(a), p_P.z())) continue;
+      // Only a hit on the top surface z = f(x, y) counts for its cell (not a wall's face below
+      // it): that surface is what coverage samples.
+      const auto top = model.Cast(Vector3d(hit->p_W.x(), hit->p_W.y(), O.z() + 1e3), down);
+      if (!top || top->p_W.z() - hit->p_W.z() > top_tol) continue;
       bool seen = false;
       for (const auto& c : probe.cameras) {
         const Vector3d C = X * c.X_PC.translation();
@@ -257,14 +273,10 @@ Prediction PredictPoses(const RayCaster& model,
         }
       }
       if (!seen) continue;
-      // Only a hit on the top surface z = f(x, y) counts for its cell (not a wall's face below
-      // it): that surface is what coverage samples.
-      const auto top = model.Cast(Vector3d(hit->p_W.x(), hit->p_W.y(), O.z() + 1e3), down);
-      if (!top || top->p_W.z() - hit->p_W.z() > top_tol) continue;
       out.max_across = std::max(out.max_across, hit->p_W.dot(a));  // beyond the region too
-      const int k = ctx.grid.IndexOf(hit->p_W.x(), hit->p_W.y());
       if (k < 0) continue;
       out.cells.push_back(k);
+      if (!keep_points) counted[k] = 1;
       out.depth_min = std::min(out.depth_min, p_P.z());
       out.depth_max = std::max(out.depth_max, p_P.z());
       if (keep_points) {
@@ -819,17 +831,32 @@ CellBits::CellBits(int grid_size,
     }
 }
 
+// The bits set in the union of `pre` and the `n` rows, over `words` words. Cloned for the
+// popcnt instruction where the CPU has it: x86-64's baseline has none, and without it the count
+// is a library call, a tenth of the cover search's time. The count is the same either way.
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("popcnt", "default")))
+#endif
+int UnionCount(const uint64_t* pre, const uint64_t* const* rows, size_t n, size_t words) {
+  int count = 0;
+  for (size_t w = 0; w < words; ++w) {
+    uint64_t u = pre[w];
+    for (size_t r = 0; r < n; ++r) u |= rows[r][w];
+    count += __builtin_popcountll(u);
+  }
+  return count;
+}
+
 int CellBits::Count(std::initializer_list<size_t> set, double need) const {
   int bound = pre_count_;
   for (size_t i : set) bound += adds_[i];
   if (bound < need) return bound;
-  int n = 0;
-  for (size_t w = 0; w < words_; ++w) {
-    uint64_t u = pre_bits_[w];
-    for (size_t i : set) u |= bits_[i][w];
-    n += __builtin_popcountll(u);
-  }
-  return n;
+  std::array<const uint64_t*, 8> rows{};
+  POVSCAN_THROW_UNLESS(
+      set.size() <= rows.size(), "cover search", "a set of ", set.size(), " passes");
+  size_t n = 0;
+  for (size_t i : set) rows[n++] = bits_[i].data();
+  return UnionCount(pre_bits_.data(), rows.data(), n, words_);
 }
 
 SmallTours::SmallTours(const std::vector<robot::PassSpec>& passes,
