@@ -97,11 +97,12 @@ void HitCylinder(
 }
 
 /// The distance along o + t d to the plane of the triangle (v0, v1, v2), in double, with the
-/// triangle's unit normal; +inf if the ray runs parallel to it. Embree's watertight test in float
-/// has already decided that the ray meets this triangle, so its barycentrics are not tested
-/// again: in double, a ray within a float's error of a shared edge can fall just outside the
-/// triangle Embree chose, by more than any fixed tolerance on a small triangle (1e-4 of a 0.1 mm
-/// triangle 150 mm from the origin), and refusing it would let the ray through the mesh.
+/// triangle's unit normal (left as it is for a triangle of no area); +inf if the ray runs
+/// parallel to it. Embree's watertight test in float has already decided that the ray meets this
+/// triangle, so its barycentrics are not tested again: in double, a ray within a float's error
+/// of a shared edge can fall just outside the triangle Embree chose, by more than any fixed
+/// tolerance on a small triangle (1e-4 of a 0.1 mm triangle 150 mm from the origin), and
+/// refusing it would let the ray through the mesh.
 double PlaneT(const Vector3d& o,
               const Vector3d& d,
               const Vector3d& v0,
@@ -109,10 +110,19 @@ double PlaneT(const Vector3d& o,
               const Vector3d& v2,
               Vector3d* normal) {
   const Vector3d n = (v1 - v0).cross(v2 - v0);
+  const double norm = n.norm();
+  if (norm > 0) *normal = n / norm;
   const double dn = d.dot(n);
-  if (std::abs(dn) < 1e-300) return kInf;
-  *normal = n.normalized();
+  if (std::abs(dn) <= 1e-12 * norm) return kInf;
   return (v0 - o).dot(n) / dn;
+}
+
+/// Whether the double distance `t` agrees with Embree's float one, `t_float`, from `o`: within
+/// 10 um and the float's error of the origin and the distance. A ray that runs within about
+/// 1e-6 rad of the triangle's plane meets that plane far from where Embree met the triangle (the
+/// float error over the sine of the angle), maybe off the triangle; Embree's distance is then kept.
+bool Agrees(double t, double t_float, const Vector3d& o) {
+  return std::abs(t - t_float) <= 0.01 + 1e-6 * (o.cwiseAbs().maxCoeff() + std::abs(t_float));
 }
 
 /// One Embree ray query from o along d over [t_near, t_far].
@@ -233,8 +243,13 @@ std::optional<RayHit> RayCaster::Cast(const Vector3d& o,
       const MeshSolid& mesh = std::get<MeshSolid>(parts[part]);
       const Eigen::Vector3i tri = mesh.triangles[rh.hit.primID];
       Vector3d n = Vector3d::Zero();
-      const double t =
+      double t =
           PlaneT(o, d, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]], &n);
+      if (!Agrees(t, rh.ray.tfar, o)) t = rh.ray.tfar;
+      if (n.isZero()) {  // no area in double: Embree's float normal, or else facing the ray
+        n = Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+        n = n.squaredNorm() > 0 ? Vector3d(n.normalized()) : Vector3d(-d);
+      }
       if (t > t_min && t < best.t) {
         best.t = t;
         best.n = n.dot(d) > 0 ? Vector3d(-n) : n;  // face the ray

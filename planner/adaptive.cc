@@ -211,6 +211,22 @@ Prediction PredictPass(const RayCaster& model,
   return PredictPoses(model, ctx, PassPoses(ctx, pass), rays, keep_points);
 }
 
+namespace {
+
+// Whether a camera of the probe at pose X sees the hit: in front of its surface, nothing between.
+bool CameraSees(const RayCaster& model,
+                const Probe& probe,
+                const RigidTransform& X,
+                const RayHit& hit) {
+  for (const auto& c : probe.cameras) {
+    const Vector3d C = X * c.X_PC.translation();
+    if ((C - hit.p_W).dot(hit.n_W) > 0 && model.SegmentClear(C, hit.p_W, 1e-3)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 Prediction PredictPoses(const RayCaster& model,
                         const PlanningContext& ctx,
                         const std::vector<RigidTransform>& poses,
@@ -263,16 +279,7 @@ Prediction PredictPoses(const RayCaster& model,
       // it): that surface is what coverage samples.
       const auto top = model.Cast(Vector3d(hit->p_W.x(), hit->p_W.y(), O.z() + 1e3), down);
       if (!top || top->p_W.z() - hit->p_W.z() > top_tol) continue;
-      bool seen = false;
-      for (const auto& c : probe.cameras) {
-        const Vector3d C = X * c.X_PC.translation();
-        if ((C - hit->p_W).dot(hit->n_W) <= 0) continue;
-        if (model.SegmentClear(C, hit->p_W, 1e-3)) {
-          seen = true;
-          break;
-        }
-      }
-      if (!seen) continue;
+      if (!CameraSees(model, probe, X, *hit)) continue;
       out.max_across = std::max(out.max_across, hit->p_W.dot(a));  // beyond the region too
       if (k < 0) continue;
       out.cells.push_back(k);
@@ -848,12 +855,12 @@ int UnionCount(const uint64_t* pre, const uint64_t* const* rows, size_t n, size_
 }
 
 int CellBits::Count(std::initializer_list<size_t> set, double need) const {
+  POVSCAN_THROW_UNLESS(
+      set.size() <= 8, "cover search", "a set of ", set.size(), " passes: at most 8");
   int bound = pre_count_;
   for (size_t i : set) bound += adds_[i];
   if (bound < need) return bound;
   std::array<const uint64_t*, 8> rows{};
-  POVSCAN_THROW_UNLESS(
-      set.size() <= rows.size(), "cover search", "a set of ", set.size(), " passes");
   size_t n = 0;
   for (size_t i : set) rows[n++] = bits_[i].data();
   return UnionCount(pre_bits_.data(), rows.data(), n, words_);

@@ -99,11 +99,12 @@ TEST(RayCasterTest, MeshHitIsRefinedInDouble) {
 
 TEST(RayCasterTest, NoRaySlipsThroughTheEdgesOfAFineMesh) {
   // A height field of 0.1 mm triangles 150 mm from the origin, where a float's error is 1e-4 of a
-  // triangle: every ray from above must meet it, on the surface. Half the rays fall vertically on
-  // a vertex column's line, along the edges two triangles share. (Refusing Embree's triangle when
-  // the double barycentrics fell outside it by more than 1e-5 let 24 of these rays through.)
+  // triangle: every ray that ends on it must meet it, on the surface. A third of the rays come
+  // from above, a third fall vertically on a vertex column's line, and a third graze the surface
+  // at 1-5 deg. (Refusing Embree's triangle when the double barycentrics fell outside it by more
+  // than 1e-5 let 23 of these rays through.)
   constexpr int kCells = 200;
-  constexpr double kCell = 0.1, kOffset = 150;
+  constexpr double kCell = 0.1, kOffset = 150, kEnd = kOffset + kCells * kCell;
   auto height = [](double x, double y) { return 10 + 3 * std::sin(0.37 * x) * std::cos(0.23 * y); };
   MeshSolid m;
   for (int j = 0; j <= kCells; ++j)
@@ -122,13 +123,23 @@ TEST(RayCasterTest, NoRaySlipsThroughTheEdgesOfAFineMesh) {
   const RayCaster rc(w);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.05 * kCells * kCell, 0.95 * kCells * kCell);
-  int missed = 0, off_surface = 0;
-  for (int k = 0; k < 200000; ++k) {
-    Vector3d o(kOffset + u(rng), kOffset + u(rng), 300);
-    Vector3d d = (Vector3d(kOffset + u(rng), kOffset + u(rng), 0) - o).normalized();
-    if (k % 2) {
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI), elevation(1, 5);
+  int missed = 0, off_surface = 0, grazing = 0;
+  for (int k = 0; k < 300000; ++k) {
+    const double tx = kOffset + u(rng), ty = kOffset + u(rng);
+    Vector3d o(kOffset + u(rng), kOffset + u(rng), 300), d;
+    if (k % 3 == 0) {  // from above, towards a point below the surface
+      d = (Vector3d(tx, ty, 0) - o).normalized();
+    } else if (k % 3 == 1) {  // vertically onto a vertex column's line
       o.x() = kOffset + std::round((o.x() - kOffset) / kCell) * kCell;
       d = Vector3d(0, 0, -1);
+    } else {  // at 1-5 deg from 10 mm away above the surface to 0.01 mm below it (and the mesh)
+      const double az = angle(rng), el = elevation(rng) * M_PI / 180;
+      d = Vector3d(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el), -std::sin(el));
+      o = Vector3d(tx, ty, height(tx, ty) - 0.01) - 10 * d;
+      const bool inside = std::min(o.x(), o.y()) > kOffset && std::max(o.x(), o.y()) < kEnd;
+      if (!inside || o.z() < height(o.x(), o.y()) + 0.01) continue;  // it need not cross
+      ++grazing;
     }
     const auto h = rc.Cast(o, d);
     if (!h) {
@@ -140,6 +151,7 @@ TEST(RayCasterTest, NoRaySlipsThroughTheEdgesOfAFineMesh) {
   }
   EXPECT_EQ(missed, 0);
   EXPECT_EQ(off_surface, 0);
+  EXPECT_GT(grazing, 20000);
 }
 
 }  // namespace

@@ -206,6 +206,31 @@ TEST(AdaptivePlanTest, OneSupplementaryPassServesTwoHolesInLine) {
   EXPECT_EQ(apart.size(), 2u);
 }
 
+TEST(AdaptivePlanTest, APredictionSkipsOnlyTheHitsThatChangeNothing) {
+  // Without points to keep, PredictPoses does not test a hit whose cell is counted and whose
+  // depth and across coordinate lie inside what is known; keeping points, it tests every hit.
+  // Both must predict the same cells, across extent and depth range, on every kind of pass.
+  const Probe probe = test::PaperProbe();
+  const RayCaster truth(StepBlock());
+  const PlanningContext ctx = MakeContext(probe, Scan(), AdaptiveParams{}, 50, 10);
+  int passes = 0;
+  for (double aim : {-35.0, -20.0, 0.0, 25.0, 55.0})
+    for (double standoff : {110.0, 150.0, 190.0})
+      for (double lean : {-20.0, 0.0, 10.0}) {
+        const robot::PassSpec p = AimedPass(ctx, aim, standoff, lean, true, 50, 100, 2);
+        const Prediction fast = PredictPass(truth, ctx, p),
+                         full = PredictPass(truth, ctx, p, 0, true);
+        ASSERT_FALSE(full.cells.empty()) << aim << " " << standoff << " " << lean;
+        EXPECT_EQ(fast.cells, full.cells) << aim << " " << standoff << " " << lean;
+        EXPECT_EQ(fast.max_across, full.max_across);
+        EXPECT_EQ(fast.depth_min, full.depth_min);
+        EXPECT_EQ(fast.depth_max, full.depth_max);
+        EXPECT_GT(full.points.size(), fast.cells.size());  // hits the fast one need not test
+        ++passes;
+      }
+  EXPECT_EQ(passes, 45);
+}
+
 TEST(AdaptivePlanTest, Stage2CoversWhatRasterPassesCannot) {
   const Probe probe = test::PaperProbe();
   const RayCaster truth(StepBlock());
