@@ -274,13 +274,14 @@ Prediction PredictPoses(const RayCaster& model,
       if (!ctx.fov.Contains({p_P.x(), -p_P.z()})) continue;
       if (-ray.dot(hit->n_W) < cos_max) continue;
       const int k = ctx.grid.IndexOf(hit->p_W.x(), hit->p_W.y());
-      if (changes_nothing(k, hit->p_W.dot(a), p_P.z())) continue;
+      const double across = hit->p_W.dot(a);
+      if (changes_nothing(k, across, p_P.z())) continue;
       // Only a hit on the top surface z = f(x, y) counts for its cell (not a wall's face below
       // it): that surface is what coverage samples.
       const auto top = model.Cast(Vector3d(hit->p_W.x(), hit->p_W.y(), O.z() + 1e3), down);
       if (!top || top->p_W.z() - hit->p_W.z() > top_tol) continue;
       if (!CameraSees(model, probe, X, *hit)) continue;
-      out.max_across = std::max(out.max_across, hit->p_W.dot(a));  // beyond the region too
+      out.max_across = std::max(out.max_across, across);  // beyond the region too
       if (k < 0) continue;
       out.cells.push_back(k);
       if (!keep_points) counted[k] = 1;
@@ -855,12 +856,13 @@ int UnionCount(const uint64_t* pre, const uint64_t* const* rows, size_t n, size_
 }
 
 int CellBits::Count(std::initializer_list<size_t> set, double need) const {
+  constexpr size_t kMaxSet = 8;
   POVSCAN_THROW_UNLESS(
-      set.size() <= 8, "cover search", "a set of ", set.size(), " passes: at most 8");
+      set.size() <= kMaxSet, "cover search", "a set of ", set.size(), " passes: at most ", kMaxSet);
   int bound = pre_count_;
   for (size_t i : set) bound += adds_[i];
   if (bound < need) return bound;
-  std::array<const uint64_t*, 8> rows{};
+  std::array<const uint64_t*, kMaxSet> rows{};
   size_t n = 0;
   for (size_t i : set) rows[n++] = bits_[i].data();
   return UnionCount(pre_bits_.data(), rows.data(), n, words_);
