@@ -15,6 +15,7 @@ RobustParams LoadRobustParams(const YamlNode& node) {
   m.Get("enabled", &p.enabled);
   if (auto q = m.Maybe("quality")) p.quality = image_proc::LoadStripeQualityParams(*q);
   if (auto t = m.Maybe("two_camera")) p.two_camera = LoadTwoCameraParams(*t);
+  if (auto f = m.Maybe("free_space")) p.free_space = LoadFreeSpaceParams(*f);
   m.Get("write_rejected", &p.write_rejected);
   m.Finish();
   return p;

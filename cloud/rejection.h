@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cloud/free_space.h"
 #include "cloud/point_cloud.h"
 #include "cloud/two_camera.h"
 #include "core/yaml_reader.h"
@@ -20,11 +21,13 @@ struct RobustParams {
   bool enabled{true};  ///< false: one stripe per column as the extractor finds it.
   image_proc::StripeQualityParams quality;  ///< `quality:` the per-candidate checks and selection.
   TwoCameraParams two_camera;               ///< `two_camera:` the consistency of both cameras.
-  bool write_rejected{true};                ///< Write DIR/rejected.ply (points with a reason).
+  /// `free_space:` the check across frames of a merged multi-pass cloud (the adaptive strategy).
+  FreeSpaceParams free_space;
+  bool write_rejected{true};  ///< Write DIR/rejected.ply (points with a reason).
 };
 
-/// Loads `robust:` ({ enabled, quality: {...}, two_camera: {...}, write_rejected }); a bare
-/// `robust: false` turns it off. Unknown keys are errors.
+/// Loads `robust:` ({ enabled, quality: {...}, two_camera: {...}, free_space: {...},
+/// write_rejected }); a bare `robust: false` turns it off. Unknown keys are errors.
 RobustParams LoadRobustParams(const YamlNode& node);
 
 /// Points the robust reconstruction rejected, each with its reason and error.

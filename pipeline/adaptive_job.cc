@@ -502,6 +502,7 @@ Json AdaptiveReport(const SceneConfig& c,
   report["points_merged"] = s.points_merged;
   report["redundant_removed"] = s.redundant_removed;
   report["redundancy_cell_mm"] = c.adaptive.redundancy_cell_mm;
+  report["free_space"] = FreeSpaceJson(s.free_space);
   report["path_length_mm"] = s.path_length_mm;
   report["scan_time_s"] = s.scan_time_s;
   report["stage1_end_s"] = run.stage1_end_s;
@@ -526,6 +527,27 @@ Json AdaptiveReport(const SceneConfig& c,
   return report;
 }
 
+// The free-space check on the merged cloud (robust.free_space, cloud/free_space.h): its
+// rejections leave `m`, judged by `errors` (every merged point's, or empty), and go to
+// DIR/free_space_rejected.ply with robust.write_rejected.
+cloud::FreeSpaceStats RejectInFreeSpace(const SceneConfig& c,
+                                        const fs::path& dir,
+                                        const std::vector<double>& errors,
+                                        MergedPasses* m) {
+  if (!c.robust.enabled) return {};
+  cloud::PointCloud rejected;
+  const cloud::FreeSpaceStats st =
+      cloud::RejectInFreeSpace(m->poses,
+                               c.probe.laser_plane_P,
+                               c.robust.free_space,
+                               errors,
+                               cloud::ErrorStats{}.outlier_threshold_mm,
+                               &m->cloud,
+                               &rejected);
+  if (st.ran && c.robust.write_rejected) cloud::WritePly(rejected, dir / "free_space_rejected.ply");
+  return st;
+}
+
 }  // namespace
 
 AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const ScanOptions& opt) {
@@ -540,9 +562,12 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
   AdaptiveRun run = RunStages(c, truth, RealPasses(c, dir, opt, &s), opt.progress);
   MergedPasses m = Merge(run.data);
   s.points_merged = m.cloud.size();
-  if (opt.ground_truth)
-    s.errors_every_point =
-        cloud::SummarizeErrors(cloud::PointErrors(m.cloud, c.probe, m.poses, truth));
+  std::vector<double> merged_errors;
+  if (opt.ground_truth) {
+    merged_errors = cloud::PointErrors(m.cloud, c.probe, m.poses, truth);
+    s.errors_every_point = cloud::SummarizeErrors(merged_errors);
+  }
+  s.free_space = RejectInFreeSpace(c, dir, merged_errors, &m);
   s.redundant_removed =
       planner::RemoveRedundant(c.adaptive.redundancy_cell_mm, c.probe, m.origins, &m.cloud);
   s.points = m.cloud.size();
@@ -587,9 +612,10 @@ std::string AdaptiveSummary::BriefReport() const {
        << choice->candidates.size() << " candidates predicted to reach "
        << 100 * choice->target_fraction << " % (" << choice->Chosen().plan.predicted_time_s
        << " s)\n";
-  os << frames << " frames, " << points << " points (" << redundant_removed
-     << " redundant removed), path " << std::setprecision(0) << path_length_mm << " mm, scan time "
-     << std::setprecision(2) << scan_time_s << " s\n";
+  os << frames << " frames, " << points << " points (" << free_space.rejected
+     << " in another frame's free space and " << redundant_removed << " redundant removed), path "
+     << std::setprecision(0) << path_length_mm << " mm, scan time " << std::setprecision(2)
+     << scan_time_s << " s\n";
   os << "render " << std::setprecision(1) << render_seconds << " s, reconstruct "
      << reconstruct_seconds << " s\n";
   if (errors.points)

@@ -51,6 +51,8 @@ struct AdaptiveSummary {
   cloud::ErrorStats errors;  ///< Of the final cloud against the truth.
   /// Of every merged point, before the redundant ones are removed (as a raster keeps them all).
   cloud::ErrorStats errors_every_point;
+  /// The free-space check on the merged cloud, before the redundant points are removed.
+  cloud::FreeSpaceStats free_space;
   planner::CoverageResult coverage;
   double min_clearance_mm{0};
   /// A few lines for the terminal.

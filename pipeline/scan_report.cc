@@ -58,6 +58,11 @@ Json StripeJson(const cloud::StripeComparison& s) {
           {"truth_crossings", flags}};
 }
 
+namespace {
+// A ratio that may be undefined (NaN) as JSON: null then.
+Json NumberOrNull(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
+}  // namespace
+
 // The robust reconstruction's rejections by reason; with the truth, each judged: a true outlier
 // removed or a good point lost, and the filter's precision and recall.
 Json RobustJson(const cloud::RejectionStats& r, bool judged) {
@@ -76,12 +81,24 @@ Json RobustJson(const cloud::RejectionStats& r, bool judged) {
             {"by_reason", reasons},
             {"reselected", r.reselected}};
   if (judged) {
-    auto number = [](double v) { return std::isnan(v) ? Json(nullptr) : Json(v); };
     j["true_outliers_removed"] = r.Right();
     j["good_points_lost"] = r.judged - r.Right();
     j["outliers_kept"] = r.kept_outliers;
-    j["precision"] = number(r.Precision());
-    j["recall"] = number(r.Recall());
+    j["precision"] = NumberOrNull(r.Precision());
+    j["recall"] = NumberOrNull(r.Recall());
+    j["outlier_threshold_mm"] = cloud::ErrorStats{}.outlier_threshold_mm;
+  }
+  return j;
+}
+
+Json FreeSpaceJson(const cloud::FreeSpaceStats& st) {
+  Json j = {{"ran", st.ran}, {"checked", st.checked}, {"rejected", st.rejected}};
+  if (st.judged) {
+    j["true_outliers_removed"] = st.right;
+    j["good_points_lost"] = st.rejected - st.right;
+    j["outliers_before"] = st.outliers;
+    j["precision"] = NumberOrNull(st.Precision());
+    j["recall"] = NumberOrNull(st.Recall());
     j["outlier_threshold_mm"] = cloud::ErrorStats{}.outlier_threshold_mm;
   }
   return j;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cloud/free_space.h"
 #include "cloud/ply_io.h"
 #include "cloud/scan_files.h"
 #include "pipeline/scan_events.h"
@@ -32,6 +33,9 @@ Json GroundTruthJson(const cloud::ErrorStats& errors);
 Json CoverageJson(const planner::CoverageResult& result, const planner::CoverageParams& params);
 /// The `stripe` block: the stripe-level comparison against the truth.
 Json StripeJson(const cloud::StripeComparison& stripe);
+/// The `free_space` block of an adaptive report: the check's counts; with the truth, its
+/// precision and recall.
+Json FreeSpaceJson(const cloud::FreeSpaceStats& stats);
 /// The `settings` block: given against used.
 Json SettingsJson(const std::vector<SettingUse>& settings);
 

@@ -42,7 +42,11 @@ TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
   EXPECT_LT(a.errors.rms_mm, 0.1);
   EXPECT_EQ(a.errors.outliers, 0u);
   EXPECT_GT(a.redundant_removed, 0u);
-  EXPECT_EQ(a.points + a.redundant_removed, a.points_merged);
+  // The free-space check ran on every merged point, before the redundant ones went.
+  EXPECT_TRUE(a.free_space.ran);
+  EXPECT_EQ(a.free_space.checked, a.points_merged);
+  EXPECT_TRUE(a.free_space.judged);
+  EXPECT_EQ(a.points + a.free_space.rejected + a.redundant_removed, a.points_merged);
   // Every merged point is compared with the truth too (as a raster's cloud is, none removed).
   EXPECT_LT(a.errors_every_point.rms_mm, 0.1);
   EXPECT_GT(a.errors_every_point.rms_mm, 0);
@@ -56,6 +60,7 @@ TEST(AdaptiveJobTest, BothStagesCoverWhatTheRasterCannot) {
                           "\"path_length_mm\"",
                           "\"scan_time_s\"",
                           "\"redundant_removed\"",
+                          "\"free_space\"",
                           "\"ground_truth_every_point\""})
     EXPECT_NE(report.find(key), std::string::npos) << key;
   const auto settings = nlohmann::json::parse(report).at("settings");

@@ -1,0 +1,194 @@
+#include "cloud/free_space.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace povscan::cloud {
+namespace {
+
+using Eigen::Vector3d;
+
+const Eigen::Hyperplane<double, 3> kSheet(Vector3d::UnitY(), 0.0);
+
+// A probe looking straight down from (0, y, h) with its laser line along `line` (x_W or y_W):
+// z_P = -z_W, y_P = z_P x x_P.
+RigidTransform LookingDown(const Vector3d& line, double h, double y = 0) {
+  const Vector3d z = -Vector3d::UnitZ();
+  RigidTransform X = RigidTransform::Identity();
+  X.linear() << line, z.cross(line), z;
+  X.translation() = Vector3d(0, y, h);
+  return X;
+}
+
+CloudPoint At(const Vector3d& p_W, uint32_t frame) {
+  CloudPoint q;
+  q.p_W = p_W;
+  q.frame = frame;
+  return q;
+}
+
+// A raster of frames k = 0, 1, ... looking down from 100 mm, sheets y_W = 0.5 k (tilted by t
+// about z_P: y_W = 0.5 k - t x), each seeing the floor at z = height[k] for x in [-20, 20]; and a
+// crossing frame (sheet x_W = 0) whose points are judged.
+struct Raster {
+  std::vector<RigidTransform> poses;
+  PointCloud cloud;
+  explicit Raster(const std::vector<double>& height, double t = 0) {
+    for (size_t k = 0; k < height.size(); ++k) {
+      poses.push_back(LookingDown(Vector3d::UnitX(), 100, 0.5 * k));
+      for (int i = -200; i <= 200; ++i)
+        cloud.push_back(At({0.1 * i, 0.5 * k - t * 0.1 * i, height[k]}, k));
+    }
+    poses.push_back(LookingDown(Vector3d::UnitY(), 100));
+  }
+  // The votes against a point of the crossing frame.
+  int VotesAt(const Vector3d& p_W,
+              const FreeSpaceParams& params = {},
+              const Eigen::Hyperplane<double, 3>& sheet = kSheet) const {
+    PointCloud c = cloud;
+    c.push_back(At(p_W, static_cast<uint32_t>(poses.size() - 1)));
+    return FreeSpaceVotes(c, poses, sheet, params).back();
+  }
+};
+
+FreeSpaceParams Bracket(double mm) {
+  FreeSpaceParams p;
+  p.bracket_mm = mm;
+  return p;
+}
+
+TEST(FreeSpaceTest, APointInFrontOfBothBracketingStripesIsInTheirFreeSpace) {
+  const Raster flat({0, 0, 0, 0, 0});
+  const FreeSpaceParams one_pair = Bracket(0.6);  // only the sheets at 0.5 and 1 bracket y = 0.75
+  EXPECT_EQ(flat.VotesAt({0, 0.75, 30}, one_pair), 1);      // a ghost 30 mm above the floor
+  EXPECT_EQ(flat.VotesAt({0, 0.75, 0.2}, one_pair), 0);     // within the 0.3 mm margin
+  EXPECT_EQ(flat.VotesAt({25, 0.75, 30}, one_pair), 0);     // beyond the stripes' ends
+  EXPECT_EQ(flat.VotesAt({0, 0.75, 30}, Bracket(0.4)), 0);  // sheets 0.5 mm apart
+  EXPECT_EQ(flat.VotesAt({0, 0.75, 30}, Bracket(1.2)), 3);  // (0.5, 1), (0, 1) and (0.5, 1.5)
+  FreeSpaceParams tighter = one_pair;
+  tighter.margin_mm = 0.1;
+  EXPECT_EQ(flat.VotesAt({0, 0.75, 0.2}, tighter), 1);
+  // The point's own frame never judges it: a point of frame 1 between sheets 0.5 and 1.
+  PointCloud c = flat.cloud;
+  c.push_back(At({0, 0.75, 30}, 1));
+  EXPECT_EQ(FreeSpaceVotes(c, flat.poses, kSheet, Bracket(0.6)).back(), 0);
+}
+
+TEST(FreeSpaceTest, APointBehindTheStripesIsNotJudged) {
+  // Free space says nothing of what lies behind a stripe: a point 3 mm inside the part there may
+  // be a ghost, or a surface the sheets could not reach.
+  const Raster top({5, 5, 5, 5, 5});
+  EXPECT_EQ(top.VotesAt({0, 0.75, 2}, Bracket(1.2)), 0);
+  EXPECT_EQ(top.VotesAt({0, 0.75, 30}, Bracket(1.2)), 3);
+}
+
+TEST(FreeSpaceTest, AGapOrADepthJumpInTheStripeJudgesNothing) {
+  Raster gap({0, 0, 0, 0, 0});
+  std::erase_if(gap.cloud,
+                [](const CloudPoint& q) { return q.frame == 1 && std::abs(q.p_W.x()) < 1; });
+  EXPECT_EQ(gap.VotesAt({0, 0.75, 30}, Bracket(0.6)), 0);   // sheet 0.5 has a 2 mm hole at x = 0
+  EXPECT_EQ(gap.VotesAt({-5, 0.75, 30}, Bracket(0.6)), 1);  // away from the hole: judged
+  Raster jump({0, 0, 0, 0, 0});
+  for (CloudPoint& q : jump.cloud)
+    if (q.frame == 1 && q.p_W.x() > 0) q.p_W.z() = 5;  // sheet 0.5 steps up at x = 0
+  EXPECT_EQ(jump.VotesAt({0.05, 0.75, 30}, Bracket(0.6)), 0);
+  EXPECT_EQ(jump.VotesAt({-5, 0.75, 30}, Bracket(0.6)), 1);  // away from the jump: judged
+}
+
+TEST(FreeSpaceTest, AStepBetweenTheSheetsKeepsItsEdgeWallAndFoot) {
+  const Raster step({0, 0, 5, 5, 5});  // up by 5 mm between the sheets at 0.5 and 1
+  for (const FreeSpaceParams& p : {Bracket(0.6), Bracket(1.2)}) {
+    EXPECT_EQ(step.VotesAt({0, 0.85, 5}, p), 0);    // the top edge: on the upper stripe
+    EXPECT_EQ(step.VotesAt({0, 0.75, 2.5}, p), 0);  // the wall: between both
+    EXPECT_EQ(step.VotesAt({0, 0.65, 0}, p), 0);    // the foot: on the lower stripe
+  }
+  EXPECT_EQ(step.VotesAt({0, 0.75, 30}, Bracket(0.6)), 1);  // a ghost above the step
+  EXPECT_EQ(step.VotesAt({0, 0.25, 3}, Bracket(0.6)), 1);   // a ghost 3 mm above the low floor
+  EXPECT_EQ(step.VotesAt({0, 1.25, 2}, Bracket(0.6)), 0);   // inside the high part: behind
+}
+
+TEST(FreeSpaceTest, ASheetBetweenTheBracketingPairThatDisagreesVetoesIt) {
+  // The sheet at y = 0.5 sees a bump 4 mm high; the others the floor.
+  const Raster bump({0, 4, 0, 0, 0});
+  EXPECT_EQ(bump.VotesAt({0, 0.75, 2}, Bracket(1.2)), 0);  // (0, 1) vetoed by 0.5
+  EXPECT_EQ(bump.VotesAt({0, 0.5, 2}, Bracket(1.2)), 0);   // on 0.5 itself: vetoes (0, 1)
+  EXPECT_EQ(bump.VotesAt({0, 0.75, 5}, Bracket(1.2)), 3);  // above the bump: no veto
+  EXPECT_EQ(bump.VotesAt({0, 0.5, 5}, Bracket(1.2)), 1);   // (0, 1), 0.5 agreeing
+}
+
+TEST(FreeSpaceTest, ACalibratedTiltedSheetIsFollowed) {
+  // Sheets tilted by 3 degrees about z_P (y_P = tan(3 deg) x_P, as a calibration may find) over a
+  // step between k = 1 and 2. A good point on the top, 0.2 mm from sheet 2, lies 0.5 mm off the
+  // untilted sheets, where sheets 0 and 1 would bracket it over the low floor.
+  const double t = std::tan(3 * M_PI / 180);
+  const Eigen::Hyperplane<double, 3> tilted(Vector3d(-t, 1, 0).normalized(), 0.0);
+  const Raster step({0, 0, 5, 5, 5}, t);
+  const Vector3d good(10, 0.8 - 10 * t, 5);
+  EXPECT_EQ(step.VotesAt(good, Bracket(0.6), tilted), 0);
+  EXPECT_EQ(step.VotesAt(good, Bracket(0.6), kSheet), 1);  // the untilted sheet is wrong
+}
+
+TEST(FreeSpaceTest, RejectionCountsAndJudgesAgainstTheTruth) {
+  const Raster flat({0, 0, 0, 0, 0});
+  PointCloud c = flat.cloud;
+  const size_t n = c.size();
+  const uint32_t crossing = static_cast<uint32_t>(flat.poses.size() - 1);
+  c.push_back(At({0, 0.75, 30}, crossing));  // in free space
+  c.push_back(At({0, 0.75, -3}, crossing));  // behind: not judged
+  c.push_back(At({0, 0.75, 0}, crossing));   // on the floor
+  std::vector<double> errors(c.size(), 0.01);
+  errors[n] = 30;
+  errors[n + 1] = 3;
+  errors[3] = std::nan("");  // an outlier (no surface) the check cannot see
+  PointCloud rejected;
+  const FreeSpaceParams p = Bracket(0.6);
+  const FreeSpaceStats st = RejectInFreeSpace(flat.poses, kSheet, p, errors, 0.5, &c, &rejected);
+  EXPECT_TRUE(st.ran);
+  EXPECT_EQ(st.checked, n + 3);
+  EXPECT_EQ(st.rejected, 1u);
+  EXPECT_EQ(c.size(), n + 2);
+  EXPECT_DOUBLE_EQ(c.back().p_W.z(), 0);
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_DOUBLE_EQ(rejected[0].p_W.z(), 30);
+  EXPECT_EQ(st.right, 1u);
+  EXPECT_EQ(st.outliers, 3u);
+  EXPECT_DOUBLE_EQ(st.Precision(), 1.0);
+  EXPECT_DOUBLE_EQ(st.Recall(), 1.0 / 3);
+  // min_votes 2: one pair's word is not enough.
+  PointCloud d = flat.cloud;
+  d.push_back(At({0, 0.75, 30}, crossing));
+  FreeSpaceParams two = p;
+  two.min_votes = 2;
+  EXPECT_EQ(RejectInFreeSpace(flat.poses, kSheet, two, {}, 0.5, &d, nullptr).rejected, 0u);
+  EXPECT_EQ(RejectInFreeSpace(flat.poses, kSheet, p, {}, 0.5, &d, nullptr).rejected, 1u);
+  FreeSpaceParams off;
+  off.enabled = false;
+  EXPECT_FALSE(RejectInFreeSpace(flat.poses, kSheet, off, {}, 0.5, &d, nullptr).ran);
+  EXPECT_THROW(RejectInFreeSpace(flat.poses, kSheet, p, {1.0}, 0.5, &d, nullptr), Error);
+  d.push_back(At({0, 0, 0}, 17));  // a frame without a pose
+  EXPECT_THROW(FreeSpaceVotes(d, flat.poses, kSheet, p), Error);
+}
+
+TEST(FreeSpaceTest, LoadsItsParametersStrictly) {
+  const FreeSpaceParams p = LoadFreeSpaceParams(
+      LoadYamlString("{ bracket_mm: 0.6, margin_mm: 0.5, continuity_mm: 1, min_votes: 2 }"));
+  EXPECT_TRUE(p.enabled);
+  EXPECT_DOUBLE_EQ(p.bracket_mm, 0.6);
+  EXPECT_DOUBLE_EQ(p.margin_mm, 0.5);
+  EXPECT_DOUBLE_EQ(p.continuity_mm, 1);
+  EXPECT_EQ(p.min_votes, 2);
+  EXPECT_FALSE(LoadFreeSpaceParams(LoadYamlString("false")).enabled);
+  EXPECT_FALSE(LoadFreeSpaceParams(LoadYamlString("{ enabled: false }")).enabled);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ margin: 1 }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ margin_mm: -1 }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ bracket_mm: 0 }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ continuity_mm: .nan }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ min_votes: 0 }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("maybe")), Error);
+}
+
+}  // namespace
+}  // namespace povscan::cloud
