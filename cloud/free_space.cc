@@ -10,6 +10,12 @@
 #include "core/error.h"
 
 namespace povscan::cloud {
+namespace {
+// The loader's bounds (mm): a bracket beyond 10 mm spans twenty profiles of any useful spacing;
+// the stripe is interpolated only across gaps the index samples (IndexFan: h >= 2 mm).
+constexpr double kMaxBracketMm = 10;
+constexpr double kMaxContinuityMm = 2;
+}  // namespace
 
 FreeSpaceParams LoadFreeSpaceParams(const YamlNode& node) {
   FreeSpaceParams p;
@@ -19,9 +25,9 @@ FreeSpaceParams LoadFreeSpaceParams(const YamlNode& node) {
   }
   YamlMap m(node);
   m.Get("enabled", &p.enabled);
-  m.Get("bracket_mm", &p.bracket_mm, {0, 100, false, true});
+  m.Get("bracket_mm", &p.bracket_mm, {0, kMaxBracketMm, false, true});
   m.Get("margin_mm", &p.margin_mm, {0, 1000, false, true});
-  m.Get("continuity_mm", &p.continuity_mm, {0, 1000, false, true});
+  m.Get("continuity_mm", &p.continuity_mm, {0, kMaxContinuityMm, false, true});
   m.Get("min_votes", &p.min_votes, {1, 1e6});
   m.Finish();
   return p;
@@ -52,14 +58,22 @@ struct CellHash {
   }
 };
 
-bool Finite(const Eigen::Vector3d& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() < 1e9; }
+// Points further than this from the origin (mm) are left unjudged and judge nothing: no scanner
+// measures there, and the cell arithmetic stays far from overflow.
+constexpr double kFarMm = 1e9;
+
+bool Finite(const Eigen::Vector3d& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() < kFarMm; }
 
 // X_LP: the sheet's frame L in P, with the sheet as { y_L = 0 }: its origin P's origin projected
 // onto the plane, y_L the plane's normal, z_L the laser's central ray z_P projected onto it.
 RigidTransform SheetFrame(const Eigen::Hyperplane<double, 3>& plane_P) {
   const Eigen::Vector3d n = plane_P.normal().normalized();
   Eigen::Vector3d z = Eigen::Vector3d::UnitZ() - n.z() * n;
-  POVSCAN_THROW_UNLESS(z.norm() > 1e-6, "free-space check", "a laser plane normal to z_P");
+  POVSCAN_THROW_UNLESS(z.norm() > 1e-6,
+                       "free-space check: the probe's laser plane",
+                       "normal (",
+                       n.transpose(),
+                       ") along z_P: the sheet contains no laser ray");
   z.normalize();
   Eigen::Matrix3d R_PL;
   R_PL << n.cross(z), n, z;
@@ -70,9 +84,14 @@ RigidTransform SheetFrame(const Eigen::Hyperplane<double, 3>& plane_P) {
 }
 
 // The stretch of each laser ray a frame's fan is indexed over (mm): kDepthMm either side of its
-// stripe, deeper than any window of rows the probe reads, so that every point a camera could
-// have seen there finds the frame. It keeps the index linear in the points.
+// stripe, deeper than any window of rows the probe reads (a point further from a frame's stripe
+// than this is not judged by it). It keeps the index linear in the points.
 constexpr double kDepthMm = 100.0;
+// A cell lists at most this many frames, thinned evenly beyond (frames closer than 4 / 64 mm:
+// no pass flies so densely), and a point is judged by at most kMaxSheets sheets, the nearest:
+// the work per point is bounded whatever the frames.
+constexpr size_t kMaxFramesPerCell = 64;
+constexpr size_t kMaxSheets = 64;
 
 // Each frame's stripe sorted by laser angle, and the frames whose fans (each laser ray within
 // kDepthMm of the stripe, on either side) pass through each cell.
@@ -103,12 +122,13 @@ class FrameIndex {
       });
       IndexFan(f);
     }
+    for (auto& [cell, frames] : fans_) Thin(&frames);
   }
 
   const std::vector<Polar>& Stripe(uint32_t f) const { return stripes_[f]; }
   const RigidTransform& X_LW(uint32_t f) const { return X_LW_[f]; }
 
-  // The frames whose fans pass within one cell (at least 1.55 reach, see IndexFan) of p_W.
+  // The frames whose fans pass within `reach` of p_W (IndexFan), each once.
   const std::vector<uint32_t>& Near(const Eigen::Vector3d& p_W) {
     ++query_;
     near_.clear();
@@ -135,17 +155,22 @@ class FrameIndex {
   }
 
   // Frame f into the cells its fan passes through, sampled h = cell / 2 apart along its rays and
-  // across them: a point within `reach` of the fan is then within 0.71 h + reach <= cell of a
-  // sample in each axis, so Near's 27 cells find it.
+  // across them (at the far end of the stretch; a ray is kept also where the range jumps): a
+  // point within `reach` of the fan is then within 0.71 h + reach <= cell of a sample in each
+  // axis (cell >= 1.55 reach), so Near's 27 cells find it. Judge interpolates only across gaps
+  // of continuity_mm <= h.
   void IndexFan(uint32_t f) {
     const std::vector<Polar>& s = stripes_[f];
     const RigidTransform X_WL = X_LW_[f].inverse();
     const double h = 0.5 * cell_;
     std::vector<CellKey> cells;
-    double kept = -std::numeric_limits<double>::infinity();
+    double kept = -std::numeric_limits<double>::infinity(), kept_range = 0;
     for (size_t i = 0; i < s.size(); ++i) {
-      if (i + 1 < s.size() && (s[i].angle - kept) * s[i].range < h) continue;
+      if (i + 1 < s.size() && (s[i].angle - kept) * (s[i].range + kDepthMm) < h &&
+          std::abs(s[i].range - kept_range) < 0.5 * kDepthMm)
+        continue;
       kept = s[i].angle;
+      kept_range = s[i].range;
       const Eigen::Vector3d ray(std::sin(kept), 0, std::cos(kept));
       const double end = s[i].range + kDepthMm;
       for (double r = std::max(0.0, s[i].range - kDepthMm); r < end + h; r += h)
@@ -156,12 +181,22 @@ class FrameIndex {
     for (const CellKey& c : cells) fans_[c].push_back(f);
   }
 
+  // At most kMaxFramesPerCell of `frames`, evenly spread over them.
+  static void Thin(std::vector<uint32_t>* frames) {
+    const size_t n = frames->size();
+    if (n <= kMaxFramesPerCell) return;
+    std::vector<uint32_t> kept;
+    for (size_t k = 0; k < kMaxFramesPerCell; ++k)
+      kept.push_back((*frames)[k * n / kMaxFramesPerCell]);
+    frames->swap(kept);
+  }
+
   double cell_;
   std::vector<std::vector<Polar>> stripes_;  // per frame
   std::vector<RigidTransform> X_LW_;         // per frame: the world in its sheet's frame
   std::unordered_map<CellKey, std::vector<uint32_t>, CellHash> fans_;
-  std::vector<uint32_t> stamp_;  // per frame: the last query that found it
-  uint32_t query_{0};
+  std::vector<uint64_t> stamp_;  // per frame: the last query that found it
+  uint64_t query_{0};
   std::vector<uint32_t> near_;
 };
 
@@ -182,7 +217,7 @@ Verdict Judge(const std::vector<Polar>& stripe,
   const double across = 0.5 * (a.range + b.range) * (b.angle - a.angle);
   if (across > params.continuity_mm || std::abs(b.range - a.range) > params.continuity_mm)
     return Verdict::kNone;
-  const double w = b.angle > a.angle ? (p.angle - a.angle) / (b.angle - a.angle) : 0.5;
+  const double w = (p.angle - a.angle) / (b.angle - a.angle);  // b.angle > a.angle
   const double range = a.range + w * (b.range - a.range);
   return p.range < range - params.margin_mm ? Verdict::kFront : Verdict::kNotFront;
 }
@@ -199,28 +234,51 @@ struct Sheet {
 // of it, and at most bracket_mm apart.
 constexpr double kParallelCos = 0.995;
 
-// s of `b` along a's normal, or NaN when the sheets are not parallel.
-double OffsetAlong(const Sheet& a, const Sheet& b) {
-  const double c = a.n_W.dot(b.n_W);
-  if (std::abs(c) < kParallelCos) return std::numeric_limits<double>::quiet_NaN();
-  return c > 0 ? b.s : -b.s;
-}
-
-// Whether sheets a and b bracket the point, both find it in front, and no parallel sheet between
-// them finds it otherwise.
-bool Brackets(const std::vector<Sheet>& sheets, size_t a, size_t b, double bracket_mm) {
-  const Sheet& A = sheets[a];
-  const double sb = OffsetAlong(A, sheets[b]);
-  if (!(A.front && sheets[b].front && A.s * sb < 0 && std::abs(A.s - sb) <= bracket_mm))
-    return false;
-  for (const Sheet& c : sheets) {
-    const double sc = OffsetAlong(A, c);
-    if (!c.front && std::min(A.s, sb) < sc && sc < std::max(A.s, sb)) return false;
+// The sheets parallel to `ref` (removed from `sheets`), each with its offset along ref's normal.
+std::vector<Sheet> ParallelTo(const Sheet& ref, std::vector<Sheet>* sheets) {
+  std::vector<Sheet> group, rest;
+  for (const Sheet& c : *sheets) {
+    const double cos = ref.n_W.dot(c.n_W);
+    if (std::abs(cos) >= kParallelCos)
+      group.push_back({cos > 0 ? c.s : -c.s, ref.n_W, c.front});
+    else
+      rest.push_back(c);
   }
-  return true;
+  sheets->swap(rest);
+  return group;
 }
 
-// The sheets of the other frames within bracket_mm of q that judge it.
+// The offsets of the sheets on one side of the point that find it in front, nearest first, up to
+// the first that does not (it vetoes every pair beyond): `side` +1 or -1; a sheet through the
+// point that does not find it in front vetoes both sides.
+std::vector<double> FrontRun(std::vector<Sheet> group, int side) {
+  std::erase_if(group, [&](const Sheet& c) { return side * c.s < 0; });
+  // Nearest first; at one offset, a sheet that disagrees before one that agrees.
+  std::sort(group.begin(), group.end(), [&](const Sheet& a, const Sheet& b) {
+    return std::make_tuple(side * a.s, a.front) < std::make_tuple(side * b.s, b.front);
+  });
+  std::vector<double> run;
+  for (const Sheet& c : group) {
+    if (!c.front) break;
+    if (c.s != 0) run.push_back(std::abs(c.s));
+  }
+  return run;
+}
+
+// The bracketing pairs of one parallel group: a sheet of each side's front run, at most
+// bracket_mm apart.
+int BracketingPairs(const std::vector<Sheet>& group, double bracket_mm) {
+  const std::vector<double> below = FrontRun(group, -1), above = FrontRun(group, +1);
+  int pairs = 0;
+  size_t j = above.size();
+  for (double d : below) {  // nearest first: the above sheets within reach only shrink
+    while (j > 0 && d + above[j - 1] > bracket_mm) --j;
+    pairs += static_cast<int>(j);
+  }
+  return pairs;
+}
+
+// The sheets of the other frames within bracket_mm of q that judge it: the kMaxSheets nearest.
 std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpaceParams& params) {
   std::vector<Sheet> sheets;
   for (uint32_t f : index->Near(q.p_W)) {
@@ -231,15 +289,24 @@ std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpac
     if (v != Verdict::kNone)
       sheets.push_back({p_L.y(), index->X_LW(f).linear().row(1).transpose(), v == Verdict::kFront});
   }
+  if (sheets.size() > kMaxSheets) {
+    std::nth_element(sheets.begin(),
+                     sheets.begin() + kMaxSheets,
+                     sheets.end(),
+                     [](const Sheet& a, const Sheet& b) { return std::abs(a.s) < std::abs(b.s); });
+    sheets.resize(kMaxSheets);
+  }
   return sheets;
 }
 
+// The bracketing pairs against q, over its sheets grouped by direction.
 int VotesAgainst(FrameIndex* index, const CloudPoint& q, const FreeSpaceParams& params) {
-  const std::vector<Sheet> sheets = Judges(index, q, params);
+  std::vector<Sheet> sheets = Judges(index, q, params);
   int votes = 0;
-  for (size_t a = 0; a < sheets.size(); ++a)
-    for (size_t b = a + 1; b < sheets.size(); ++b)
-      votes += Brackets(sheets, a, b, params.bracket_mm);
+  while (!sheets.empty()) {
+    const Sheet ref = sheets.front();
+    votes += BracketingPairs(ParallelTo(ref, &sheets), params.bracket_mm);
+  }
   return votes;
 }
 

@@ -24,13 +24,14 @@ struct FreeSpaceParams {
   /// Two parallel sheets at most this far apart (mm) on either side of a point judge it
   /// together. Twice the 0.57 mm profile spacing the coverage tolerance allows, so that the
   /// frames either side of a point's own bracket it; a surface narrower than this between them
-  /// (a ridge, a slot) is what the check can mistake.
+  /// (a ridge, a slot) is what the check can mistake. (0, 10].
   double bracket_mm{1.2};
   /// A point is in a sheet's free space when it lies this far (mm) in front of the stripe along
-  /// the sheet's laser ray: twice the outlier threshold less a noise allowance.
+  /// the sheet's laser ray: below the 0.5 mm outlier threshold, ten times the sensor's noise.
   double margin_mm{0.3};
   /// The stripe is interpolated between two neighbouring samples (in laser angle) only when they
   /// lie this close (mm) across and in range: a continuous stretch, not a gap or a depth jump.
+  /// (0, 2].
   double continuity_mm{0.5};
   /// A point is rejected when at least this many bracketing pairs contradict it.
   int min_votes{1};
@@ -43,8 +44,9 @@ FreeSpaceParams LoadFreeSpaceParams(const YamlNode& node);
 /// For each point of `cloud`, the pairs of other frames whose parallel sheets bracket it and
 /// both of whose stripes it lies in front of, with no parallel sheet between them it does not
 /// (FreeSpaceParams). `X_WP[frame]` is each frame's probe pose in the cloud's frame; the sheet is
-/// `laser_plane_P` (Probe::laser_plane_P), its rays from P's origin projected onto it. Throws
-/// Error for a point whose frame has no pose.
+/// `laser_plane_P` (Probe::laser_plane_P), its rays from P's origin projected onto it. At most
+/// the 64 nearest sheets judge a point. Throws Error for a point whose frame has no pose, or a
+/// laser plane that contains no ray along z_P.
 std::vector<int> FreeSpaceVotes(const PointCloud& cloud,
                                 const std::vector<RigidTransform>& X_WP,
                                 const Eigen::Hyperplane<double, 3>& laser_plane_P,

@@ -530,10 +530,10 @@ Json AdaptiveReport(const SceneConfig& c,
 // The free-space check on the merged cloud (robust.free_space, cloud/free_space.h): its
 // rejections leave `m`, judged by `errors` (every merged point's, or empty), and go to
 // DIR/free_space_rejected.ply with robust.write_rejected.
-cloud::FreeSpaceStats RejectInFreeSpace(const SceneConfig& c,
-                                        const fs::path& dir,
-                                        const std::vector<double>& errors,
-                                        MergedPasses* m) {
+cloud::FreeSpaceStats RejectMergedInFreeSpace(const SceneConfig& c,
+                                              const fs::path& dir,
+                                              const std::vector<double>& errors,
+                                              MergedPasses* m) {
   if (!c.robust.enabled) return {};
   cloud::PointCloud rejected;
   const cloud::FreeSpaceStats st =
@@ -567,7 +567,7 @@ AdaptiveSummary RunAdaptiveScan(const SceneConfig& c, const fs::path& dir, const
     merged_errors = cloud::PointErrors(m.cloud, c.probe, m.poses, truth);
     s.errors_every_point = cloud::SummarizeErrors(merged_errors);
   }
-  s.free_space = RejectInFreeSpace(c, dir, merged_errors, &m);
+  s.free_space = RejectMergedInFreeSpace(c, dir, merged_errors, &m);
   s.redundant_removed =
       planner::RemoveRedundant(c.adaptive.redundancy_cell_mm, c.probe, m.origins, &m.cloud);
   s.points = m.cloud.size();

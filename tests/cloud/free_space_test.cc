@@ -33,14 +33,20 @@ CloudPoint At(const Vector3d& p_W, uint32_t frame) {
 // A raster of frames k = 0, 1, ... looking down from 100 mm, sheets y_W = 0.5 k (tilted by t
 // about z_P: y_W = 0.5 k - t x), each seeing the floor at z = height[k] for x in [-20, 20]; and a
 // crossing frame (sheet x_W = 0) whose points are judged.
+// With `zigzag`, every other frame flies the other way (laser line along -x_W, sheet normal
+// reversed); `spacing` is the distance between the sheets.
 struct Raster {
   std::vector<RigidTransform> poses;
   PointCloud cloud;
-  explicit Raster(const std::vector<double>& height, double t = 0) {
+  explicit Raster(const std::vector<double>& height,
+                  double t = 0,
+                  bool zigzag = false,
+                  double spacing = 0.5) {
     for (size_t k = 0; k < height.size(); ++k) {
-      poses.push_back(LookingDown(Vector3d::UnitX(), 100, 0.5 * k));
+      const double sign = zigzag && k % 2 ? -1 : 1;
+      poses.push_back(LookingDown(sign * Vector3d::UnitX(), 100, spacing * k));
       for (int i = -200; i <= 200; ++i)
-        cloud.push_back(At({0.1 * i, 0.5 * k - t * 0.1 * i, height[k]}, k));
+        cloud.push_back(At({0.1 * i, spacing * k - t * 0.1 * i, height[k]}, k));
     }
     poses.push_back(LookingDown(Vector3d::UnitY(), 100));
   }
@@ -131,6 +137,52 @@ TEST(FreeSpaceTest, ACalibratedTiltedSheetIsFollowed) {
   EXPECT_EQ(step.VotesAt(good, Bracket(0.6), kSheet), 1);  // the untilted sheet is wrong
 }
 
+TEST(FreeSpaceTest, SheetsFlownBothWaysJudgeAlike) {
+  for (bool zigzag : {false, true}) {
+    const Raster flat({0, 0, 0, 0, 0}, 0, zigzag);
+    EXPECT_EQ(flat.VotesAt({0, 0.75, 30}, Bracket(0.6)), 1) << zigzag;
+    EXPECT_EQ(flat.VotesAt({0, 0.75, 30}, Bracket(1.2)), 3) << zigzag;
+    const Raster bump({0, 4, 0, 0, 0}, 0, zigzag);
+    EXPECT_EQ(bump.VotesAt({0, 0.75, 2}, Bracket(1.2)), 0) << zigzag;  // vetoed by 0.5
+    EXPECT_EQ(bump.VotesAt({0, 0.75, 5}, Bracket(1.2)), 3) << zigzag;
+  }
+}
+
+TEST(FreeSpaceTest, WideBracketsFindTheirSheetsAcrossCellBoundaries) {
+  // Sheets 1.4 mm apart, bracket 3 mm: cells of 6 mm. Points at x across cell boundaries.
+  const Raster flat({0, 0, 0}, 0, false, 1.4);
+  const Raster bump({0, 4, 0}, 0, false, 1.4);
+  for (double x : {-12.02, -6.01, -5.99, -0.01, 0.01, 5.99, 6.01, 11.97}) {
+    EXPECT_EQ(flat.VotesAt({x, 2.1, 30}, Bracket(3)), 2) << x;  // (1.4, 2.8) and (0, 2.8)
+    EXPECT_EQ(flat.VotesAt({x, 1.4 + 0.01, 30}, Bracket(3)), 2)
+        << x;                                                  // the same: 1.4 agrees, no veto
+    EXPECT_EQ(bump.VotesAt({x, 2.1, 2}, Bracket(3)), 0) << x;  // 2 mm behind sheet 1.4's stripe
+    EXPECT_EQ(bump.VotesAt({x, 0.7, 2}, Bracket(3)), 0) << x;
+  }
+}
+
+TEST(FreeSpaceTest, BadPointsAndDenseFramesAreBounded) {
+  Raster flat({0, 0, 0, 0, 0});
+  flat.cloud.push_back(At({std::nan(""), 0.5, 0}, 1));
+  flat.cloud.push_back(At({1e12, 0.5, 0}, 1));
+  EXPECT_EQ(flat.VotesAt({0, 0.75, 30}, Bracket(0.6)), 1);
+  PointCloud c = flat.cloud;
+  const std::vector<int> v = FreeSpaceVotes(c, flat.poses, kSheet, {});
+  for (int n : v) EXPECT_EQ(n, 0);
+  // 600 frames on two sheets (300 each, at y = 0.5 and 1): a cell lists at most 64 of them and
+  // at most the 64 nearest sheets judge, so at most 32 x 32 pairs.
+  Raster dense(std::vector<double>(600, 0.0), 0, false, 0.0);
+  for (size_t k = 0; k < dense.poses.size() - 1; ++k) {
+    const double y = k % 2 ? 1.0 : 0.5;
+    dense.poses[k].translation().y() = y;
+    for (CloudPoint& q : dense.cloud)
+      if (q.frame == k) q.p_W.y() = y;
+  }
+  const int n = dense.VotesAt({0, 0.75, 30}, Bracket(0.6));
+  EXPECT_GE(n, 1);
+  EXPECT_LE(n, 32 * 32);
+}
+
 TEST(FreeSpaceTest, RejectionCountsAndJudgesAgainstTheTruth) {
   const Raster flat({0, 0, 0, 0, 0});
   PointCloud c = flat.cloud;
@@ -166,7 +218,9 @@ TEST(FreeSpaceTest, RejectionCountsAndJudgesAgainstTheTruth) {
   EXPECT_EQ(RejectInFreeSpace(flat.poses, kSheet, p, {}, 0.5, &d, nullptr).rejected, 1u);
   FreeSpaceParams off;
   off.enabled = false;
+  const size_t before = d.size();
   EXPECT_FALSE(RejectInFreeSpace(flat.poses, kSheet, off, {}, 0.5, &d, nullptr).ran);
+  EXPECT_EQ(d.size(), before);
   EXPECT_THROW(RejectInFreeSpace(flat.poses, kSheet, p, {1.0}, 0.5, &d, nullptr), Error);
   d.push_back(At({0, 0, 0}, 17));  // a frame without a pose
   EXPECT_THROW(FreeSpaceVotes(d, flat.poses, kSheet, p), Error);
@@ -185,6 +239,10 @@ TEST(FreeSpaceTest, LoadsItsParametersStrictly) {
   EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ margin: 1 }")), Error);
   EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ margin_mm: -1 }")), Error);
   EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ bracket_mm: 0 }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ bracket_mm: 10.5 }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ continuity_mm: 3 }")), Error);
+  EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ margin_mm: 0 }")), Error);
+  EXPECT_TRUE(LoadFreeSpaceParams(LoadYamlString("true")).enabled);
   EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ continuity_mm: .nan }")), Error);
   EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("{ min_votes: 0 }")), Error);
   EXPECT_THROW(LoadFreeSpaceParams(LoadYamlString("maybe")), Error);
