@@ -161,6 +161,16 @@ TEST(FreeSpaceTest, WideBracketsFindTheirSheetsAcrossCellBoundaries) {
   }
 }
 
+TEST(FreeSpaceTest, AVetoingSheetIsFoundFarBehindItsStripe) {
+  // Sheets 2 mm apart, bracket 5 mm (cells of 10 mm): the middle sheet's stripe lies 10 mm from
+  // its laser, the outer ones' 150 mm. Points 95 mm behind the middle stripe, in front of the
+  // outer two: the middle sheet must be found everywhere along them to veto the pair.
+  const Raster r({-50, 90, -50}, 0, false, 2.0);
+  for (double x = -15; x <= 15; x += 0.25) EXPECT_EQ(r.VotesAt({x, 3, -5}, Bracket(5)), 0) << x;
+  const Raster open({-50, -50, -50}, 0, false, 2.0);
+  EXPECT_EQ(open.VotesAt({0, 3, -5}, Bracket(5)), 2);  // (2, 4) and (0, 4): no veto
+}
+
 TEST(FreeSpaceTest, BadPointsAndDenseFramesAreBounded) {
   Raster flat({0, 0, 0, 0, 0});
   flat.cloud.push_back(At({std::nan(""), 0.5, 0}, 1));
