@@ -398,6 +398,16 @@ refused "shadow_margin_mm: 1e300" "shadow_margin_mm" \
 refused "reselect: maybe" "reselect" \
   scan_q "$(scene rs 's|^x||' 'robust: { two_camera: { reselect: maybe } }')"
 
+echo "== the free-space check's keys (robust.free_space)"
+refused "bracket_mm: 1e300" "key 'robust.free_space.bracket_mm'" \
+  scan_q "$(scene fb 's|^x||' 'robust: { free_space: { bracket_mm: 1e300 } }')"
+refused "continuity_mm: .nan" "key 'robust.free_space.continuity_mm'" \
+  scan_q "$(scene fc 's|^x||' 'robust: { free_space: { continuity_mm: .nan } }')"
+refused "min_votes: 0" "key 'robust.free_space.min_votes'" \
+  scan_q "$(scene fv 's|^x||' 'robust: { free_space: { min_votes: 0 } }')"
+refused "free_space: { bracket: 1 }" "unknown key 'bracket'" \
+  scan_q "$(scene fu 's|^x||' 'robust: { free_space: { bracket: 1 } }')"
+
 echo "== a key given twice (yaml-cpp would silently read the first)"
 refused "scan.speed given twice" \
   "step.yaml:12 key 'scan.speed': duplicate key 'speed' (first at line 11)" \
