@@ -264,19 +264,49 @@ double ContinuingHeight(
   return best;
 }
 
-// True if candidate `c` of column u ends a stripe segment (light continues it within
-// continuity_px on one side only) with a peak above the background below min_end_ratio of the
-// brightest continuing light in the next two columns: lit over less than half its width.
+// The brightest light above the background in column u+d whose stripe is, at c's row, at least
+// as bright as c's peak: by its Gaussian of sigma_px (FWHM / 2.355), h_n exp(-dv^2 / 2 s^2) >=
+// h_c. c then holds nothing brighter than that stripe's tail, cut off by an edge; else -1.
+double ReachingHeight(const CandidateImage& cands,
+                      int u,
+                      int d,
+                      const StripeCandidate& c,
+                      const StripeQualityParams& q) {
+  const int j = u + d;
+  if (j < 0 || j >= static_cast<int>(cands.size())) return -1;
+  const double h = c.sample.peak - c.measures.background;
+  double best = -1;
+  for (const auto& n : cands[j]) {
+    const double hn = n.sample.peak - n.measures.background;
+    if (!(h > 0 && hn > h)) continue;
+    const double reach =
+        std::max(q.continuity_px, n.measures.sigma_px * std::sqrt(2 * std::log(hn / h)));
+    if (std::abs(n.sample.v - c.sample.v) <= reach) best = std::max(best, hn);
+  }
+  return best;
+}
+
+// True if candidate `c` of column u ends a stripe segment with a peak above the background
+// below min_end_ratio of the brightest light that continues it, lit over less than half its
+// width:
+//  - continued (within continuity_px) on one side only: the reference is the brighter of the
+//    next two columns on that side (the first may be dimmed too);
+//  - continued on neither side: the reference is the brightest stripe in the adjacent columns
+//    that reaches c's row (ReachingHeight). This is the column where an edge cuts a face's
+//    stripe off its core: only the tail is left, rows away from the stripe's centre line.
 bool IsDimSegmentEnd(const CandidateImage& cands,
                      int u,
                      const StripeCandidate& c,
                      const StripeQualityParams& q) {
-  // The fully lit reference is the brighter of the next two columns along the segment (the
-  // first may be dimmed too).
   const double h = c.sample.peak - c.measures.background;
   const double left = ContinuingHeight(cands, u, -1, c.sample.v, q);
   const double right = ContinuingHeight(cands, u, +1, c.sample.v, q);
-  if ((left < 0) == (right < 0)) return false;
+  if (left >= 0 && right >= 0) return false;
+  if (left < 0 && right < 0) {
+    const double ref =
+        std::max(ReachingHeight(cands, u, -1, c, q), ReachingHeight(cands, u, +1, c, q));
+    return h < q.min_end_ratio * ref;
+  }
   const int d = left >= 0 ? -1 : 1;
   const double ref =
       std::max(std::max(left, right), ContinuingHeight(cands, u, 2 * d, c.sample.v, q));

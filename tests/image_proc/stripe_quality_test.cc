@@ -185,6 +185,43 @@ TEST(StripeQualityTest, DimLastColumnOfASegmentIsRejected) {
   for (int u = 7; u < 12; ++u) EXPECT_TRUE(c[u].empty());
 }
 
+// The column where an edge cuts a face's stripe off its core keeps only the tail, rows from the
+// centre line (too far to continue it) and no brighter than the neighbour's stripe there: a
+// segment end. A dimmer stripe the neighbour's tail cannot explain, and a steep stripe whose
+// columns are each rows apart, are kept.
+TEST(StripeQualityTest, AColumnHoldingOnlyItsNeighboursTailIsASegmentEnd) {
+  auto lit = Line(0.001), dark = Line(0.001);
+  AddStripe(&lit, 30, 1.6, 1.6, 0.4);
+  ExtractorParams p;
+  p.background = -1;
+  const StripeQualityParams q;
+  // The neighbour's Gaussian at 3 px: 0.4 exp(-9 / 5.12) = 0.069, so it explains a peak up to
+  // that, at least 0.035; a peak of 0.15 it reaches only within 2.2 px.
+  for (const double a : {0.035, 0.15}) {
+    auto tail = dark;
+    AddStripe(&tail, 33, 0.7, 0.7, a);
+    cv::Mat img = Image(dark, 12);
+    for (int u = 0; u < 6; ++u) SetColumn(&img, u, lit);
+    SetColumn(&img, 6, tail);
+    CandidateImage c = ExtractCandidates(img, p, q);
+    const StripeProfile prof = SelectCandidates(&c, q);
+    ASSERT_EQ(c[6].size(), 1u) << a;
+    EXPECT_NEAR(c[6][0].sample.v, 33, 0.1) << a;
+    EXPECT_EQ(prof[6].valid, a > 0.1) << a;
+    EXPECT_EQ(c[6][0].reason, a > 0.1 ? RejectReason::kKept : RejectReason::kSegmentEnd) << a;
+    EXPECT_TRUE(prof[5].valid) << a;
+  }
+  cv::Mat steep = Image(dark, 8);
+  for (int u = 0; u < 8; ++u) {
+    auto line = dark;
+    AddStripe(&line, 20 + 3 * u, 1.6, 1.6, 0.3);
+    SetColumn(&steep, u, line);
+  }
+  CandidateImage c = ExtractCandidates(steep, p, q);
+  const StripeProfile prof = SelectCandidates(&c, q);
+  for (int u = 0; u < 8; ++u) EXPECT_TRUE(prof[u].valid) << u;
+}
+
 // The alternatives a later step may take (PassedOverCandidates): a passed-over candidate that
 // continues a stripe on both sides is one; the spill past a segment's end (passed over for the
 // floor in the same column) is not, as the choice would have refused it too.
