@@ -30,6 +30,8 @@ const char* RejectReasonName(RejectReason r) {
       return "two_camera";
     case RejectReason::kLaserShadow:
       return "laser_shadow";
+    case RejectReason::kShoulder:
+      return "shoulder";
   }
   return "?";
 }
@@ -46,6 +48,7 @@ StripeQualityParams LoadStripeQualityParams(const YamlNode& node) {
   m.Get("max_candidates", &q.max_candidates, Between(1, 16));
   m.Get("continuity_px", &q.continuity_px, {0, 256, false, true});
   m.Get("min_end_ratio", &q.min_end_ratio, Between(0, 1));
+  m.Get("max_shoulder", &q.max_shoulder, Between(0, 1));
   m.Finish();
   POVSCAN_THROW_UNLESS(q.min_sigma_px < q.max_sigma_px,
                        node.Source(),
@@ -76,6 +79,40 @@ double PeakVertex(const float* x, int n, int k) {
   return k + std::clamp(0.5 * (a - c) / den, -0.5, 0.5);
 }
 
+// True if, walking from peak k in direction `step` up to `reach` samples, the light rises again
+// above its lowest point so far by more than `rise`: a second maximum, another stripe resolved
+// from this one (a ghost beside it), whose light is no shoulder of this one.
+bool SecondMaximum(const float* x, int n, int k, int step, int reach, double rise) {
+  double lowest = x[k];
+  for (int d = 1; d <= reach; ++d) {
+    const int i = k + step * d;
+    if (i < 0 || i >= n) return false;
+    lowest = std::min(lowest, static_cast<double>(x[i]));
+    if (x[i] - lowest > rise) return true;
+  }
+  return false;
+}
+
+// The largest excess of the samples max(2, 2 s) to max(3, 3 s) rows either side of peak k over
+// the Gaussian of height h above bg, centre c and sigma s, as a fraction of h; a side with a
+// second maximum within two samples beyond them does not count.
+double Shoulder(
+    const float* x, int n, int k, double bg, double h, double c, double s, double rise) {
+  const int lo = std::max(2, static_cast<int>(std::ceil(2 * s)));
+  const int hi = std::max(3, static_cast<int>(std::ceil(3 * s)));
+  double worst = 0;
+  for (int step : {-1, 1}) {
+    if (SecondMaximum(x, n, k, step, hi + 2, rise)) continue;
+    for (int d = lo; d <= hi; ++d) {
+      const int i = k + step * d;
+      if (i < 0 || i >= n) continue;
+      const double g = h * std::exp(-(i - c) * (i - c) / (2 * s * s));
+      worst = std::max(worst, (x[i] - bg - g) / h);
+    }
+  }
+  return worst;
+}
+
 }  // namespace
 
 StripeMeasures MeasureStripe(
@@ -96,6 +133,15 @@ StripeMeasures MeasureStripe(
     const double c = PeakVertex(x, n, k);
     const double l = c - left, r = right - c;
     m.asymmetry = l + r > 0 ? std::abs(r - l) / (l + r) : 1;
+    if (height > 0 && m.sigma_px > 0)
+      m.shoulder = Shoulder(x,
+                            n,
+                            k,
+                            bg,
+                            height,
+                            m.half_centre_px,
+                            m.sigma_px,
+                            std::max(q.max_shoulder * height, 4 * noise));
     return m;
   }
   // A clipped top: its centre is the plateau's midpoint, known to half a sample either way, so
@@ -114,6 +160,8 @@ RejectReason JudgeStripe(const StripeMeasures& m, const StripeQualityParams& q) 
   if (m.snr < q.min_snr) return RejectReason::kContrast;
   if (m.sigma_px < q.min_sigma_px || m.sigma_px > q.max_sigma_px) return RejectReason::kWidth;
   if (m.asymmetry > q.max_asymmetry) return RejectReason::kSymmetry;
+  if (q.max_shoulder > 0 && m.shoulder > std::max(q.max_shoulder, 4 / m.snr))
+    return RejectReason::kShoulder;
   return RejectReason::kKept;
 }
 

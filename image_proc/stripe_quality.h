@@ -27,13 +27,14 @@ enum class RejectReason : uint8_t {
   kSegmentEnd,   ///< The last column of a segment lit over less than half its width.
   kTwoCamera,    ///< The other camera sees the same laser line elsewhere (cloud/two_camera.h).
   kLaserShadow,  ///< Behind a surface both cameras confirm, along its laser ray (laser_shadow.h).
+  kShoulder,     ///< Light beside the peak above the stripe's own Gaussian: other light merged in.
 };
 
 /// The number of RejectReason values.
-constexpr int kRejectReasons = 10;
+constexpr int kRejectReasons = 11;
 
 /// The reasons' report names: kept, flank, contrast, width, symmetry, saturation, not_selected,
-/// segment_end, two_camera, laser_shadow.
+/// segment_end, two_camera, laser_shadow, shoulder.
 const char* RejectReasonName(RejectReason reason);
 
 /// The parameters of the quality checks and the selection; docs/robust.md justifies the defaults.
@@ -68,6 +69,13 @@ struct StripeQualityParams {
   /// fraction of that neighbour's is lit over less than half the pixel (area sampling): its pixel
   /// centre is off the lit surface.
   double min_end_ratio{0.5};
+  /// Shoulder: no sample from max(2, 2 sigma) to max(3, 3 sigma) rows off the peak may exceed
+  /// the Gaussian of the stripe's own FWHM and half-maximum centre by more than this fraction of
+  /// the peak, nor by 4 noise sigmas. There a clean stripe is below 14 % of its peak; light above
+  /// it is another surface's, beside a stripe an edge has cut: its centre is off (docs/robust.md).
+  /// A side where the light rises again by as much (a resolved second maximum: a ghost beside the
+  /// stripe) does not count. 0 turns it off.
+  double max_shoulder{0.1};
 };
 
 /// Loads `quality:` parameters from YAML (unknown keys are errors).
@@ -81,6 +89,10 @@ struct StripeMeasures {
   double sigma_px{0};    ///< FWHM / 2.355 (0 when a half maximum is not crossed in the window).
   double asymmetry{0};   ///< |R - L| / (R + L) of the half widths at half maximum.
   int saturated{0};      ///< Clipped samples in the peak's run.
+  /// The largest excess of the samples 2-3 sigma off the peak over the stripe's own Gaussian
+  /// (height, half_centre_px, sigma_px), as a fraction of the height (0 without a width or when
+  /// clipped).
+  double shoulder{0};
   /// The midpoint of the two half-maximum crossings (NaN when one is not crossed): the centre of
   /// a symmetric profile whatever its top, clipped or not (a clipped candidate's row).
   double half_centre_px{std::numeric_limits<double>::quiet_NaN()};
@@ -101,8 +113,8 @@ using CandidateImage = std::vector<std::vector<StripeCandidate>>;
 StripeMeasures MeasureStripe(
     const float* line, int n, int k, double background, double noise, const StripeQualityParams& q);
 
-/// The first check that `m` fails, in the order saturation, contrast, width, symmetry (kKept:
-/// none).
+/// The first check that `m` fails, in the order saturation, contrast, width, symmetry, shoulder
+/// (kKept: none).
 RejectReason JudgeStripe(const StripeMeasures& m, const StripeQualityParams& q);
 
 /// Up to q.max_candidates candidates in every column of `image` (CV_32FC1) within rows

@@ -1,5 +1,6 @@
 #include "image_proc/stripe_quality.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -126,6 +127,64 @@ TEST(StripeQualityTest, AClippedStripeIsKeptAndCentredByItsHalfMaximum) {
       strict.max_saturated_px = 0;
       EXPECT_EQ(Judge(x, strict).reason, RejectReason::kSaturation);
     }
+}
+
+// An edge hides the upper half of a stripe (sigma 1 px, centre 80.4); above it a face the sheet
+// grazes glows dimly. The visible half passes the width and symmetry checks, but the glow lies
+// where the stripe's own Gaussian is dark: at 20 % of the peak it fails, at 5 % (within what
+// noise gives a clean stripe, below) it does not.
+TEST(StripeQualityTest, AnotherSurfacesLightBesideACutStripeFailsTheShoulderCheck) {
+  for (const double glow : {0.2, 0.05}) {
+    auto x = Line(0.001);
+    for (int k = 0; k < kRows; ++k)
+      x[k] += static_cast<float>(k >= 80 ? 0.3 * std::exp(-(k - 80.4) * (k - 80.4) / 2)
+                                         : glow * 0.3 * std::exp(-(k - 78.0) * (k - 78.0) / 12.5));
+    const StripeCandidate c = Judge(x);
+    EXPECT_NEAR(c.measures.shoulder, glow, 0.02) << glow;
+    EXPECT_LT(c.measures.asymmetry, StripeQualityParams{}.max_asymmetry) << glow;
+    EXPECT_EQ(c.reason, glow > 0.1 ? RejectReason::kShoulder : RejectReason::kKept) << glow;
+  }
+  StripeQualityParams off;
+  off.max_shoulder = 0;
+  auto x = Line(0.001);
+  for (int k = 0; k < kRows; ++k)
+    x[k] += static_cast<float>(k >= 80 ? 0.3 * std::exp(-(k - 80.4) * (k - 80.4) / 2)
+                                       : 0.06 * std::exp(-(k - 78.0) * (k - 78.0) / 12.5));
+  EXPECT_EQ(Judge(x, off).reason, RejectReason::kKept);
+}
+
+// A ghost resolved from the stripe beside it (a second maximum, as a shiny wall mirrors the
+// stripe next to its foot) leaves the stripe's centre alone: its light is no shoulder.
+TEST(StripeQualityTest, AResolvedGhostBesideAStripeIsNoShoulder) {
+  auto x = Line(0.001);
+  AddStripe(&x, 80.2, 1, 1, 0.3);
+  AddStripe(&x, 76, 0.8, 0.8, 0.13);
+  const StripeCandidate c = Judge(x);
+  EXPECT_NEAR(c.sample.v, 80.2, 0.1);
+  EXPECT_LT(c.measures.shoulder, 0.02);
+  EXPECT_EQ(c.reason, RejectReason::kKept);
+}
+
+// Clean stripes from the far limit's width to the near limit's, at every phase, with 5 %
+// speckle on each sample and background noise: none has a shoulder.
+TEST(StripeQualityTest, CleanStripesWithSpeckleHaveNoShoulder) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> phase(-0.5, 0.5);
+  std::normal_distribution<double> n(0, 1);
+  for (const double sigma : {0.7, 1.2, 2.5, 4.0}) {
+    double worst = 0;
+    for (int t = 0; t < 200; ++t) {
+      auto x = Line(0.001, t + 1);
+      const double c = 80 + phase(rng);
+      for (int k = 0; k < kRows; ++k)
+        x[k] += static_cast<float>(0.3 * std::exp(-(k - c) * (k - c) / (2 * sigma * sigma)) *
+                                   (1 + 0.05 * n(rng)));
+      const StripeCandidate s = Judge(x);
+      worst = std::max(worst, s.measures.shoulder);
+      ASSERT_LE(s.measures.shoulder, StripeQualityParams{}.max_shoulder) << sigma << " " << t;
+    }
+    EXPECT_GT(worst, 0.01) << sigma;  // measured, not skipped
+  }
 }
 
 TEST(StripeQualityTest, LowContrastStripeFailsTheContrastCheck) {
@@ -256,12 +315,15 @@ TEST(StripeQualityTest, PassedOverCandidatesLeaveOutDimSegmentEnds) {
 
 TEST(StripeQualityTest, YamlParametersAreStrict) {
   const auto q = LoadStripeQualityParams(
-      LoadYamlString("{ min_snr: 4, max_asymmetry: 0.3, max_candidates: 2 }"));
+      LoadYamlString("{ min_snr: 4, max_asymmetry: 0.3, max_candidates: 2, max_shoulder: 0 }"));
   EXPECT_EQ(q.min_snr, 4);
+  EXPECT_EQ(q.max_shoulder, 0);
   EXPECT_EQ(q.max_asymmetry, 0.3);
   EXPECT_EQ(q.max_candidates, 2);
   EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ min_snrr: 4 }")), Error);
   EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_asymmetry: 2 }")), Error);
+  EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_shoulder: 1.5 }")), Error);
+  EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_shoulder: .nan }")), Error);
   EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ min_sigma_px: 9, max_sigma_px: 8 }")),
                Error);
 }

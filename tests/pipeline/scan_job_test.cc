@@ -416,7 +416,8 @@ TEST(ScanJobSensorTest, RobustRejectionsAreReportedAndWritten) {
         << reason;
   }
   EXPECT_GT(sum, 0u);
-  EXPECT_TRUE(rb.at("by_reason").contains("laser_shadow"));
+  for (const char* reason : {"laser_shadow", "shoulder"})
+    EXPECT_TRUE(rb.at("by_reason").contains(reason)) << reason;
   EXPECT_TRUE(rb.contains("reselected"));
   EXPECT_EQ(rb.at("rejected").get<size_t>(), sum);
   EXPECT_EQ(rb.at("true_outliers_removed").get<size_t>(), right);
