@@ -316,11 +316,146 @@ std::vector<int> FreeSpaceVotes(const PointCloud& cloud,
                                 const std::vector<RigidTransform>& X_WP,
                                 const Eigen::Hyperplane<double, 3>& laser_plane_P,
                                 const FreeSpaceParams& params) {
+  return FreeSpaceVotes(cloud, X_WP, laser_plane_P, params, 0, cloud.size());
+}
+
+std::vector<int> FreeSpaceVotes(const PointCloud& cloud,
+                                const std::vector<RigidTransform>& X_WP,
+                                const Eigen::Hyperplane<double, 3>& laser_plane_P,
+                                const FreeSpaceParams& params,
+                                size_t first,
+                                size_t count) {
+  POVSCAN_THROW_UNLESS(first <= cloud.size() && count <= cloud.size() - first,
+                       "free-space check",
+                       "points [",
+                       first,
+                       ", +",
+                       count,
+                       ") of a cloud of ",
+                       cloud.size());
   FrameIndex index(cloud, X_WP, laser_plane_P, params.bracket_mm);
-  std::vector<int> votes(cloud.size(), 0);
-  for (size_t i = 0; i < cloud.size(); ++i)
-    if (Finite(cloud[i].p_W)) votes[i] = VotesAgainst(&index, cloud[i], params);
+  std::vector<int> votes(count, 0);
+  for (size_t i = 0; i < count; ++i)
+    if (Finite(cloud[first + i].p_W)) votes[i] = VotesAgainst(&index, cloud[first + i], params);
   return votes;
+}
+
+namespace {
+
+// Frame j's sheet in the world: X_WP applied to the plane n . p + d = 0 (n' = R n,
+// d' = d - n' . t).
+Eigen::Hyperplane<double, 3> SheetOf(const RigidTransform& X_WP,
+                                     const Eigen::Hyperplane<double, 3>& plane_P) {
+  const Eigen::Vector3d n_W = X_WP.linear() * plane_P.normal();
+  return Eigen::Hyperplane<double, 3>(n_W, plane_P.offset() - n_W.dot(X_WP.translation()));
+}
+
+// Sheets this parallel (either way round, to rounding) share one offset axis: a raster pass.
+constexpr double kSameDirection = 1 - 1e-12;
+
+}  // namespace
+
+StreamFrames::StreamFrames(const std::vector<RigidTransform>& X_WP,
+                           const std::vector<int>& pass,
+                           const std::vector<bool>& usable,
+                           const Eigen::Hyperplane<double, 3>& laser_plane_P,
+                           const FreeSpaceParams& params,
+                           size_t points_per_frame)
+    : params_(params), pass_(pass), usable_(usable) {
+  const size_t n = X_WP.size();
+  POVSCAN_THROW_UNLESS(pass.size() == n && usable.size() == n,
+                       "free-space check",
+                       n,
+                       " poses, ",
+                       pass.size(),
+                       " passes and ",
+                       usable.size(),
+                       " usable flags");
+  for (const auto& X : X_WP) sheet_.push_back(SheetOf(X, laser_plane_P));
+  run_start_.resize(n);
+  run_end_.resize(n);
+  for (size_t k = 0; k < n; ++k)
+    run_start_[k] = k > 0 && pass[k - 1] == pass[k] ? run_start_[k - 1] : static_cast<uint32_t>(k);
+  for (size_t k = n; k-- > 0;)
+    run_end_[k] =
+        k + 1 < n && pass[k + 1] == pass[k] ? run_end_[k + 1] : static_cast<uint32_t>(k + 1);
+  by_offset_.resize(n);
+  earliest_.resize(n);
+  for (size_t r = 0; r < n; r = run_end_[r]) {
+    const Eigen::Vector3d& n0 = sheet_[r].normal();
+    const double bytes = static_cast<double>(run_end_[r] - r) *
+                         static_cast<double>(points_per_frame) * sizeof(CloudPoint);
+    bool parallel = bytes <= kStreamPassBytes;
+    std::vector<std::pair<double, uint32_t>> offsets;
+    for (uint32_t j = r; j < run_end_[r] && parallel; ++j) {
+      const double c = n0.dot(sheet_[j].normal());
+      parallel = std::abs(c) >= kSameDirection;
+      offsets.push_back({-sheet_[j].offset() * (c > 0 ? 1 : -1), j});  // n0 . p at the sheet
+    }
+    if (parallel) {
+      std::sort(offsets.begin(), offsets.end());
+      by_offset_[r] = std::move(offsets);
+    }
+  }
+  for (size_t k = 0; k < n; ++k) {
+    const uint32_t own = run_start_[k];
+    const bool before = own > 0 && !by_offset_[run_start_[own - 1]].empty();
+    const int64_t back = static_cast<int64_t>(k) - kStreamFrames;
+    earliest_[k] =
+        before ? run_start_[own - 1] : static_cast<uint32_t>(std::max<int64_t>(own, back));
+  }
+  for (size_t k = n; k-- > 1;) earliest_[k - 1] = std::min(earliest_[k - 1], earliest_[k]);
+}
+
+bool StreamFrames::Near(const Eigen::Hyperplane<double, 3>& sheet, const PointCloud& points) const {
+  return std::any_of(points.begin(), points.end(), [&](const CloudPoint& q) {
+    return Finite(q.p_W) && std::abs(sheet.signedDistance(q.p_W)) <= params_.bracket_mm;
+  });
+}
+
+// The kStreamFrames frames of the pass before k's nearest its points whose sheets reach them:
+// those whose offsets lie within the bracket of the points' range, nearest the middle first.
+void StreamFrames::BeforeOf(const PointCloud& points_k,
+                            uint32_t k,
+                            std::vector<uint32_t>* out) const {
+  const uint32_t own = run_start_[k];
+  if (own == 0) return;
+  const auto& offsets = by_offset_[run_start_[own - 1]];
+  if (offsets.empty()) return;
+  const Eigen::Vector3d& n0 = sheet_[run_start_[own - 1]].normal();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& q : points_k)
+    if (Finite(q.p_W)) lo = std::min(lo, n0.dot(q.p_W)), hi = std::max(hi, n0.dot(q.p_W));
+  if (lo > hi) return;
+  const double mid = 0.5 * (lo + hi);
+  auto right = std::lower_bound(offsets.begin(), offsets.end(), std::make_pair(mid, 0u));
+  auto left = right;
+  const double reach = 0.5 * (hi - lo) + params_.bracket_mm;
+  std::vector<uint32_t> found;
+  while (found.size() < static_cast<size_t>(kStreamFrames)) {
+    const bool l = left != offsets.begin() && mid - std::prev(left)->first <= reach;
+    const bool r = right != offsets.end() && right->first - mid <= reach;
+    if (!l && !r) break;
+    const bool take_left = l && (!r || mid - std::prev(left)->first <= right->first - mid);
+    const uint32_t j = take_left ? (--left)->second : (right++)->second;
+    if (usable_[j] && Near(sheet_[j], points_k)) found.push_back(j);
+  }
+  out->insert(out->end(), found.begin(), found.end());
+}
+
+StreamJudges StreamFrames::JudgesOf(const PointCloud& points_k, uint32_t k) const {
+  POVSCAN_THROW_UNLESS(
+      k < sheet_.size(), "free-space check", "frame ", k, " of ", sheet_.size(), " frames");
+  StreamJudges judges{{}, k};
+  const uint32_t first = static_cast<uint32_t>(
+      std::max<int64_t>(run_start_[k], static_cast<int64_t>(k) - kStreamFrames));
+  const uint32_t end = std::min<uint32_t>(run_end_[k], k + kStreamFrames + 1);
+  for (uint32_t j = first; j < end; ++j)
+    if (j != k && usable_[j] && Near(sheet_[j], points_k)) judges.frames.push_back(j);
+  if (!judges.frames.empty()) judges.last = std::max(k, judges.frames.back());
+  BeforeOf(points_k, k, &judges.frames);
+  std::sort(judges.frames.begin(), judges.frames.end());
+  return judges;
 }
 
 double FreeSpaceStats::Precision() const {

@@ -6,7 +6,9 @@
 // the lone point is the one taken to be wrong (stray light, a ghost). This is the visibility
 // constraint of depth-map fusion (Merrell et al., "Real-time visibility-based fusion of depth
 // maps", ICCV 2007, s. 4.2: a "free-space violation"), with the laser sheet as the depth map. It
-// needs views of one place from other frames: the adaptive strategy's merged passes.
+// needs views of one place from other frames: in a scan's stream, the neighbouring frames of a
+// pass and of the pass before (StreamFrames); on the adaptive strategy's merged passes, every
+// frame.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -20,7 +22,9 @@ namespace povscan::cloud {
 
 /// `robust: free_space:` in a scene file; docs/robust.md justifies the defaults.
 struct FreeSpaceParams {
-  bool enabled{true};  ///< Run the check on the adaptive strategy's merged cloud.
+  /// Run the check: in every scan's stream (each frame against its pass's neighbours, rejection
+  /// reason free_space) and on the adaptive strategy's merged cloud.
+  bool enabled{true};
   /// Two parallel sheets at most this far apart (mm) on either side of a point judge it
   /// together. Twice the 0.57 mm profile spacing the coverage tolerance allows, so that the
   /// frames either side of a point's own bracket it; a surface narrower than this between them
@@ -51,6 +55,70 @@ std::vector<int> FreeSpaceVotes(const PointCloud& cloud,
                                 const std::vector<RigidTransform>& X_WP,
                                 const Eigen::Hyperplane<double, 3>& laser_plane_P,
                                 const FreeSpaceParams& params);
+
+/// As above, judging only the points [first, first + count) of `cloud`; every point judges.
+std::vector<int> FreeSpaceVotes(const PointCloud& cloud,
+                                const std::vector<RigidTransform>& X_WP,
+                                const Eigen::Hyperplane<double, 3>& laser_plane_P,
+                                const FreeSpaceParams& params,
+                                size_t first,
+                                size_t count);
+
+/// A scan's stream judges a frame's points by the frames of its own pass at most this many
+/// frames before or after it, and by at most this many of the pass before: the frames held back,
+/// and the work per frame, are bounded.
+constexpr int kStreamFrames = 16;
+
+/// The most memory (bytes) the points of a pass may take for the pass after it to be judged by
+/// them: a longer pass, predicted from its frames before any is rendered, judges only itself.
+constexpr double kStreamPassBytes = 256e6;
+
+/// The frames that judge a frame's points as a scan streams, and the latest of them.
+struct StreamJudges {
+  std::vector<uint32_t> frames;  ///< Ascending, without the frame itself.
+  uint32_t last{0};              ///< The latest judge, or the frame: it is judged once that is in.
+};
+
+/// A scan's frames as its stream's free-space check sees them, prepared once in O(frames log
+/// frames): each frame's sheet (laser_plane_P at X_WP[j]) and its pass, a run of equal `pass`
+/// values. Frames not `usable` (a failed pose) judge nothing.
+class StreamFrames {
+ public:
+  /// `points_per_frame` bounds a frame's points (cameras x sensor columns): with it the memory
+  /// the pass before takes is predicted (kStreamPassBytes).
+  StreamFrames(const std::vector<RigidTransform>& X_WP,
+               const std::vector<int>& pass,
+               const std::vector<bool>& usable,
+               const Eigen::Hyperplane<double, 3>& laser_plane_P,
+               const FreeSpaceParams& params,
+               size_t points_per_frame);
+
+  /// The judges of frame k's points `points_k`: the usable frames whose sheets pass within
+  /// bracket_mm of one of them, among
+  ///  - the frames of k's own pass within kStreamFrames of k, before and after it, and
+  ///  - the kStreamFrames nearest the points of the pass just before (complete when k is in), if
+  ///    its sheets are parallel (a raster's) and its points fit kStreamPassBytes.
+  StreamJudges JudgesOf(const PointCloud& points_k, uint32_t k) const;
+
+  /// The earliest frame that JudgesOf may name for frame k or any later frame: a stream keeps
+  /// the points of the frames from there on.
+  uint32_t Earliest(uint32_t k) const { return earliest_.at(k); }
+
+ private:
+  bool Near(const Eigen::Hyperplane<double, 3>& sheet, const PointCloud& points) const;
+  void BeforeOf(const PointCloud& points_k, uint32_t k, std::vector<uint32_t>* out) const;
+
+  FreeSpaceParams params_;
+  std::vector<Eigen::Hyperplane<double, 3>> sheet_;  // per frame, in the cloud's frame
+  std::vector<int> pass_;
+  std::vector<bool> usable_;
+  std::vector<uint32_t> run_start_;  // per frame: the first frame of its run
+  std::vector<uint32_t> run_end_;    // per frame: one past the last frame of its run
+  // Per run start, when the run may judge the next one: its frames by their sheets' offset
+  // along its first sheet's normal.
+  std::vector<std::vector<std::pair<double, uint32_t>>> by_offset_;
+  std::vector<uint32_t> earliest_;
+};
 
 /// What RejectInFreeSpace removed, judged against the truth where it was given.
 struct FreeSpaceStats {

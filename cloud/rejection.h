@@ -21,7 +21,8 @@ struct RobustParams {
   bool enabled{true};  ///< false: one stripe per column as the extractor finds it.
   image_proc::StripeQualityParams quality;  ///< `quality:` the per-candidate checks and selection.
   TwoCameraParams two_camera;               ///< `two_camera:` the consistency of both cameras.
-  /// `free_space:` the check across frames of a merged multi-pass cloud (the adaptive strategy).
+  /// `free_space:` the check across frames: in the stream, and on the adaptive strategy's merged
+  /// passes.
   FreeSpaceParams free_space;
   bool write_rejected{true};  ///< Write DIR/rejected.ply (points with a reason).
 };

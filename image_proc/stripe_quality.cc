@@ -32,6 +32,8 @@ const char* RejectReasonName(RejectReason r) {
       return "laser_shadow";
     case RejectReason::kShoulder:
       return "shoulder";
+    case RejectReason::kFreeSpace:
+      return "free_space";
   }
   return "?";
 }

@@ -28,13 +28,14 @@ enum class RejectReason : uint8_t {
   kTwoCamera,    ///< The other camera sees the same laser line elsewhere (cloud/two_camera.h).
   kLaserShadow,  ///< Behind a surface both cameras confirm, along its laser ray (laser_shadow.h).
   kShoulder,     ///< Light beside the peak above the stripe's own Gaussian: other light merged in.
+  kFreeSpace,    ///< In front of the stripes of neighbouring frames that bracket it (free_space.h).
 };
 
 /// The number of RejectReason values.
-constexpr int kRejectReasons = 11;
+constexpr int kRejectReasons = 12;
 
 /// The reasons' report names: kept, flank, contrast, width, symmetry, saturation, not_selected,
-/// segment_end, two_camera, laser_shadow, shoulder.
+/// segment_end, two_camera, laser_shadow, shoulder, free_space.
 const char* RejectReasonName(RejectReason reason);
 
 /// The parameters of the quality checks and the selection; docs/robust.md justifies the defaults.

@@ -147,6 +147,21 @@ ImageStream::ImageStream(const ImageContext& ctx,
                          ScanTotals* totals,
                          int threads)
     : ctx_(ctx), events_(events), totals_(totals) {
+  free_space_ = ctx.robust && ctx.robust->free_space.enabled;
+  if (free_space_) {
+    const ScanSession& s = *ctx.session;
+    std::vector<int> pass;
+    std::vector<bool> usable;
+    for (int f = 0; f < static_cast<int>(s.frames.size()); ++f) {
+      X_used_.push_back(s.UsedPose(f));
+      pass.push_back(s.frames[f].pass);
+      usable.push_back(s.Usable(f));
+    }
+    size_t columns = 0;  // a frame's points at most: one per column of each camera
+    for (const auto& cam : ctx.probe.cameras) columns += cam.width;
+    frames_.emplace(
+        X_used_, pass, usable, ctx.probe.laser_plane_P, ctx.robust->free_space, columns);
+  }
   for (int t = 0; t < std::max(1, threads); ++t) workers_.emplace_back([this] { Work(); });
 }
 
@@ -318,8 +333,75 @@ void ImageStream::Deliver(ImageResult* r) {
   if (!frame_done) return;
   if (ctx_.robust && ctx_.robust->two_camera.enabled && frame_.size() > 1)
     CheckCameras(ctx_, &frame_);
+  if (free_space_) {
+    HoldForFreeSpace(i + 1 == static_cast<int>(s.images.size()));
+    return;
+  }
   for (auto& image : frame_) DeliverImage(&image);
   frame_.clear();
+}
+
+// Holds the checked frame in frame_, then delivers, in order, every held frame whose judges are
+// all checked (all of them after the scan's last frame), and forgets the points of frames too
+// old to judge any frame still held or to come.
+void ImageStream::HoldForFreeSpace(bool last) {
+  const uint32_t k = static_cast<uint32_t>(ctx_.session->images[frame_.front().image].frame);
+  POVSCAN_THROW_UNLESS(static_cast<int>(k) > last_held_,
+                       ctx_.dir.string(),
+                       "the images of frame ",
+                       k,
+                       " do not follow each other in session.json");
+  last_held_ = static_cast<int>(k);
+  cloud::PointCloud& points = recent_[k];
+  for (const auto& r : frame_) points.insert(points.end(), r.points.begin(), r.points.end());
+  cloud::StreamJudges judges = frames_->JudgesOf(points, k);
+  held_.push_back({std::move(frame_), std::move(judges)});
+  frame_.clear();
+  while (!held_.empty() && (last || held_.front().judges.last <= k)) {
+    JudgeInFreeSpace(&held_.front());
+    for (auto& image : held_.front().images) DeliverImage(&image);
+    held_.pop_front();
+  }
+  const size_t n = ctx_.session->frames.size();
+  uint32_t keep = k + 1 < n ? frames_->Earliest(k + 1) : k + 1;
+  for (const auto& h : held_) {
+    if (!h.judges.frames.empty()) keep = std::min(keep, h.judges.frames.front());
+    keep =
+        std::min(keep, static_cast<uint32_t>(ctx_.session->images[h.images.front().image].frame));
+  }
+  recent_.erase(recent_.begin(), recent_.lower_bound(keep));
+}
+
+// Rejects, with RejectReason::kFreeSpace, the points of the held frame that its judges find in
+// their free space (cloud::FreeSpaceVotes over the frame's and its judges' checked points).
+void ImageStream::JudgeInFreeSpace(HeldFrame* held) {
+  std::vector<ImageResult>* frame = &held->images;
+  const uint32_t k = static_cast<uint32_t>(ctx_.session->images[frame->front().image].frame);
+  if (held->judges.frames.empty()) return;
+  // The frame's points first, then its judges', frames renumbered from 0 (k is 0).
+  cloud::PointCloud window = recent_.at(k);
+  std::vector<RigidTransform> X{X_used_[k]};
+  const size_t count = window.size();
+  for (auto& q : window) q.frame = 0;
+  for (uint32_t j : held->judges.frames) {
+    const auto it = recent_.find(j);  // a frame without images never comes
+    if (it == recent_.end()) continue;
+    for (cloud::CloudPoint q : it->second) {
+      q.frame = static_cast<uint32_t>(X.size());
+      window.push_back(q);
+    }
+    X.push_back(X_used_[j]);
+  }
+  const cloud::FreeSpaceParams& params = ctx_.robust->free_space;
+  const std::vector<int> votes =
+      cloud::FreeSpaceVotes(window, X, ctx_.probe.laser_plane_P, params, 0, count);
+  size_t next = 0;  // the frame's images' points, in the order HoldForFreeSpace joined them
+  for (auto& r : *frame) {
+    std::vector<bool> reject(r.profile.size(), false);
+    for (const auto& q : r.points) reject.at(q.column) = votes[next++] >= params.min_votes;
+    RejectColumns(reject, image_proc::RejectReason::kFreeSpace, &r);
+    if (ctx_.truth) r.comparison = Compare(r);
+  }
 }
 
 void ImageStream::DeliverImage(ImageResult* r) {

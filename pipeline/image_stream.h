@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include "cloud/cross_selection.h"
+#include "cloud/free_space.h"
 #include "core/ray_caster.h"
 #include "pipeline/scan_events.h"
 #include "pipeline/scene_config.h"
@@ -78,7 +80,10 @@ ImageResult ProcessImage(const ImageContext& ctx, int image);
 /// Processes the images pushed to it on `threads` worker threads and delivers each result, in
 /// image order, as ProfileExtracted then PointsAdded events (and PassStarted at a pass's first
 /// frame), updating `totals` first. With the robust reconstruction the images of one frame are
-/// held until the frame is complete and checked against each other (cloud/two_camera.h).
+/// held until the frame is complete and checked against each other (cloud/two_camera.h); with
+/// its free-space check a checked frame is then held until the frames of its pass that judge it
+/// (cloud::StreamFrames, at most cloud::kStreamFrames later) are checked too, and judged by them
+/// and by the pass before.
 class ImageStream {
  public:
   /// Starts the workers. `ctx`, `events` and `totals` must outlive the stream.
@@ -96,6 +101,7 @@ class ImageStream {
  private:
   void Work();
   void Deliver(ImageResult* result);
+  void HoldForFreeSpace(bool last);
   void DeliverImage(ImageResult* result);
   void RethrowIfFailed();
 
@@ -110,6 +116,18 @@ class ImageStream {
   int delivering_{0};  ///< Threads delivering right now (only one delivers at a time).
   int last_pass_{-1};
   std::vector<ImageResult> frame_;  ///< The current frame's images, held for the two-camera check.
+  /// A checked frame held for the free-space check, and the frames that judge it.
+  struct HeldFrame {
+    std::vector<ImageResult> images;
+    cloud::StreamJudges judges;
+  };
+  bool free_space_{false};                        ///< The free-space check runs in the stream.
+  std::deque<HeldFrame> held_;                    ///< Checked frames not yet delivered.
+  std::map<uint32_t, cloud::PointCloud> recent_;  ///< Checked frames' points, to judge with.
+  std::vector<RigidTransform> X_used_;            ///< Every frame's used pose X_TP.
+  std::optional<cloud::StreamFrames> frames_;     ///< The frames' sheets and passes.
+  int last_held_{-1};                             ///< The last frame held.
+  void JudgeInFreeSpace(HeldFrame* held);
   bool stopping_{false};
   std::exception_ptr error_;
   std::vector<std::thread> workers_;

@@ -236,6 +236,77 @@ TEST(FreeSpaceTest, RejectionCountsAndJudgesAgainstTheTruth) {
   EXPECT_THROW(FreeSpaceVotes(d, flat.poses, kSheet, p), Error);
 }
 
+// In a stream a frame is judged by the frames of its own pass, and of the pass before, whose
+// sheets come within the bracket of its points, at most kStreamFrames of each; judging a range
+// of points gives the same votes as judging them all.
+TEST(FreeSpaceTest, AStreamJudgesAFrameByItsPassAndThePassBefore) {
+  const Raster flat(std::vector<double>(7, 0.0));  // sheets y = 0, 0.5, ..., 3
+  const std::vector<int> pass = {0, 0, 0, 0, 1, 1, 1, 2};
+  std::vector<bool> usable(pass.size(), true);
+  auto points = [&](uint32_t k) {
+    PointCloud c;
+    for (const auto& q : flat.cloud)
+      if (q.frame == k) c.push_back(q);
+    return c;
+  };
+  using F = std::vector<uint32_t>;
+  const FreeSpaceParams p = Bracket(1.2);
+  const StreamFrames frames(flat.poses, pass, usable, kSheet, p, 401);
+  StreamJudges s = frames.JudgesOf(points(2), 2);
+  EXPECT_EQ(s.frames, (F{0, 1, 3}));  // y = 2 is within 1.2 mm of y = 1 too, but flown after
+  EXPECT_EQ(s.last, 3u);
+  s = frames.JudgesOf(points(4), 4);
+  EXPECT_EQ(s.frames, (F{2, 3, 5, 6}));  // y = 1 and 1.5 of the pass before
+  EXPECT_EQ(s.last, 6u);
+  s = frames.JudgesOf(points(6), 6);
+  EXPECT_EQ(s.frames, (F{4, 5}));
+  EXPECT_EQ(s.last, 6u);  // the last frame of its pass: judged once it is in
+  s = frames.JudgesOf({}, 5);
+  EXPECT_TRUE(s.frames.empty());
+  EXPECT_EQ(s.last, 5u);
+  for (uint32_t k = 0; k < pass.size(); ++k) EXPECT_EQ(frames.Earliest(k), k < 7 ? 0u : 4u) << k;
+  EXPECT_TRUE(StreamFrames(flat.poses, pass, usable, kSheet, Bracket(0.4), 401)
+                  .JudgesOf(points(2), 2)
+                  .frames.empty());
+  // A frame whose pose failed judges nothing; a pass whose points could outgrow the stream's
+  // memory judges only itself.
+  std::vector<bool> no3 = usable;
+  no3[3] = false;
+  s = StreamFrames(flat.poses, pass, no3, kSheet, p, 401).JudgesOf(points(2), 2);
+  EXPECT_EQ(s.frames, (F{0, 1}));
+  EXPECT_EQ(s.last, 2u);
+  const StreamFrames huge(flat.poses, pass, usable, kSheet, p, 100'000'000);
+  EXPECT_EQ(huge.JudgesOf(points(4), 4).frames, (F{5, 6}));
+  EXPECT_EQ(huge.Earliest(4), 4u);  // nothing of pass 0 is kept for pass 1
+  EXPECT_EQ(huge.Earliest(7), 7u);
+  // 300 frames on one sheet, in passes of 200 and 100: at most kStreamFrames of each.
+  const Raster dense(std::vector<double>(300, 0.0), 0, false, 0.0);
+  std::vector<int> two(dense.poses.size(), 0);
+  for (size_t k = 200; k < two.size(); ++k) two[k] = 1;
+  two.back() = 2;  // the crossing frame
+  PointCloud c250;
+  for (const auto& q : dense.cloud)
+    if (q.frame == 250) c250.push_back(q);
+  const StreamFrames d(dense.poses, two, std::vector<bool>(two.size(), true), kSheet, p, 401);
+  s = d.JudgesOf(c250, 250);
+  EXPECT_EQ(s.frames.size(), 3u * kStreamFrames);  // 234-266 but 250, and 16 of 0-199
+  EXPECT_EQ(s.last, 250u + kStreamFrames);
+  EXPECT_THROW(d.JudgesOf(c250, 400), Error);
+  EXPECT_THROW(StreamFrames(dense.poses, pass, usable, kSheet, p, 401), Error);
+  // The range variant.
+  PointCloud c = flat.cloud;
+  c.push_back(At({0, 0.75, 30}, 7));
+  c.push_back(At({0, 0.75, 0}, 7));
+  const std::vector<int> all = FreeSpaceVotes(c, flat.poses, kSheet, Bracket(0.6));
+  const std::vector<int> tail =
+      FreeSpaceVotes(c, flat.poses, kSheet, Bracket(0.6), c.size() - 2, 2);
+  ASSERT_EQ(tail.size(), 2u);
+  EXPECT_EQ(tail[0], all[all.size() - 2]);
+  EXPECT_EQ(tail[0], 1);
+  EXPECT_EQ(tail[1], 0);
+  EXPECT_THROW(FreeSpaceVotes(c, flat.poses, kSheet, p, c.size() - 1, 2), Error);
+}
+
 TEST(FreeSpaceTest, LoadsItsParametersStrictly) {
   const FreeSpaceParams p = LoadFreeSpaceParams(
       LoadYamlString("{ bracket_mm: 0.6, margin_mm: 0.5, continuity_mm: 1, min_votes: 2 }"));

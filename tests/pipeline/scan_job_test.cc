@@ -416,7 +416,7 @@ TEST(ScanJobSensorTest, RobustRejectionsAreReportedAndWritten) {
         << reason;
   }
   EXPECT_GT(sum, 0u);
-  for (const char* reason : {"laser_shadow", "shoulder"})
+  for (const char* reason : {"laser_shadow", "shoulder", "free_space"})
     EXPECT_TRUE(rb.at("by_reason").contains(reason)) << reason;
   EXPECT_TRUE(rb.contains("reselected"));
   EXPECT_EQ(rb.at("rejected").get<size_t>(), sum);
