@@ -407,6 +407,10 @@ refused "min_votes: 0" "key 'robust.free_space.min_votes'" \
   scan_q "$(scene fv 's|^x||' 'robust: { free_space: { min_votes: 0 } }')"
 refused "free_space: { bracket: 1 }" "unknown key 'bracket'" \
   scan_q "$(scene fu 's|^x||' 'robust: { free_space: { bracket: 1 } }')"
+refused "max_shoulder: 2" "key 'robust.quality.max_shoulder'" \
+  scan_q "$(scene qs 's|^x||' 'robust: { quality: { max_shoulder: 2 } }')"
+refused "max_shoulder: .nan" "key 'robust.quality.max_shoulder'" \
+  scan_q "$(scene qn 's|^x||' 'robust: { quality: { max_shoulder: .nan } }')"
 
 echo "== a key given twice (yaml-cpp would silently read the first)"
 refused "scan.speed given twice" \
