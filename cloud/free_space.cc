@@ -361,7 +361,7 @@ StreamFrames::StreamFrames(const std::vector<RigidTransform>& X_WP,
                            const Eigen::Hyperplane<double, 3>& laser_plane_P,
                            const FreeSpaceParams& params,
                            size_t points_per_frame)
-    : params_(params), pass_(pass), usable_(usable) {
+    : params_(params), usable_(usable) {
   const size_t n = X_WP.size();
   POVSCAN_THROW_UNLESS(pass.size() == n && usable.size() == n,
                        "free-space check",
@@ -431,16 +431,14 @@ void StreamFrames::BeforeOf(const PointCloud& points_k,
   auto right = std::lower_bound(offsets.begin(), offsets.end(), std::make_pair(mid, 0u));
   auto left = right;
   const double reach = 0.5 * (hi - lo) + params_.bracket_mm;
-  std::vector<uint32_t> found;
-  while (found.size() < static_cast<size_t>(kStreamFrames)) {
+  for (int found = 0; found < kStreamFrames;) {
     const bool l = left != offsets.begin() && mid - std::prev(left)->first <= reach;
     const bool r = right != offsets.end() && right->first - mid <= reach;
     if (!l && !r) break;
     const bool take_left = l && (!r || mid - std::prev(left)->first <= right->first - mid);
     const uint32_t j = take_left ? (--left)->second : (right++)->second;
-    if (usable_[j] && Near(sheet_[j], points_k)) found.push_back(j);
+    if (usable_[j] && Near(sheet_[j], points_k)) out->push_back(j), ++found;
   }
-  out->insert(out->end(), found.begin(), found.end());
 }
 
 StreamJudges StreamFrames::JudgesOf(const PointCloud& points_k, uint32_t k) const {

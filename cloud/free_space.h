@@ -110,7 +110,6 @@ class StreamFrames {
 
   FreeSpaceParams params_;
   std::vector<Eigen::Hyperplane<double, 3>> sheet_;  // per frame, in the cloud's frame
-  std::vector<int> pass_;
   std::vector<bool> usable_;
   std::vector<uint32_t> run_start_;  // per frame: the first frame of its run
   std::vector<uint32_t> run_end_;    // per frame: one past the last frame of its run
