@@ -203,8 +203,33 @@ class FrameIndex {
 // What a frame's stripe says of a point p near its sheet, along its laser ray.
 enum class Verdict { kNone, kFront, kNotFront };
 
-// kFront: p lies in front of a continuous stretch of the stripe by more than the margin; kNone:
-// outside the stripe, or at a gap or a depth jump in it.
+// The samples within continuity_mm across of a point's ray are at most this many: beyond (a
+// face the sheet grazes along its rays over a long stretch), the stripe says nothing there, so
+// that the work per judgement stays bounded.
+constexpr size_t kMaxWindowSamples = 64;
+
+// The nearest and farthest ranges of the stripe's samples a and b and of those within
+// `half_angle` of `angle`; false if they are more than kMaxWindowSamples.
+bool WindowSpan(const std::vector<Polar>& stripe,
+                std::vector<Polar>::const_iterator a,
+                std::vector<Polar>::const_iterator b,
+                double angle,
+                double half_angle,
+                std::pair<double, double>* span) {
+  auto first = a, last = b;
+  while (first != stripe.begin() && (first - 1)->angle >= angle - half_angle) --first;
+  while (last + 1 != stripe.end() && (last + 1)->angle <= angle + half_angle) ++last;
+  if (static_cast<size_t>(last - first) >= kMaxWindowSamples) return false;
+  *span = {first->range, first->range};
+  for (auto it = first; it <= last; ++it)
+    *span = {std::min(span->first, it->range), std::max(span->second, it->range)};
+  return true;
+}
+
+// kFront: p lies more than the margin in front of the stripe, interpolated between the two
+// samples about its angle where the samples near its ray are continuous in range, or else (a
+// depth jump, a face the sheet grazes) in front of every one of them; kNone: outside the stripe,
+// at a gap in it, or within a jump's span of ranges.
 Verdict Judge(const std::vector<Polar>& stripe,
               const Eigen::Vector3d& p_L,
               const FreeSpaceParams& params) {
@@ -215,8 +240,22 @@ Verdict Judge(const std::vector<Polar>& stripe,
   const Polar& a = *(it - 1);
   const Polar& b = *it;
   const double across = 0.5 * (a.range + b.range) * (b.angle - a.angle);
-  if (across > params.continuity_mm || std::abs(b.range - a.range) > params.continuity_mm)
+  if (across > params.continuity_mm) return Verdict::kNone;
+  // The samples within continuity_mm across of p's ray: the first surface along it lies within
+  // their span of ranges. Spread wider than continuity_mm they are a depth jump, or a face the
+  // sheet grazes, whose samples' order in angle the noise decides.
+  std::pair<double, double> span;
+  if (!WindowSpan(stripe,
+                  it - 1,
+                  it,
+                  p.angle,
+                  params.continuity_mm / std::max(p.range, params.continuity_mm),
+                  &span))
     return Verdict::kNone;
+  if (span.second - span.first > params.continuity_mm) {
+    if (p.range < span.first - params.margin_mm) return Verdict::kFront;
+    return p.range >= span.second - params.margin_mm ? Verdict::kNotFront : Verdict::kNone;
+  }
   const double w = (p.angle - a.angle) / (b.angle - a.angle);  // b.angle > a.angle
   const double range = a.range + w * (b.range - a.range);
   return p.range < range - params.margin_mm ? Verdict::kFront : Verdict::kNotFront;

@@ -33,9 +33,11 @@ struct FreeSpaceParams {
   /// A point is in a sheet's free space when it lies this far (mm) in front of the stripe along
   /// the sheet's laser ray: below the 0.5 mm outlier threshold, ten times the sensor's noise.
   double margin_mm{0.3};
-  /// The stripe is interpolated between two neighbouring samples (in laser angle) only when they
-  /// lie this close (mm) across and in range: a continuous stretch, not a gap or a depth jump.
-  /// (0, 2].
+  /// The two samples about a point's laser angle judge only when they lie this close (mm)
+  /// across, else it is a gap. When the samples within this distance across of its ray lie this
+  /// close in range too, the stripe is interpolated between the two; else it is a depth jump (or
+  /// a face grazed along its rays): only a point in front of all of them is in front, only one
+  /// behind all of them behind. (0, 2].
   double continuity_mm{0.5};
   /// A point is rejected when at least this many bracketing pairs contradict it.
   int min_votes{1};

@@ -91,7 +91,7 @@ TEST(FreeSpaceTest, APointBehindTheStripesIsNotJudged) {
   EXPECT_EQ(top.VotesAt({0, 0.75, 30}, Bracket(1.2)), 3);
 }
 
-TEST(FreeSpaceTest, AGapOrADepthJumpInTheStripeJudgesNothing) {
+TEST(FreeSpaceTest, AGapJudgesNothingAndADepthJumpOnlyOutsideItsSpan) {
   Raster gap({0, 0, 0, 0, 0});
   std::erase_if(gap.cloud,
                 [](const CloudPoint& q) { return q.frame == 1 && std::abs(q.p_W.x()) < 1; });
@@ -100,8 +100,40 @@ TEST(FreeSpaceTest, AGapOrADepthJumpInTheStripeJudgesNothing) {
   Raster jump({0, 0, 0, 0, 0});
   for (CloudPoint& q : jump.cloud)
     if (q.frame == 1 && q.p_W.x() > 0) q.p_W.z() = 5;  // sheet 0.5 steps up at x = 0
-  EXPECT_EQ(jump.VotesAt({0.05, 0.75, 30}, Bracket(0.6)), 0);
+  // Across the jump the first surface lies between z = 0 and z = 5: a point above both is in
+  // front, one between them is not judged, one below both is behind.
+  EXPECT_EQ(jump.VotesAt({0.05, 0.75, 30}, Bracket(0.6)), 1);
+  EXPECT_EQ(jump.VotesAt({0.05, 0.75, 5.5}, Bracket(0.6)), 1);
+  EXPECT_EQ(jump.VotesAt({0.05, 0.75, 4.5}, Bracket(0.6)), 0);
   EXPECT_EQ(jump.VotesAt({-5, 0.75, 30}, Bracket(0.6)), 1);  // away from the jump: judged
+  // A point in the jump's span is not judged by it, so it does not veto a pair beyond it either:
+  // sheets 0 and 1 bracket a point at z = 2 over the jump (sheet 0.5 between them is silent).
+  EXPECT_EQ(jump.VotesAt({0.05, 0.5, 2}, Bracket(1.2)), 1);
+  // Within the margin of the jump's far side or behind it, the point is not in front: sheet 0.5
+  // vetoes the pair (0, 1) over a deep floor, which a point in the jump's span does not.
+  Raster deep({-10, 0, -10, -10, -10});
+  for (CloudPoint& q : deep.cloud)
+    if (q.frame == 1 && q.p_W.x() > 0) q.p_W.z() = -5;  // sheet 0.5 steps down at x = 0
+  EXPECT_EQ(deep.VotesAt({0.05, 0.5, -4.9}, Bracket(1.2)), 0);
+  EXPECT_EQ(deep.VotesAt({0.05, 0.5, -2}, Bracket(1.2)), 1);
+}
+
+TEST(FreeSpaceTest, AFaceAlongTheRaysIsJudgedByAllItsSamplesNearThePoint) {
+  // A step up by 10 mm at x = 0 whose wall runs along the laser's central rays: each sheet's
+  // samples on it, 0.25 mm apart in z, fall in an order of angle that their noise decides (here
+  // the lower 16 just right of x = 0, the others just left). About a point on the wall, the two
+  // samples next to its angle (z = 4 and z = 0) lie behind it; the wall's top samples do not.
+  Raster wall({0, 0, 0, 0, 0});
+  for (CloudPoint& q : wall.cloud)
+    if (q.p_W.x() > 0) q.p_W.z() = 10;
+  for (uint32_t k = 0; k < 5; ++k)
+    for (int i = 0; i <= 40; ++i)
+      wall.cloud.push_back(At({(i < 16 ? 1 : -1) * 0.001 * (i + 1), 0.5 * k, 0.25 * i}, k));
+  EXPECT_EQ(wall.VotesAt({-0.0005, 0.75, 5}, Bracket(0.6)), 0);   // on the wall
+  EXPECT_EQ(wall.VotesAt({-0.0005, 0.75, 12}, Bracket(0.6)), 1);  // above its top
+  // 0.15 mm off the wall, between two floor samples: the wall's samples within continuity_mm
+  // across of its ray rise in front of it.
+  EXPECT_EQ(wall.VotesAt({-0.15, 0.75, 5}, Bracket(0.6)), 0);
 }
 
 TEST(FreeSpaceTest, AStepBetweenTheSheetsKeepsItsEdgeWallAndFoot) {
