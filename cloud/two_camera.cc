@@ -44,11 +44,34 @@ std::optional<image_proc::StripeSample> StripeAt(const image_proc::StripeProfile
   return std::nullopt;
 }
 
+// What the light a camera rejected in the column nearest uv says of a sample of peak `peak`,
+// when it keeps no stripe there: kContradicted if none lies within the tolerance of uv's row and
+// some is brighter than keep_brighter_ratio x peak.
+CrossVerdict JudgeByRejected(const image_proc::StripeProfile& kept,
+                             const RejectedLight& light,
+                             const Eigen::Vector2d& uv,
+                             double peak,
+                             const TwoCameraParams& params) {
+  const double a = std::round(uv.x());
+  if (!(a >= 0 && a < static_cast<double>(light.size()) && a < static_cast<double>(kept.size())))
+    return CrossVerdict::kNoEvidence;
+  const auto u = static_cast<size_t>(a);
+  if (kept[u].valid) return CrossVerdict::kNoEvidence;
+  bool brighter = false;
+  for (const auto& s : light[u]) {
+    if (std::abs(s.v - uv.y()) <= params.tolerance_px) return CrossVerdict::kNoEvidence;
+    brighter = brighter || params.keep_brighter_ratio * peak < s.peak;
+  }
+  return brighter ? CrossVerdict::kContradicted : CrossVerdict::kNoEvidence;
+}
+
 // The verdict of the other cameras of the frame on `sample`, seen by camera `cam` in column u:
 // kContradicted if any sees the line at another row with a peak above 1 / keep_brighter_ratio of
-// the sample's, else kAgrees if any agrees, else kNoEvidence.
+// the sample's (its kept stripe, or where it keeps none the light it rejected), else kAgrees if
+// any agrees, else kNoEvidence.
 CrossVerdict JudgeSample(const Probe& probe,
                          const std::vector<image_proc::StripeProfile>& profiles,
+                         const std::vector<RejectedLight>& rejected,
                          int cam,
                          double u,
                          const image_proc::StripeSample& sample,
@@ -61,6 +84,10 @@ CrossVerdict JudgeSample(const Probe& probe,
     if (other == cam) continue;
     const Eigen::Vector2d uv = probe.cameras.at(other).Project(*p_P);
     const auto seen = StripeAt(profiles[other], uv.x(), params);
+    if (!seen && static_cast<size_t>(other) < rejected.size() &&
+        JudgeByRejected(profiles[other], rejected[other], uv, sample.peak, params) ==
+            CrossVerdict::kContradicted)
+      return CrossVerdict::kContradicted;
     if (!seen) continue;
     if (std::abs(seen->v - uv.y()) <= params.tolerance_px)
       verdict = CrossVerdict::kAgrees;
@@ -76,10 +103,18 @@ std::vector<CrossVerdict> CrossCheck(const Probe& probe,
                                      const std::vector<image_proc::StripeProfile>& profiles,
                                      int cam,
                                      const TwoCameraParams& params) {
+  return CrossCheck(probe, profiles, {}, cam, params);
+}
+
+std::vector<CrossVerdict> CrossCheck(const Probe& probe,
+                                     const std::vector<image_proc::StripeProfile>& profiles,
+                                     const std::vector<RejectedLight>& rejected,
+                                     int cam,
+                                     const TwoCameraParams& params) {
   const auto& mine = profiles.at(cam);
   std::vector<CrossVerdict> out(mine.size());
   for (size_t u = 0; u < mine.size(); ++u)
-    out[u] = JudgeSample(probe, profiles, cam, static_cast<double>(u), mine[u], params);
+    out[u] = JudgeSample(probe, profiles, rejected, cam, static_cast<double>(u), mine[u], params);
   return out;
 }
 

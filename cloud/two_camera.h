@@ -58,4 +58,20 @@ std::vector<CrossVerdict> CrossCheck(const Probe& probe,
                                      int cam,
                                      const TwoCameraParams& params);
 
+/// Per column of one camera's image, the light it saw there but did not keep: the candidates
+/// its quality checks or its choice rejected (their rows and peaks).
+using RejectedLight = std::vector<std::vector<image_proc::StripeSample>>;
+
+/// As above, with `rejected` (one per camera, or empty: none known). Where another camera keeps
+/// no stripe in the column nearest the projection, the light it rejected there judges instead:
+/// the sample is contradicted if none of it lies within the tolerance and some is brighter than
+/// keep_brighter_ratio times the sample (weaker evidence than a kept stripe: the sample must be
+/// the clearly dimmer). Both cameras see stray light off the sheet (the sheet's tail on a face
+/// beyond an edge), at rows that triangulate to different points.
+std::vector<CrossVerdict> CrossCheck(const Probe& probe,
+                                     const std::vector<image_proc::StripeProfile>& profiles,
+                                     const std::vector<RejectedLight>& rejected,
+                                     int cam,
+                                     const TwoCameraParams& params);
+
 }  // namespace povscan::cloud

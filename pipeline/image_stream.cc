@@ -283,6 +283,32 @@ std::vector<image_proc::StripeProfile> Profiles(const ImageContext& ctx,
   return profiles;
 }
 
+// Per camera, the light each image's checks rejected (not the checks across cameras and frames,
+// nor the dimmest, kContrast: noise), by column.
+std::vector<cloud::RejectedLight> RejectedLightOf(const ImageContext& ctx,
+                                                  const std::vector<ImageResult>& frame) {
+  using image_proc::RejectReason;
+  std::vector<cloud::RejectedLight> light(ctx.probe.cameras.size());
+  for (const auto& r : frame) {
+    auto& cam = light.at(ctx.session->images[r.image].camera);
+    cam.resize(r.profile.size());
+    for (size_t k = 0; k < r.rejected.points.size(); ++k) {
+      const auto reason = static_cast<RejectReason>(r.rejected.reasons[k]);
+      const cloud::CloudPoint& q = r.rejected.points[k];
+      if (reason == RejectReason::kContrast || reason == RejectReason::kTwoCamera ||
+          reason == RejectReason::kLaserShadow || reason == RejectReason::kFreeSpace ||
+          q.column >= cam.size())
+        continue;
+      image_proc::StripeSample s;
+      s.v = q.row;
+      s.peak = q.intensity;
+      s.valid = true;
+      cam[q.column].push_back(s);
+    }
+  }
+  return light;
+}
+
 // Cross-camera selection (with two_camera.reselect); then rejects, with RejectReason::kTwoCamera,
 // every column that another camera contradicts (cloud::CrossCheck, against the choices made),
 // and with kLaserShadow every one behind a surface both cameras confirm (cloud/laser_shadow.h).
@@ -290,9 +316,10 @@ void CheckCameras(const ImageContext& ctx, std::vector<ImageResult>* frame) {
   const cloud::TwoCameraParams& params = ctx.robust->two_camera;
   if (params.reselect) Reselect(ctx, frame);
   const auto chosen = Profiles(ctx, *frame);
+  const auto light = RejectedLightOf(ctx, *frame);
   std::vector<std::vector<cloud::CrossVerdict>> verdicts(chosen.size());
   for (size_t c = 0; c < chosen.size(); ++c)
-    verdicts[c] = cloud::CrossCheck(ctx.probe, chosen, static_cast<int>(c), params);
+    verdicts[c] = cloud::CrossCheck(ctx.probe, chosen, light, static_cast<int>(c), params);
   for (auto& r : *frame) {
     const auto& verdict = verdicts.at(ctx.session->images[r.image].camera);
     std::vector<bool> contradicted(verdict.size());

@@ -93,6 +93,47 @@ TEST(TwoCameraTest, NoStripeInTheOtherCameraIsNoEvidence) {
   for (auto v : v0) EXPECT_EQ(v, CrossVerdict::kNoEvidence);
 }
 
+// Camera 0's profile of a flat surface at depth z, all of it rejected: per column, the light.
+RejectedLight AllRejected(const image_proc::StripeProfile& prof, image_proc::StripeProfile* kept) {
+  RejectedLight light(prof.size());
+  for (size_t u = 0; u < prof.size(); ++u)
+    if (prof[u].valid) light[u].push_back(prof[u]);
+  for (auto& s : *kept) s.valid = false;
+  return light;
+}
+
+TEST(TwoCameraTest, WhereTheOtherCameraKeepsNoStripeTheLightItRejectedJudges) {
+  const Probe p = PaperProbe();
+  // Camera 1 keeps a dim line 2 mm deeper than the surface; camera 0 saw the surface (peak 0.4)
+  // but its checks rejected all of it.
+  std::vector<image_proc::StripeProfile> prof = {FlatProfile(p, 0, 150), FlatProfile(p, 1, 152)};
+  for (auto& s : prof[1]) s.peak = 0.1;
+  const std::vector<RejectedLight> light = {AllRejected(FlatProfile(p, 0, 150), &prof[0]), {}};
+  auto count = [&](const std::vector<RejectedLight>& l,
+                   const std::vector<image_proc::StripeProfile>& pr) {
+    int n = 0;
+    for (auto v : CrossCheck(p, pr, l, 1, {})) n += v == CrossVerdict::kContradicted;
+    return n;
+  };
+  EXPECT_EQ(count({}, prof), 0);       // no stripe kept: no evidence, as before
+  EXPECT_GT(count(light, prof), 400);  // the rejected light contradicts most of the 480 columns
+  // Rejected light at the sample's own row is no contradiction, nor light too dim to outweigh it.
+  std::vector<image_proc::StripeProfile> same = {prof[0], FlatProfile(p, 1, 150)};
+  for (auto& s : same[1]) s.peak = 0.1;
+  EXPECT_EQ(count(light, same), 0);
+  // Rejected light must be brighter than keep_brighter_ratio (1.25) times the sample: 0.11
+  // against 0.1 is not enough (a kept stripe of 0.11 would contradict it), 0.13 is.
+  for (double peak : {0.11, 0.13}) {
+    auto dim = light;
+    for (auto& column : dim[0])
+      for (auto& s : column) s.peak = peak;
+    EXPECT_EQ(count(dim, prof) > 400, peak > 0.125) << peak;
+  }
+  // Where camera 0 keeps a stripe, its kept stripe judges, not its rejected light.
+  std::vector<image_proc::StripeProfile> kept = {FlatProfile(p, 0, 152), prof[1]};
+  EXPECT_EQ(count(light, kept), 0);
+}
+
 TEST(TwoCameraTest, YamlParametersAreStrict) {
   const auto t = LoadTwoCameraParams(
       LoadYamlString("{ enabled: false, tolerance_px: 2, keep_brighter_ratio: 1.5 }"));
