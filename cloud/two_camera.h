@@ -3,7 +3,9 @@
 // one camera triangulates to a point of the laser plane; projected into the other camera it falls
 // on a column and a row. Where the other camera sees a stripe in that column (it is not occluded
 // there), its row must agree within a tolerance; a sample the other camera contradicts is
-// rejected. The geometry is the probe's alone (the probe frame), so no pose is involved.
+// rejected. Where it keeps no stripe there, the light its checks rejected in that column may
+// contradict the sample instead (docs/robust.md). The geometry is the probe's alone (the probe
+// frame), so no pose is involved.
 
 #include <vector>
 
