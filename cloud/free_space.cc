@@ -203,33 +203,54 @@ class FrameIndex {
 // What a frame's stripe says of a point p near its sheet, along its laser ray.
 enum class Verdict { kNone, kFront, kNotFront };
 
-// The samples within continuity_mm across of a point's ray are at most this many: beyond (a
-// face the sheet grazes along its rays over a long stretch), the stripe says nothing there, so
-// that the work per judgement stays bounded.
-constexpr size_t kMaxWindowSamples = 64;
+// The stripe's samples near a point's ray that judge it: at most this many either side of the
+// two about its angle, the nearest in angle, so that the work per judgement stays bounded.
+constexpr size_t kMaxWindowSide = 32;
 
-// The nearest and farthest ranges of the stripe's samples a and b and of those within
-// `half_angle` of `angle`; false if they are more than kMaxWindowSamples.
-bool WindowSpan(const std::vector<Polar>& stripe,
-                std::vector<Polar>::const_iterator a,
-                std::vector<Polar>::const_iterator b,
-                double angle,
-                double half_angle,
-                std::pair<double, double>* span) {
+// The stripe's samples within `half_angle` of a point's laser angle (at most kMaxWindowSide
+// beyond each of the two about it, a and b): their span of ranges, and how far in range the
+// farthest of them lies from their least-squares line (in the across distance at `range`, mm):
+// small on a continuous surface of any slope, large at a depth jump or on a face the sheet
+// grazes, whose samples' order in angle the noise decides.
+struct Window {
+  double near{0}, far{0}, residual{0};
+};
+
+Window NearRay(const std::vector<Polar>& stripe,
+               std::vector<Polar>::const_iterator a,
+               std::vector<Polar>::const_iterator b,
+               const Polar& p,
+               double half_angle) {
   auto first = a, last = b;
-  while (first != stripe.begin() && (first - 1)->angle >= angle - half_angle) --first;
-  while (last + 1 != stripe.end() && (last + 1)->angle <= angle + half_angle) ++last;
-  if (static_cast<size_t>(last - first) >= kMaxWindowSamples) return false;
-  *span = {first->range, first->range};
-  for (auto it = first; it <= last; ++it)
-    *span = {std::min(span->first, it->range), std::max(span->second, it->range)};
-  return true;
+  for (size_t n = 0;
+       n < kMaxWindowSide && first != stripe.begin() && (first - 1)->angle >= p.angle - half_angle;
+       ++n)
+    --first;
+  for (size_t n = 0;
+       n < kMaxWindowSide && last + 1 != stripe.end() && (last + 1)->angle <= p.angle + half_angle;
+       ++n)
+    ++last;
+  Window w{first->range, first->range, 0};
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (auto it = first; it <= last; ++it) {
+    w.near = std::min(w.near, it->range);
+    w.far = std::max(w.far, it->range);
+    const double x = (it->angle - p.angle) * p.range;
+    n += 1, sx += x, sy += it->range, sxx += x * x, sxy += x * it->range;
+  }
+  const double vxx = sxx - sx * sx / n;
+  const double slope = vxx > 1e-12 ? (sxy - sx * sy / n) / vxx : 0.0;
+  for (auto it = first; it <= last; ++it) {
+    const double x = (it->angle - p.angle) * p.range;
+    w.residual = std::max(w.residual, std::abs(it->range - (sy / n + slope * (x - sx / n))));
+  }
+  return w;
 }
 
 // kFront: p lies more than the margin in front of the stripe, interpolated between the two
-// samples about its angle where the samples near its ray are continuous in range, or else (a
-// depth jump, a face the sheet grazes) in front of every one of them; kNone: outside the stripe,
-// at a gap in it, or within a jump's span of ranges.
+// samples about its angle where the samples near its ray are continuous, or else (a depth jump,
+// a face the sheet grazes) in front of every one of them; kNone: outside the stripe, at a gap in
+// it, or within a jump's span of ranges.
 Verdict Judge(const std::vector<Polar>& stripe,
               const Eigen::Vector3d& p_L,
               const FreeSpaceParams& params) {
@@ -241,20 +262,14 @@ Verdict Judge(const std::vector<Polar>& stripe,
   const Polar& b = *it;
   const double across = 0.5 * (a.range + b.range) * (b.angle - a.angle);
   if (across > params.continuity_mm) return Verdict::kNone;
-  // The samples within continuity_mm across of p's ray: the first surface along it lies within
-  // their span of ranges. Spread wider than continuity_mm they are a depth jump, or a face the
-  // sheet grazes, whose samples' order in angle the noise decides.
-  std::pair<double, double> span;
-  if (!WindowSpan(stripe,
-                  it - 1,
-                  it,
-                  p.angle,
-                  params.continuity_mm / std::max(p.range, params.continuity_mm),
-                  &span))
-    return Verdict::kNone;
-  if (span.second - span.first > params.continuity_mm) {
-    if (p.range < span.first - params.margin_mm) return Verdict::kFront;
-    return p.range >= span.second - params.margin_mm ? Verdict::kNotFront : Verdict::kNone;
+  // The samples within continuity_mm across of p's ray. Unless they lie on a line within
+  // continuity_mm, with a and b this close in range, the first surface along the ray is known
+  // only to lie within their span.
+  const Window win = NearRay(
+      stripe, it - 1, it, p, params.continuity_mm / std::max(p.range, params.continuity_mm));
+  if (std::abs(b.range - a.range) > params.continuity_mm || win.residual > params.continuity_mm) {
+    if (p.range < win.near - params.margin_mm) return Verdict::kFront;
+    return p.range >= win.far - params.margin_mm ? Verdict::kNotFront : Verdict::kNone;
   }
   const double w = (p.angle - a.angle) / (b.angle - a.angle);  // b.angle > a.angle
   const double range = a.range + w * (b.range - a.range);

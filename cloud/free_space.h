@@ -2,8 +2,9 @@
 // The free-space check across frames: a laser frame's sheet lights the first surface along each
 // of its rays, so the space between the laser origin and the stripe it measured is empty. A
 // point of another frame that lies in that space contradicts the stripe; where two parallel
-// sheets on either side of the point both say so, over continuous stretches of their stripes,
-// the lone point is the one taken to be wrong (stray light, a ghost). This is the visibility
+// sheets on either side of the point both say so (in front of their stripes, or of every sample
+// about a depth jump in them), the lone point is the one taken to be wrong (stray light, a
+// ghost). This is the visibility
 // constraint of depth-map fusion (Merrell et al., "Real-time visibility-based fusion of depth
 // maps", ICCV 2007, s. 4.2: a "free-space violation"), with the laser sheet as the depth map. It
 // needs views of one place from other frames: in a scan's stream, the neighbouring frames of a
@@ -34,10 +35,11 @@ struct FreeSpaceParams {
   /// the sheet's laser ray: below the 0.5 mm outlier threshold, ten times the sensor's noise.
   double margin_mm{0.3};
   /// The two samples about a point's laser angle judge only when they lie this close (mm)
-  /// across, else it is a gap. When the samples within this distance across of its ray lie this
-  /// close in range too, the stripe is interpolated between the two; else it is a depth jump (or
-  /// a face grazed along its rays): only a point in front of all of them is in front, only one
-  /// behind all of them behind. (0, 2].
+  /// across, else it is a gap. When they lie this close in range too, and the samples within
+  /// this distance across of its ray lie this close to their least-squares line (a continuous
+  /// surface of any slope), the stripe is interpolated between the two; else it is a depth jump
+  /// (or a face grazed along its rays): only a point in front of all of them is in front, only
+  /// one behind all of them behind. (0, 2].
   double continuity_mm{0.5};
   /// A point is rejected when at least this many bracketing pairs contradict it.
   int min_votes{1};

@@ -46,7 +46,7 @@ std::optional<image_proc::StripeSample> StripeAt(const image_proc::StripeProfile
 
 // What the light a camera rejected in the column nearest uv says of a sample of peak `peak`,
 // when it keeps no stripe there: kContradicted if none lies within the tolerance of uv's row and
-// some is brighter than keep_brighter_ratio x peak.
+// some that may outweigh is brighter than keep_brighter_ratio x peak.
 CrossVerdict JudgeByRejected(const image_proc::StripeProfile& kept,
                              const RejectedLight& light,
                              const Eigen::Vector2d& uv,
@@ -60,7 +60,7 @@ CrossVerdict JudgeByRejected(const image_proc::StripeProfile& kept,
   bool brighter = false;
   for (const auto& s : light[u]) {
     if (std::abs(s.v - uv.y()) <= params.tolerance_px) return CrossVerdict::kNoEvidence;
-    brighter = brighter || params.keep_brighter_ratio * peak < s.peak;
+    brighter = brighter || (s.may_outweigh && params.keep_brighter_ratio * peak < s.peak);
   }
   return brighter ? CrossVerdict::kContradicted : CrossVerdict::kNoEvidence;
 }

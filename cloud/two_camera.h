@@ -48,7 +48,7 @@ TwoCameraParams LoadTwoCameraParams(const YamlNode& node);
 enum class CrossVerdict {
   kNoEvidence,    ///< Not triangulated, outside the other sensor, or no stripe there.
   kAgrees,        ///< Within the tolerance.
-  kContradicted,  ///< The other camera's stripe lies farther than the tolerance.
+  kContradicted,  ///< The other camera's stripe (or rejected light) lies farther than it.
 };
 
 /// The verdict on every column of `profiles[cam]` from every other camera of the frame (one
@@ -60,16 +60,23 @@ std::vector<CrossVerdict> CrossCheck(const Probe& probe,
                                      int cam,
                                      const TwoCameraParams& params);
 
-/// Per column of one camera's image, the light it saw there but did not keep: the candidates
-/// its quality checks or its choice rejected (their rows and peaks).
-using RejectedLight = std::vector<std::vector<image_proc::StripeSample>>;
+/// Light a camera saw in a column but did not keep: a candidate its quality checks or its choice
+/// rejected.
+struct RejectedSample {
+  double v{0};              ///< Subpixel row.
+  double peak{0};           ///< Peak intensity (full scale 1).
+  bool may_outweigh{true};  ///< False for light too faint to trust (kContrast): it only agrees.
+};
+
+/// Per column of one camera's image, the light it saw there but did not keep.
+using RejectedLight = std::vector<std::vector<RejectedSample>>;
 
 /// As above, with `rejected` (one per camera, or empty: none known). Where another camera keeps
 /// no stripe in the column nearest the projection, the light it rejected there judges instead:
-/// the sample is contradicted if none of it lies within the tolerance and some is brighter than
-/// keep_brighter_ratio times the sample (weaker evidence than a kept stripe: the sample must be
-/// the clearly dimmer). Both cameras see stray light off the sheet (the sheet's tail on a face
-/// beyond an edge), at rows that triangulate to different points.
+/// the sample is contradicted if none of it lies within the tolerance and some of the light that
+/// may outweigh is brighter than keep_brighter_ratio times the sample (weaker evidence than a kept
+/// stripe: the sample must be the clearly dimmer). Both cameras see stray light off the sheet (the
+/// sheet's tail on a face beyond an edge), at rows that triangulate to different points.
 std::vector<CrossVerdict> CrossCheck(const Probe& probe,
                                      const std::vector<image_proc::StripeProfile>& profiles,
                                      const std::vector<RejectedLight>& rejected,

@@ -283,8 +283,9 @@ std::vector<image_proc::StripeProfile> Profiles(const ImageContext& ctx,
   return profiles;
 }
 
-// Per camera, the light each image's checks rejected (not the checks across cameras and frames,
-// nor the dimmest, kContrast: noise), by column.
+// Per camera, the light each image's checks rejected, by column (not the checks across cameras
+// and frames); a contrast rejection, too faint to trust, only agrees. It is read from the
+// rejected points, so a frame without a pose (no points) has none: its points are dropped anyway.
 std::vector<cloud::RejectedLight> RejectedLightOf(const ImageContext& ctx,
                                                   const std::vector<ImageResult>& frame) {
   using image_proc::RejectReason;
@@ -295,22 +296,18 @@ std::vector<cloud::RejectedLight> RejectedLightOf(const ImageContext& ctx,
     for (size_t k = 0; k < r.rejected.points.size(); ++k) {
       const auto reason = static_cast<RejectReason>(r.rejected.reasons[k]);
       const cloud::CloudPoint& q = r.rejected.points[k];
-      if (reason == RejectReason::kContrast || reason == RejectReason::kTwoCamera ||
-          reason == RejectReason::kLaserShadow || reason == RejectReason::kFreeSpace ||
-          q.column >= cam.size())
+      if (reason == RejectReason::kTwoCamera || reason == RejectReason::kLaserShadow ||
+          reason == RejectReason::kFreeSpace || q.column >= cam.size())
         continue;
-      image_proc::StripeSample s;
-      s.v = q.row;
-      s.peak = q.intensity;
-      s.valid = true;
-      cam[q.column].push_back(s);
+      cam[q.column].push_back({q.row, q.intensity, reason != RejectReason::kContrast});
     }
   }
   return light;
 }
 
 // Cross-camera selection (with two_camera.reselect); then rejects, with RejectReason::kTwoCamera,
-// every column that another camera contradicts (cloud::CrossCheck, against the choices made),
+// every column that another camera contradicts (cloud::CrossCheck, against the choices made and,
+// where it made none, the light it rejected),
 // and with kLaserShadow every one behind a surface both cameras confirm (cloud/laser_shadow.h).
 void CheckCameras(const ImageContext& ctx, std::vector<ImageResult>* frame) {
   const cloud::TwoCameraParams& params = ctx.robust->two_camera;

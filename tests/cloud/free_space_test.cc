@@ -106,16 +106,23 @@ TEST(FreeSpaceTest, AGapJudgesNothingAndADepthJumpOnlyOutsideItsSpan) {
   EXPECT_EQ(jump.VotesAt({0.05, 0.75, 5.5}, Bracket(0.6)), 1);
   EXPECT_EQ(jump.VotesAt({0.05, 0.75, 4.5}, Bracket(0.6)), 0);
   EXPECT_EQ(jump.VotesAt({-5, 0.75, 30}, Bracket(0.6)), 1);  // away from the jump: judged
-  // A point in the jump's span is not judged by it, so it does not veto a pair beyond it either:
-  // sheets 0 and 1 bracket a point at z = 2 over the jump (sheet 0.5 between them is silent).
-  EXPECT_EQ(jump.VotesAt({0.05, 0.5, 2}, Bracket(1.2)), 1);
   // Within the margin of the jump's far side or behind it, the point is not in front: sheet 0.5
-  // vetoes the pair (0, 1) over a deep floor, which a point in the jump's span does not.
+  // vetoes the pair (0, 1) over a deep floor.
   Raster deep({-10, 0, -10, -10, -10});
   for (CloudPoint& q : deep.cloud)
     if (q.frame == 1 && q.p_W.x() > 0) q.p_W.z() = -5;  // sheet 0.5 steps down at x = 0
   EXPECT_EQ(deep.VotesAt({0.05, 0.5, -4.9}, Bracket(1.2)), 0);
-  EXPECT_EQ(deep.VotesAt({0.05, 0.5, -2}, Bracket(1.2)), 1);
+}
+
+TEST(FreeSpaceTest, ASteepContinuousSlopeIsInterpolatedAndVetoes) {
+  // Sheet 0.5 sees a slope z = 4 + 0.8 x (39 degrees) over the floor the others see: within
+  // continuity_mm across of a ray its samples span 0.8 mm of range but lie on a line, so the
+  // stripe is interpolated, and a good point on it, between sheets 0.5 and 1, is vetoed by 0.5.
+  Raster slope({0, 4, 0, 0, 0});
+  for (CloudPoint& q : slope.cloud)
+    if (q.frame == 1) q.p_W.z() = 4 + 0.8 * q.p_W.x();
+  EXPECT_EQ(slope.VotesAt({0, 0.6, 4}, Bracket(1.2)), 0);
+  EXPECT_EQ(slope.VotesAt({0, 0.6, 8}, Bracket(1.2)), 3);  // above the slope: no veto
 }
 
 TEST(FreeSpaceTest, AFaceAlongTheRaysIsJudgedByAllItsSamplesNearThePoint) {

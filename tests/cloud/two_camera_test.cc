@@ -94,10 +94,12 @@ TEST(TwoCameraTest, NoStripeInTheOtherCameraIsNoEvidence) {
 }
 
 // Camera 0's profile of a flat surface at depth z, all of it rejected: per column, the light.
-RejectedLight AllRejected(const image_proc::StripeProfile& prof, image_proc::StripeProfile* kept) {
+RejectedLight AllRejected(const image_proc::StripeProfile& prof,
+                          image_proc::StripeProfile* kept,
+                          bool may_outweigh = true) {
   RejectedLight light(prof.size());
   for (size_t u = 0; u < prof.size(); ++u)
-    if (prof[u].valid) light[u].push_back(prof[u]);
+    if (prof[u].valid) light[u].push_back({prof[u].v, prof[u].peak, may_outweigh});
   for (auto& s : *kept) s.valid = false;
   return light;
 }
@@ -132,6 +134,16 @@ TEST(TwoCameraTest, WhereTheOtherCameraKeepsNoStripeTheLightItRejectedJudges) {
   // Where camera 0 keeps a stripe, its kept stripe judges, not its rejected light.
   std::vector<image_proc::StripeProfile> kept = {FlatProfile(p, 0, 152), prof[1]};
   EXPECT_EQ(count(light, kept), 0);
+  // Light too faint to trust (a contrast rejection) never outweighs a sample, but at the
+  // sample's own row it clears it of brighter light elsewhere in the column.
+  image_proc::StripeProfile none = prof[0];
+  const RejectedLight faint = AllRejected(FlatProfile(p, 0, 150), &none, false);
+  EXPECT_EQ(count({faint, {}}, prof), 0);
+  const RejectedLight faint_here = AllRejected(FlatProfile(p, 0, 152), &none, false);
+  RejectedLight both = light[0];
+  for (size_t u = 0; u < both.size(); ++u)
+    both[u].insert(both[u].end(), faint_here[u].begin(), faint_here[u].end());
+  EXPECT_EQ(count({both, {}}, prof), 0);
 }
 
 TEST(TwoCameraTest, YamlParametersAreStrict) {
