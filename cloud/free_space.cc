@@ -209,9 +209,9 @@ constexpr size_t kMaxWindowSide = 32;
 
 // The stripe's samples within `half_angle` of a point's laser angle (at most kMaxWindowSide
 // beyond each of the two about it, a and b): their span of ranges, and how far in range the
-// farthest of them lies from their least-squares line (in the across distance at `range`, mm):
-// small on a continuous surface of any slope, large at a depth jump or on a face the sheet
-// grazes, whose samples' order in angle the noise decides.
+// farthest of them lies from their least-squares line (in the across distance at `range`, mm;
+// with `fit` only): small on a continuous surface of any slope, large at a depth jump or on a face
+// the sheet grazes, whose samples' order in angle the noise decides.
 struct Window {
   double near{0}, far{0}, residual{0};
 };
@@ -220,7 +220,8 @@ Window NearRay(const std::vector<Polar>& stripe,
                std::vector<Polar>::const_iterator a,
                std::vector<Polar>::const_iterator b,
                const Polar& p,
-               double half_angle) {
+               double half_angle,
+               bool fit) {
   auto first = a, last = b;
   for (size_t n = 0;
        n < kMaxWindowSide && first != stripe.begin() && (first - 1)->angle >= p.angle - half_angle;
@@ -238,6 +239,7 @@ Window NearRay(const std::vector<Polar>& stripe,
     const double x = (it->angle - p.angle) * p.range;
     n += 1, sx += x, sy += it->range, sxx += x * x, sxy += x * it->range;
   }
+  if (!fit) return w;
   const double vxx = sxx - sx * sx / n;
   const double slope = vxx > 1e-12 ? (sxy - sx * sy / n) / vxx : 0.0;
   for (auto it = first; it <= last; ++it) {
@@ -265,9 +267,10 @@ Verdict Judge(const std::vector<Polar>& stripe,
   // The samples within continuity_mm across of p's ray. Unless they lie on a line within
   // continuity_mm, with a and b this close in range, the first surface along the ray is known
   // only to lie within their span.
+  const bool jump = std::abs(b.range - a.range) > params.continuity_mm;
   const Window win = NearRay(
-      stripe, it - 1, it, p, params.continuity_mm / std::max(p.range, params.continuity_mm));
-  if (std::abs(b.range - a.range) > params.continuity_mm || win.residual > params.continuity_mm) {
+      stripe, it - 1, it, p, params.continuity_mm / std::max(p.range, params.continuity_mm), !jump);
+  if (jump || win.residual > params.continuity_mm) {
     if (p.range < win.near - params.margin_mm) return Verdict::kFront;
     return p.range >= win.far - params.margin_mm ? Verdict::kNotFront : Verdict::kNone;
   }

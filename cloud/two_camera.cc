@@ -44,25 +44,25 @@ std::optional<image_proc::StripeSample> StripeAt(const image_proc::StripeProfile
   return std::nullopt;
 }
 
-// What the light a camera rejected in the column nearest uv says of a sample of peak `peak`,
-// when it keeps no stripe there: kContradicted if none lies within the tolerance of uv's row and
-// some that may outweigh is brighter than keep_brighter_ratio x peak.
-CrossVerdict JudgeByRejected(const image_proc::StripeProfile& kept,
-                             const RejectedLight& light,
-                             const Eigen::Vector2d& uv,
-                             double peak,
-                             const TwoCameraParams& params) {
+// True if the light a camera rejected in the column nearest uv, where it keeps no stripe,
+// contradicts a sample of peak `peak`: none lies within the tolerance of uv's row and some that
+// may outweigh is brighter than keep_brighter_ratio x peak.
+bool ContradictedByRejected(const image_proc::StripeProfile& kept,
+                            const RejectedLight& light,
+                            const Eigen::Vector2d& uv,
+                            double peak,
+                            const TwoCameraParams& params) {
   const double a = std::round(uv.x());
   if (!(a >= 0 && a < static_cast<double>(light.size()) && a < static_cast<double>(kept.size())))
-    return CrossVerdict::kNoEvidence;
+    return false;
   const auto u = static_cast<size_t>(a);
-  if (kept[u].valid) return CrossVerdict::kNoEvidence;
+  if (kept[u].valid) return false;
   bool brighter = false;
   for (const auto& s : light[u]) {
-    if (std::abs(s.v - uv.y()) <= params.tolerance_px) return CrossVerdict::kNoEvidence;
+    if (std::abs(s.v - uv.y()) <= params.tolerance_px) return false;
     brighter = brighter || (s.may_outweigh && params.keep_brighter_ratio * peak < s.peak);
   }
-  return brighter ? CrossVerdict::kContradicted : CrossVerdict::kNoEvidence;
+  return brighter;
 }
 
 // The verdict of the other cameras of the frame on `sample`, seen by camera `cam` in column u:
@@ -84,11 +84,12 @@ CrossVerdict JudgeSample(const Probe& probe,
     if (other == cam) continue;
     const Eigen::Vector2d uv = probe.cameras.at(other).Project(*p_P);
     const auto seen = StripeAt(profiles[other], uv.x(), params);
-    if (!seen && static_cast<size_t>(other) < rejected.size() &&
-        JudgeByRejected(profiles[other], rejected[other], uv, sample.peak, params) ==
-            CrossVerdict::kContradicted)
-      return CrossVerdict::kContradicted;
-    if (!seen) continue;
+    if (!seen) {
+      if (static_cast<size_t>(other) < rejected.size() &&
+          ContradictedByRejected(profiles[other], rejected[other], uv, sample.peak, params))
+        return CrossVerdict::kContradicted;
+      continue;
+    }
     if (std::abs(seen->v - uv.y()) <= params.tolerance_px)
       verdict = CrossVerdict::kAgrees;
     else if (sample.peak < params.keep_brighter_ratio * seen->peak)
