@@ -105,7 +105,10 @@ class FrameIndex {
     const RigidTransform X_LP = SheetFrame(plane_P);
     stripes_.resize(X_WP.size());
     X_LW_.reserve(X_WP.size());
-    for (const auto& X : X_WP) X_LW_.push_back(X_LP * X.inverse());
+    for (const auto& X : X_WP) {
+      X_LW_.push_back(X_LP * X.inverse());
+      origin_W_.push_back(X.translation());
+    }
     for (const auto& q : cloud) {
       POVSCAN_THROW_UNLESS(q.frame < X_WP.size(),
                            "free-space check",
@@ -127,6 +130,8 @@ class FrameIndex {
 
   const std::vector<Polar>& Stripe(uint32_t f) const { return stripes_[f]; }
   const RigidTransform& X_LW(uint32_t f) const { return X_LW_[f]; }
+  // Frame f's laser origin (P's origin) in the world.
+  const Eigen::Vector3d& Origin(uint32_t f) const { return origin_W_[f]; }
 
   // The frames whose fans pass within `reach` of p_W (IndexFan), each once.
   const std::vector<uint32_t>& Near(const Eigen::Vector3d& p_W) {
@@ -194,6 +199,7 @@ class FrameIndex {
   double cell_;
   std::vector<std::vector<Polar>> stripes_;  // per frame
   std::vector<RigidTransform> X_LW_;         // per frame: the world in its sheet's frame
+  std::vector<Eigen::Vector3d> origin_W_;    // per frame: its laser origin in the world
   std::unordered_map<CellKey, std::vector<uint32_t>, CellHash> fans_;
   std::vector<uint64_t> stamp_;  // per frame: the last query that found it
   uint64_t query_{0};
@@ -202,6 +208,14 @@ class FrameIndex {
 
 // What a frame's stripe says of a point p near its sheet, along its laser ray.
 enum class Verdict { kNone, kFront, kNotFront };
+
+// A verdict and how far p lies behind the stripe along the ray (mm; negative in front): behind
+// the interpolated stripe, or where the samples near the ray jump, behind the farthest of them
+// (in front of the nearest, for kFront).
+struct Seen {
+  Verdict verdict{Verdict::kNone};
+  double behind{0};
+};
 
 // The stripe's samples near a point's ray that judge it: at most this many either side of the
 // two about its angle, the nearest in angle, so that the work per judgement stays bounded.
@@ -253,17 +267,17 @@ Window NearRay(const std::vector<Polar>& stripe,
 // samples about its angle where the samples near its ray are continuous, or else (a depth jump,
 // a face the sheet grazes) in front of every one of them; kNone: outside the stripe, at a gap in
 // it, or within a jump's span of ranges.
-Verdict Judge(const std::vector<Polar>& stripe,
-              const Eigen::Vector3d& p_L,
-              const FreeSpaceParams& params) {
+Seen Judge(const std::vector<Polar>& stripe,
+           const Eigen::Vector3d& p_L,
+           const FreeSpaceParams& params) {
   const Polar p = PolarOf(p_L);
   const auto it = std::upper_bound(
       stripe.begin(), stripe.end(), p.angle, [](double a, const Polar& s) { return a < s.angle; });
-  if (it == stripe.begin() || it == stripe.end()) return Verdict::kNone;
+  if (it == stripe.begin() || it == stripe.end()) return {};
   const Polar& a = *(it - 1);
   const Polar& b = *it;
   const double across = 0.5 * (a.range + b.range) * (b.angle - a.angle);
-  if (across > params.continuity_mm) return Verdict::kNone;
+  if (across > params.continuity_mm) return {};
   // The samples within continuity_mm across of p's ray. Unless they lie on a line within
   // continuity_mm, with a and b this close in range, the first surface along the ray is known
   // only to lie within their span.
@@ -271,21 +285,29 @@ Verdict Judge(const std::vector<Polar>& stripe,
   const Window win = NearRay(
       stripe, it - 1, it, p, params.continuity_mm / std::max(p.range, params.continuity_mm), !jump);
   if (jump || win.residual > params.continuity_mm) {
-    if (p.range < win.near - params.margin_mm) return Verdict::kFront;
-    return p.range >= win.far - params.margin_mm ? Verdict::kNotFront : Verdict::kNone;
+    if (p.range < win.near - params.margin_mm) return {Verdict::kFront, p.range - win.near};
+    if (p.range >= win.far - params.margin_mm) return {Verdict::kNotFront, p.range - win.far};
+    return {};
   }
   const double w = (p.angle - a.angle) / (b.angle - a.angle);  // b.angle > a.angle
-  const double range = a.range + w * (b.range - a.range);
-  return p.range < range - params.margin_mm ? Verdict::kFront : Verdict::kNotFront;
+  const double behind = p.range - (a.range + w * (b.range - a.range));
+  return {behind < -params.margin_mm ? Verdict::kFront : Verdict::kNotFront, behind};
 }
 
 // A nearby frame's sheet that judged the point: its signed distance from the sheet (mm), the
-// sheet's normal (both in the world) and whether the point lies in front of its stripe.
+// sheet's normal (both in the world), whether the point lies in front of its stripe, how far it
+// lies behind it (Seen::behind) and the sine of the angle between the sheet's laser ray through
+// the point and the point's own.
 struct Sheet {
   double s;
   Eigen::Vector3d n_W;
   bool front;
+  double behind;
+  double ray_sin;
 };
+
+// A sheet this close to a point (mm) passes through it: it lies on neither side.
+constexpr double kThroughMm = 1e-6;
 
 // Two sheets bracket a point when they are parallel (within about 5.7 degrees), on either side
 // of it, and at most bracket_mm apart.
@@ -297,7 +319,7 @@ std::vector<Sheet> ParallelTo(const Sheet& ref, std::vector<Sheet>* sheets) {
   for (const Sheet& c : *sheets) {
     const double cos = ref.n_W.dot(c.n_W);
     if (std::abs(cos) >= kParallelCos)
-      group.push_back({cos > 0 ? c.s : -c.s, ref.n_W, c.front});
+      group.push_back({cos > 0 ? c.s : -c.s, ref.n_W, c.front, c.behind, c.ray_sin});
     else
       rest.push_back(c);
   }
@@ -342,9 +364,16 @@ std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpac
     if (f == q.frame) continue;
     const Eigen::Vector3d p_L = index->X_LW(f) * q.p_W;
     if (std::abs(p_L.y()) > params.bracket_mm) continue;
-    const Verdict v = Judge(index->Stripe(f), p_L, params);
-    if (v != Verdict::kNone)
-      sheets.push_back({p_L.y(), index->X_LW(f).linear().row(1).transpose(), v == Verdict::kFront});
+    const Seen seen = Judge(index->Stripe(f), p_L, params);
+    if (seen.verdict == Verdict::kNone) continue;
+    const Eigen::Vector3d ray_W =
+        index->X_LW(f).linear().transpose() * Eigen::Vector3d(p_L.x(), 0, p_L.z()).normalized();
+    const double ray_sin = ray_W.cross((q.p_W - index->Origin(q.frame)).normalized()).norm();
+    sheets.push_back({p_L.y(),
+                      index->X_LW(f).linear().row(1).transpose(),
+                      seen.verdict == Verdict::kFront,
+                      seen.behind,
+                      ray_sin});
   }
   if (sheets.size() > kMaxSheets) {
     std::nth_element(sheets.begin(),
@@ -356,13 +385,59 @@ std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpac
   return sheets;
 }
 
-// The bracketing pairs against q, over its sheets grouped by direction.
+// What the sheets on one side of a point (`side` +1 or -1) say of the surface there: the
+// nearest one's offset (mm) and how far the point lies behind that surface carried to the point's
+// own sheet, the lesser of the nearest sheet's depth behind and the line's through it and the next
+// sheet at least half as far again (a concave crease between the sides: the line clears the
+// point). NaN without two such sheets. Only sheets whose rays run along the point's own judge: a
+// sheet finding the point behind does not when the point's ray, followed back to that depth,
+// leaves the sheet's ray by more than half its offset (it may pass beside that surface).
+struct Side {
+  double s1{std::numeric_limits<double>::quiet_NaN()};
+  double behind{std::numeric_limits<double>::quiet_NaN()};
+};
+
+Side SideBehind(const std::vector<Sheet>& group, int side) {
+  std::vector<const Sheet*> on;
+  for (const Sheet& c : group) {
+    const double cos = std::sqrt(std::max(0.0, 1 - c.ray_sin * c.ray_sin));
+    if (side * c.s > kThroughMm &&
+        (c.behind <= 0 || c.behind * c.ray_sin <= 0.5 * std::abs(c.s) * cos))
+      on.push_back(&c);
+  }
+  std::sort(on.begin(), on.end(), [](const Sheet* a, const Sheet* b) {
+    return std::abs(a->s) < std::abs(b->s);
+  });
+  if (on.size() < 2 || !(on.front()->behind > 0)) return {};
+  const Sheet& n1 = *on.front();
+  const double s1 = std::abs(n1.s);
+  const auto n2 = std::find_if(
+      on.begin() + 1, on.end(), [&](const Sheet* c) { return std::abs(c->s) >= 1.5 * s1; });
+  if (n2 == on.end()) return {};
+  const double s2 = std::abs((*n2)->s);
+  return {s1, std::min(n1.behind, n1.behind + s1 * (n1.behind - (*n2)->behind) / (s2 - s1))};
+}
+
+// True if the point lies more than margin_mm behind the surface on both sides of it (SideBehind,
+// the nearest sheets at most bracket_mm apart) and no sheet through it finds it otherwise: its
+// own laser ray would have had to cross that surface to reach it. The occlusion half of the
+// visibility constraint (Merrell et al. 2007, s. 4.2), for sheets parallel to the point's own.
+bool Occluded(const std::vector<Sheet>& group, const FreeSpaceParams& params) {
+  for (const Sheet& c : group)
+    if (std::abs(c.s) <= kThroughMm && !(c.behind > params.margin_mm)) return false;
+  const Side a = SideBehind(group, -1), b = SideBehind(group, +1);
+  return a.s1 + b.s1 <= params.bracket_mm && a.behind > params.margin_mm &&
+         b.behind > params.margin_mm;
+}
+
+// The votes against q over its sheets grouped by direction: the bracketing pairs that find it in
+// front, and one where the group finds it occluded.
 int VotesAgainst(FrameIndex* index, const CloudPoint& q, const FreeSpaceParams& params) {
   std::vector<Sheet> sheets = Judges(index, q, params);
   int votes = 0;
   while (!sheets.empty()) {
-    const Sheet ref = sheets.front();
-    votes += BracketingPairs(ParallelTo(ref, &sheets), params.bracket_mm);
+    const std::vector<Sheet> group = ParallelTo(sheets.front(), &sheets);
+    votes += BracketingPairs(group, params.bracket_mm) + (Occluded(group, params) ? 1 : 0);
   }
   return votes;
 }

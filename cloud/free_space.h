@@ -4,12 +4,15 @@
 // point of another frame that lies in that space contradicts the stripe; where two parallel
 // sheets on either side of the point both say so (in front of their stripes, or of every sample
 // about a depth jump in them), the lone point is the one taken to be wrong (stray light, a
-// ghost). This is the visibility
-// constraint of depth-map fusion (Merrell et al., "Real-time visibility-based fusion of depth
-// maps", ICCV 2007, s. 4.2: a "free-space violation"), with the laser sheet as the depth map. It
-// needs views of one place from other frames: in a scan's stream, the neighbouring frames of a
-// pass and of the pass before (StreamFrames); on the adaptive strategy's merged passes, every
-// frame.
+// ghost). The same holds the other way round: a point behind the surface that the sheets on both
+// sides of it see, along rays that run along its own, could only have been lit through that
+// surface (occluded; the line through each side's two nearest sheets must pass in front of it
+// too, so the apex of a concave crease is not). This is the visibility constraint of depth-map
+// fusion (Merrell et al., "Real-time visibility-based fusion of depth maps", ICCV 2007, s. 4.2:
+// a "free-space violation", and the occlusion that is its converse), with the laser sheet as the
+// depth map. It needs views of one place from other frames: in a scan's stream, the neighbouring
+// frames of a pass and of the pass before (StreamFrames); on the adaptive strategy's merged
+// passes, every frame.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -32,7 +35,8 @@ struct FreeSpaceParams {
   /// (a ridge, a slot) is what the check can mistake. (0, 10].
   double bracket_mm{1.2};
   /// A point is in a sheet's free space when it lies this far (mm) in front of the stripe along
-  /// the sheet's laser ray: below the 0.5 mm outlier threshold, ten times the sensor's noise.
+  /// the sheet's laser ray, occluded when this far behind: below the 0.5 mm outlier threshold,
+  /// ten times the sensor's noise.
   double margin_mm{0.3};
   /// The two samples about a point's laser angle judge only when they lie this close (mm)
   /// across, else it is a gap. When they lie this close in range too, and the samples within
@@ -51,7 +55,8 @@ FreeSpaceParams LoadFreeSpaceParams(const YamlNode& node);
 
 /// For each point of `cloud`, the pairs of other frames whose parallel sheets bracket it and
 /// both of whose stripes it lies in front of, with no parallel sheet between them it does not
-/// (FreeSpaceParams). `X_WP[frame]` is each frame's probe pose in the cloud's frame; the sheet is
+/// (FreeSpaceParams), plus one for each direction of parallel sheets that finds it occluded.
+/// `X_WP[frame]` is each frame's probe pose in the cloud's frame; the sheet is
 /// `laser_plane_P` (Probe::laser_plane_P), its rays from P's origin projected onto it. At most
 /// the 64 nearest sheets judge a point. Throws Error for a point whose frame has no pose, or a
 /// laser plane that contains no ray along z_P.

@@ -28,7 +28,7 @@ enum class RejectReason : uint8_t {
   kTwoCamera,    ///< The other camera sees the same laser line elsewhere (cloud/two_camera.h).
   kLaserShadow,  ///< Behind a surface both cameras confirm, along its laser ray (laser_shadow.h).
   kShoulder,     ///< Light beside the peak above the stripe's own Gaussian: other light merged in.
-  kFreeSpace,    ///< In front of the stripes of neighbouring frames that bracket it (free_space.h).
+  kFreeSpace,    ///< In front of, or occluded behind, neighbouring frames' stripes (free_space.h).
 };
 
 /// The number of RejectReason values.

@@ -83,12 +83,79 @@ TEST(FreeSpaceTest, APointInFrontOfBothBracketingStripesIsInTheirFreeSpace) {
   EXPECT_EQ(FreeSpaceVotes(c, flat.poses, kSheet, Bracket(0.6)).back(), 0);
 }
 
-TEST(FreeSpaceTest, APointBehindTheStripesIsNotJudged) {
-  // Free space says nothing of what lies behind a stripe: a point 3 mm inside the part there may
-  // be a ghost, or a surface the sheets could not reach.
+// The votes against a point of `r`'s frame `frame` itself (a raster's own point).
+int OwnVotes(const Raster& r, uint32_t frame, const Vector3d& p_W, const FreeSpaceParams& p = {}) {
+  PointCloud c = r.cloud;
+  c.push_back(At(p_W, frame));
+  return FreeSpaceVotes(c, r.poses, kSheet, p).back();
+}
+
+// The votes against a point of a frame added to `r`, looking down from (0, y, 100) with its line
+// along x_W.
+int VotesFrom(const Raster& r, double y, const Vector3d& p_W, const FreeSpaceParams& p = {}) {
+  std::vector<RigidTransform> poses = r.poses;
+  poses.push_back(LookingDown(Vector3d::UnitX(), 100, y));
+  PointCloud c = r.cloud;
+  c.push_back(At(p_W, static_cast<uint32_t>(poses.size() - 1)));
+  return FreeSpaceVotes(c, poses, kSheet, p).back();
+}
+
+TEST(FreeSpaceTest, APointBehindTheSurfaceBothSidesSeeAlongItsOwnRayIsOccluded) {
+  // Sheets y = 0, 0.5, ..., 2 see a top at z = 5. A point 3 mm inside it, of a frame whose laser
+  // ray reaches it along theirs, could only have been lit through that top: one vote (the
+  // crossing frame from (0, 0, 100) and a raster frame from (0, 0.75, 100) alike).
   const Raster top({5, 5, 5, 5, 5});
-  EXPECT_EQ(top.VotesAt({0, 0.75, 2}, Bracket(1.2)), 0);
-  EXPECT_EQ(top.VotesAt({0, 0.75, 30}, Bracket(1.2)), 3);
+  EXPECT_EQ(top.VotesAt({0, 0.75, 2}, Bracket(1.2)), 1);
+  EXPECT_EQ(VotesFrom(top, 0.75, {0, 0.75, 2}), 1);
+  EXPECT_EQ(VotesFrom(top, 0.75, {0, 0.75, 4.8}), 0);      // within the 0.3 mm margin
+  EXPECT_EQ(top.VotesAt({0, 0.75, 30}, Bracket(1.2)), 3);  // in front: the bracketing pairs
+  // A frame looking from 50 mm aside reaches the point at 27 degrees to the sheets' rays: 3 mm
+  // back along its ray it is 1.5 mm across, beyond the sheets about it. That top may not be in
+  // its way; nothing is judged.
+  EXPECT_EQ(VotesFrom(top, -50, {0, 0.75, 2}), 0);
+  // Both sides must see it: past the sheets' ends, or with the sheets of one side only, no.
+  EXPECT_EQ(VotesFrom(top, 2.0, {0, 2.0, 2}), 0);
+  EXPECT_EQ(VotesFrom(top, 0.75, {25, 0.75, 2}), 0);
+  // Each side needs two sheets, the second at least half as far again beyond the first: with a
+  // 0.6 mm bracket only y = 0.5 and 1 reach the point.
+  EXPECT_EQ(VotesFrom(top, 0.75, {0, 0.75, 2}, Bracket(0.6)), 0);
+}
+
+TEST(FreeSpaceTest, ASheetFromElsewhereBesideThePointDoesNotClearIt) {
+  // Another pass's frame, looking from 60 mm aside, has its sheet 0.1 um beside the point: it
+  // is the nearest on that side, but its ray meets the point's at 31 degrees, so it says nothing
+  // of what lies along the point's ray, and the raster's sheets beyond it judge.
+  const Raster top({5, 5, 5, 5, 5});
+  std::vector<RigidTransform> poses = top.poses;
+  PointCloud c = top.cloud;
+  RigidTransform aside = LookingDown(Vector3d::UnitX(), 100, 0.7501);
+  aside.translation().x() = -60;
+  poses.push_back(aside);
+  for (int i = -200; i <= 200; ++i) c.push_back(At({0.1 * i, 0.7501, 5}, poses.size() - 1));
+  poses.push_back(LookingDown(Vector3d::UnitX(), 100, 0.75));
+  c.push_back(At({0, 0.75, 2}, poses.size() - 1));
+  EXPECT_EQ(FreeSpaceVotes(c, poses, kSheet, {}).back(), 1);
+}
+
+TEST(FreeSpaceTest, AGlowBelowTheFloorBesideAWallIsOccludedButTheFootIsNot) {
+  // A wall along the sheets rises between y = 1 and 1.5. A raster frame's own points at y = 1:
+  // the floor at its foot is seen by the floor's sheets alike; the sheet's tail glowing on the
+  // floor beyond, triangulated 1.2 mm below it, lies behind the floor on one side and the wall
+  // on the other.
+  const Raster wall({0, 0, 0, 10, 10});
+  EXPECT_EQ(OwnVotes(wall, 2, {0, 1, 0}), 0);
+  EXPECT_EQ(OwnVotes(wall, 2, {0, 1, -1.2}), 1);
+  EXPECT_EQ(OwnVotes(wall, 3, {0, 1.5, 10}), 0);  // the wall's top edge
+}
+
+TEST(FreeSpaceTest, TheApexOfAConcaveCreaseIsNotOccluded) {
+  // A V groove along the sheets, 50 degree flanks (z = 1.2 |y - 1|): the sheets either side of
+  // its apex see the flanks 0.6 mm nearer the laser, yet the apex is open to its own ray. The
+  // line through each side's two sheets reaches the apex and clears it; a point 0.6 mm below
+  // those lines is occluded.
+  const Raster groove({1.2, 0.6, 0, 0.6, 1.2});
+  EXPECT_EQ(OwnVotes(groove, 2, {0, 1, 0}), 0);
+  EXPECT_EQ(OwnVotes(groove, 2, {0, 1, -0.6}), 1);
 }
 
 TEST(FreeSpaceTest, AGapJudgesNothingAndADepthJumpOnlyOutsideItsSpan) {
