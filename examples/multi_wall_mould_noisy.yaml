@@ -32,4 +32,7 @@ scan:
 sensor:
   preset: industrial_cmos   # PSF, ambient light, shot and read noise, dark offset, speckle, 10 bits
 extractor:
-  method: gaussian
+  # Through this sensor the three-sample Gaussian fit's noise alone (0.032 mm at the floor, 175 mm
+  # from the laser) is above the paper's 31 um; O'Gorman's is 0.58 of it on docs/validation.md's
+  # planar sweep and it still gives several candidates per column (docs/robust.md).
+  method: ogorman

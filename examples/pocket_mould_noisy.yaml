@@ -23,3 +23,8 @@ scan:
   pass_direction: y
 sensor:
   preset: industrial_cmos   # PSF, ambient light, shot and read noise, dark offset, speckle, 10 bits
+extractor:
+  # O'Gorman: through this sensor its noise is 0.58 of the Gaussian fit's (docs/validation.md's
+  # planar sweep), with several candidates per column for the robust reconstruction
+  # (docs/robust.md).
+  method: ogorman
