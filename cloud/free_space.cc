@@ -107,7 +107,7 @@ class FrameIndex {
     X_LW_.reserve(X_WP.size());
     for (const auto& X : X_WP) {
       X_LW_.push_back(X_LP * X.inverse());
-      origin_W_.push_back(X.translation());
+      origin_W_.push_back(X_LW_.back().inverse().translation());
     }
     for (const auto& q : cloud) {
       POVSCAN_THROW_UNLESS(q.frame < X_WP.size(),
@@ -130,7 +130,7 @@ class FrameIndex {
 
   const std::vector<Polar>& Stripe(uint32_t f) const { return stripes_[f]; }
   const RigidTransform& X_LW(uint32_t f) const { return X_LW_[f]; }
-  // Frame f's laser origin (P's origin) in the world.
+  // The origin of frame f's laser rays (L's: P's origin projected onto the sheet) in the world.
   const Eigen::Vector3d& Origin(uint32_t f) const { return origin_W_[f]; }
 
   // The frames whose fans pass within `reach` of p_W (IndexFan), each once.
@@ -215,6 +215,7 @@ enum class Verdict { kNone, kFront, kNotFront };
 struct Seen {
   Verdict verdict{Verdict::kNone};
   double behind{0};
+  bool gap{false};  // kNone at a gap no wider than bracket_mm: behind is that of both its ends
 };
 
 // The stripe's samples near a point's ray that judge it: at most this many either side of the
@@ -266,7 +267,7 @@ Window NearRay(const std::vector<Polar>& stripe,
 // kFront: p lies more than the margin in front of the stripe, interpolated between the two
 // samples about its angle where the samples near its ray are continuous, or else (a depth jump,
 // a face the sheet grazes) in front of every one of them; kNone: outside the stripe, at a gap in
-// it, or within a jump's span of ranges.
+// it (Seen::gap where it is no wider than bracket_mm), or within a jump's span of ranges.
 Seen Judge(const std::vector<Polar>& stripe,
            const Eigen::Vector3d& p_L,
            const FreeSpaceParams& params) {
@@ -277,7 +278,10 @@ Seen Judge(const std::vector<Polar>& stripe,
   const Polar& a = *(it - 1);
   const Polar& b = *it;
   const double across = 0.5 * (a.range + b.range) * (b.angle - a.angle);
-  if (across > params.continuity_mm) return {};
+  if (across > params.continuity_mm) {
+    if (across > params.bracket_mm) return {};
+    return {Verdict::kNone, p.range - std::max(a.range, b.range), true};
+  }
   // The samples within continuity_mm across of p's ray. Unless they lie on a line within
   // continuity_mm, with a and b this close in range, the first surface along the ray is known
   // only to lie within their span.
@@ -296,14 +300,15 @@ Seen Judge(const std::vector<Polar>& stripe,
 
 // A nearby frame's sheet that judged the point: its signed distance from the sheet (mm), the
 // sheet's normal (both in the world), whether the point lies in front of its stripe, how far it
-// lies behind it (Seen::behind) and the sine of the angle between the sheet's laser ray through
-// the point and the point's own.
+// lies behind it (Seen::behind), the cosine and sine of the angle between the sheet's laser ray
+// through the point and the point's own, and whether it judged at a gap (Seen::gap).
 struct Sheet {
   double s;
   Eigen::Vector3d n_W;
   bool front;
   double behind;
-  double ray_sin;
+  double ray_cos, ray_sin;
+  bool gap;
 };
 
 // A sheet this close to a point (mm) passes through it: it lies on neither side.
@@ -319,7 +324,8 @@ std::vector<Sheet> ParallelTo(const Sheet& ref, std::vector<Sheet>* sheets) {
   for (const Sheet& c : *sheets) {
     const double cos = ref.n_W.dot(c.n_W);
     if (std::abs(cos) >= kParallelCos)
-      group.push_back({cos > 0 ? c.s : -c.s, ref.n_W, c.front, c.behind, c.ray_sin});
+      group.push_back(
+          {cos > 0 ? c.s : -c.s, ref.n_W, c.front, c.behind, c.ray_cos, c.ray_sin, c.gap});
     else
       rest.push_back(c);
   }
@@ -331,7 +337,7 @@ std::vector<Sheet> ParallelTo(const Sheet& ref, std::vector<Sheet>* sheets) {
 // the first that does not (it vetoes every pair beyond): `side` +1 or -1; a sheet through the
 // point that does not find it in front vetoes both sides.
 std::vector<double> FrontRun(std::vector<Sheet> group, int side) {
-  std::erase_if(group, [&](const Sheet& c) { return side * c.s < 0; });
+  std::erase_if(group, [&](const Sheet& c) { return side * c.s < 0 || c.gap; });
   // Nearest first; at one offset, a sheet that disagrees before one that agrees.
   std::sort(group.begin(), group.end(), [&](const Sheet& a, const Sheet& b) {
     return std::make_tuple(side * a.s, a.front) < std::make_tuple(side * b.s, b.front);
@@ -365,15 +371,17 @@ std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpac
     const Eigen::Vector3d p_L = index->X_LW(f) * q.p_W;
     if (std::abs(p_L.y()) > params.bracket_mm) continue;
     const Seen seen = Judge(index->Stripe(f), p_L, params);
-    if (seen.verdict == Verdict::kNone) continue;
+    if (seen.verdict == Verdict::kNone && !seen.gap) continue;
     const Eigen::Vector3d ray_W =
         index->X_LW(f).linear().transpose() * Eigen::Vector3d(p_L.x(), 0, p_L.z()).normalized();
-    const double ray_sin = ray_W.cross((q.p_W - index->Origin(q.frame)).normalized()).norm();
+    const Eigen::Vector3d own_W = (q.p_W - index->Origin(q.frame)).normalized();
     sheets.push_back({p_L.y(),
                       index->X_LW(f).linear().row(1).transpose(),
                       seen.verdict == Verdict::kFront,
                       seen.behind,
-                      ray_sin});
+                      ray_W.dot(own_W),
+                      ray_W.cross(own_W).norm(),
+                      seen.gap});
   }
   if (sheets.size() > kMaxSheets) {
     std::nth_element(sheets.begin(),
@@ -385,47 +393,54 @@ std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpac
   return sheets;
 }
 
-// What the sheets on one side of a point (`side` +1 or -1) say of the surface there: the
-// nearest one's offset (mm) and how far the point lies behind that surface carried to the point's
-// own sheet, the lesser of the nearest sheet's depth behind and the line's through it and the next
-// sheet at least half as far again (a concave crease between the sides: the line clears the
-// point). NaN without two such sheets. Only sheets whose rays run along the point's own judge: a
-// sheet finding the point behind does not when the point's ray, followed back to that depth,
-// leaves the sheet's ray by more than half its offset (it may pass beside that surface).
+// What the sheets on one side of a point say of the surface there: the nearest one's offset
+// (mm) and how far the point lies behind that surface (NaN: not known).
 struct Side {
   double s1{std::numeric_limits<double>::quiet_NaN()};
   double behind{std::numeric_limits<double>::quiet_NaN()};
 };
 
-Side SideBehind(const std::vector<Sheet>& group, int side) {
+// True if sheet c may say where the surface lies along the point's own ray: it finds the point
+// on or in front of its stripe (within margin_mm behind), or its ray runs along the point's own,
+// same way, so that the point's ray, followed back to the depth it lies behind, stays within
+// half the sheet's offset of the sheet's ray (it passes between the sides' surface points).
+bool AlongOwnRay(const Sheet& c, const FreeSpaceParams& params) {
+  return c.behind <= params.margin_mm ||
+         (c.ray_cos > 0 && c.behind * c.ray_sin <= 0.5 * std::abs(c.s) * c.ray_cos);
+}
+
+// The sheets on one side of the point (`side` +1 or -1) that may judge it (AlongOwnRay): how far
+// it lies behind the surface of the nearest, measured along its own ray, where that and the next
+// sheet at least half as far again agree within margin_mm (a level surface across the sheets,
+// as a floor or a face across them); else NaN. A side that slopes towards the point, as either
+// side of a concave crease, never judges it.
+Side SideBehind(const std::vector<Sheet>& group, int side, const FreeSpaceParams& params) {
   std::vector<const Sheet*> on;
-  for (const Sheet& c : group) {
-    const double cos = std::sqrt(std::max(0.0, 1 - c.ray_sin * c.ray_sin));
-    if (side * c.s > kThroughMm &&
-        (c.behind <= 0 || c.behind * c.ray_sin <= 0.5 * std::abs(c.s) * cos))
-      on.push_back(&c);
-  }
+  for (const Sheet& c : group)
+    if (side * c.s > kThroughMm && AlongOwnRay(c, params)) on.push_back(&c);
   std::sort(on.begin(), on.end(), [](const Sheet* a, const Sheet* b) {
     return std::abs(a->s) < std::abs(b->s);
   });
-  if (on.size() < 2 || !(on.front()->behind > 0)) return {};
+  if (on.empty()) return {};
   const Sheet& n1 = *on.front();
   const double s1 = std::abs(n1.s);
   const auto n2 = std::find_if(
       on.begin() + 1, on.end(), [&](const Sheet* c) { return std::abs(c->s) >= 1.5 * s1; });
   if (n2 == on.end()) return {};
-  const double s2 = std::abs((*n2)->s);
-  return {s1, std::min(n1.behind, n1.behind + s1 * (n1.behind - (*n2)->behind) / (s2 - s1))};
+  const double b1 = n1.behind * n1.ray_cos, b2 = (*n2)->behind * (*n2)->ray_cos;
+  if (!(std::abs(b2 - b1) <= params.margin_mm)) return {};
+  return {s1, std::min(b1, b2)};
 }
 
-// True if the point lies more than margin_mm behind the surface on both sides of it (SideBehind,
-// the nearest sheets at most bracket_mm apart) and no sheet through it finds it otherwise: its
-// own laser ray would have had to cross that surface to reach it. The occlusion half of the
-// visibility constraint (Merrell et al. 2007, s. 4.2), for sheets parallel to the point's own.
+// True if the point lies more than margin_mm behind a level surface on both sides of it
+// (SideBehind, the nearest sheets at most bracket_mm apart) and no sheet through it finds it
+// otherwise: its own laser ray would have had to cross that surface to reach it. The occlusion
+// half of the visibility constraint (Merrell et al. 2007, s. 4.2), judged by the sheets of one
+// direction (`group`), whichever way the point's own sheet lies.
 bool Occluded(const std::vector<Sheet>& group, const FreeSpaceParams& params) {
   for (const Sheet& c : group)
     if (std::abs(c.s) <= kThroughMm && !(c.behind > params.margin_mm)) return false;
-  const Side a = SideBehind(group, -1), b = SideBehind(group, +1);
+  const Side a = SideBehind(group, -1, params), b = SideBehind(group, +1, params);
   return a.s1 + b.s1 <= params.bracket_mm && a.behind > params.margin_mm &&
          b.behind > params.margin_mm;
 }

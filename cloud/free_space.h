@@ -1,18 +1,17 @@
 #pragma once
-// The free-space check across frames: a laser frame's sheet lights the first surface along each
-// of its rays, so the space between the laser origin and the stripe it measured is empty. A
-// point of another frame that lies in that space contradicts the stripe; where two parallel
-// sheets on either side of the point both say so (in front of their stripes, or of every sample
-// about a depth jump in them), the lone point is the one taken to be wrong (stray light, a
-// ghost). The same holds the other way round: a point behind the surface that the sheets on both
-// sides of it see, along rays that run along its own, could only have been lit through that
-// surface (occluded; the line through each side's two nearest sheets must pass in front of it
-// too, so the apex of a concave crease is not). This is the visibility constraint of depth-map
-// fusion (Merrell et al., "Real-time visibility-based fusion of depth maps", ICCV 2007, s. 4.2:
-// a "free-space violation", and the occlusion that is its converse), with the laser sheet as the
-// depth map. It needs views of one place from other frames: in a scan's stream, the neighbouring
-// frames of a pass and of the pass before (StreamFrames); on the adaptive strategy's merged
-// passes, every frame.
+// The free-space check across frames: a laser frame's sheet lights the first surface along each of
+// its rays, so the space between the laser origin and the stripe it measured is empty. A point of
+// another frame that lies in that space contradicts the stripe; where two parallel sheets on either
+// side of the point both say so (in front of their stripes, or of every sample about a depth jump
+// in them), the lone point is the one taken to be wrong (stray light, a ghost). The same holds the
+// other way round: a point behind a level surface that the sheets on both sides of it see, along
+// rays that run along its own, could only have been lit through that surface (occluded; a side that
+// slopes towards the point, as a concave crease's, does not judge). This is the visibility
+// constraint of depth-map fusion (Merrell et al., "Real-time visibility-based fusion of depth
+// maps", ICCV 2007, s. 4.2: a "free-space violation", and the occlusion that is its converse), with
+// the laser sheet as the depth map. It needs views of one place from other frames: in a scan's
+// stream, the neighbouring frames of a pass and of the pass before (StreamFrames); on the adaptive
+// strategy's merged passes, every frame.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -45,7 +44,8 @@ struct FreeSpaceParams {
   /// (or a face grazed along its rays): only a point in front of all of them is in front, only
   /// one behind all of them behind. (0, 2].
   double continuity_mm{0.5};
-  /// A point is rejected when at least this many bracketing pairs contradict it.
+  /// A point is rejected when at least this many votes contradict it: bracketing pairs, and one
+  /// per direction of sheets that finds it occluded.
   int min_votes{1};
 };
 

@@ -100,6 +100,25 @@ int VotesFrom(const Raster& r, double y, const Vector3d& p_W, const FreeSpacePar
   return FreeSpaceVotes(c, poses, kSheet, p).back();
 }
 
+// A probe at `o` aimed at p_W (z_P towards it) with its laser line along x_W: its sheet holds
+// both.
+RigidTransform Aimed(const Vector3d& o, const Vector3d& p_W) {
+  const Vector3d z = (p_W - o).normalized();
+  RigidTransform X = RigidTransform::Identity();
+  X.linear() << Vector3d::UnitX(), z.cross(Vector3d::UnitX()), z;
+  X.translation() = o;
+  return X;
+}
+
+// The votes against p_W as a point of a frame added to `r` at `o`, aimed at it (Aimed).
+int VotesAimed(const Raster& r, const Vector3d& o, const Vector3d& p_W) {
+  std::vector<RigidTransform> poses = r.poses;
+  poses.push_back(Aimed(o, p_W));
+  PointCloud c = r.cloud;
+  c.push_back(At(p_W, static_cast<uint32_t>(poses.size() - 1)));
+  return FreeSpaceVotes(c, poses, kSheet, {}).back();
+}
+
 TEST(FreeSpaceTest, APointBehindTheSurfaceBothSidesSeeAlongItsOwnRayIsOccluded) {
   // Sheets y = 0, 0.5, ..., 2 see a top at z = 5. A point 3 mm inside it, of a frame whose laser
   // ray reaches it along theirs, could only have been lit through that top: one vote (the
@@ -109,29 +128,40 @@ TEST(FreeSpaceTest, APointBehindTheSurfaceBothSidesSeeAlongItsOwnRayIsOccluded) 
   EXPECT_EQ(VotesFrom(top, 0.75, {0, 0.75, 2}), 1);
   EXPECT_EQ(VotesFrom(top, 0.75, {0, 0.75, 4.8}), 0);      // within the 0.3 mm margin
   EXPECT_EQ(top.VotesAt({0, 0.75, 30}, Bracket(1.2)), 3);  // in front: the bracketing pairs
-  // A frame looking from 50 mm aside reaches the point at 27 degrees to the sheets' rays: 3 mm
+  // A frame at (0, -50, 100) aimed at the point reaches it at 27 degrees to the sheets' rays: 3 mm
   // back along its ray it is 1.5 mm across, beyond the sheets about it. That top may not be in
-  // its way; nothing is judged.
-  EXPECT_EQ(VotesFrom(top, -50, {0, 0.75, 2}), 0);
+  // its way; nothing is judged. From straight above, the same point is occluded.
+  EXPECT_EQ(VotesAimed(top, {0, -50, 100}, {0, 0.75, 2}), 0);
+  EXPECT_EQ(VotesAimed(top, {0, 0.75, 100}, {0, 0.75, 2}), 1);
+  // Seen from below (a frame at (0, 0.75, -100) looking up), the top's underside is open to the
+  // point's ray: rays the other way round never judge.
+  EXPECT_EQ(VotesAimed(top, {0, 0.75, -100}, {0, 0.75, 4}), 0);
   // Both sides must see it: past the sheets' ends, or with the sheets of one side only, no.
   EXPECT_EQ(VotesFrom(top, 2.0, {0, 2.0, 2}), 0);
   EXPECT_EQ(VotesFrom(top, 0.75, {25, 0.75, 2}), 0);
   // Each side needs two sheets, the second at least half as far again beyond the first: with a
   // 0.6 mm bracket only y = 0.5 and 1 reach the point.
   EXPECT_EQ(VotesFrom(top, 0.75, {0, 0.75, 2}, Bracket(0.6)), 0);
+  // A sheet through the point that finds it on its stripe vetoes: a slot 1 mm wide whose floor
+  // sheet 1 alone sees.
+  const Raster slot({5, 5, 0, 5, 5});
+  EXPECT_EQ(top.VotesAt({0, 1, 2}, Bracket(1.2)), 1);
+  EXPECT_EQ(slot.VotesAt({0, 1, 0}, Bracket(1.2)), 0);
 }
 
-TEST(FreeSpaceTest, ASheetFromElsewhereBesideThePointDoesNotClearIt) {
-  // Another pass's frame, looking from 60 mm aside, has its sheet 0.1 um beside the point: it
-  // is the nearest on that side, but its ray meets the point's at 31 degrees, so it says nothing
-  // of what lies along the point's ray, and the raster's sheets beyond it judge.
+TEST(FreeSpaceTest, ASheetFromElsewhereBesideThePointDoesNotJudgeIt) {
+  // Another pass's frame, looking from 60 mm aside, has its sheet 0.1 um beside the point, the
+  // nearest on that side. Its oblique ray meets a surface 25 mm up (a feature the point's own ray
+  // passes beside), which would make that side uneven and clear the point. Its ray meets the
+  // point's at 31 degrees, so it says nothing of what lies along the point's ray: the raster's
+  // sheets judge.
   const Raster top({5, 5, 5, 5, 5});
   std::vector<RigidTransform> poses = top.poses;
   PointCloud c = top.cloud;
   RigidTransform aside = LookingDown(Vector3d::UnitX(), 100, 0.7501);
   aside.translation().x() = -60;
   poses.push_back(aside);
-  for (int i = -200; i <= 200; ++i) c.push_back(At({0.1 * i, 0.7501, 5}, poses.size() - 1));
+  for (int i = -200; i <= 200; ++i) c.push_back(At({0.1 * i, 0.7501, 30}, poses.size() - 1));
   poses.push_back(LookingDown(Vector3d::UnitX(), 100, 0.75));
   c.push_back(At({0, 0.75, 2}, poses.size() - 1));
   EXPECT_EQ(FreeSpaceVotes(c, poses, kSheet, {}).back(), 1);
@@ -148,14 +178,41 @@ TEST(FreeSpaceTest, AGlowBelowTheFloorBesideAWallIsOccludedButTheFootIsNot) {
   EXPECT_EQ(OwnVotes(wall, 3, {0, 1.5, 10}), 0);  // the wall's top edge
 }
 
+TEST(FreeSpaceTest, AGapNoWiderThanTheBracketJudgesOcclusionByItsEnds) {
+  // Past a rib's end the frames on its side see its top (z = 10, x < 0) and then the floor
+  // beyond its unseen face (z = 0, from x = w on): a gap at the laser angles between. A point of
+  // frame 2 on the floor's side, triangulated 1.2 mm below the floor at x = 0.4, lies behind both
+  // ends of a 0.85 mm gap: its ray met the rib or the floor first. A 1.5 mm gap, wider than the
+  // bracket, says nothing.
+  for (const double w : {0.85, 1.5}) {
+    Raster rib({0, 0, 0, 10, 10});
+    for (CloudPoint& q : rib.cloud)
+      if (q.frame >= 3 && q.p_W.x() >= 0) q.p_W.z() = 0;
+    std::erase_if(rib.cloud, [&](const CloudPoint& q) {
+      return q.frame >= 3 && q.p_W.x() > 0 && q.p_W.x() < w - 1e-9;
+    });
+    EXPECT_EQ(OwnVotes(rib, 2, {0.4, 1, -1.2}), w < 1.2 ? 1 : 0) << w;
+    EXPECT_EQ(OwnVotes(rib, 2, {0.4, 1, 0}), 0) << w;  // the floor itself
+  }
+  // Nor does a gap veto the free space it does not see: a point 5 mm above a floor whose sheet
+  // y = 1 has a 0.85 mm gap there is in front of the sheets 0.5 and 1.5 that bracket it.
+  Raster floor({0, 0, 0, 0, 0});
+  std::erase_if(floor.cloud, [](const CloudPoint& q) {
+    return q.frame == 2 && q.p_W.x() > 0 && q.p_W.x() < 0.85 - 1e-9;
+  });
+  EXPECT_EQ(floor.VotesAt({0.4, 0.9, 5}, Bracket(1.2)), 1);
+}
+
 TEST(FreeSpaceTest, TheApexOfAConcaveCreaseIsNotOccluded) {
   // A V groove along the sheets, 50 degree flanks (z = 1.2 |y - 1|): the sheets either side of
-  // its apex see the flanks 0.6 mm nearer the laser, yet the apex is open to its own ray. The
-  // line through each side's two sheets reaches the apex and clears it; a point 0.6 mm below
-  // those lines is occluded.
+  // its apex see the flanks 0.6 mm nearer the laser, yet the apex is open to its own ray. Each
+  // side slopes towards the point, so neither judges it.
   const Raster groove({1.2, 0.6, 0, 0.6, 1.2});
   EXPECT_EQ(OwnVotes(groove, 2, {0, 1, 0}), 0);
-  EXPECT_EQ(OwnVotes(groove, 2, {0, 1, -0.6}), 1);
+  // A groove with flat tops either side, 1.5 mm wide and 1.3 mm deep (60 degree flanks): the
+  // nearest sheets see the flanks 0.87 mm up, the next ones the tops, 1.3 mm up.
+  const Raster notch({1.3, 1.3, 1.3 * 0.5 / 0.75, 0, 1.3 * 0.5 / 0.75, 1.3, 1.3});
+  EXPECT_EQ(OwnVotes(notch, 3, {0, 1.5, 0}), 0);
 }
 
 TEST(FreeSpaceTest, AGapJudgesNothingAndADepthJumpOnlyOutsideItsSpan) {
@@ -219,7 +276,7 @@ TEST(FreeSpaceTest, AStepBetweenTheSheetsKeepsItsEdgeWallAndFoot) {
   }
   EXPECT_EQ(step.VotesAt({0, 0.75, 30}, Bracket(0.6)), 1);  // a ghost above the step
   EXPECT_EQ(step.VotesAt({0, 0.25, 3}, Bracket(0.6)), 1);   // a ghost 3 mm above the low floor
-  EXPECT_EQ(step.VotesAt({0, 1.25, 2}, Bracket(0.6)), 0);   // inside the high part: behind
+  EXPECT_EQ(step.VotesAt({0, 1.25, 2}, Bracket(0.6)), 0);  // inside the high part: one sheet a side
 }
 
 TEST(FreeSpaceTest, ASheetBetweenTheBracketingPairThatDisagreesVetoesIt) {
