@@ -215,7 +215,9 @@ enum class Verdict { kNone, kFront, kNotFront };
 struct Seen {
   Verdict verdict{Verdict::kNone};
   double behind{0};
-  bool gap{false};  // kNone at a gap no wider than bracket_mm: behind is that of both its ends
+  // kNone at a step's gap (no wider than bracket_mm, its ends more than continuity_mm apart in
+  // range): behind is that of both its ends.
+  bool gap{false};
 };
 
 // The stripe's samples near a point's ray that judge it: at most this many either side of the
@@ -267,7 +269,7 @@ Window NearRay(const std::vector<Polar>& stripe,
 // kFront: p lies more than the margin in front of the stripe, interpolated between the two
 // samples about its angle where the samples near its ray are continuous, or else (a depth jump,
 // a face the sheet grazes) in front of every one of them; kNone: outside the stripe, at a gap in
-// it (Seen::gap where it is no wider than bracket_mm), or within a jump's span of ranges.
+// it (Seen::gap at a step's), or within a jump's span of ranges.
 Seen Judge(const std::vector<Polar>& stripe,
            const Eigen::Vector3d& p_L,
            const FreeSpaceParams& params) {
@@ -279,7 +281,10 @@ Seen Judge(const std::vector<Polar>& stripe,
   const Polar& b = *it;
   const double across = 0.5 * (a.range + b.range) * (b.angle - a.angle);
   if (across > params.continuity_mm) {
-    if (across > params.bracket_mm) return {};
+    // A step whose face the stripe does not hold: the ray met one of its two surfaces or the face
+    // between them first. Ends at one range may hide a pit, a hole: nothing is known.
+    if (across > params.bracket_mm || std::abs(b.range - a.range) <= params.continuity_mm)
+      return {};
     return {Verdict::kNone, p.range - std::max(a.range, b.range), true};
   }
   // The samples within continuity_mm across of p's ray. Unless they lie on a line within
@@ -401,19 +406,20 @@ struct Side {
 };
 
 // True if sheet c may say where the surface lies along the point's own ray: it finds the point
-// on or in front of its stripe (within margin_mm behind), or its ray runs along the point's own,
-// same way, so that the point's ray, followed back to the depth it lies behind, stays within
-// half the sheet's offset of the sheet's ray (it passes between the sides' surface points).
+// on or in front of its stripe (within margin_mm behind: it may clear the point, from any
+// direction), or its ray runs along the point's own, the same way, so that the point's ray,
+// followed back to the depth it lies behind, stays within half the sheet's offset of the sheet's
+// ray (it passes between the sides' surface points; a ray the other way round never does).
 bool AlongOwnRay(const Sheet& c, const FreeSpaceParams& params) {
-  return c.behind <= params.margin_mm ||
-         (c.ray_cos > 0 && c.behind * c.ray_sin <= 0.5 * std::abs(c.s) * c.ray_cos);
+  return c.behind <= params.margin_mm || c.behind * c.ray_sin <= 0.5 * std::abs(c.s) * c.ray_cos;
 }
 
 // The sheets on one side of the point (`side` +1 or -1) that may judge it (AlongOwnRay): how far
-// it lies behind the surface of the nearest, measured along its own ray, where that and the next
-// sheet at least half as far again agree within margin_mm (a level surface across the sheets,
-// as a floor or a face across them); else NaN. A side that slopes towards the point, as either
-// side of a concave crease, never judges it.
+// it lies behind the surface they see, measured along its own ray (by |cos|, so that a sheet
+// the other way round keeps its sign), the lesser of the nearest sheet's depth and the next
+// one's at least half as far again, where the two agree within margin_mm (a level surface
+// across the sheets, as a floor, a top or a face across them); else NaN. A side that slopes
+// either way by more than that, as either side of a concave crease, never judges it.
 Side SideBehind(const std::vector<Sheet>& group, int side, const FreeSpaceParams& params) {
   std::vector<const Sheet*> on;
   for (const Sheet& c : group)
@@ -427,7 +433,8 @@ Side SideBehind(const std::vector<Sheet>& group, int side, const FreeSpaceParams
   const auto n2 = std::find_if(
       on.begin() + 1, on.end(), [&](const Sheet* c) { return std::abs(c->s) >= 1.5 * s1; });
   if (n2 == on.end()) return {};
-  const double b1 = n1.behind * n1.ray_cos, b2 = (*n2)->behind * (*n2)->ray_cos;
+  const double b1 = n1.behind * std::abs(n1.ray_cos);
+  const double b2 = (*n2)->behind * std::abs((*n2)->ray_cos);
   if (!(std::abs(b2 - b1) <= params.margin_mm)) return {};
   return {s1, std::min(b1, b2)};
 }

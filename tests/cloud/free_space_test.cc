@@ -178,25 +178,34 @@ TEST(FreeSpaceTest, AGlowBelowTheFloorBesideAWallIsOccludedButTheFootIsNot) {
   EXPECT_EQ(OwnVotes(wall, 3, {0, 1.5, 10}), 0);  // the wall's top edge
 }
 
-TEST(FreeSpaceTest, AGapNoWiderThanTheBracketJudgesOcclusionByItsEnds) {
-  // Past a rib's end the frames on its side see its top (z = 10, x < 0) and then the floor
+TEST(FreeSpaceTest, AStepsGapNoWiderThanTheBracketJudgesOcclusionByItsEnds) {
+  // Past a rib's end the frames on its side see its top (z = 10, x <= 0) and then the floor
   // beyond its unseen face (z = 0, from x = w on): a gap at the laser angles between. A point of
   // frame 2 on the floor's side, triangulated 1.2 mm below the floor at x = 0.4, lies behind both
-  // ends of a 0.85 mm gap: its ray met the rib or the floor first. A 1.5 mm gap, wider than the
-  // bracket, says nothing.
+  // ends of a gap about 0.85 mm wide: its ray met the rib's top, its face or the floor first. A
+  // 1.5 mm gap, wider than the bracket, says nothing.
   for (const double w : {0.85, 1.5}) {
     Raster rib({0, 0, 0, 10, 10});
     for (CloudPoint& q : rib.cloud)
-      if (q.frame >= 3 && q.p_W.x() >= 0) q.p_W.z() = 0;
+      if (q.frame >= 3 && q.p_W.x() > 0) q.p_W.z() = 0;
     std::erase_if(rib.cloud, [&](const CloudPoint& q) {
       return q.frame >= 3 && q.p_W.x() > 0 && q.p_W.x() < w - 1e-9;
     });
     EXPECT_EQ(OwnVotes(rib, 2, {0.4, 1, -1.2}), w < 1.2 ? 1 : 0) << w;
     EXPECT_EQ(OwnVotes(rib, 2, {0.4, 1, 0}), 0) << w;  // the floor itself
   }
+  // A gap whose ends lie at one range may hide a pit: a point on the floor of a pit 1 mm deep and
+  // 0.85 mm wide that only its own frame sees is kept.
+  Raster pit({0, 0, 0, 0, 0});
+  std::erase_if(pit.cloud, [](const CloudPoint& q) {
+    return q.frame >= 1 && q.frame <= 3 && q.p_W.x() > 0 && q.p_W.x() < 0.85 - 1e-9;
+  });
+  EXPECT_EQ(VotesFrom(pit, 0.75, {0.4, 0.75, -1}), 0);
   // Nor does a gap veto the free space it does not see: a point 5 mm above a floor whose sheet
-  // y = 1 has a 0.85 mm gap there is in front of the sheets 0.5 and 1.5 that bracket it.
+  // y = 1 has a step's 0.85 mm gap there is in front of the sheets 0.5 and 1.5 that bracket it.
   Raster floor({0, 0, 0, 0, 0});
+  for (CloudPoint& q : floor.cloud)
+    if (q.frame == 2 && q.p_W.x() <= 0) q.p_W.z() = -2;
   std::erase_if(floor.cloud, [](const CloudPoint& q) {
     return q.frame == 2 && q.p_W.x() > 0 && q.p_W.x() < 0.85 - 1e-9;
   });
