@@ -328,11 +328,13 @@ std::vector<Sheet> ParallelTo(const Sheet& ref, std::vector<Sheet>* sheets) {
   std::vector<Sheet> group, rest;
   for (const Sheet& c : *sheets) {
     const double cos = ref.n_W.dot(c.n_W);
-    if (std::abs(cos) >= kParallelCos)
-      group.push_back(
-          {cos > 0 ? c.s : -c.s, ref.n_W, c.front, c.behind, c.ray_cos, c.ray_sin, c.gap});
-    else
+    if (std::abs(cos) >= kParallelCos) {
+      group.push_back(c);
+      group.back().s = cos > 0 ? c.s : -c.s;
+      group.back().n_W = ref.n_W;
+    } else {
       rest.push_back(c);
+    }
   }
   sheets->swap(rest);
   return group;
@@ -371,6 +373,7 @@ int BracketingPairs(const std::vector<Sheet>& group, double bracket_mm) {
 // The sheets of the other frames within bracket_mm of q that judge it: the kMaxSheets nearest.
 std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpaceParams& params) {
   std::vector<Sheet> sheets;
+  const Eigen::Vector3d own_W = (q.p_W - index->Origin(q.frame)).normalized();
   for (uint32_t f : index->Near(q.p_W)) {
     if (f == q.frame) continue;
     const Eigen::Vector3d p_L = index->X_LW(f) * q.p_W;
@@ -379,7 +382,6 @@ std::vector<Sheet> Judges(FrameIndex* index, const CloudPoint& q, const FreeSpac
     if (seen.verdict == Verdict::kNone && !seen.gap) continue;
     const Eigen::Vector3d ray_W =
         index->X_LW(f).linear().transpose() * Eigen::Vector3d(p_L.x(), 0, p_L.z()).normalized();
-    const Eigen::Vector3d own_W = (q.p_W - index->Origin(q.frame)).normalized();
     sheets.push_back({p_L.y(),
                       index->X_LW(f).linear().row(1).transpose(),
                       seen.verdict == Verdict::kFront,
