@@ -18,6 +18,7 @@
 //   through spacetime analysis", ICCV 1995, section 2).
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include "cloud/point_cloud.h"
 #include "core/probe.h"
@@ -34,5 +35,18 @@ double ExpectedPointError(const Probe& probe,
                           const CloudPoint& q,
                           const Eigen::Vector3d& laser_origin_W,
                           const Eigen::Vector3d& normal_W);
+
+/// The sigma (px, along the sensor column) of the laser sheet's image at camera `cam`'s pixel
+/// (u, v) on a surface square to the probe axis z_P; NaN where the rows about v do not triangulate.
+/// On a locally planar surface of any normal, one row of stripe error moves the point along its
+/// camera ray to the surface by E = sigma_s / (|n_s . r| sigma_v), sigma_s the sheet's thickness
+/// sigma, n_s its normal, r the pixel's ray and sigma_v the stripe's sigma in rows: a stripe's
+/// width measures how a stripe error costs (docs/robust.md derives it). Square to z_P, E_0 =
+/// |dp/dv . z_P| / |r . z_P| (dp/dv as for MillimetresPerRow), so this returns sigma_s / (|n_s . r|
+/// E_0), and a stripe of sigma sigma_v costs sigma_0 / sigma_v times as much as there.
+double FaceOnStripeSigma(const Probe& probe, int cam, double u, double v);
+
+/// FaceOnStripeSigma at every pixel of camera `cam` (CV_32FC1, the sensor's rows x columns).
+cv::Mat FaceOnStripeSigmaImage(const Probe& probe, int cam);
 
 }  // namespace povscan::cloud

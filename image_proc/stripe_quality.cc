@@ -34,6 +34,8 @@ const char* RejectReasonName(RejectReason r) {
       return "shoulder";
     case RejectReason::kFreeSpace:
       return "free_space";
+    case RejectReason::kForeshortened:
+      return "foreshortened";
   }
   return "?";
 }
@@ -51,7 +53,14 @@ StripeQualityParams LoadStripeQualityParams(const YamlNode& node) {
   m.Get("continuity_px", &q.continuity_px, {0, 256, false, true});
   m.Get("min_end_ratio", &q.min_end_ratio, Between(0, 1));
   m.Get("max_shoulder", &q.max_shoulder, Between(0, 1));
+  m.Get("max_foreshortening", &q.max_foreshortening, Between(0, 100));
   m.Finish();
+  POVSCAN_THROW_UNLESS(q.max_foreshortening == 0 || q.max_foreshortening >= 1,
+                       node.Source(),
+                       "max_foreshortening ",
+                       q.max_foreshortening,
+                       " must be 0 (off) or at least 1: below 1 it refuses stripes as wide as a "
+                       "face-on surface's");
   POVSCAN_THROW_UNLESS(q.min_sigma_px < q.max_sigma_px,
                        node.Source(),
                        "min_sigma_px ",
@@ -164,6 +173,8 @@ RejectReason JudgeStripe(const StripeMeasures& m, const StripeQualityParams& q) 
   if (m.asymmetry > q.max_asymmetry) return RejectReason::kSymmetry;
   if (q.max_shoulder > 0 && m.shoulder > std::max(q.max_shoulder, 4 / m.snr))
     return RejectReason::kShoulder;
+  if (q.max_foreshortening > 0 && m.foreshortening > q.max_foreshortening)
+    return RejectReason::kForeshortened;
   return RejectReason::kKept;
 }
 
@@ -242,6 +253,23 @@ std::vector<StripeCandidate> LineCandidates(const float* x,
   return out;
 }
 
+// Measures the foreshortening of a candidate kept so far in column u, at its row, and judges it
+// again: the face-on sigma over its own less the blur.
+void Foreshorten(int u,
+                 const StripeWidthReference& w,
+                 const StripeQualityParams& q,
+                 StripeCandidate* c) {
+  if (c->reason != RejectReason::kKept || !(c->measures.sigma_px > 0)) return;
+  const cv::Mat& f = w.face_on_sigma_px;
+  const int v = std::clamp(static_cast<int>(std::lround(c->sample.v)), 0, f.rows - 1);
+  const double face_on = f.at<float>(v, u);
+  if (!std::isfinite(face_on)) return;
+  const double own_sq = c->measures.sigma_px * c->measures.sigma_px - w.blur_px * w.blur_px;
+  c->measures.foreshortening =
+      own_sq > 0 ? face_on / std::sqrt(own_sq) : std::numeric_limits<double>::infinity();
+  c->reason = JudgeStripe(c->measures, q);
+}
+
 }  // namespace
 
 CandidateImage ExtractCandidates(const cv::Mat& image,
@@ -249,8 +277,13 @@ CandidateImage ExtractCandidates(const cv::Mat& image,
                                  const StripeQualityParams& q,
                                  int first_row,
                                  int last_row,
-                                 const std::string& image_name) {
+                                 const std::string& image_name,
+                                 const StripeWidthReference* width) {
   POVSCAN_THROW_UNLESS(image.type() == CV_32FC1, "ExtractCandidates", "expected a CV_32FC1 image");
+  POVSCAN_THROW_UNLESS(!width || (width->face_on_sigma_px.size() == image.size() &&
+                                  width->face_on_sigma_px.type() == CV_32FC1),
+                       image_name,
+                       "the stripe width reference is not the image's size");
   if (last_row < 0) last_row = image.rows - 1;
   first_row = std::max(0, first_row);
   last_row = std::min(last_row, image.rows - 1);
@@ -278,7 +311,10 @@ CandidateImage ExtractCandidates(const cv::Mat& image,
       RecentreClipped(&c);
       out[u].push_back(c);
     }
-    for (auto& c : out[u]) c.sample.v += first_row;
+    for (auto& c : out[u]) {
+      c.sample.v += first_row;
+      if (width) Foreshorten(u, *width, q, &c);
+    }
   }
   return out;
 }

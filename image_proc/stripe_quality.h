@@ -29,13 +29,16 @@ enum class RejectReason : uint8_t {
   kLaserShadow,  ///< Behind a surface both cameras confirm, along its laser ray (laser_shadow.h).
   kShoulder,     ///< Light beside the peak above the stripe's own Gaussian: other light merged in.
   kFreeSpace,    ///< In front of, or occluded behind, neighbouring frames' stripes (free_space.h).
+  /// Far narrower than the sheet's image on a surface square to the probe: seen at grazing, or
+  /// cut by an edge, where a row of stripe error moves the point far along its ray.
+  kForeshortened,
 };
 
 /// The number of RejectReason values.
-constexpr int kRejectReasons = 12;
+constexpr int kRejectReasons = 13;
 
 /// The reasons' report names: kept, flank, contrast, width, symmetry, saturation, not_selected,
-/// segment_end, two_camera, laser_shadow, shoulder, free_space.
+/// segment_end, two_camera, laser_shadow, shoulder, free_space, foreshortened.
 const char* RejectReasonName(RejectReason reason);
 
 /// The parameters of the quality checks and the selection; docs/robust.md justifies the defaults.
@@ -45,7 +48,8 @@ struct StripeQualityParams {
   /// Gaussian false alarm below 1e-9 per sample.
   double min_snr{6};
   /// Width: the stripe's sigma (FWHM / 2.355) must lie in [min_sigma_px, max_sigma_px]. A sheet of
-  /// sigma 0.2 mm is 1.2 px at the default probe's far limit, about 4 px at its near limit. A
+  /// sigma 0.2 mm is 1.2 px at the default probe's far limit, 2.5 px at its near limit on a
+  /// surface square to the probe, wider on one tilted towards the camera. A
   /// one-pixel event (hot pixel, noise spike) measures a FWHM of at most 1 px, sigma <= 0.425:
   /// 0.5 refuses it; 8 px is twice the widest imaged sheet.
   double min_sigma_px{0.5};
@@ -77,6 +81,23 @@ struct StripeQualityParams {
   /// A side where the light rises again by as much (a resolved second maximum: a ghost beside the
   /// stripe) does not count. 0 turns it off.
   double max_shoulder{0.1};
+  /// Foreshortening: a stripe whose sigma, less the image's blur, is narrower than the sheet's
+  /// image on a surface square to the probe at its pixel by more than this factor fails. The
+  /// factor is what one row of stripe error costs along the camera ray against that surface
+  /// (cloud::FaceOnStripeSigma). 2: on the paper's probe the camera then meets a surface tilted
+  /// about the laser line at 71-78 degrees across the range, the camera on the sheet's other side
+  /// at 8-50 (docs/robust.md). 0 turns it off; it needs a StripeWidthReference.
+  double max_foreshortening{2};
+};
+
+/// What the foreshortening check compares a stripe's width with.
+struct StripeWidthReference {
+  /// The image's size, CV_32FC1: per pixel the sigma (px) of the sheet's image on a surface
+  /// square to the probe (cloud::FaceOnStripeSigmaImage); NaN: not judged.
+  cv::Mat face_on_sigma_px;
+  /// The sigma (px) of the blur the image adds to every stripe (the sensor's PSF), taken out of
+  /// the measured sigma in quadrature.
+  double blur_px{0};
 };
 
 /// Loads `quality:` parameters from YAML (unknown keys are errors).
@@ -97,6 +118,9 @@ struct StripeMeasures {
   /// The midpoint of the two half-maximum crossings (NaN when one is not crossed): the centre of
   /// a symmetric profile whatever its top, clipped or not (a clipped candidate's row).
   double half_centre_px{std::numeric_limits<double>::quiet_NaN()};
+  /// The face-on sigma over the stripe's own sigma less the blur (StripeWidthReference; infinite
+  /// when the stripe is no wider than the blur, 0 when not measured).
+  double foreshortening{0};
 };
 
 /// One stripe candidate of a column.
@@ -114,19 +138,21 @@ using CandidateImage = std::vector<std::vector<StripeCandidate>>;
 StripeMeasures MeasureStripe(
     const float* line, int n, int k, double background, double noise, const StripeQualityParams& q);
 
-/// The first check that `m` fails, in the order saturation, contrast, width, symmetry, shoulder
-/// (kKept: none).
+/// The first check that `m` fails, in the order saturation, contrast, width, symmetry, shoulder,
+/// foreshortening (kKept: none).
 RejectReason JudgeStripe(const StripeMeasures& m, const StripeQualityParams& q);
 
 /// Up to q.max_candidates candidates in every column of `image` (CV_32FC1) within rows
 /// [first_row, last_row], each located by params.method (a plug-in: its one row per column)
-/// and judged by JudgeStripe; the existing flank test's refusals become kFlank.
+/// and judged by JudgeStripe; the existing flank test's refusals become kFlank. With `width`
+/// (the image's size), each candidate's foreshortening is measured at its pixel.
 CandidateImage ExtractCandidates(const cv::Mat& image,
                                  const ExtractorParams& params,
                                  const StripeQualityParams& q,
                                  int first_row = 0,
                                  int last_row = -1,
-                                 const std::string& image_name = "");
+                                 const std::string& image_name = "",
+                                 const StripeWidthReference* width = nullptr);
 
 /// Picks at most one candidate per column: among those that passed, the one continuing most
 /// neighbouring columns (within two columns, rows within q.continuity_px; ties: the brighter),

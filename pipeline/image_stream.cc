@@ -4,6 +4,7 @@
 #include "cloud/laser_shadow.h"
 #include "cloud/triangulation.h"
 #include "cloud/two_camera.h"
+#include "cloud/view_error.h"
 #include "core/error.h"
 #include "image_proc/image_file.h"
 #include "image_proc/sensor_model.h"
@@ -71,6 +72,10 @@ ImageContext MakeImageContext(const SceneConfig& config,
   for (const auto& f : session.frames) ctx.true_poses.push_back(f.X_TP());
   ctx.probe = session.used.calibration.empty() ? config.probe
                                                : CalibratedProbe(config, session.used.calibration);
+  if (ctx.robust && ctx.robust->quality.max_foreshortening > 0)
+    for (int cam = 0; cam < static_cast<int>(ctx.probe.cameras.size()); ++cam)
+      ctx.widths.push_back({cloud::FaceOnStripeSigmaImage(ctx.probe, cam),
+                            ctx.sensor_model ? config.sensor.psf_sigma_px : 0.0});
   return ctx;
 }
 
@@ -85,8 +90,10 @@ image_proc::StripeProfile RobustStripe(const ImageContext& ctx,
                                        cloud::RejectedPoints* rejected,
                                        cloud::PassedOver* passed_over) {
   const auto& q = ctx.robust->quality;
-  auto cands =
-      image_proc::ExtractCandidates(f, ctx.extractor, q, info.first_row, info.last_row, name);
+  const image_proc::StripeWidthReference* width =
+      ctx.widths.empty() ? nullptr : &ctx.widths.at(info.camera);
+  auto cands = image_proc::ExtractCandidates(
+      f, ctx.extractor, q, info.first_row, info.last_row, name, width);
   image_proc::StripeProfile profile = image_proc::SelectCandidates(&cands, q);
   *passed_over = image_proc::PassedOverCandidates(cands, q);
   const ScanSession& s = *ctx.session;

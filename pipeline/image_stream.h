@@ -36,6 +36,9 @@ struct ImageContext {
   /// The probe the points are triangulated with: the scene's true probe, or the estimate of the
   /// session's calibration file (UsedSettings::calibration, CalibratedProbe).
   Probe probe;
+  /// Per camera, what the robust reconstruction's foreshortening check compares a stripe's width
+  /// with (from `probe`, the blur of the sensor model's PSF); empty when the check is off.
+  std::vector<image_proc::StripeWidthReference> widths;
 };
 
 /// The context for the images of `session` in `dir`: its extractor, its sensor model, the truth

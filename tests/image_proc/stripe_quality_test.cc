@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <tuple>
 
 #include "core/error.h"
 #include "tests/test_utilities/eigen_matchers.h"
@@ -313,6 +315,68 @@ TEST(StripeQualityTest, PassedOverCandidatesLeaveOutDimSegmentEnds) {
   EXPECT_NEAR(alternatives[9][0].v, 95, 0.1);
 }
 
+// The one candidate of one column line, judged against a face-on sigma of `face_on` px (NaN: not
+// judged) and an image blur of `blur` px.
+StripeCandidate JudgeWidth(const std::vector<float>& line,
+                           double face_on,
+                           double blur,
+                           const StripeQualityParams& q = {}) {
+  ExtractorParams p;
+  p.background = -1;
+  StripeWidthReference w{cv::Mat(kRows, 1, CV_32FC1, cv::Scalar(face_on)), blur};
+  const CandidateImage c = ExtractCandidates(Image(line, 1), p, q, 0, -1, "", &w);
+  EXPECT_EQ(c[0].size(), 1u);
+  return c[0].empty() ? StripeCandidate{} : c[0][0];
+}
+
+TEST(StripeQualityTest, AStripeFarNarrowerThanFaceOnFailsTheForeshorteningCheck) {
+  // A face-on sheet image of sigma 1.6 px: the same stripe passes, one of sigma 1.0 (1.6 times
+  // as narrow) too, one of 0.6 (2.7 times; its half maximum, linearly interpolated, measures
+  // 0.7) fails; blurred by 0.5 px, 1.0 px is 0.87 px of the sheet's own, 1.85 times as narrow,
+  // and 0.8 px is 0.62, 2.6 times.
+  for (const auto& [sigma, blur, reason] : {std::tuple{1.6, 0.0, RejectReason::kKept},
+                                            std::tuple{1.0, 0.0, RejectReason::kKept},
+                                            std::tuple{0.6, 0.0, RejectReason::kForeshortened},
+                                            std::tuple{1.0, 0.5, RejectReason::kKept},
+                                            std::tuple{0.8, 0.5, RejectReason::kForeshortened}}) {
+    auto x = Line(0.001);
+    AddStripe(&x, 60.3, sigma, sigma, 0.4);
+    const StripeCandidate c = JudgeWidth(x, 1.6, blur);
+    EXPECT_EQ(c.reason, reason) << sigma << " " << blur;
+    const double own = std::sqrt(c.measures.sigma_px * c.measures.sigma_px - blur * blur);
+    EXPECT_NEAR(c.measures.foreshortening, 1.6f / own, 1e-9) << sigma << " " << blur;
+  }
+  // No wider than the blur: infinitely foreshortened.
+  auto x = Line(0.001);
+  AddStripe(&x, 60.3, 0.7, 0.7, 0.4);
+  const StripeCandidate c = JudgeWidth(x, 1.6, 1.5);
+  EXPECT_EQ(c.reason, RejectReason::kForeshortened);
+  EXPECT_TRUE(std::isinf(c.measures.foreshortening));
+}
+
+TEST(StripeQualityTest, TheForeshorteningCheckNeedsAReferenceAndCanBeTurnedOff) {
+  auto x = Line(0.001);
+  AddStripe(&x, 60.3, 0.7, 0.7, 0.4);
+  EXPECT_EQ(Judge(x).reason, RejectReason::kKept);  // no reference
+  EXPECT_EQ(Judge(x).measures.foreshortening, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(JudgeWidth(x, nan, 0).reason, RejectReason::kKept);  // a pixel off the sheet
+  StripeQualityParams off;
+  off.max_foreshortening = 0;
+  EXPECT_EQ(JudgeWidth(x, 1.6, 0, off).reason, RejectReason::kKept);
+  StripeQualityParams loose;
+  loose.max_foreshortening = 2.5;
+  EXPECT_EQ(JudgeWidth(x, 1.6, 0, loose).reason, RejectReason::kKept);
+  // An earlier check's reason stands.
+  auto cut = Line(0.001);
+  AddStripe(&cut, 60.3, 0.7, 3, 0.4);
+  EXPECT_EQ(JudgeWidth(cut, 1.6, 0).reason, RejectReason::kSymmetry);
+  // The reference must be the image's size.
+  ExtractorParams p;
+  StripeWidthReference wrong{cv::Mat(kRows + 1, 1, CV_32FC1, cv::Scalar(1.6)), 0};
+  EXPECT_THROW(ExtractCandidates(Image(x, 1), p, {}, 0, -1, "im", &wrong), Error);
+}
+
 TEST(StripeQualityTest, YamlParametersAreStrict) {
   const auto q = LoadStripeQualityParams(
       LoadYamlString("{ min_snr: 4, max_asymmetry: 0.3, max_candidates: 2, max_shoulder: 0 }"));
@@ -324,6 +388,12 @@ TEST(StripeQualityTest, YamlParametersAreStrict) {
   EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_asymmetry: 2 }")), Error);
   EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_shoulder: 1.5 }")), Error);
   EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_shoulder: .nan }")), Error);
+  EXPECT_EQ(LoadStripeQualityParams(LoadYamlString("{ max_foreshortening: 0 }")).max_foreshortening,
+            0);
+  EXPECT_EQ(LoadStripeQualityParams(LoadYamlString("{ max_foreshortening: 3 }")).max_foreshortening,
+            3);
+  EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_foreshortening: 0.5 }")), Error);
+  EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ max_foreshortening: -1 }")), Error);
   EXPECT_THROW(LoadStripeQualityParams(LoadYamlString("{ min_sigma_px: 9, max_sigma_px: 8 }")),
                Error);
 }
