@@ -128,7 +128,8 @@ TEST(ViewErrorTest, AtTwiceTheFaceOnCostTheCameraMeetsTheSurfaceAt71To78Degrees)
   const double u = 239.5;
   const std::array<std::array<double, 3>, 3> expected = {
       {{0, 70.7, 7.5}, {320, 71.6, 18.9}, {639, 77.7, 50.4}}};  // row, camera 0's, camera 1's
-  for (const auto& [v, cam0, cam1] : expected) {
+  for (const auto& row : expected) {
+    const double v = row[0], cam0 = row[1], cam1 = row[2];  // clang 14 lambdas take no bindings
     Vector3d q;
     ASSERT_TRUE(probe.PixelToLaserPlane(0, u, v, &q));
     auto normal = [](double deg) {  // towards the probe
