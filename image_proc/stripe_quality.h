@@ -51,7 +51,8 @@ struct StripeQualityParams {
   /// sigma 0.2 mm is 1.2 px at the default probe's far limit, 2.5 px at its near limit on a
   /// surface square to the probe, wider on one tilted towards the camera. A
   /// one-pixel event (hot pixel, noise spike) measures a FWHM of at most 1 px, sigma <= 0.425:
-  /// 0.5 refuses it; 8 px is twice the widest imaged sheet.
+  /// 0.5 refuses it; 8 px is twice a 4 px sheet image (a surface tilted towards the camera at the
+  /// near limit).
   double min_sigma_px{0.5};
   double max_sigma_px{8};  ///< See min_sigma_px.
   /// Symmetry: |R - L| / (R + L) of the half widths at half maximum on either side of the peak.
@@ -86,7 +87,8 @@ struct StripeQualityParams {
   /// factor is what one row of stripe error costs along the camera ray against that surface
   /// (cloud::FaceOnStripeSigma). 2: on the paper's probe the camera then meets a surface tilted
   /// about the laser line at 71-78 degrees across the range, the camera on the sheet's other side
-  /// at 8-50 (docs/robust.md). 0 turns it off; it needs a StripeWidthReference.
+  /// at 8-50, for a stripe whose width is measured exactly (a narrow one's varies with its phase:
+  /// docs/robust.md). 0 turns it off; it needs a StripeWidthReference.
   double max_foreshortening{2};
 };
 

@@ -70,10 +70,9 @@ SceneConfig SheetOfLightScene(const SceneConfig& scene, const SheetOfLightConfig
   s.scan.frame_rate_hz = 100;
   s.scan.speed_mm_s = c.profile_step_mm * s.scan.frame_rate_hz;
   s.scan.transit_speed_mm_s = 0;
-  // The foreshortening check judges a stripe's width by the probe's geometry, which this scan
-  // calibrates, and refuses a face that one camera sees at grazing because the other sees it
-  // better; but each camera is calibrated from its own samples, and the pyramid's 56-degree
-  // faces are what fixes its pose.
+  // The foreshortening check refuses a face that one camera sees at grazing because the other
+  // camera sees it better; but each camera is calibrated from its own samples, and the pyramid's
+  // 56-degree faces are what fix its pose.
   s.robust.quality.max_foreshortening = 0;
   return s;
 }

@@ -86,12 +86,28 @@ TEST(ViewErrorTest, FaceOnStripeSigmaIsTheSheetsBandOnASurfaceSquareToTheProbe) 
           const double s = FaceOnStripeSigma(probe, cam, u, v);
           EXPECT_NEAR(s, BandSigma(probe, cam, u, v, Vector3d::UnitZ()), 1e-4 * s) << u << " " << v;
         }
-  // To first order at the near limit: the centre row's ray, 93.6 mm long, meets the plane at
+  // Roughly, at the near limit: the centre row's ray, 93.6 mm long, meets the plane at
   // asin(72.6 / 93.6) and one row (1 / f rad) moves its hit 93.6 / 1414 / 0.776 = 0.085 mm
-  // across the sheet: 0.2 / 0.085 = 2.3 px. At the far limit: 1.2 px.
+  // across the sheet: 0.2 / 0.085 = 2.3 px (the camera's tilt makes it 2.46). At the far
+  // limit: 1.2 px.
   const Probe probe = test::PaperProbe();
-  EXPECT_NEAR(FaceOnStripeSigma(probe, 0, 239.5, 0), 2.35, 0.15);
+  EXPECT_NEAR(FaceOnStripeSigma(probe, 0, 239.5, 0), 2.46, 0.01);
   EXPECT_NEAR(FaceOnStripeSigma(probe, 0, 239.5, 639), 1.2, 0.1);
+}
+
+TEST(ViewErrorTest, FaceOnStripeSigmaFollowsATiltedAndOffsetLaserPlane) {
+  // A calibrated probe's plane is an estimate, not y_P = 0: tilted 3 degrees about x_P and 2
+  // about z_P, 1.5 mm off. The band on a plane square to z_P still gives the face-on sigma.
+  Probe probe = test::PaperProbe();
+  const Vector3d n = (Eigen::AngleAxisd(3 * M_PI / 180, Vector3d::UnitX()) *
+                      Eigen::AngleAxisd(2 * M_PI / 180, Vector3d::UnitZ()) * Vector3d::UnitY());
+  probe.laser_plane_P = Eigen::Hyperplane<double, 3>(n, -1.5);
+  for (int cam = 0; cam < 2; ++cam)
+    for (double u : {10.0, 239.5, 470.0})
+      for (double v : {5.0, 320.0, 630.0}) {
+        const double s = FaceOnStripeSigma(probe, cam, u, v);
+        EXPECT_NEAR(s, BandSigma(probe, cam, u, v, Vector3d::UnitZ()), 1e-4 * s) << u << " " << v;
+      }
 }
 
 TEST(ViewErrorTest, AStripesWidthMeasuresItsErrorAlongTheCameraRay) {

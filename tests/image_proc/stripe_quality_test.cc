@@ -377,6 +377,40 @@ TEST(StripeQualityTest, TheForeshorteningCheckNeedsAReferenceAndCanBeTurnedOff) 
   EXPECT_THROW(ExtractCandidates(Image(x, 1), p, {}, 0, -1, "im", &wrong), Error);
 }
 
+TEST(StripeQualityTest, TheForeshorteningCheckReadsTheTableAtTheCandidatesPixel) {
+  // Column 1 of three holds a stripe of sigma 0.6 px; rows from 20 on are extracted. The table is
+  // 0.5 px (no stripe is narrower: nothing foreshortened) except at one pixel, where it is 3 px:
+  // the stripe is refused only when the table is read at its own column and rounded row.
+  for (const double centre : {60.3, 60.6}) {
+    const int row = static_cast<int>(std::lround(centre));
+    cv::Mat image = Image(Line(0.001), 3);
+    auto x = Line(0.001);
+    AddStripe(&x, centre, 0.6, 0.6, 0.4);
+    SetColumn(&image, 1, x);
+    StripeWidthReference w{cv::Mat(kRows, 3, CV_32FC1, cv::Scalar(0.5)), 0};
+    w.face_on_sigma_px.at<float>(row, 1) = 3.0f;
+    ExtractorParams p;
+    p.background = -1;
+    const CandidateImage c = ExtractCandidates(image, p, {}, 20, kRows - 1, "", &w);
+    ASSERT_EQ(c[1].size(), 1u) << centre;
+    EXPECT_NEAR(c[1][0].sample.v, centre, 0.1);
+    EXPECT_EQ(c[1][0].reason, RejectReason::kForeshortened) << centre;
+    w.face_on_sigma_px.at<float>(row, 1) = 0.5f;
+    w.face_on_sigma_px.at<float>(row == 60 ? 61 : 60, 1) = 3.0f;  // the other row
+    const CandidateImage d = ExtractCandidates(image, p, {}, 20, kRows - 1, "", &w);
+    ASSERT_EQ(d[1].size(), 1u) << centre;
+    EXPECT_EQ(d[1][0].reason, RejectReason::kKept) << centre;
+  }
+}
+
+TEST(StripeQualityTest, AFlankRefusalIsNotJudgedAgainByTheForeshorteningCheck) {
+  auto x = Line(0.001);
+  AddStripe(&x, 30, 1.6, 1.6, 0.4);
+  for (int k = 31; k < kRows; ++k) x[k] = static_cast<float>(kBackground);  // an occlusion edge
+  EXPECT_EQ(JudgeWidth(x, 1.6, 0).reason, RejectReason::kFlank);
+  EXPECT_EQ(JudgeWidth(x, 1.6, 0).measures.foreshortening, 0);
+}
+
 TEST(StripeQualityTest, YamlParametersAreStrict) {
   const auto q = LoadStripeQualityParams(
       LoadYamlString("{ min_snr: 4, max_asymmetry: 0.3, max_candidates: 2, max_shoulder: 0 }"));
