@@ -56,8 +56,8 @@ StripeQualityParams LoadStripeQualityParams(const YamlNode& node) {
   m.Get("max_foreshortening", &q.max_foreshortening, Between(0, 100));
   m.Finish();
   POVSCAN_THROW_UNLESS(q.max_foreshortening == 0 || q.max_foreshortening >= 1,
-                       node.Source(),
-                       "max_foreshortening ",
+                       node.Child("max_foreshortening").Source(),
+                       "value ",
                        q.max_foreshortening,
                        " must be 0 (off) or at least 1: below 1 it refuses stripes as wide as a "
                        "face-on surface's");

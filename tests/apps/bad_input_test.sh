@@ -407,6 +407,12 @@ refused "min_votes: 0" "key 'robust.free_space.min_votes'" \
   scan_q "$(scene fv 's|^x||' 'robust: { free_space: { min_votes: 0 } }')"
 refused "free_space: { bracket: 1 }" "unknown key 'bracket'" \
   scan_q "$(scene fu 's|^x||' 'robust: { free_space: { bracket: 1 } }')"
+refused "max_foreshortening: 0.5" "key 'robust.quality.max_foreshortening'" \
+  scan_q "$(scene mf 's|^x||' 'robust: { quality: { max_foreshortening: 0.5 } }')"
+refused "max_foreshortening: 1e300" "key 'robust.quality.max_foreshortening'" \
+  scan_q "$(scene mh 's|^x||' 'robust: { quality: { max_foreshortening: 1e300 } }')"
+refused "max_foreshortening: .nan" "key 'robust.quality.max_foreshortening'" \
+  scan_q "$(scene mn 's|^x||' 'robust: { quality: { max_foreshortening: .nan } }')"
 refused "max_shoulder: 2" "key 'robust.quality.max_shoulder'" \
   scan_q "$(scene qs 's|^x||' 'robust: { quality: { max_shoulder: 2 } }')"
 refused "max_shoulder: .nan" "key 'robust.quality.max_shoulder'" \
